@@ -1,0 +1,14 @@
+//! The api ring: JSON request/response types, validation, and the one entry
+//! point [`run`]. Only this module (and the faces above it) knows serde.
+
+mod error;
+mod request;
+mod response;
+mod run;
+mod validate;
+
+pub use error::ApiError;
+pub use request::*;
+pub use response::*;
+pub use run::{run, run_json, MAX_SAMPLES};
+pub use validate::MAX_GRID;

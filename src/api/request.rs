@@ -1,0 +1,231 @@
+//! Request types: the JSON a caller sends to [`run`](crate::run).
+//!
+//! Every struct is `camelCase` and `deny_unknown_fields`, so a misspelt
+//! field is an error rather than a silently ignored input. Optional fields
+//! take the documented default (the paper's FUM robot and tolerances); the
+//! response echoes the values actually used. SI units and radians.
+
+use serde::{Deserialize, Serialize};
+
+/// One request: the robot, its limits, and what to compute.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct Request {
+    /// The robot; omitted fields take the FUM robot's values.
+    #[serde(default)]
+    pub geometry: GeometryInput,
+    /// Workspace limits; omitted fields take the defaults.
+    #[serde(default)]
+    pub limits: LimitsInput,
+    /// What to compute.
+    pub task: Task,
+}
+
+/// Geometry of the 3-PSP robot (MODEL.md §1).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct GeometryInput {
+    /// Base radius `a` in m (default 0.181).
+    pub a: Option<f64>,
+    /// Leg angles θ_i in rad (default 0, 2π/3, 4π/3).
+    pub leg_angles: Option<[f64; 3]>,
+    /// Moving-star branch angles in rad, in {T} (default: the leg angles).
+    pub branch_angles: Option<[f64; 3]>,
+    /// Tool length `h` in m along the MS normal (default 0).
+    pub h: Option<f64>,
+}
+
+/// Workspace limits (MODEL.md §9).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct LimitsInput {
+    /// Actuator stroke `[q_min, q_max]` in m (default `[0, 0.4]`).
+    pub stroke: Option<[f64; 2]>,
+    /// Passive prismatic range `[b_min, b_max]` in m; `null` for no upper
+    /// bound (default `[0, null]`: b_i > 0 only).
+    pub branch_length: Option<(f64, Option<f64>)>,
+    /// Largest angle in rad between the rod axis z_B and the MS normal
+    /// (spherical-joint cone); `null` or omitted for none.
+    pub max_tilt: Option<f64>,
+}
+
+/// What to compute. Externally tagged: `{"analysis": {...}}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub enum Task {
+    /// Classify all 20 operational modes: `{"modes": {}}`.
+    Modes {},
+    /// Everything at one pose.
+    Analysis(AnalysisTask),
+    /// Forward kinematics q → pose.
+    Forward(ForwardTask),
+    /// A path of the mode inputs → actuators, parasitic motions, rates.
+    Trajectory(TrajectoryTask),
+    /// A grid over a workspace plane (Algorithms 1 and 2).
+    Sweep(SweepTask),
+}
+
+/// Which 3×3 mode matrix to use (MODEL.md §4).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum ModeMatrixKind {
+    /// ∂(inputs)/∂q: derivatives of the pose variables themselves (Euler
+    /// rates for angles). Reproduces the paper's Tables 5 and 8. Default.
+    #[default]
+    PoseRates,
+    /// Rows of JDJM for the inputs' twist components (x→vx … α→ωx, β→ωy,
+    /// γ→ωz): the paper's Eq. 21 for Zαβ.
+    Twist,
+}
+
+/// Analysis at one pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct AnalysisTask {
+    /// The three input pose variables, from `x y z alpha beta gamma`,
+    /// e.g. `["z", "alpha", "beta"]`; `inputs` are in this order.
+    pub mode: Vec<String>,
+    /// Values of the inputs (m, rad).
+    pub inputs: [f64; 3],
+    /// Inverse-position branch by name (`principal`, `mirror`, `flat`,
+    /// `newton`, `other1`…); omitted: the mode's default branch.
+    pub branch: Option<String>,
+    /// Mode matrix kind (default `poseRates`).
+    pub mode_matrix: Option<ModeMatrixKind>,
+    /// Actuator error bounds δq_i in m (default 0.001 each).
+    pub actuator_tolerance: Option<[f64; 3]>,
+    /// Pose error bounds per input in m or rad (default 1e-5 each).
+    pub pose_tolerance: Option<[f64; 3]>,
+    /// External wrench (F, M about P) in {B}, N and N·m, for statics.
+    pub wrench: Option<[f64; 6]>,
+    /// Rates of the inputs (m/s, rad/s) for the velocity analysis.
+    pub input_rates: Option<[f64; 3]>,
+    /// Second derivatives of the inputs for the acceleration analysis
+    /// (needs `inputRates`).
+    pub input_accelerations: Option<[f64; 3]>,
+    /// Relative singular-value tolerance for ranks and singularity flags
+    /// (default 1e-9).
+    pub rank_tolerance: Option<f64>,
+}
+
+/// Forward kinematics.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct ForwardTask {
+    /// Actuator coordinates q_i in m.
+    pub q: [f64; 3],
+    /// Optional starting pose `[x, y, z, alpha, beta, gamma]`.
+    pub initial_pose: Option<[f64; 6]>,
+}
+
+/// A path in the space of the mode inputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub enum PathInput {
+    /// Straight line from `start` to `end`.
+    Line {
+        /// Inputs at t = 0.
+        start: [f64; 3],
+        /// Inputs at t = duration.
+        end: [f64; 3],
+    },
+    /// Circle in the plane of two inputs.
+    Circle {
+        /// Centre (all three inputs).
+        center: [f64; 3],
+        /// Radius in the units of the two inputs.
+        radius: f64,
+        /// Indices of the two inputs that turn (default `[0, 1]`).
+        axes: Option<[usize; 2]>,
+        /// Number of turns (default 1).
+        turns: Option<f64>,
+    },
+    /// Helix: a circle whose third input advances by `pitch` per turn.
+    Helix {
+        /// Centre at t = 0.
+        center: [f64; 3],
+        /// Radius.
+        radius: f64,
+        /// Indices of the two inputs that turn (default `[0, 1]`); the
+        /// remaining one advances.
+        axes: Option<[usize; 2]>,
+        /// Advance of the third input per turn.
+        pitch: f64,
+        /// Number of turns (default 1).
+        turns: Option<f64>,
+    },
+    /// Given samples; rates come from finite differences.
+    Samples {
+        /// Strictly increasing times in s.
+        times: Vec<f64>,
+        /// Inputs at each time.
+        inputs: Vec<[f64; 3]>,
+    },
+}
+
+/// Time law along `line`, `circle` and `helix` paths.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Timing {
+    /// Constant speed.
+    #[default]
+    Uniform,
+    /// Cycloidal s(τ) = τ − sin(2πτ)/2π: at rest at both ends.
+    Cycloidal,
+}
+
+/// Trajectory of the mode inputs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct TrajectoryTask {
+    /// Mode, as in [`AnalysisTask::mode`].
+    pub mode: Vec<String>,
+    /// The path.
+    pub path: PathInput,
+    /// Duration in s for `line`/`circle`/`helix` (default 1).
+    pub duration: Option<f64>,
+    /// Number of samples for `line`/`circle`/`helix` (default 101).
+    pub samples: Option<usize>,
+    /// Time law (default `uniform`).
+    pub timing: Option<Timing>,
+    /// Branch at the first sample (later samples follow continuously).
+    pub branch: Option<String>,
+}
+
+/// One swept axis.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct AxisInput {
+    /// First grid value.
+    pub min: f64,
+    /// Last grid value.
+    pub max: f64,
+    /// Number of grid values (≥ 2).
+    pub count: usize,
+}
+
+/// A sweep over a workspace plane: two inputs vary, one is fixed.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct SweepTask {
+    /// Mode, as in [`AnalysisTask::mode`].
+    pub mode: Vec<String>,
+    /// Index in `mode` of the fixed input (default: the index of `z`).
+    pub fixed_index: Option<usize>,
+    /// Value of the fixed input.
+    pub fixed_value: f64,
+    /// The first varying input (the lower index of the two).
+    pub u: AxisInput,
+    /// The second varying input.
+    pub v: AxisInput,
+    /// Branch (default: the mode's default branch).
+    pub branch: Option<String>,
+    /// Mode matrix kind (default `poseRates`).
+    pub mode_matrix: Option<ModeMatrixKind>,
+    /// Actuator error bounds δq_i in m (default 0.001 each).
+    pub actuator_tolerance: Option<[f64; 3]>,
+    /// Pose error bounds per input (default 1e-5 each).
+    pub pose_tolerance: Option<[f64; 3]>,
+    /// Refine the extremes at the workspace boundary (default true).
+    pub refine_boundary: Option<bool>,
+}

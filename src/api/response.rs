@@ -1,0 +1,448 @@
+//! Response types: the JSON that [`run`](crate::run) returns.
+//!
+//! Matrices are arrays of rows. SI units and radians. A quantity that is
+//! unbounded or undefined (at a singularity) is `null` next to a flag that
+//! says why; no response ever holds NaN or infinity.
+
+use serde::{Deserialize, Serialize};
+
+use super::request::ModeMatrixKind;
+
+/// The result of a request. Externally tagged like the task:
+/// `{"analysis": {...}}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum Response {
+    /// Mode classification.
+    Modes(ModesResult),
+    /// One-pose analysis.
+    Analysis(Box<AnalysisResult>),
+    /// Forward kinematics.
+    Forward(ForwardResult),
+    /// Trajectory.
+    Trajectory(Box<TrajectoryResult>),
+    /// Workspace sweep.
+    Sweep(Box<SweepResult>),
+}
+
+/// The geometry and limits actually used (defaults filled in).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RobotEcho {
+    /// Base radius in m.
+    pub a: f64,
+    /// Leg angles in rad.
+    pub leg_angles: [f64; 3],
+    /// Branch angles in rad.
+    pub branch_angles: [f64; 3],
+    /// Tool length in m.
+    pub h: f64,
+    /// Actuator stroke in m.
+    pub stroke: [f64; 2],
+    /// Passive prismatic range in m (`null`: unbounded above).
+    pub branch_length: (f64, Option<f64>),
+    /// Spherical-joint cone in rad (`null`: none).
+    pub max_tilt: Option<f64>,
+}
+
+/// Classification of all 20 operational modes.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ModesResult {
+    /// The robot.
+    pub robot: RobotEcho,
+    /// One entry per mode, in Table 1 order (lexicographic in x y z α β γ).
+    pub modes: Vec<ModeInfo>,
+}
+
+/// One operational mode.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ModeInfo {
+    /// The three input variables.
+    pub variables: [String; 3],
+    /// Short name, e.g. `XYZ`, `Zαβ`.
+    pub name: String,
+    /// Whether the 9×9 loop system of this mode is regular at generic poses.
+    pub feasible: bool,
+    /// Numerical rank of that 9×9 system at a generic pose.
+    pub rank: usize,
+    /// Why it is (in)feasible, in words.
+    pub reason: String,
+}
+
+/// A pose: tool tip P in {B} (m) and the MS orientation R = Rz(γ)Ry(β)Rx(α)
+/// (rad).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct PoseOut {
+    /// x of P.
+    pub x: f64,
+    /// y of P.
+    pub y: f64,
+    /// z of P.
+    pub z: f64,
+    /// Roll α.
+    pub alpha: f64,
+    /// Pitch β.
+    pub beta: f64,
+    /// Yaw γ.
+    pub gamma: f64,
+}
+
+/// A workspace limit that a configuration violates.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Violation {
+    /// `stroke`, `branchLength` or `tilt`.
+    pub limit: String,
+    /// Leg 1..3.
+    pub leg: usize,
+    /// The offending value (m or rad).
+    pub value: f64,
+    /// Allowed minimum (`null`: none).
+    pub min: Option<f64>,
+    /// Allowed maximum (`null`: none).
+    pub max: Option<f64>,
+}
+
+/// A configuration: the 12 coordinates and how well they close the loop.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ConfigurationOut {
+    /// Branch name (`principal`, `mirror`, `flat`, `newton`, `otherN`,
+    /// `forward`).
+    pub branch: String,
+    /// Pose.
+    pub pose: PoseOut,
+    /// Actuator coordinates q_i in m.
+    pub q: [f64; 3],
+    /// Passive prismatic lengths b_i in m.
+    pub b: [f64; 3],
+    /// Largest |component| of the 9 loop-closure equations, in m.
+    pub residual: f64,
+    /// Newton iterations used (0 for a closed form).
+    pub iterations: usize,
+    /// All limits hold.
+    pub in_workspace: bool,
+    /// Limits that fail.
+    pub violations: Vec<Violation>,
+}
+
+/// Every Jacobian of §4 at one configuration (arrays of rows).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct JacobiansOut {
+    /// 3×3 diag(z_B·m): scales q̇.
+    pub jac: Vec<Vec<f64>>,
+    /// 3×6 rows [mᵀ, (r_i×m)ᵀ]: twist → Jac q̇.
+    pub jms: Vec<Vec<f64>>,
+    /// 3×6 inverse Jacobian Jac⁻¹JMS: twist → q̇ (`null` if Jac singular).
+    pub jijm: Option<Vec<Vec<f64>>>,
+    /// 3×6 constraint rows [e_iᵀ, (r_i×e_i)ᵀ]: Jc t = 0.
+    pub jc: Vec<Vec<f64>>,
+    /// 6×6 [JIJM; Jc]: twist → [q̇; 0].
+    pub jfijm: Option<Vec<Vec<f64>>>,
+    /// 6×3 direct Jacobian: q̇ → twist (`null` at a direct singularity).
+    pub jdjm: Option<Vec<Vec<f64>>>,
+    /// 9×3 Jac,overall: block i column i = z_B.
+    pub jac_overall: Vec<Vec<f64>>,
+    /// 9×9 JOIJM: [twist; ḃ] → Jac,overall q̇.
+    pub joijm: Vec<Vec<f64>>,
+    /// 9×3 JODJM: q̇ → [twist; ḃ] (`null` if JOIJM singular).
+    pub jodjm: Option<Vec<Vec<f64>>>,
+    /// The mode matrix.
+    pub mode: ModeMatrixOut,
+}
+
+/// The 3×3 mode matrix and its inverse.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ModeMatrixOut {
+    /// Which kind.
+    pub kind: ModeMatrixKind,
+    /// Names of the rows (input rates), e.g. `["vz", "ωx", "ωy"]` or
+    /// `["ż", "α̇", "β̇"]`.
+    pub rows: [String; 3],
+    /// 3×3: q̇ → input rates (`null` at a direct singularity).
+    pub matrix: Option<Vec<Vec<f64>>>,
+    /// 3×3: input rates → q̇ (`null` at an IKS of the mode).
+    pub inverse: Option<Vec<Vec<f64>>>,
+    /// The other kind's matrix, for comparison (`null` where undefined).
+    pub other: Option<Vec<Vec<f64>>>,
+}
+
+/// Singularity report (§7).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SingularityOut {
+    /// Relative singular-value tolerance used for ranks and flags.
+    pub rank_tolerance: f64,
+    /// det(Jac) = Π z_B·m (inverse-kinematic type when 0).
+    pub det_jac: f64,
+    /// Rank of JMS (direct type when < 3).
+    pub rank_jms: usize,
+    /// Rank of Jc (constraint singularity when < 3).
+    pub rank_jc: usize,
+    /// det(JFIJM).
+    pub det_jfijm: f64,
+    /// Condition number of JFIJM (`null`: singular).
+    pub cond_jfijm: Option<f64>,
+    /// Smallest singular value of JFIJM.
+    pub sigma_min_jfijm: f64,
+    /// det of the mode matrix (IKS of the mode when 0).
+    pub det_mode: f64,
+    /// Condition number of the mode matrix (`null`: singular).
+    pub cond_mode: Option<f64>,
+    /// Smallest singular value of the mode matrix.
+    pub sigma_min_mode: f64,
+    /// Which singularities hold: `inverseKinematic`, `direct`,
+    /// `constraint`, `modeIks`.
+    pub singular: Vec<String>,
+    /// The mode matrix is within 1e3 × tolerance of singular, or its
+    /// condition number exceeds 1e6.
+    pub near_singular: bool,
+}
+
+/// Direct sensitivity: actuator error box → pose errors (§8).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DirectSensitivityOut {
+    /// δq_i in m.
+    pub actuator_tolerance: [f64; 3],
+    /// Max |error| per input (m or rad).
+    pub max_error: [f64; 3],
+    /// Max over the 8 vertices of the norm of the planar pair's errors (the
+    /// inputs other than z: XYZ (δx, δy), Zαβ (δα, δβ)).
+    pub planar_norm: f64,
+    /// |det J| Π 2δq_j.
+    pub volume: f64,
+    /// The 8 vertices J·(±δq).
+    pub vertices: Vec<[f64; 3]>,
+    /// Worst error per unit actuator-error 2-norm for the length inputs.
+    pub ball_position: Option<f64>,
+    /// The same for the angle inputs.
+    pub ball_rotation: Option<f64>,
+}
+
+/// Inverse sensitivity: pose error box → actuator errors (§8).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct InverseSensitivityOut {
+    /// δX_k per input.
+    pub pose_tolerance: [f64; 3],
+    /// False at an IKS: then every quantity below is `null`.
+    pub bounded: bool,
+    /// Max |δq_i| in m.
+    pub max_actuator_error: Option<[f64; 3]>,
+    /// Π 2δX_k / |det J|.
+    pub volume: Option<f64>,
+    /// The 8 vertices J⁻¹·(±δX).
+    pub vertices: Option<Vec<[f64; 3]>>,
+    /// Worst actuator error (2-norm) per unit 2-norm of the length inputs.
+    pub ball_position: Option<f64>,
+    /// The same for the angle inputs.
+    pub ball_rotation: Option<f64>,
+}
+
+/// Both sensitivities.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SensitivityOut {
+    /// Direct (`null` at a direct singularity).
+    pub direct: Option<DirectSensitivityOut>,
+    /// Inverse.
+    pub inverse: InverseSensitivityOut,
+}
+
+/// Statics (§6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct StaticsOut {
+    /// The wrench (F, M about P) in {B}.
+    pub wrench: [f64; 6],
+    /// Actuator forces f = JDJMᵀ W in N along z_B.
+    pub forces: [f64; 3],
+}
+
+/// Velocities (§4).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct VelocityOut {
+    /// Input rates.
+    pub input_rates: [f64; 3],
+    /// Actuator rates q̇ in m/s.
+    pub q_dot: [f64; 3],
+    /// Twist (vx, vy, vz, ωx, ωy, ωz) in {B}.
+    pub twist: [f64; 6],
+    /// Pose rates (ẋ, ẏ, ż, α̇, β̇, γ̇).
+    pub pose_rates: [f64; 6],
+    /// Passive rates ḃ_i.
+    pub b_dot: [f64; 3],
+}
+
+/// Accelerations (§5).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct AccelerationOut {
+    /// Input accelerations.
+    pub input_accelerations: [f64; 3],
+    /// q̈ in m/s².
+    pub q_ddot: [f64; 3],
+    /// Twist rate (a_P, ω̇) in {B}.
+    pub twist_dot: [f64; 6],
+    /// Second derivatives of (x, y, z, α, β, γ).
+    pub pose_accelerations: [f64; 6],
+    /// b̈_i.
+    pub b_ddot: [f64; 3],
+}
+
+/// Points of the robot in {B} (m), for drawing it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RobotPointsOut {
+    /// Rod axes' base points A_i.
+    pub base: [[f64; 3]; 3],
+    /// Spherical-joint centres S_i = A_i + q_i z_B.
+    pub spherical: [[f64; 3]; 3],
+    /// MS centre T.
+    pub centre: [f64; 3],
+    /// Tool tip P.
+    pub tip: [f64; 3],
+    /// MS normal m = R z_B (unit).
+    pub normal: [f64; 3],
+    /// Unit branch directions R u_i.
+    pub branches: [[f64; 3]; 3],
+}
+
+/// Everything at one pose.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct AnalysisResult {
+    /// The robot.
+    pub robot: RobotEcho,
+    /// Mode variables.
+    pub mode: [String; 3],
+    /// Input values.
+    pub inputs: [f64; 3],
+    /// Every inverse-position solution found.
+    pub solutions: Vec<ConfigurationOut>,
+    /// Joint points of the chosen solution, for drawing.
+    pub points: RobotPointsOut,
+    /// Index of the chosen solution in `solutions`.
+    pub chosen: usize,
+    /// Jacobians at the chosen solution.
+    pub jacobians: JacobiansOut,
+    /// Singularity report.
+    pub singularity: SingularityOut,
+    /// Sensitivity.
+    pub sensitivity: SensitivityOut,
+    /// Statics, if a wrench was given.
+    pub statics: Option<StaticsOut>,
+    /// Velocities, if input rates were given.
+    pub velocity: Option<VelocityOut>,
+    /// Accelerations, if input accelerations were given.
+    pub acceleration: Option<AccelerationOut>,
+}
+
+/// Forward kinematics result.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ForwardResult {
+    /// The robot.
+    pub robot: RobotEcho,
+    /// The configuration (branch `forward`).
+    pub configuration: ConfigurationOut,
+}
+
+/// A trajectory, as series (one array per quantity component).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct TrajectoryResult {
+    /// The robot.
+    pub robot: RobotEcho,
+    /// Mode variables.
+    pub mode: [String; 3],
+    /// Sample times in s.
+    pub times: Vec<f64>,
+    /// Per sample: `null` if solved, else why not.
+    pub failures: Vec<Option<String>>,
+    /// Per sample: all limits hold.
+    pub in_workspace: Vec<bool>,
+    /// Inputs, 3 series.
+    pub inputs: [Vec<f64>; 3],
+    /// q_i, 3 series (m).
+    pub q: [Vec<Option<f64>>; 3],
+    /// Pose (x, y, z, α, β, γ), 6 series.
+    pub pose: [Vec<Option<f64>>; 6],
+    /// b_i, 3 series.
+    pub b: [Vec<Option<f64>>; 3],
+    /// q̇_i, 3 series.
+    pub q_dot: [Vec<Option<f64>>; 3],
+    /// q̈_i, 3 series.
+    pub q_ddot: [Vec<Option<f64>>; 3],
+    /// Pose rates, 6 series.
+    pub pose_rates: [Vec<Option<f64>>; 6],
+    /// Pose accelerations, 6 series.
+    pub pose_accelerations: [Vec<Option<f64>>; 6],
+}
+
+/// One extreme over a sweep and where it occurs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Extreme {
+    /// The value.
+    pub value: f64,
+    /// u there.
+    pub u: f64,
+    /// v there.
+    pub v: f64,
+}
+
+/// A workspace sweep as a compact grid. Cell (iu, iv) is at index
+/// `iv * u.count + iu`; u = u.min + iu·(u.max − u.min)/(u.count − 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SweepResult {
+    /// The robot.
+    pub robot: RobotEcho,
+    /// Mode variables.
+    pub mode: [String; 3],
+    /// Index of the fixed input.
+    pub fixed_index: usize,
+    /// Its value.
+    pub fixed_value: f64,
+    /// Names of u and v (input variable names).
+    pub axis_names: [String; 2],
+    /// The u axis.
+    pub u: super::request::AxisInput,
+    /// The v axis.
+    pub v: super::request::AxisInput,
+    /// Per cell: 0 reachable, 1 reachable at a mode singularity (IKS),
+    /// 2 no inverse solution, 3 stroke, 4 branch length, 5 tilt limit,
+    /// 6 direct singularity (JDJM undefined).
+    pub status: Vec<u8>,
+    /// det of the mode matrix per cell.
+    pub det: Vec<Option<f64>>,
+    /// Direct max error per input, 3 grids.
+    pub direct_max: [Vec<Option<f64>>; 3],
+    /// Direct max planar norm.
+    pub planar_norm: Vec<Option<f64>>,
+    /// Direct error volume.
+    pub direct_volume: Vec<Option<f64>>,
+    /// Inverse max actuator error, 3 grids (`null` where unbounded or
+    /// unreachable).
+    pub inverse_max: [Vec<Option<f64>>; 3],
+    /// Inverse error volume.
+    pub inverse_volume: Vec<Option<f64>>,
+    /// Maximax of `directMax` per input.
+    pub maximax: [Option<Extreme>; 3],
+    /// Maximax of the planar norm.
+    pub maximax_planar_norm: Option<Extreme>,
+    /// Minimax of `inverseMax` per actuator.
+    pub minimax: [Option<Extreme>; 3],
+    /// Cells with status 0 or 1.
+    pub reachable_count: usize,
+    /// Cells with status 1.
+    pub singular_count: usize,
+}

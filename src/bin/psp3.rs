@@ -1,0 +1,144 @@
+//! The `psp3` command line: a JSON request (file argument or stdin) in, the
+//! JSON response on stdout. A bad request prints `{"error": {"field", "message"}}`
+//! and exits with status 1; bad command-line usage exits with status 2.
+
+use std::io::Read;
+use std::process::ExitCode;
+
+use psp3::api::{AnalysisResult, Response};
+
+const USAGE: &str = "usage: psp3 [--pretty | --table] [REQUEST.json | -]\n\
+  Reads a JSON request (see README.md, \"API\") from the file or stdin and\n\
+  prints the JSON response. --pretty indents it; --table prints a human\n\
+  summary of an analysis in mm and degrees instead.";
+
+enum Format {
+    Compact,
+    Pretty,
+    Table,
+}
+
+fn main() -> ExitCode {
+    let mut format = Format::Compact;
+    let mut path = None;
+    for arg in std::env::args().skip(1) {
+        match arg.as_str() {
+            "--pretty" => format = Format::Pretty,
+            "--table" => format = Format::Table,
+            "-h" | "--help" => {
+                println!("{USAGE}");
+                return ExitCode::SUCCESS;
+            }
+            s if s.starts_with("--") => {
+                eprintln!("psp3: unknown option {s}\n{USAGE}");
+                return ExitCode::from(2);
+            }
+            s => {
+                if path.replace(s.to_string()).is_some() {
+                    eprintln!("psp3: give at most one request file\n{USAGE}");
+                    return ExitCode::from(2);
+                }
+            }
+        }
+    }
+    let text = match read(path.as_deref()) {
+        Ok(t) => t,
+        Err(e) => {
+            println!("{}", psp3::ApiError::new("request", e).to_json());
+            return ExitCode::FAILURE;
+        }
+    };
+    match psp3::run_json(&text) {
+        Ok(json) => {
+            match format {
+                Format::Compact => println!("{json}"),
+                Format::Pretty => {
+                    let v: serde_json::Value = serde_json::from_str(&json).expect("run_json returns valid JSON");
+                    println!("{}", serde_json::to_string_pretty(&v).expect("a Value serialises"));
+                }
+                Format::Table => match serde_json::from_str::<Response>(&json) {
+                    Ok(Response::Analysis(a)) => print!("{}", table(&a)),
+                    _ => println!("{json}"),
+                },
+            }
+            ExitCode::SUCCESS
+        }
+        Err(e) => {
+            println!("{}", e.to_json());
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn read(path: Option<&str>) -> Result<String, String> {
+    match path {
+        None | Some("-") => {
+            let mut s = String::new();
+            std::io::stdin().read_to_string(&mut s).map_err(|e| format!("cannot read stdin: {e}"))?;
+            Ok(s)
+        }
+        Some(p) => std::fs::read_to_string(p).map_err(|e| format!("cannot read {p}: {e}")),
+    }
+}
+
+/// A human summary of an analysis: lengths in mm, angles in degrees.
+fn table(a: &AnalysisResult) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let deg = f64::to_degrees;
+    let c = &a.solutions[a.chosen];
+    let p = &c.pose;
+    let _ = writeln!(s, "mode {:?}  branch {}  ({} solution(s) found)", a.mode, c.branch, a.solutions.len());
+    let _ = writeln!(
+        s,
+        "pose   x {:9.4} mm  y {:9.4} mm  z {:9.4} mm  α {:8.4}°  β {:8.4}°  γ {:8.4}°",
+        p.x * 1e3,
+        p.y * 1e3,
+        p.z * 1e3,
+        deg(p.alpha),
+        deg(p.beta),
+        deg(p.gamma)
+    );
+    let _ = writeln!(s, "q      {:9.4} {:9.4} {:9.4} mm", c.q[0] * 1e3, c.q[1] * 1e3, c.q[2] * 1e3);
+    let _ = writeln!(s, "b      {:9.4} {:9.4} {:9.4} mm", c.b[0] * 1e3, c.b[1] * 1e3, c.b[2] * 1e3);
+    let _ = writeln!(s, "loop residual {:.2e} m; in workspace: {}", c.residual, c.in_workspace);
+    for v in &c.violations {
+        let _ = writeln!(s, "  violates {} on leg {}: {:.6}", v.limit, v.leg, v.value);
+    }
+    let g = &a.singularity;
+    let _ = writeln!(
+        s,
+        "det Jac {:.4}  det JFIJM {:.4}  det mode {:.4}  rank JMS {}  rank Jc {}{}",
+        g.det_jac,
+        g.det_jfijm,
+        g.det_mode,
+        g.rank_jms,
+        g.rank_jc,
+        if g.near_singular { "  NEAR SINGULAR" } else { "" }
+    );
+    let unit = |k: usize| {
+        if a.mode[k] == "alpha" || a.mode[k] == "beta" || a.mode[k] == "gamma" {
+            (deg(1.0), "°")
+        } else {
+            (1e3, "mm")
+        }
+    };
+    if let Some(d) = &a.sensitivity.direct {
+        let _ = write!(s, "direct (δq = {:?} mm): max error", d.actuator_tolerance.map(|x| x * 1e3));
+        for k in 0..3 {
+            let (f, u) = unit(k);
+            let _ = write!(s, "  {} {:.4} {u}", a.mode[k], d.max_error[k] * f);
+        }
+        let _ = writeln!(s, "; volume {:.4e}", d.volume);
+    }
+    let inv = &a.sensitivity.inverse;
+    match &inv.max_actuator_error {
+        Some(m) => {
+            let _ = writeln!(s, "inverse: max actuator error {:.4} {:.4} {:.4} µm", m[0] * 1e6, m[1] * 1e6, m[2] * 1e6);
+        }
+        None => {
+            let _ = writeln!(s, "inverse: unbounded (inverse-kinematics singularity of the mode)");
+        }
+    }
+    s
+}

@@ -1,0 +1,23 @@
+//! psp3 — kinematics, Jacobians, singularities and kinematic sensitivity of
+//! the 3-PSP parallel robot (Rezaei & Akbarzadeh, Mechanism and Machine
+//! Theory 86, 2015).
+//!
+//! Three rings, dependencies pointing inward: the numerical core
+//! [`model`] (nalgebra, no serde, no I/O), the [`api`] (JSON request and
+//! response types, validation, the one entry point [`run`]), and the faces
+//! (the `psp3` CLI, the wasm bindings, plotting).
+//!
+//! Units and frames, stated once: SI (m, rad, s) everywhere in the core and
+//! in JSON; {B} is the base frame with z_B along the actuators, {T} the
+//! moving star (MS); pose = tool tip P in {B} and R = Rz(γ)Ry(β)Rx(α);
+//! twists are (vx, vy, vz, ωx, ωy, ωz) of P and of the MS, in {B}.
+//!
+//! ```
+//! let response = psp3::run_json(r#"{"task": {"analysis": {"mode": ["z", "alpha", "beta"], "inputs": [0.2, 0, 0]}}}"#).unwrap();
+//! assert!(response.contains("\"jdjm\""));
+//! ```
+
+pub mod api;
+pub mod model;
+
+pub use api::{run, run_json, ApiError};

@@ -1,0 +1,188 @@
+//! The loop-closure equations (Eq. 2) and their derivatives.
+//!
+//! The 12 coordinates are ordered `(q1, q2, q3, x, y, z, α, β, γ, b1, b2, b3)`
+//! ([`Coord`]); the 9 equations are, for leg i = 1..3,
+//! `F_i = P + R (b_i u_i − h_T) − A_i − q_i z_B = 0` (rows 3i..3i+3).
+
+use nalgebra::{SMatrix, SVector, Vector3};
+
+use super::geometry::Geometry;
+use super::pose::{rotation_second, Pose, PoseVar, RotationJet};
+
+/// The 12 coordinates of a configuration.
+pub type Coords = SVector<f64, 12>;
+/// ∂F/∂(coordinates), 9×12.
+pub type ClosureJacobian = SMatrix<f64, 9, 12>;
+
+/// Index of a coordinate in [`Coords`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Coord {
+    /// Actuator q_i (0-based leg).
+    Q(usize),
+    /// Pose variable.
+    Pose(PoseVar),
+    /// Passive prismatic b_i (0-based leg).
+    B(usize),
+}
+
+impl Coord {
+    /// Position in the 12-vector.
+    pub fn index(self) -> usize {
+        match self {
+            Coord::Q(i) => i,
+            Coord::Pose(v) => 3 + v.index(),
+            Coord::B(i) => 9 + i,
+        }
+    }
+}
+
+/// A configuration: pose, actuators and passive lengths (SI).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Configuration {
+    /// Pose of the tool tip and MS orientation.
+    pub pose: Pose,
+    /// Actuator coordinates q_i, m.
+    pub q: Vector3<f64>,
+    /// Passive prismatic lengths b_i, m.
+    pub b: Vector3<f64>,
+}
+
+impl Configuration {
+    /// The 12-vector (q, pose, b).
+    pub fn coords(&self) -> Coords {
+        let mut c = Coords::zeros();
+        c.fixed_rows_mut::<3>(0).copy_from(&self.q);
+        let p = self.pose.to_array();
+        for (k, v) in p.iter().enumerate() {
+            c[3 + k] = *v;
+        }
+        c.fixed_rows_mut::<3>(9).copy_from(&self.b);
+        c
+    }
+
+    /// From a 12-vector (q, pose, b).
+    pub fn from_coords(c: &Coords) -> Configuration {
+        Configuration {
+            q: c.fixed_rows::<3>(0).into_owned(),
+            pose: Pose::from_array([c[3], c[4], c[5], c[6], c[7], c[8]]),
+            b: c.fixed_rows::<3>(9).into_owned(),
+        }
+    }
+
+    /// MS centre T = P − R h_T.
+    pub fn centre(&self, g: &Geometry) -> Vector3<f64> {
+        self.pose.position - self.pose.rotation() * g.tool()
+    }
+
+    /// Spherical-joint centre S_i = A_i + q_i z_B.
+    pub fn spherical(&self, g: &Geometry, i: usize) -> Vector3<f64> {
+        g.base_point(i) + Vector3::z() * self.q[i]
+    }
+}
+
+/// The 9 loop equations at `c`.
+pub fn residual(g: &Geometry, c: &Configuration) -> SVector<f64, 9> {
+    let r = c.pose.rotation();
+    let ht = g.tool();
+    let mut f = SVector::<f64, 9>::zeros();
+    for i in 0..3 {
+        let fi = c.pose.position + r * (g.branch_dir(i) * c.b[i] - ht) - g.base_point(i) - Vector3::z() * c.q[i];
+        f.fixed_rows_mut::<3>(3 * i).copy_from(&fi);
+    }
+    f
+}
+
+/// Largest |loop equation| at `c`, m.
+pub fn residual_norm(g: &Geometry, c: &Configuration) -> f64 {
+    residual(g, c).amax()
+}
+
+/// ∂F/∂(q, pose, b) at `c`, 9×12.
+pub fn jacobian(g: &Geometry, c: &Configuration) -> ClosureJacobian {
+    let p = &c.pose;
+    let jet = RotationJet::new(p.alpha, p.beta, p.gamma);
+    let ht = g.tool();
+    let mut j = ClosureJacobian::zeros();
+    for i in 0..3 {
+        let row = 3 * i;
+        let arm = g.branch_dir(i) * c.b[i] - ht;
+        j[(row + 2, Coord::Q(i).index())] = -1.0;
+        for k in 0..3 {
+            j[(row + k, 3 + k)] = 1.0;
+        }
+        for (a, d) in jet.d.iter().enumerate() {
+            j.fixed_view_mut::<3, 1>(row, 6 + a).copy_from(&(d * arm));
+        }
+        j.fixed_view_mut::<3, 1>(row, Coord::B(i).index()).copy_from(&(jet.r * g.branch_dir(i)));
+    }
+    j
+}
+
+/// The velocity-product part of d²F/dt² along coordinate rates `rates`:
+/// `F̈ = J c̈ + bias`, with `bias_i = Σ_jk R_jk θ̇_j θ̇_k (b_i u_i − h_T) + 2 ḃ_i Ṙ u_i`.
+pub fn acceleration_bias(g: &Geometry, c: &Configuration, rates: &Coords) -> SVector<f64, 9> {
+    let p = &c.pose;
+    let jet = RotationJet::new(p.alpha, p.beta, p.gamma);
+    let dd = rotation_second(p.alpha, p.beta, p.gamma);
+    let th = [rates[6], rates[7], rates[8]];
+    let mut rdd = nalgebra::Matrix3::zeros();
+    let mut rd = nalgebra::Matrix3::zeros();
+    for j in 0..3 {
+        rd += jet.d[j] * th[j];
+        for k in 0..3 {
+            rdd += dd[j][k] * (th[j] * th[k]);
+        }
+    }
+    let ht = g.tool();
+    let mut out = SVector::<f64, 9>::zeros();
+    for i in 0..3 {
+        let u = g.branch_dir(i);
+        let bi = rdd * (u * c.b[i] - ht) + rd * u * (2.0 * rates[9 + i]);
+        out.fixed_rows_mut::<3>(3 * i).copy_from(&bi);
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn sample() -> (Geometry, Configuration) {
+        let g = Geometry::fum(0.08);
+        let c = Configuration {
+            pose: Pose::from_array([0.01, -0.02, 0.2, 0.2, -0.15, 0.05]),
+            q: Vector3::new(0.19, 0.21, 0.2),
+            b: Vector3::new(0.17, 0.18, 0.19),
+        };
+        (g, c)
+    }
+
+    #[test]
+    fn jacobian_matches_central_differences() {
+        let (g, c) = sample();
+        let j = jacobian(&g, &c);
+        let x0 = c.coords();
+        for k in 0..12 {
+            let h = 1e-6;
+            let mut xp = x0;
+            let mut xm = x0;
+            xp[k] += h;
+            xm[k] -= h;
+            let d = (residual(&g, &Configuration::from_coords(&xp)) - residual(&g, &Configuration::from_coords(&xm)))
+                / (2.0 * h);
+            assert!((j.column(k) - d).amax() < 1e-8, "column {k}");
+        }
+    }
+
+    #[test]
+    fn bias_is_second_derivative_along_a_line() {
+        // Along c(t) = c0 + t ċ (c̈ = 0): F̈ = bias.
+        let (g, c) = sample();
+        let x0 = c.coords();
+        let rates = Coords::from_fn(|k, _| 0.1 + 0.07 * k as f64 * if k % 2 == 0 { 1.0 } else { -1.0 });
+        let f = |t: f64| residual(&g, &Configuration::from_coords(&(x0 + rates * t)));
+        let h = 1e-4;
+        let num = (f(h) - 2.0 * f(0.0) + f(-h)) / (h * h);
+        assert!((acceleration_bias(&g, &c, &rates) - num).amax() < 1e-6);
+    }
+}

@@ -1,0 +1,127 @@
+//! Kinematic sensitivity (MODEL.md §8): how an actuator error box maps to
+//! pose errors through the 3×3 mode matrix J (direct), and how a pose error
+//! box maps back to actuator errors through J⁻¹ (inverse); plus the 2-norm
+//! (ball) variants, with length and angle inputs kept apart.
+
+use nalgebra::{Matrix3, Vector3};
+
+use super::mode::Mode;
+
+/// Direct sensitivity at one pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DirectSensitivity {
+    /// Max |error| per input: Σ_j |J_kj| δq_j.
+    pub max_error: Vector3<f64>,
+    /// Max over the 8 vertices of the norm of the planar pair's errors
+    /// ([`Mode::planar_pair`]: XYZ (δx, δy), Zαβ (δα, δβ)).
+    pub planar_norm: f64,
+    /// |det J| Π 2 δq_j.
+    pub volume: f64,
+    /// The 8 vertices J (±δq_1, ±δq_2, ±δq_3).
+    pub vertices: [Vector3<f64>; 8],
+    /// σ_max of J's length rows (`None` if the mode has no length input).
+    pub ball_position: Option<f64>,
+    /// σ_max of J's angle rows (`None` if the mode has no angle input).
+    pub ball_rotation: Option<f64>,
+}
+
+/// Inverse sensitivity at one pose (`None` at an IKS: unbounded).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct InverseSensitivity {
+    /// Max |δq_i| = Σ_k |J⁻¹_ik| δX_k.
+    pub max_actuator_error: Vector3<f64>,
+    /// Π 2 δX_k / |det J|.
+    pub volume: f64,
+    /// The 8 vertices J⁻¹ (±δX).
+    pub vertices: [Vector3<f64>; 8],
+    /// σ_max of J⁻¹'s length columns.
+    pub ball_position: Option<f64>,
+    /// σ_max of J⁻¹'s angle columns.
+    pub ball_rotation: Option<f64>,
+}
+
+fn signs(k: usize) -> Vector3<f64> {
+    Vector3::new(
+        if k & 1 == 0 { -1.0 } else { 1.0 },
+        if k & 2 == 0 { -1.0 } else { 1.0 },
+        if k & 4 == 0 { -1.0 } else { 1.0 },
+    )
+}
+
+/// Max |error| per row of `m` for the box |x_j| ≤ tol_j.
+pub fn box_max(m: &Matrix3<f64>, tol: &Vector3<f64>) -> Vector3<f64> {
+    m.abs() * tol
+}
+
+/// The 8 images of the box vertices.
+pub fn box_vertices(m: &Matrix3<f64>, tol: &Vector3<f64>) -> [Vector3<f64>; 8] {
+    std::array::from_fn(|k| m * signs(k).component_mul(tol))
+}
+
+/// Largest singular value of the rows (`rows = true`) or columns of `m`
+/// selected by `keep`; `None` if none is selected.
+fn sigma_max(m: &Matrix3<f64>, keep: [bool; 3], rows: bool) -> Option<f64> {
+    if !keep.iter().any(|&k| k) {
+        return None;
+    }
+    let sel = Matrix3::from_fn(|r, c| if keep[if rows { r } else { c }] { m[(r, c)] } else { 0.0 });
+    let gram = sel.transpose() * sel;
+    Some(gram.symmetric_eigenvalues().max().max(0.0).sqrt())
+}
+
+fn length_angle(mode: Mode) -> ([bool; 3], [bool; 3]) {
+    let v = mode.vars();
+    (v.map(|x| !x.is_angle()), v.map(|x| x.is_angle()))
+}
+
+/// Direct sensitivity for mode matrix `j` (q̇ → input rates) and actuator
+/// error bounds `dq` (m).
+pub fn direct(j: &Matrix3<f64>, dq: &Vector3<f64>, mode: Mode) -> DirectSensitivity {
+    let vertices = box_vertices(j, dq);
+    let [a, b] = mode.planar_pair();
+    let planar_norm = vertices.iter().map(|v| v[a].hypot(v[b])).fold(0.0, f64::max);
+    let (len, ang) = length_angle(mode);
+    DirectSensitivity {
+        max_error: box_max(j, dq),
+        planar_norm,
+        volume: j.determinant().abs() * 8.0 * dq.product(),
+        vertices,
+        ball_position: sigma_max(j, len, true),
+        ball_rotation: sigma_max(j, ang, true),
+    }
+}
+
+/// Inverse sensitivity for the inverse mode matrix `j_inv` (input rates →
+/// q̇) and pose error bounds `dx` (per input).
+pub fn inverse(j_inv: &Matrix3<f64>, dx: &Vector3<f64>, mode: Mode) -> InverseSensitivity {
+    let (len, ang) = length_angle(mode);
+    InverseSensitivity {
+        max_actuator_error: box_max(j_inv, dx),
+        volume: j_inv.determinant().abs() * 8.0 * dx.product(),
+        vertices: box_vertices(j_inv, dx),
+        ball_position: sigma_max(j_inv, len, false),
+        ball_rotation: sigma_max(j_inv, ang, false),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn box_bounds_by_hand() {
+        // J = [[1, -2, 0], [0, 1, 1], [3, 0, -1]], δq = (1, 2, 3):
+        // row maxima 1+4+0 = 5, 0+2+3 = 5, 3+0+3 = 6; det = 1(−1) + 2(0 − 3) = −7.
+        let j = Matrix3::new(1.0, -2.0, 0.0, 0.0, 1.0, 1.0, 3.0, 0.0, -1.0);
+        let s = direct(&j, &Vector3::new(1.0, 2.0, 3.0), Mode::XYZ);
+        assert_eq!(s.max_error, Vector3::new(5.0, 5.0, 6.0));
+        assert!((s.volume - 7.0 * 48.0).abs() < 1e-12);
+        // Planar norm: e1 = s1 − 4 s2, e2 = 2 s2 + 3 s3 over signs s; the
+        // vertex (+1, −1, −1) gives (5, −5), the largest: √50.
+        assert!((s.planar_norm - 50f64.sqrt()).abs() < 1e-12);
+        // A diagonal J has σ_max = its largest |entry|.
+        let d = direct(&Matrix3::from_diagonal(&Vector3::new(2.0, -5.0, 1.0)), &Vector3::repeat(1.0), Mode::XYZ);
+        assert!((d.ball_position.unwrap() - 5.0).abs() < 1e-12);
+        assert!(d.ball_rotation.is_none());
+    }
+}

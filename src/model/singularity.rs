@@ -1,0 +1,95 @@
+//! The singularity report (MODEL.md §7): determinants, ranks with the
+//! tolerance used, condition numbers and smallest singular values.
+
+use nalgebra::{Matrix3, Matrix6};
+
+use super::jacobian::Jacobians;
+
+/// Distances to every kind of singularity at one configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SingularityReport {
+    /// Relative singular-value tolerance used for ranks and flags.
+    pub tolerance: f64,
+    /// det(Jac) = Π z_B·m: zero at an inverse-kinematic singularity.
+    pub det_jac: f64,
+    /// rank(JMS): below 3 at a direct singularity.
+    pub rank_jms: usize,
+    /// rank(Jc): below 3 at a constraint singularity.
+    pub rank_jc: usize,
+    /// det(JFIJM) (0 when Jac is singular).
+    pub det_jfijm: f64,
+    /// Singular values of JFIJM, largest first (zeros when undefined).
+    pub sigma_jfijm: [f64; 6],
+    /// det of the mode matrix: zero at an IKS of the mode.
+    pub det_mode: f64,
+    /// Singular values of the mode matrix, largest first.
+    pub sigma_mode: [f64; 3],
+}
+
+/// Relative rank: singular values above `tol · σ_max`.
+fn rank(sv: &[f64], tol: f64) -> usize {
+    let max = sv.iter().copied().fold(0.0, f64::max);
+    sv.iter().filter(|&&s| s > tol * max && s > 0.0).count()
+}
+
+fn sorted<const N: usize>(mut v: [f64; N]) -> [f64; N] {
+    v.sort_by(|a, b| b.total_cmp(a));
+    v
+}
+
+impl SingularityReport {
+    /// The report for `j` and mode matrix `mode` (`None`: direct singular).
+    pub fn new(j: &Jacobians, mode: Option<&Matrix3<f64>>, tolerance: f64) -> SingularityReport {
+        let sv_jms: Vec<f64> = j.jms.singular_values().iter().copied().collect();
+        let sv_jc: Vec<f64> = j.jc.singular_values().iter().copied().collect();
+        let jf = j.jfijm.unwrap_or_else(Matrix6::zeros);
+        let sigma_jfijm = sorted(std::array::from_fn(|k| jf.singular_values()[k]));
+        let m = mode.copied().unwrap_or_else(Matrix3::zeros);
+        let svm = m.singular_values();
+        SingularityReport {
+            tolerance,
+            det_jac: j.jac.determinant(),
+            rank_jms: rank(&sv_jms, tolerance),
+            rank_jc: rank(&sv_jc, tolerance),
+            det_jfijm: jf.determinant(),
+            sigma_jfijm,
+            det_mode: m.determinant(),
+            sigma_mode: sorted([svm[0], svm[1], svm[2]]),
+        }
+    }
+
+    /// Condition number σ_max/σ_min of JFIJM (`None`: singular).
+    pub fn cond_jfijm(&self) -> Option<f64> {
+        cond(&self.sigma_jfijm, self.tolerance)
+    }
+
+    /// Condition number of the mode matrix (`None`: singular).
+    pub fn cond_mode(&self) -> Option<f64> {
+        cond(&self.sigma_mode, self.tolerance)
+    }
+
+    /// True at an inverse-kinematic singularity (z_B · m = 0 on a leg).
+    pub fn inverse_kinematic(&self) -> bool {
+        self.det_jac.abs() <= self.tolerance
+    }
+
+    /// True at a direct singularity (rank JMS < 3).
+    pub fn direct(&self) -> bool {
+        self.rank_jms < 3
+    }
+
+    /// True at a constraint singularity (rank Jc < 3).
+    pub fn constraint(&self) -> bool {
+        self.rank_jc < 3
+    }
+
+    /// True at an IKS of the mode: σ_min/σ_max of the mode matrix ≤ tolerance.
+    pub fn mode_iks(&self) -> bool {
+        self.cond_mode().is_none()
+    }
+}
+
+fn cond(sv: &[f64], tol: f64) -> Option<f64> {
+    let (max, min) = (sv[0], sv[sv.len() - 1]);
+    (max > 0.0 && min > tol * max).then(|| max / min)
+}
