@@ -1,0 +1,240 @@
+//! API goldens: for each request kind, `tests/data/api/<kind>.request.json`
+//! → a response that contains `<kind>.expected.json` (values derived by
+//! hand: the flat home pose, vertical translations, statics of a vertical
+//! force) and has exactly the key paths of `<kind>.keys` (the schema).
+//! Plus malformed requests → named errors, and the CLI on the same JSON.
+//!
+//! To accept a deliberate schema change, regenerate the `.keys` files with
+//! `PSP3_BLESS_KEYS=1 cargo test --test api` and review the diff.
+
+use std::collections::BTreeSet;
+use std::path::PathBuf;
+use std::process::{Command, Stdio};
+
+use serde_json::Value;
+
+const KINDS: [&str; 5] = ["modes", "analysis", "forward", "trajectory", "sweep"];
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/api").join(name)
+}
+
+fn respond(kind: &str) -> Value {
+    let req = std::fs::read_to_string(data(&format!("{kind}.request.json"))).unwrap();
+    serde_json::from_str(&psp3::run_json(&req).unwrap_or_else(|e| panic!("{kind}: {e}"))).unwrap()
+}
+
+/// Every number in `want` equals the one in `got` to 1e-8 (absolute, or
+/// relative for large values); objects match by subset, arrays entry by entry.
+fn contains(got: &Value, want: &Value, path: &str) {
+    match (got, want) {
+        (Value::Object(g), Value::Object(w)) => {
+            for (k, wv) in w {
+                let gv = g.get(k).unwrap_or_else(|| panic!("{path}.{k} missing"));
+                contains(gv, wv, &format!("{path}.{k}"));
+            }
+        }
+        (Value::Array(g), Value::Array(w)) => {
+            assert_eq!(g.len(), w.len(), "{path}: length");
+            for (i, (gv, wv)) in g.iter().zip(w).enumerate() {
+                contains(gv, wv, &format!("{path}[{i}]"));
+            }
+        }
+        (Value::Number(g), Value::Number(w)) => {
+            let (g, w) = (g.as_f64().unwrap(), w.as_f64().unwrap());
+            assert!((g - w).abs() <= 1e-8 * w.abs().max(1.0), "{path}: got {g}, want {w}");
+        }
+        _ => assert_eq!(got, want, "{path}"),
+    }
+}
+
+/// Key paths of a JSON value, array indices collapsed to `[]`.
+fn keys(v: &Value, path: &str, out: &mut BTreeSet<String>) {
+    match v {
+        Value::Object(m) => {
+            for (k, x) in m {
+                let p = format!("{path}.{k}");
+                out.insert(p.clone());
+                keys(x, &p, out);
+            }
+        }
+        Value::Array(a) => {
+            for x in a {
+                keys(x, &format!("{path}[]"), out);
+            }
+        }
+        _ => {}
+    }
+}
+
+fn no_nan_or_inf(v: &Value) {
+    // serde_json cannot hold NaN/inf as numbers; make sure none slipped in
+    // as strings either.
+    if let Value::String(s) = v {
+        assert!(!matches!(s.as_str(), "NaN" | "inf" | "-inf" | "Infinity"), "non-finite string {s}");
+    }
+    match v {
+        Value::Object(m) => m.values().for_each(no_nan_or_inf),
+        Value::Array(a) => a.iter().for_each(no_nan_or_inf),
+        _ => {}
+    }
+}
+
+#[test]
+fn goldens_for_every_request_kind() {
+    for kind in KINDS {
+        let got = respond(kind);
+        let want: Value =
+            serde_json::from_str(&std::fs::read_to_string(data(&format!("{kind}.expected.json"))).unwrap()).unwrap();
+        contains(&got, &want, kind);
+        no_nan_or_inf(&got);
+        let mut k = BTreeSet::new();
+        keys(&got, "", &mut k);
+        let text: String = k.iter().map(|s| format!("{s}\n")).collect();
+        let file = data(&format!("{kind}.keys"));
+        if std::env::var_os("PSP3_BLESS_KEYS").is_some() {
+            std::fs::write(&file, &text).unwrap();
+        }
+        let expected = std::fs::read_to_string(&file).unwrap_or_default();
+        assert_eq!(text, expected, "{kind}: response keys differ from {}", file.display());
+    }
+}
+
+#[test]
+fn modes_classification_matches_model_section_2() {
+    let r = respond("modes");
+    let modes = r["modes"]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 20);
+    let feasible: Vec<&str> =
+        modes.iter().filter(|m| m["feasible"] == true).map(|m| m["name"].as_str().unwrap()).collect();
+    assert_eq!(feasible, ["XYZ", "XZα", "XZβ", "XZγ", "YZα", "YZβ", "YZγ", "Zαβ", "Zαγ", "Zβγ"]);
+    let r3 = modes.iter().find(|m| m["name"] == "αβγ").unwrap();
+    assert!(r3["reason"].as_str().unwrap().contains("R3"));
+}
+
+#[test]
+fn sweep_centre_is_the_home_pose() {
+    let r = respond("sweep");
+    // Cell (1, 1) of the 3×3 grid is α = β = 0: det(JDJM_Zαβ) = 11.75.
+    assert!((r["sweep"]["det"][4].as_f64().unwrap() - 11.75).abs() < 5e-3);
+}
+
+fn error_of(request: &str) -> psp3::ApiError {
+    psp3::run_json(request).expect_err(request)
+}
+
+#[test]
+fn malformed_requests_name_the_field() {
+    let cases: &[(&str, &str, &str)] = &[
+        ("not json", "request", "expected"),
+        (
+            r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inptus": [0.2,0,0]}}}"#,
+            "task.analysis.inptus",
+            "unknown field",
+        ),
+        (
+            r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2,"a",0]}}}"#,
+            "task.analysis.inputs[1]",
+            "invalid type",
+        ),
+        (r#"{"task": {"analysis": {"mode": ["z","alpha","beta"]}}}"#, "task.analysis", "missing field `inputs`"),
+        (r#"{"geometry": {"a": -1}, "task": {"modes": {}}}"#, "geometry.a", "> 0"),
+        (r#"{"geometry": {"legAngles": [0, 0, 2]}, "task": {"modes": {}}}"#, "geometry.legAngles", "coincide"),
+        (r#"{"limits": {"stroke": [0.4, 0.1]}, "task": {"modes": {}}}"#, "limits.stroke", "q_min < q_max"),
+        (
+            r#"{"task": {"analysis": {"mode": ["x","y","alpha"], "inputs": [0,0,0]}}}"#,
+            "task.analysis.mode",
+            "not feasible",
+        ),
+        (
+            r#"{"task": {"analysis": {"mode": ["z","alpha","delta"], "inputs": [0,0,0]}}}"#,
+            "task.analysis.mode[2]",
+            "unknown pose variable",
+        ),
+        (
+            r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2, 2.0, 0]}}}"#,
+            "task.analysis.inputs[1]",
+            "90°",
+        ),
+        (
+            r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2,0,0], "actuatorTolerance": [0.001, 0, 0.001]}}}"#,
+            "task.analysis.actuatorTolerance[1]",
+            "> 0",
+        ),
+        (
+            r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2, "u": {"min": -0.1, "max": 0.1, "count": 0}, "v": {"min": -0.1, "max": 0.1, "count": 5}}}}"#,
+            "task.sweep.u.count",
+            "1001",
+        ),
+        (r#"{"task": {"forward": {"q": [0.2, 0.2]}}}"#, "task.forward.q", "invalid length"),
+        (
+            r#"{"task": {"trajectory": {"mode": ["z","alpha","beta"], "path": {"line": {"start": [0.2,0,0], "end": [0.3,0,0]}}, "samples": 1}}}"#,
+            "task.trajectory.samples",
+            "2 to",
+        ),
+    ];
+    for (req, field, words) in cases {
+        let e = error_of(req);
+        assert_eq!(e.field, *field, "{req}: {e}");
+        assert!(e.message.contains(words), "{req}: message {:?} lacks {words:?}", e.message);
+    }
+}
+
+#[test]
+fn unreachable_and_singular_poses_are_answers_not_crashes() {
+    // Beyond the flat branch's fold (h = 0.08 m): a named error, not a wrong pose.
+    let e = error_of(
+        r#"{"geometry": {"h": 0.08}, "task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.09, 0, 0.2], "branch": "flat"}}}"#,
+    );
+    assert!(e.field.starts_with("task.analysis"), "{e}");
+    // At the XYZ IKS (centre, h = 0) the inverse sensitivity is unbounded.
+    let r: Value = serde_json::from_str(
+        &psp3::run_json(r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0, 0, 0.2]}}}"#).unwrap(),
+    )
+    .unwrap();
+    let a = &r["analysis"];
+    assert_eq!(a["sensitivity"]["inverse"]["bounded"], false);
+    assert!(a["sensitivity"]["inverse"]["maxActuatorError"].is_null());
+    assert!(a["singularity"]["singular"].as_array().unwrap().contains(&Value::from("modeIks")));
+    assert_eq!(a["singularity"]["nearSingular"], true);
+    assert!(a["singularity"]["condMode"].is_null());
+    // Outside the stroke: the solution says which limit failed.
+    let r: Value = serde_json::from_str(
+        &psp3::run_json(r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.45, 0, 0]}}}"#).unwrap(),
+    )
+    .unwrap();
+    let s = &r["analysis"]["solutions"][0];
+    assert_eq!(s["inWorkspace"], false);
+    assert_eq!(s["violations"][0]["limit"], "stroke");
+}
+
+#[test]
+fn cli_prints_the_response_and_fails_with_a_json_error() {
+    let bin = env!("CARGO_BIN_EXE_psp3");
+    let out = Command::new(bin).arg(data("analysis.request.json")).output().unwrap();
+    assert!(out.status.success());
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["analysis"]["solutions"][0]["q"][0], 0.2);
+
+    let mut child = Command::new(bin).arg("--table").stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    use std::io::Write;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(br#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2,0,0]}}}"#)
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("200.0000 mm") && text.contains("det mode 11.7487"), "{text}");
+
+    let mut child = Command::new(bin).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
+    child.stdin.take().unwrap().write_all(br#"{"task": {"bogus": {}}}"#).unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["error"]["field"], "task");
+
+    let out = Command::new(bin).arg("--frobnicate").output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}
