@@ -7,6 +7,7 @@
 pub mod closed_form;
 pub mod closure;
 mod error;
+pub mod fast;
 pub mod geometry;
 pub mod inverse;
 pub mod jacobian;

@@ -40,6 +40,11 @@ pub struct InverseSensitivity {
     pub ball_rotation: Option<f64>,
 }
 
+/// Vertex `k` (0..8) of the box |x_j| ≤ tol_j: bit j of k is the sign of x_j.
+pub fn vertex(k: usize, tol: &Vector3<f64>) -> Vector3<f64> {
+    signs(k).component_mul(tol)
+}
+
 fn signs(k: usize) -> Vector3<f64> {
     Vector3::new(
         if k & 1 == 0 { -1.0 } else { 1.0 },

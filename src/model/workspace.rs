@@ -5,14 +5,16 @@
 //! per-cell metrics are NaN where the status says there is no value (the
 //! api maps NaN to `null`).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
 use super::closure::Configuration;
 use super::error::Error;
+use super::fast;
 use super::geometry::{Geometry, Limits};
 use super::inverse::solve_branch;
 use super::jacobian::{jdjm, mode_matrix, LegVectors};
 use super::mode::Mode;
+use super::pose::PoseVar;
 use super::sensitivity;
 
 /// Which limit a configuration violates.
@@ -159,18 +161,16 @@ impl CellMetrics {
     }
 }
 
-/// Relative size of the mode matrix' smallest singular value (σ_min/σ_max).
-fn relative_sigma_min(m: &Matrix3<f64>) -> f64 {
-    let sv = m.singular_values();
-    let max = sv.max();
-    if max > 0.0 {
-        sv.min() / max
-    } else {
-        0.0
-    }
+/// True when `m` is singular to the relative tolerance `tol`: the Hadamard
+/// ratio |det m| / Π‖row_k‖ ∈ [0, 1] is at most `tol` (scale-free per row,
+/// so rows in m/m and rad/m compare fairly).
+pub fn is_singular(m: &Matrix3<f64>, tol: f64) -> bool {
+    let rows = m.row(0).norm() * m.row(1).norm() * m.row(2).norm();
+    let det = m.determinant().abs();
+    det.is_nan() || det <= tol * rows
 }
 
-/// Evaluates one cell at `inputs` (mode order).
+/// Evaluates one cell at `inputs` (mode order) by the generic route.
 pub fn evaluate(spec: &CellSpec<'_>, inputs: [f64; 3]) -> CellMetrics {
     let Ok(sol) = solve_branch(spec.geometry, spec.mode, inputs, spec.branch) else {
         return CellMetrics::empty(CellStatus::NoSolution);
@@ -178,38 +178,105 @@ pub fn evaluate(spec: &CellSpec<'_>, inputs: [f64; 3]) -> CellMetrics {
     evaluate_config(spec, &sol.solved.config)
 }
 
-/// Evaluates one cell at a solved configuration.
+/// Evaluates one cell at a solved configuration by the generic route
+/// (JDJM from the 6×6 JFIJM, then the mode matrix).
 pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
-    if let Some(v) = violations(spec.limits, c).first() {
-        return CellMetrics::empty(match v.kind {
-            LimitKind::Stroke => CellStatus::Stroke,
-            LimitKind::BranchLength => CellStatus::BranchLength,
-            LimitKind::Tilt => CellStatus::Tilt,
-        });
+    if let Some(status) = limit_status(spec.limits, c) {
+        return CellMetrics::empty(status);
     }
     let lv = LegVectors::new(spec.geometry, c);
-    let Some(jd) = jdjm(&lv) else { return CellMetrics::empty(CellStatus::DirectSingular) };
-    let Some(m) = mode_matrix(&jd, c, spec.mode, spec.pose_rates) else {
-        return CellMetrics::empty(CellStatus::DirectSingular);
-    };
-    let d = sensitivity::direct(&m, &spec.actuator_tolerance, spec.mode);
+    match jdjm(&lv).and_then(|jd| mode_matrix(&jd, c, spec.mode, spec.pose_rates)) {
+        Some(m) => metrics(spec, &m),
+        None => CellMetrics::empty(CellStatus::DirectSingular),
+    }
+}
+
+/// The status of the first violated limit, if any.
+fn limit_status(limits: &Limits, c: &Configuration) -> Option<CellStatus> {
+    violations(limits, c).first().map(|v| match v.kind {
+        LimitKind::Stroke => CellStatus::Stroke,
+        LimitKind::BranchLength => CellStatus::BranchLength,
+        LimitKind::Tilt => CellStatus::Tilt,
+    })
+}
+
+/// Cell metrics from the mode matrix `m` (q̇ → input rates).
+pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>) -> CellMetrics {
+    let [a, b] = spec.mode.planar_pair();
+    let dq = &spec.actuator_tolerance;
+    let planar = (0..8).map(|k| {
+        let v = m * sensitivity::vertex(k, dq);
+        v[a].hypot(v[b])
+    });
+    let det = m.determinant();
     let mut out = CellMetrics {
         status: CellStatus::Reachable,
-        det: m.determinant(),
-        direct_max: d.max_error.into(),
-        planar_norm: d.planar_norm,
-        direct_volume: d.volume,
+        det,
+        direct_max: sensitivity::box_max(m, dq).into(),
+        planar_norm: planar.fold(0.0, f64::max),
+        direct_volume: det.abs() * 8.0 * dq.product(),
         ..CellMetrics::empty(CellStatus::Reachable)
     };
-    match m.try_inverse().filter(|_| relative_sigma_min(&m) > spec.singular_tolerance) {
+    match m.try_inverse().filter(|_| !is_singular(m, spec.singular_tolerance)) {
         Some(inv) => {
-            let s = sensitivity::inverse(&inv, &spec.pose_tolerance, spec.mode);
-            out.inverse_max = s.max_actuator_error.into();
-            out.inverse_volume = s.volume;
+            out.inverse_max = sensitivity::box_max(&inv, &spec.pose_tolerance).into();
+            out.inverse_volume = 8.0 * spec.pose_tolerance.product() / det.abs();
         }
         None => out.status = CellStatus::Singular,
     }
     out
+}
+
+/// Whether the fast path serves `spec`: the symmetric layout, the
+/// pose-rate mode matrix, XYZ or Zαβ, and a branch that path knows.
+fn fast_path(spec: &CellSpec<'_>) -> bool {
+    let g = spec.geometry;
+    let branch_ok = |names: &[&str]| spec.branch.is_none_or(|b| names.contains(&b));
+    g.is_symmetric()
+        && spec.pose_rates
+        && ((spec.mode.is_zab() && branch_ok(&["principal"]))
+            || (spec.mode.is_xyz()
+                && if g.h() == 0.0 { branch_ok(&["principal", "mirror"]) } else { branch_ok(&["flat"]) }))
+}
+
+/// Evaluates one cell by the fast path, warm-started from a neighbour's
+/// tilt; also returns this cell's tilt for its neighbours.
+fn evaluate_fast(
+    spec: &CellSpec<'_>,
+    inputs: [f64; 3],
+    warm: Option<Vector2<f64>>,
+) -> (CellMetrics, Option<Vector2<f64>>) {
+    let g = spec.geometry;
+    let at = |v| spec.mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
+    let z = at(PoseVar::Z);
+    let (tilt, p) = if spec.mode.is_zab() {
+        (Some(Vector2::new(at(PoseVar::Alpha), at(PoseVar::Beta))), None)
+    } else {
+        let target = Vector2::new(at(PoseVar::X), at(PoseVar::Y));
+        let default = if g.h() == 0.0 { "principal" } else { "flat" };
+        let tilt = fast::xyz_tilt(g, target, spec.branch.unwrap_or(default), warm);
+        (tilt, tilt.map(|t| fast::tip_xy(g.a(), g.h(), t.x, t.y).1))
+    };
+    let Some(tilt) = tilt else { return (CellMetrics::empty(CellStatus::NoSolution), None) };
+    let (c, k) = fast::actuator_jacobian(g, z, tilt.x, tilt.y);
+    if let Some(status) = limit_status(spec.limits, &c) {
+        return (CellMetrics::empty(status), Some(tilt));
+    }
+    // K⁻¹ = ∂(z, α, β)/∂q; rows of the mode matrix in the caller's order.
+    let Some(k_inv) = k.try_inverse() else { return (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)) };
+    let row = |v: PoseVar| -> nalgebra::RowVector3<f64> {
+        match (v, &p) {
+            (PoseVar::Z, _) => k_inv.row(0).into_owned(),
+            (PoseVar::Alpha, None) => k_inv.row(1).into_owned(),
+            (PoseVar::Beta, None) => k_inv.row(2).into_owned(),
+            (PoseVar::X, Some(t)) => k_inv.row(1) * t[(0, 0)] + k_inv.row(2) * t[(0, 1)],
+            (_, Some(t)) => k_inv.row(1) * t[(1, 0)] + k_inv.row(2) * t[(1, 1)],
+            _ => unreachable!("fast_path admits only XYZ and Zαβ"),
+        }
+    };
+    let vars = spec.mode.vars();
+    let m = Matrix3::from_rows(&[row(vars[0]), row(vars[1]), row(vars[2])]);
+    (metrics(spec, &m), Some(tilt))
 }
 
 /// A swept axis: `count` values from `min` to `max`.
@@ -344,10 +411,22 @@ pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Resul
         maximax_planar_norm: None,
         minimax: [None; 3],
     };
+    let fast = fast_path(spec);
+    // Tilt of each cell of the previous row and of the previous cell, to
+    // warm-start the fast XYZ inverse position.
+    let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
     for iv in 0..nv {
-        for iu in 0..nu {
+        let mut left: Option<Vector2<f64>> = None;
+        for (iu, up) in above.iter_mut().enumerate() {
             let (u, v) = (plane.u.value(iu), plane.v.value(iv));
-            let m = evaluate(spec, plane.inputs(u, v));
+            let m = if fast {
+                let (m, tilt) = evaluate_fast(spec, plane.inputs(u, v), left.or(*up));
+                left = tilt;
+                *up = tilt;
+                m
+            } else {
+                evaluate(spec, plane.inputs(u, v))
+            };
             let k = iv * nu + iu;
             s.status[k] = m.status;
             s.det[k] = m.det;
@@ -377,7 +456,7 @@ pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Resul
             }
         }
         for (inside, outside) in extra {
-            if let Some((m, u, v)) = boundary_point(spec, plane, inside, outside) {
+            if let Some((m, u, v)) = boundary_point(spec, fast, plane, inside, outside) {
                 s.consider(&m, u, v);
             }
         }
@@ -388,6 +467,7 @@ pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Resul
 /// The last reachable point between `inside` and `outside` (bisection).
 fn boundary_point(
     spec: &CellSpec<'_>,
+    fast: bool,
     plane: &Plane,
     inside: (f64, f64),
     outside: (f64, f64),
@@ -398,7 +478,7 @@ fn boundary_point(
     for _ in 0..12 {
         let mid = 0.5 * (lo + hi);
         let (u, v) = at(mid);
-        let m = evaluate(spec, plane.inputs(u, v));
+        let m = if fast { evaluate_fast(spec, plane.inputs(u, v), None).0 } else { evaluate(spec, plane.inputs(u, v)) };
         if m.status.reachable() {
             lo = mid;
             best = Some((m, u, v));
@@ -426,6 +506,65 @@ impl Sweep {
         }
         if bigger(&self.maximax_planar_norm, m.planar_norm) {
             self.maximax_planar_norm = Some(Extreme { value: m.planar_norm, u, v });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The fast path (closed forms, analytic K) and the generic path (the
+    /// 9×9 / 6×6 solves of `evaluate`) are independent routes: every cell's
+    /// status and metrics must agree.
+    #[test]
+    fn fast_path_agrees_with_the_generic_route() {
+        let limits = Limits::default();
+        for (h, mode, branch, range) in [
+            (0.0, Mode::XYZ, None, 0.07),
+            (0.0, Mode::XYZ, Some("mirror"), 0.07),
+            (0.08, Mode::XYZ, None, 0.07),
+            (0.0, Mode::ZAB, None, 0.8),
+            (0.08, Mode::new([PoseVar::Beta, PoseVar::Z, PoseVar::Alpha]).unwrap(), None, 0.8),
+        ] {
+            let g = Geometry::fum(h);
+            let spec = CellSpec {
+                geometry: &g,
+                limits: &limits,
+                mode,
+                branch,
+                pose_rates: true,
+                actuator_tolerance: Vector3::new(1e-3, 2e-3, 0.5e-3),
+                pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
+                singular_tolerance: 1e-9,
+            };
+            assert!(fast_path(&spec));
+            let fixed = mode.position(PoseVar::Z).unwrap();
+            let axis = Axis { min: -range, max: range * 0.9, count: 15 };
+            let plane = Plane { fixed, value: 0.2, u: axis, v: axis };
+            let mut compared = 0;
+            for iv in 0..15 {
+                for iu in 0..15 {
+                    let x = plane.inputs(axis.value(iu), axis.value(iv));
+                    let (f, _) = evaluate_fast(&spec, x, None);
+                    let s = evaluate(&spec, x);
+                    assert_eq!(f.status, s.status, "h={h} {} at {x:?}", mode.name());
+                    if !f.status.reachable() {
+                        continue;
+                    }
+                    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-3);
+                    assert!(close(f.det, s.det), "det {} vs {} at {x:?}", f.det, s.det);
+                    for k in 0..3 {
+                        assert!(close(f.direct_max[k], s.direct_max[k]), "directMax[{k}] at {x:?}");
+                        if f.status == CellStatus::Reachable {
+                            assert!(close(f.inverse_max[k], s.inverse_max[k]), "inverseMax[{k}] at {x:?}");
+                        }
+                    }
+                    assert!(close(f.planar_norm, s.planar_norm) && close(f.direct_volume, s.direct_volume));
+                    compared += 1;
+                }
+            }
+            assert!(compared >= 30, "only {compared} reachable cells compared");
         }
     }
 }

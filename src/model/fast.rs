@@ -1,0 +1,214 @@
+//! The fast path for sweeps on the symmetric layout (XYZ and Zαβ with the
+//! pose-rate mode matrix): closed forms with analytic derivatives, no 9×9
+//! solves, no allocation.
+//!
+//! Two facts of MODEL.md §3 make it cheap: the MS normal is
+//! m = R z_B = (sin β, −sin α cos β, cos α cos β) once γ(α, β) is
+//! substituted, so the tool tip moves in the plane as
+//! tip_xy(α, β) = t_xy(α, β) + h (sin β, −sin α cos β); and
+//! ∂γ/∂α = sin β / (1 + cos α cos β), ∂γ/∂β = sin α / (1 + cos α cos β).
+//! The actuator Jacobian K = ∂q/∂(z, α, β) follows from
+//! q_i = t_z + b_i (R u_i)_z; the Zαβ mode matrix is K⁻¹ and the XYZ one is
+//! ∂(x, y, z)/∂(z, α, β) · K⁻¹.
+
+use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
+
+use super::closed_form::{centre_xy, configuration};
+use super::closure::Configuration;
+use super::geometry::Geometry;
+use super::pose::RotationJet;
+
+/// tip_xy(α, β) and its Jacobian (columns ∂/∂α, ∂/∂β) for base radius `a`
+/// and tool length `h`.
+pub fn tip_xy(a: f64, h: f64, alpha: f64, beta: f64) -> (Vector2<f64>, Matrix2<f64>) {
+    let (sa, ca) = alpha.sin_cos();
+    let (sb, cb) = beta.sin_cos();
+    let d = 1.0 + ca * cb;
+    let (da, db) = (-sa * cb, -ca * sb);
+    let s = ca + cb;
+    // t_x = a N / (2 ca D²)
+    let n = (cb - ca) * s * s - sa * sa * sb * sb * (ca + 3.0 * cb);
+    let n_a =
+        sa * s * s - 2.0 * (cb - ca) * s * sa - (2.0 * sa * ca * sb * sb * (ca + 3.0 * cb) - sa * sa * sb * sb * sa);
+    let n_b = -sb * s * s
+        - 2.0 * (cb - ca) * s * sb
+        - (2.0 * sb * cb * sa * sa * (ca + 3.0 * cb) - 3.0 * sa * sa * sb * sb * sb);
+    let d2 = d * d;
+    let tx = a * n / (2.0 * ca * d2);
+    let tx_a = a / 2.0 * (n_a / (ca * d2) + n * sa / (ca * ca * d2) - 2.0 * n * da / (ca * d2 * d));
+    let tx_b = a / 2.0 * (n_b / (ca * d2) - 2.0 * n * db / (ca * d2 * d));
+    // t_y = a sb tan α M / (2 D²)
+    let ta = sa / ca;
+    let m = 4.0 * cb * cb - 3.0 * ca * ca * cb * cb - 2.0 * ca * cb - 3.0;
+    let m_a = 6.0 * ca * sa * cb * cb + 2.0 * sa * cb;
+    let m_b = -8.0 * cb * sb + 6.0 * ca * ca * cb * sb + 2.0 * ca * sb;
+    let ty = a * sb * ta * m / (2.0 * d2);
+    let ty_a = a / 2.0 * (sb * m / (ca * ca * d2) + sb * ta * m_a / d2 - 2.0 * sb * ta * m * da / (d2 * d));
+    let ty_b = a / 2.0 * (cb * ta * m / d2 + sb * ta * m_b / d2 - 2.0 * sb * ta * m * db / (d2 * d));
+    let value = Vector2::new(tx + h * sb, ty - h * sa * cb);
+    let jac = Matrix2::new(tx_a, tx_b + h * cb, ty_a - h * ca * cb, ty_b + h * sa * sb);
+    (value, jac)
+}
+
+/// Newton on tip_xy(α, β) = `target` from `start`; `None` when it does not
+/// converge to 1e-14 m within 30 steps or leaves |α|, |β| < 89.5°.
+pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> Option<Vector2<f64>> {
+    let mut x = start;
+    let limit = 89.5f64.to_radians();
+    for _ in 0..30 {
+        let (f, j) = tip_xy(a, h, x.x, x.y);
+        let r = f - target;
+        if r.amax() < 1e-14 {
+            return Some(x);
+        }
+        let step = j.try_inverse()? * r;
+        let scale = (step.amax() / 0.2).max(1.0);
+        x -= step / scale;
+        if x.x.abs() > limit || x.y.abs() > limit {
+            return None;
+        }
+    }
+    None
+}
+
+/// XYZ tilt (α, β) on `branch` for the tip at `target` (symmetric layout).
+///
+/// h = 0: `principal`/`mirror` are ±(α, β); the principal one is the
+/// continuation from the centre along the ray, i.e. the one whose α − iβ
+/// lies in the half-plane of √(x + iy). h ≠ 0: `flat`, continuous with the
+/// flat pose, where det ∂tip/∂(α, β) keeps the sign h² it has at the centre.
+/// `warm` is a nearby solution on the same branch (a neighbouring cell).
+pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<Vector2<f64>>) -> Option<Vector2<f64>> {
+    let (a, h) = (g.a(), g.h());
+    if h == 0.0 {
+        let sign = match branch {
+            "principal" => 1.0,
+            "mirror" => -1.0,
+            _ => return None,
+        };
+        if target == Vector2::zeros() {
+            return Some(Vector2::zeros());
+        }
+        let (sr, si) = complex_sqrt(4.0 * target.x / a, 4.0 * target.y / a);
+        let seed = Vector2::new(sr, -si);
+        let x = warm
+            .and_then(|w| solve_tilt(a, 0.0, target, w))
+            .or_else(|| ray(a, 0.0, target, |s| seed * s.sqrt(), 1.0 / 16.0))?;
+        // Orient by the half-plane of √(x + iy): Re((α − iβ) conj(seed)) > 0.
+        let along = x.x * seed.x + x.y * seed.y;
+        return Some(if along >= 0.0 { x * sign } else { -x * sign });
+    }
+    if branch != "flat" {
+        return None;
+    }
+    let on_branch = |x: &Vector2<f64>| tip_xy(a, h, x.x, x.y).1.determinant() * h * h > 0.0;
+    if let Some(w) = warm {
+        if let Some(x) = solve_tilt(a, h, target, w) {
+            if on_branch(&x) && (x - w).amax() < 0.2 {
+                return Some(x);
+            }
+        }
+    }
+    ray(a, h, target, |_| Vector2::zeros(), 0.0).filter(on_branch)
+}
+
+/// Continuation along the ray from `s0 · target` to `target`, step halving
+/// on failure or on a fold (sign change of det ∂tip/∂(α, β)).
+fn ray(a: f64, h: f64, target: Vector2<f64>, seed: impl Fn(f64) -> Vector2<f64>, s0: f64) -> Option<Vector2<f64>> {
+    let mut x = if s0 > 0.0 { solve_tilt(a, h, target * s0, seed(s0))? } else { seed(0.0) };
+    let sign = if h == 0.0 { 0.0 } else { 1.0 };
+    let (mut s, mut ds) = (s0, (1.0 - s0) / 4.0);
+    while s < 1.0 {
+        let next = (s + ds).min(1.0);
+        match solve_tilt(a, h, target * next, x) {
+            Some(y) if (y - x).amax() < 0.3 && (sign == 0.0 || tip_xy(a, h, y.x, y.y).1.determinant() > 0.0) => {
+                x = y;
+                s = next;
+                ds = (ds * 2.0).min(0.5);
+            }
+            _ if ds > 1e-3 => ds *= 0.5,
+            _ => return None,
+        }
+    }
+    Some(x)
+}
+
+fn complex_sqrt(re: f64, im: f64) -> (f64, f64) {
+    let m = re.hypot(im);
+    ((0.5 * (m + re)).sqrt(), (0.5 * (m - re)).sqrt().copysign(if im == 0.0 { 1.0 } else { im }))
+}
+
+/// The configuration at (z_tip, α, β) and K = ∂q/∂(z, α, β) (columns).
+pub fn actuator_jacobian(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> (Configuration, Matrix3<f64>) {
+    let c = configuration(g, z_tip, alpha, beta);
+    let (sa, ca) = alpha.sin_cos();
+    let (sb, cb) = beta.sin_cos();
+    let d = 1.0 + ca * cb;
+    let gamma_d = [sb / d, sa / d];
+    let jet = RotationJet::new(alpha, beta, c.pose.gamma);
+    let (_, tj) = tip_xy(g.a(), 0.0, alpha, beta); // t_xy's Jacobian (h = 0)
+    let txy = centre_xy(g.a(), alpha, beta);
+    let tz_d = [g.h() * sa * cb, g.h() * ca * sb]; // ∂t_z/∂(α, β) = −h ∂(cα cβ)
+    let mut k = Matrix3::zeros();
+    for i in 0..3 {
+        let u = g.branch_dir(i);
+        let w = jet.r * u;
+        let wxy = Vector2::new(w.x, w.y);
+        let ai = g.base_point(i);
+        let dvec = Vector2::new(ai.x, ai.y) - txy;
+        let (s, n) = (dvec.dot(&wxy), wxy.norm_squared());
+        let b = s / n;
+        k[(i, 0)] = 1.0;
+        for t in 0..2 {
+            let dw: Vector3<f64> = (jet.d[t] + jet.d[2] * gamma_d[t]) * u;
+            let dwxy = Vector2::new(dw.x, dw.y);
+            let dt = Vector2::new(tj[(0, t)], tj[(1, t)]);
+            let ds = -dt.dot(&wxy) + dvec.dot(&dwxy);
+            let dn = 2.0 * wxy.dot(&dwxy);
+            let db = (ds * n - s * dn) / (n * n);
+            k[(i, 1 + t)] = tz_d[t] + db * w.z + b * dw.z;
+        }
+    }
+    (c, k)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tip_jacobian_matches_central_differences() {
+        for (h, al, be) in [(0.0, 0.3, -0.2), (0.08, -0.5, 0.4), (-0.05, 0.7, 0.6)] {
+            let (_, j) = tip_xy(0.181, h, al, be);
+            let e = 1e-6;
+            let da = (tip_xy(0.181, h, al + e, be).0 - tip_xy(0.181, h, al - e, be).0) / (2.0 * e);
+            let db = (tip_xy(0.181, h, al, be + e).0 - tip_xy(0.181, h, al, be - e).0) / (2.0 * e);
+            assert!((j.column(0) - da).amax() < 1e-8 && (j.column(1) - db).amax() < 1e-8, "h={h}");
+        }
+    }
+
+    #[test]
+    fn tip_matches_the_configuration() {
+        let g = Geometry::fum(0.08);
+        let c = configuration(&g, 0.2, 0.4, -0.3);
+        let (t, _) = tip_xy(g.a(), g.h(), 0.4, -0.3);
+        assert!((t.x - c.pose.position.x).abs() < 1e-15 && (t.y - c.pose.position.y).abs() < 1e-15);
+    }
+
+    #[test]
+    fn actuator_jacobian_matches_central_differences() {
+        let g = Geometry::fum(0.08);
+        let (z, al, be) = (0.2, 0.35, -0.25);
+        let (_, k) = actuator_jacobian(&g, z, al, be);
+        let e = 1e-6;
+        let q = |z, a, b| configuration(&g, z, a, b).q;
+        let cols = [
+            (q(z + e, al, be) - q(z - e, al, be)) / (2.0 * e),
+            (q(z, al + e, be) - q(z, al - e, be)) / (2.0 * e),
+            (q(z, al, be + e) - q(z, al, be - e)) / (2.0 * e),
+        ];
+        for (t, col) in cols.iter().enumerate() {
+            assert!((k.column(t) - col).amax() < 1e-8, "column {t}: {} vs {col}", k.column(t));
+        }
+    }
+}
