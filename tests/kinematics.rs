@@ -433,14 +433,12 @@ fn flat_branch_ends_at_the_fold_for(h: f64) {
     assert!(d0 * d_near > 0.0 && d_near.abs() < 0.25 * d0.abs(), "det {d0} at the centre, {d_near} near the cusp");
 }
 
-/// Known limitation (not a contract violation: §3 asks to report every
-/// solution *found*): the XYZ multi-start misses a solution that lies close
-/// to a fold of the XYZ map (σ_min/σ_max of ∂(x, y, z)/∂q ≈ 0.0066 here),
-/// where a second solution 3° away attracts every seed. Found by
-/// `properties::xyz_inverse_finds_the_pose` at 10⁴ cases (rate ≈ 1/3500
-/// without the conditioning filter). Run with `--ignored` to see it.
+/// Regression: on a skew robot the XYZ multi-start used to miss a solution
+/// close to a fold of the XYZ map (σ_min/σ_max of ∂(x, y, z)/∂q ≈ 0.0066
+/// here), where a second solution 3° away attracted every seed started off
+/// the loop manifold. Found by `properties::xyz_inverse_finds_the_pose` at
+/// 10⁴ cases; fixed by closing the loop at each seed tilt first.
 #[test]
-#[ignore = "known limitation of the XYZ multi-start near a fold"]
 fn xyz_multistart_misses_a_near_fold_solution() {
     let g = Geometry::new(
         0.1694753435698878,

@@ -316,7 +316,10 @@ fn seeds(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Vec<Configuration> {
             let mut c = if g.is_symmetric() {
                 closed_form::configuration(g, pose.position.z, pose.alpha, pose.beta)
             } else {
-                Configuration { pose, q: Vector3::repeat(pose.position.z), b: Vector3::repeat(g.a()) }
+                // Close the loop at the seed tilt first (the Zαβ system),
+                // so Newton for the mode starts on the solution manifold.
+                let crude = Configuration { pose, q: Vector3::repeat(pose.position.z), b: Vector3::repeat(g.a()) };
+                solve(g, &crude, &Mode::ZAB.unknown_coords()).map(|s| s.config).unwrap_or(crude)
             };
             set_inputs(&mut c, mode, inputs);
             out.push(c);
