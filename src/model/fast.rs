@@ -51,11 +51,11 @@ pub fn tip_xy(a: f64, h: f64, alpha: f64, beta: f64) -> (Vector2<f64>, Matrix2<f
 }
 
 /// Newton on tip_xy(α, β) = `target` from `start`; `None` when it does not
-/// converge to 1e-14 m within 30 steps or leaves |α|, |β| < 89.5°.
+/// converge to 1e-14 m within 16 steps or leaves |α|, |β| < 89.5°.
 pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> Option<Vector2<f64>> {
     let mut x = start;
     let limit = 89.5f64.to_radians();
-    for _ in 0..30 {
+    for _ in 0..16 {
         let (f, j) = tip_xy(a, h, x.x, x.y);
         let r = f - target;
         if r.amax() < 1e-14 {
@@ -126,7 +126,7 @@ fn ray(a: f64, h: f64, target: Vector2<f64>, seed: impl Fn(f64) -> Vector2<f64>,
                 s = next;
                 ds = (ds * 2.0).min(0.5);
             }
-            _ if ds > 1e-3 => ds *= 0.5,
+            _ if ds > 1.0 / 64.0 => ds *= 0.5,
             _ => return None,
         }
     }

@@ -1,0 +1,60 @@
+//! Sweep throughput (issue "Speed"): cells per second of a 201×201 sweep at
+//! z = 0.2 m with the full per-cell work (inverse position, mode matrix,
+//! direct and inverse sensitivity), plus one full single-pose analysis
+//! through the JSON api. Run with `cargo bench --bench sweep`; results are
+//! recorded in BENCHMARKS.md, never asserted.
+
+use std::hint::black_box;
+use std::time::Instant;
+
+use nalgebra::Vector3;
+use psp3::model::workspace::{sweep, Axis, CellSpec, Plane};
+use psp3::model::{Geometry, Limits, Mode};
+
+fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
+    (0..runs)
+        .map(|_| {
+            let t = Instant::now();
+            black_box(f());
+            t.elapsed().as_secs_f64()
+        })
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn main() {
+    let n = 201;
+    let limits = Limits::default();
+    let cases = [
+        ("(a) Zαβ, h = 0, α, β ∈ [−30°, 30°]", 0.0, Mode::ZAB, 30f64.to_radians()),
+        ("(b) XYZ, h = 0, x, y ∈ [−0.06, 0.06] m", 0.0, Mode::XYZ, 0.06),
+        ("(c) XYZ, h = 0.08 m, x, y ∈ [−0.06, 0.06] m", 0.08, Mode::XYZ, 0.06),
+        ("(c') Zαβ, h = 0.08 m, α, β ∈ [−30°, 30°]", 0.08, Mode::ZAB, 30f64.to_radians()),
+    ];
+    println!("sweep of {n}×{n} = {} cells, z = 0.2 m, best of 5 runs, one thread", n * n);
+    for (name, h, mode, r) in cases {
+        let g = Geometry::fum(h);
+        let spec = CellSpec {
+            geometry: &g,
+            limits: &limits,
+            mode,
+            branch: None,
+            pose_rates: true,
+            actuator_tolerance: Vector3::repeat(1e-3),
+            pose_tolerance: Vector3::repeat(1e-5),
+            singular_tolerance: 1e-9,
+        };
+        let axis = Axis { min: -r, max: r, count: n };
+        let plane = Plane { fixed: mode.position(psp3::model::PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
+        for refine in [false, true] {
+            let t = best_of(5, || sweep(&spec, &plane, refine).unwrap());
+            println!("{name:<46} refineBoundary={refine:<5}  {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
+        }
+    }
+    let req = r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.0128, 0.0221, 0.2],
+        "wrench": [1,2,3,0.1,0.2,0.3], "inputRates": [0.01,0,0], "inputAccelerations": [0,0.02,0]}}}"#;
+    let t = best_of(20, || psp3::run_json(req).unwrap());
+    println!("(d) one full XYZ analysis through run_json          {:8.3} ms", t * 1e3);
+    let req = r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2, -0.3, 0.5]}}}"#;
+    let t = best_of(20, || psp3::run_json(req).unwrap());
+    println!("(d') one full Zαβ analysis through run_json         {:8.3} ms", t * 1e3);
+}
