@@ -2,6 +2,7 @@
 //! point [`run`]. Only this module (and the faces above it) knows serde.
 
 mod error;
+mod finite;
 mod request;
 mod response;
 mod run;

@@ -31,6 +31,18 @@ const DEFAULT_POSE_TOLERANCE: f64 = 1e-5;
 /// An [`ApiError`] naming the field at fault when the request is invalid or
 /// the computation has no answer (e.g. an unreachable pose).
 pub fn run(request: &Request) -> Result<Response, ApiError> {
+    let response = answer(request)?;
+    // serde_json would print NaN or ∞ as `null`, silently: refuse instead.
+    match super::finite::first_non_finite(&response) {
+        None => Ok(response),
+        Some(path) => Err(ApiError::new(
+            "task",
+            format!("the result holds a non-finite number at response{path}; this is a bug, please report the request"),
+        )),
+    }
+}
+
+fn answer(request: &Request) -> Result<Response, ApiError> {
     let g = validate::geometry(&request.geometry)?;
     let limits = validate::limits(&request.limits)?;
     let robot = echo(&g, &limits);
