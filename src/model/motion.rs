@@ -13,9 +13,25 @@ use super::jacobian::{Jacobians, LegVectors};
 use super::pose::{euler_rate_matrix, euler_rate_matrix_dot};
 use super::solver::complement;
 
+/// Relative size of the smallest singular value below which a rate system
+/// counts as singular (its solution would be noise amplified by 1/σ_min).
+pub const RATE_SYSTEM_TOLERANCE: f64 = 1e-10;
+
+/// Solves the 9×9 rate system, or `None` when σ_min/σ_max of `j` is at most
+/// [`RATE_SYSTEM_TOLERANCE`].
+fn solve_regular(j: SMatrix<f64, 9, 9>, rhs: &SVector<f64, 9>) -> Option<SVector<f64, 9>> {
+    let sv = j.singular_values();
+    let (min, max) = (sv.min(), sv.max());
+    if min.is_nan() || min <= RATE_SYSTEM_TOLERANCE * max {
+        return None;
+    }
+    j.lu().solve(rhs)
+}
+
 /// All 12 coordinate rates given the rates of the coordinates `known`
 /// (3 distinct indices). `None` where that 9×9 system is singular (for mode
-/// inputs: an IKS of the mode; for q: a direct singularity).
+/// inputs: an IKS of the mode; for q: a direct singularity), judged by
+/// [`RATE_SYSTEM_TOLERANCE`].
 pub fn coordinate_rates(
     g: &super::geometry::Geometry,
     c: &Configuration,
@@ -29,7 +45,7 @@ pub fn coordinate_rates(
     for (k, &idx) in known.iter().enumerate() {
         rhs -= full.column(idx) * known_rates[k];
     }
-    let x = ju.lu().solve(&rhs)?;
+    let x = solve_regular(ju, &rhs)?;
     let mut out = Coords::zeros();
     for (k, &idx) in known.iter().enumerate() {
         out[idx] = known_rates[k];
@@ -56,7 +72,7 @@ pub fn coordinate_accelerations(
     for (k, &idx) in known.iter().enumerate() {
         rhs -= full.column(idx) * known_acc[k];
     }
-    let x = ju.lu().solve(&rhs)?;
+    let x = solve_regular(ju, &rhs)?;
     let mut out = Coords::zeros();
     for (k, &idx) in known.iter().enumerate() {
         out[idx] = known_acc[k];

@@ -1,0 +1,168 @@
+//! A proptest-based fuzzer of the api entry point: arbitrary bytes and
+//! arbitrary structured requests must never panic, and every answer is
+//! either a response (which the api guarantees holds no NaN or ∞) or an
+//! error naming a field. The regression corpus `tests/data/fuzz/*.json`
+//! holds the interesting cases found so far, each with the field its error
+//! must name (or `null` when it must succeed).
+//!
+//! The budget is `PSP3_FUZZ_CASES` per property (default 2 000, a few
+//! seconds); the long run is `PSP3_FUZZ_CASES=500000 cargo test --release
+//! --test fuzz` (two properties: 10⁶ inputs), recorded in BENCHMARKS.md.
+
+use proptest::prelude::*;
+use serde_json::{json, Value};
+
+fn cases() -> u32 {
+    std::env::var("PSP3_FUZZ_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(2000)
+}
+
+fn check(text: &str) {
+    match psp3::run_json(text) {
+        Ok(out) => {
+            let v: Value = serde_json::from_str(&out).expect("responses are JSON");
+            assert!(v.is_object());
+        }
+        Err(e) => {
+            assert!(!e.field.is_empty() && !e.message.is_empty(), "{text}: empty error {e:?}");
+        }
+    }
+}
+
+/// Numbers a user might type, the nasty ones included.
+fn number() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        (-1.0f64..1.0).prop_map(Value::from),
+        (-0.1f64..0.5).prop_map(Value::from),
+        Just(json!(0)),
+        Just(json!(-0.0)),
+        Just(json!(1e308)),
+        Just(json!(-1e308)),
+        Just(json!(5e-324)),
+        Just(json!(1e-300)),
+        Just(json!(std::f64::consts::FRAC_PI_2)),
+        Just(json!(std::f64::consts::PI)),
+        Just(json!(1000000)),
+        Just(json!("0.2")),
+        Just(Value::Null),
+        Just(json!(true)),
+    ]
+}
+
+fn vec_of(n: usize) -> impl Strategy<Value = Value> {
+    prop_oneof![
+        8 => prop::collection::vec(number(), n..=n).prop_map(Value::from),
+        1 => prop::collection::vec(number(), 0..6).prop_map(Value::from),
+        1 => number(),
+    ]
+}
+
+fn mode() -> impl Strategy<Value = Value> {
+    let var = prop_oneof![
+        Just("x"),
+        Just("y"),
+        Just("z"),
+        Just("alpha"),
+        Just("beta"),
+        Just("gamma"),
+        Just("delta"),
+        Just("")
+    ];
+    prop_oneof![
+        4 => prop::collection::vec(var, 3..=3).prop_map(|v| json!(v)),
+        2 => Just(json!(["x", "y", "z"])),
+        2 => Just(json!(["z", "alpha", "beta"])),
+        1 => prop::collection::vec(prop_oneof![Just("x"), Just("z")], 0..5).prop_map(|v| json!(v)),
+        1 => number(),
+    ]
+}
+
+fn count() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        (0u64..12).prop_map(Value::from),
+        Just(json!(1002)),
+        Just(json!(u64::MAX)),
+        Just(json!(-3)),
+        Just(json!(2.5))
+    ]
+}
+
+fn axis() -> impl Strategy<Value = Value> {
+    (number(), number(), count()).prop_map(|(a, b, n)| json!({"min": a, "max": b, "count": n}))
+}
+
+fn optional(s: impl Strategy<Value = Value>) -> impl Strategy<Value = Option<Value>> {
+    prop::option::weighted(0.5, s)
+}
+
+fn object(fields: Vec<(&'static str, Option<Value>)>) -> Value {
+    Value::Object(fields.into_iter().filter_map(|(k, v)| v.map(|v| (k.to_string(), v))).collect())
+}
+
+fn task() -> impl Strategy<Value = Value> {
+    let analysis = (mode(), vec_of(3), optional(vec_of(3)), optional(vec_of(3)), optional(vec_of(6)), optional(vec_of(3)), optional(vec_of(3)), optional(prop_oneof![Just(json!("principal")), Just(json!("mirror")), Just(json!("flat")), Just(json!("other7")), Just(json!("<img>"))]))
+        .prop_map(|(m, x, dq, dx, w, r, a, b)| {
+            json!({"analysis": object(vec![("mode", Some(m)), ("inputs", Some(x)), ("actuatorTolerance", dq), ("poseTolerance", dx), ("wrench", w), ("inputRates", r), ("inputAccelerations", a), ("branch", b)])})
+        });
+    let forward = vec_of(3).prop_map(|q| json!({"forward": {"q": q}}));
+    let sweep = (mode(), number(), axis(), axis(), optional((0u64..4).prop_map(Value::from)))
+        .prop_map(|(m, f, u, v, k)| json!({"sweep": object(vec![("mode", Some(m)), ("fixedValue", Some(f)), ("u", Some(u)), ("v", Some(v)), ("fixedIndex", k)])}));
+    let path = prop_oneof![
+        (vec_of(3), vec_of(3)).prop_map(|(a, b)| json!({"line": {"start": a, "end": b}})),
+        (vec_of(3), number()).prop_map(|(c, r)| json!({"circle": {"center": c, "radius": r}})),
+        (vec_of(3), number(), number()).prop_map(|(c, r, p)| json!({"helix": {"center": c, "radius": r, "pitch": p}})),
+        (prop::collection::vec(number(), 0..5), prop::collection::vec(vec_of(3), 0..5))
+            .prop_map(|(t, x)| json!({"samples": {"times": t, "inputs": x}})),
+    ];
+    let trajectory = (mode(), path, optional(number()), optional(count()))
+        .prop_map(|(m, p, d, n)| json!({"trajectory": object(vec![("mode", Some(m)), ("path", Some(p)), ("duration", d), ("samples", n)])}));
+    prop_oneof![Just(json!({"modes": {}})), analysis, forward, sweep, trajectory, Just(json!({"bogus": {}}))]
+}
+
+fn request() -> impl Strategy<Value = Value> {
+    let geometry = (optional(number()), optional(vec_of(3)), optional(vec_of(3)), optional(number()))
+        .prop_map(|(a, l, b, h)| object(vec![("a", a), ("legAngles", l), ("branchAngles", b), ("h", h)]));
+    let limits = (optional(vec_of(2)), optional(vec_of(2)), optional(number()))
+        .prop_map(|(s, b, t)| object(vec![("stroke", s), ("branchLength", b), ("maxTilt", t)]));
+    (optional(geometry), optional(limits), task(), optional(Just(json!(1))))
+        .prop_map(|(g, l, t, extra)| object(vec![("geometry", g), ("limits", l), ("task", Some(t)), ("extra", extra)]))
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: cases(), failure_persistence: None, ..ProptestConfig::default() })]
+
+    #[test]
+    fn arbitrary_bytes_never_panic(bytes in prop::collection::vec(any::<u8>(), 0..200)) {
+        check(&String::from_utf8_lossy(&bytes));
+    }
+
+    #[test]
+    fn arbitrary_requests_never_panic(req in request()) {
+        check(&req.to_string());
+    }
+}
+
+#[test]
+fn regression_corpus() {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz");
+    let mut n = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let path = entry.unwrap().path();
+        let case: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+        let text = match &case["request"] {
+            Value::String(s) => s.clone(),
+            v => v.to_string(),
+        };
+        let result = psp3::run_json(&text);
+        match case["errorField"].as_str() {
+            Some(field) => {
+                let e = result.expect_err(&format!("{}: expected an error", path.display()));
+                assert_eq!(e.field, field, "{}: {}", path.display(), e.message);
+            }
+            None => {
+                result.unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+            }
+        }
+        n += 1;
+    }
+    assert!(n >= 10, "only {n} corpus cases");
+}
