@@ -68,7 +68,7 @@ pub struct Jacobians {
     pub jdjm: Option<Matrix6x3>,
     /// 9×3 Jac,overall: block i, column i = z_B (Eq. 25).
     pub jac_overall: Matrix9x3,
-    /// 9×9 JOIJM: block i = [I₃, −[r_i]×, b̂_i in column 6+i]:
+    /// 9×9 JOIJM: block i = `[I₃, −[r_i]×, b̂_i in column 6+i]`:
     /// [t; ḃ] → Jac,overall q̇ (Eq. 26).
     pub joijm: Matrix9,
     /// 9×3 JODJM = JOIJM⁻¹ Jac,overall: q̇ → [t; ḃ] (Eqs. 27–30).

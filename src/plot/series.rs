@@ -1,0 +1,317 @@
+//! Line plots of a trajectory's series over time; `null` samples break
+//! the lines.
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use super::units::{self, kind_of, symbol, Kind, Unit};
+use super::{PlotError, Scale};
+use crate::api::TrajectoryResult;
+
+/// Which series of a trajectory to plot. In JSON the names of
+/// [`TrajectoryResult`]'s fields plus `parasitic`: `"inputs"`, `"q"`,
+/// `"pose"`, `"parasitic"`, `"b"`, `"qDot"`, `"qDdot"`, `"poseRates"`,
+/// `"poseAccelerations"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum SeriesQuantity {
+    /// The three mode inputs (mm or deg).
+    Inputs,
+    /// Actuator coordinates q1..q3 (mm).
+    Q,
+    /// All six pose variables x, y, z (mm, left axis), α, β, γ (deg,
+    /// right axis).
+    Pose,
+    /// The three pose variables not in the mode: the parasitic motion.
+    Parasitic,
+    /// Passive prismatic lengths b1..b3 (mm).
+    B,
+    /// Actuator rates (mm/s).
+    QDot,
+    /// Actuator accelerations (mm/s²).
+    QDdot,
+    /// All six pose rates (mm/s left, deg/s right).
+    PoseRates,
+    /// All six pose accelerations (mm/s² left, deg/s² right).
+    PoseAccelerations,
+}
+
+/// Options of [`draw_series`]. In JSON: `{"quantity": "q", "pixelRatio":
+/// 1}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct SeriesOptions {
+    /// What to plot.
+    pub quantity: SeriesQuantity,
+    /// Device pixels per CSS pixel (default 1).
+    #[serde(default = "super::one")]
+    pub pixel_ratio: f64,
+}
+
+impl SeriesOptions {
+    /// `quantity` at pixel ratio 1.
+    pub fn new(quantity: SeriesQuantity) -> Self {
+        SeriesOptions { quantity, pixel_ratio: 1.0 }
+    }
+}
+
+const POSE: [&str; 6] = ["x", "y", "z", "alpha", "beta", "gamma"];
+
+/// One line: legend name, kind (selects the axis), SI samples.
+struct Line {
+    name: String,
+    kind: Kind,
+    values: Vec<Option<f64>>,
+}
+
+fn line(name: String, kind: Kind, values: Vec<Option<f64>>) -> Line {
+    Line { name, kind, values }
+}
+
+/// The lines of a quantity, its title and its time-derivative order.
+fn lines(traj: &TrajectoryResult, q: SeriesQuantity) -> (Vec<Line>, &'static str, u32) {
+    let legs = |prefix: &str, suffix: &str, series: &[Vec<Option<f64>>; 3]| -> Vec<Line> {
+        (0..3).map(|i| line(format!("{prefix}{}{suffix}", i + 1), Kind::Length, series[i].clone())).collect()
+    };
+    let pose = |which: &[usize], order: u32, series: &[Vec<Option<f64>>; 6]| -> Vec<Line> {
+        which
+            .iter()
+            .map(|&k| {
+                let s = symbol(POSE[k]);
+                let name = match order {
+                    0 => s.to_owned(),
+                    1 => format!("d{s}/dt"),
+                    _ => format!("d²{s}/dt²"),
+                };
+                line(name, kind_of(POSE[k]), series[k].clone())
+            })
+            .collect()
+    };
+    let all: Vec<usize> = (0..6).collect();
+    match q {
+        SeriesQuantity::Inputs => (
+            traj.mode
+                .iter()
+                .zip(&traj.inputs)
+                .map(|(name, xs)| line(symbol(name).to_owned(), kind_of(name), xs.iter().map(|x| Some(*x)).collect()))
+                .collect(),
+            "Mode inputs",
+            0,
+        ),
+        SeriesQuantity::Q => (legs("q", "", &traj.q), "Actuator coordinates", 0),
+        SeriesQuantity::B => (legs("b", "", &traj.b), "Passive prismatic lengths", 0),
+        SeriesQuantity::QDot => (legs("dq", "/dt", &traj.q_dot), "Actuator rates", 1),
+        SeriesQuantity::QDdot => (legs("d²q", "/dt²", &traj.q_ddot), "Actuator accelerations", 2),
+        SeriesQuantity::Pose => (pose(&all, 0, &traj.pose), "Pose", 0),
+        SeriesQuantity::Parasitic => {
+            let which: Vec<usize> = (0..6).filter(|&k| !traj.mode.iter().any(|m| m == POSE[k])).collect();
+            (pose(&which, 0, &traj.pose), "Parasitic motion", 0)
+        }
+        SeriesQuantity::PoseRates => (pose(&all, 1, &traj.pose_rates), "Pose rates", 1),
+        SeriesQuantity::PoseAccelerations => (pose(&all, 2, &traj.pose_accelerations), "Pose accelerations", 2),
+    }
+}
+
+/// Range of finite values, padded by 5 %; a zero range is widened and no
+/// value at all gives −1..1.
+fn padded_range(values: impl Iterator<Item = f64>) -> (f64, f64) {
+    let (lo, hi) =
+        values.filter(|x| x.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), x| (lo.min(x), hi.max(x)));
+    if !(lo.is_finite() && hi.is_finite()) {
+        return (-1.0, 1.0);
+    }
+    if hi > lo {
+        let pad = 0.05 * (hi - lo);
+        (lo - pad, hi + pad)
+    } else {
+        let pad = if lo == 0.0 { 1.0 } else { 0.1 * lo.abs() };
+        (lo - pad, hi + pad)
+    }
+}
+
+/// Runs of consecutive finite samples as (t, shown value) points.
+fn runs(times: &[f64], values: &[Option<f64>], unit: &Unit) -> Vec<Vec<(f64, f64)>> {
+    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut current = Vec::new();
+    for (t, v) in times.iter().zip(values) {
+        match v.filter(|x| x.is_finite()) {
+            Some(x) if t.is_finite() => current.push((*t, unit.show(x))),
+            _ => {
+                if !current.is_empty() {
+                    out.push(std::mem::take(&mut current));
+                }
+            }
+        }
+    }
+    if !current.is_empty() {
+        out.push(current);
+    }
+    out
+}
+
+const PALETTE: [RGBColor; 6] = [
+    RGBColor(31, 119, 180),
+    RGBColor(255, 127, 14),
+    RGBColor(44, 160, 44),
+    RGBColor(214, 39, 40),
+    RGBColor(148, 103, 189),
+    RGBColor(140, 86, 75),
+];
+
+/// Plots `options.quantity` of a trajectory against time (s), on `area`
+/// filled white.
+///
+/// Lengths are in mm (mm/s, mm/s²) on the left axis, angles in deg (deg/s,
+/// deg/s²) on the right axis when both occur (their legend names end in
+/// "(right)"), otherwise everything is on the left axis. A `null` sample
+/// breaks its line; an isolated sample is a dot. `pose` shows all six
+/// variables, `parasitic` the three the mode does not control.
+///
+/// # Errors
+///
+/// [`PlotError::Backend`] if drawing fails. Series shorter or longer than
+/// `times` are cut to the shorter length.
+pub fn draw_series<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    traj: &TrajectoryResult,
+    options: &SeriesOptions,
+) -> Result<(), PlotError> {
+    let s = Scale::new(options.pixel_ratio);
+    let (lines, title, order) = lines(traj, options.quantity);
+    let has = |k: Kind| lines.iter().any(|l| l.kind == k);
+    // Left axis: lengths (or whatever there is); right axis: angles when
+    // lengths are there too.
+    let dual = has(Kind::Length) && has(Kind::Angle);
+    let left_kind = if has(Kind::Length) || !has(Kind::Angle) { Kind::Length } else { Kind::Angle };
+    let on_right = |l: &Line| dual && l.kind == Kind::Angle;
+    let unit_of = |l: &Line| Unit::of(l.kind).per_time(order);
+    let left_unit = Unit::of(left_kind).per_time(order);
+    let right_unit = Unit::of(Kind::Angle).per_time(order);
+
+    let shown = |right: bool| {
+        lines.iter().filter(move |l| on_right(l) == right).flat_map(move |l| {
+            let u = unit_of(l);
+            l.values.iter().flatten().map(move |x| u.show(*x)).collect::<Vec<_>>()
+        })
+    };
+    let (t0, t1) = {
+        let (lo, hi) = traj
+            .times
+            .iter()
+            .filter(|t| t.is_finite())
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), t| (lo.min(*t), hi.max(*t)));
+        if !(lo.is_finite() && hi.is_finite()) {
+            (0.0, 1.0)
+        } else if hi > lo {
+            (lo, hi)
+        } else {
+            (lo - 0.5, hi + 0.5)
+        }
+    };
+    let (y0, y1) = padded_range(shown(false));
+    let (r0, r1) = padded_range(shown(true));
+
+    area.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(area)
+        .caption(format!("{title} ({} mode)", units::mode_name(&traj.mode)), s.font(16.0))
+        .margin(s.px(10.0))
+        .x_label_area_size(s.px(40.0))
+        .y_label_area_size(s.px(64.0))
+        .right_y_label_area_size(if dual { s.px(64.0) } else { 0 })
+        .build_cartesian_2d(t0..t1, y0..y1)?
+        .set_secondary_coord(t0..t1, r0..r1);
+    let fmt = |x: &f64| units::tick(*x);
+    // Legs' quantities are named after the leg variable; mixed pose
+    // variables after their kind.
+    let legs_name = match options.quantity {
+        SeriesQuantity::Q => Some("q"),
+        SeriesQuantity::B => Some("b"),
+        SeriesQuantity::QDot => Some("dq/dt"),
+        SeriesQuantity::QDdot => Some("d²q/dt²"),
+        _ => None,
+    };
+    let quantity = match legs_name {
+        Some(name) => name,
+        None if left_kind == Kind::Angle => "angles",
+        None => "lengths",
+    };
+    chart
+        .configure_mesh()
+        .x_desc("t [s]")
+        .y_desc(format!("{quantity}{}", left_unit.bracket()))
+        .x_label_formatter(&fmt)
+        .y_label_formatter(&fmt)
+        .label_style(s.font(12.0))
+        .axis_desc_style(s.font(13.0))
+        .light_line_style(RGBColor(235, 235, 235))
+        .bold_line_style(RGBColor(215, 215, 215))
+        .draw()?;
+    if dual {
+        chart
+            .configure_secondary_axes()
+            .y_desc(format!("angles{}", right_unit.bracket()))
+            .y_label_formatter(&fmt)
+            .label_style(s.font(12.0))
+            .axis_desc_style(s.font(13.0))
+            .draw()?;
+    }
+
+    let n = traj.times.len();
+    for (k, l) in lines.iter().enumerate() {
+        let colour = PALETTE[k % PALETTE.len()];
+        let style = colour.stroke_width(s.px(2.0));
+        let u = unit_of(l);
+        let name = if on_right(l) { format!("{} (right)", l.name) } else { l.name.clone() };
+        let values = &l.values[..l.values.len().min(n)];
+        let pieces = runs(&traj.times, values, &u);
+        let dot = s.px(2.5);
+        // Each run is a line (or a dot if it has one sample); the legend
+        // entry goes with the first element drawn.
+        let elements: Vec<DynElement<'static, DB, (f64, f64)>> = pieces
+            .into_iter()
+            .map(|run| {
+                if run.len() == 1 {
+                    Circle::new(run[0], dot, colour.filled()).into_dyn()
+                } else {
+                    PathElement::new(run, style).into_dyn()
+                }
+            })
+            .collect();
+        let anno = if on_right(l) { chart.draw_secondary_series(elements)? } else { chart.draw_series(elements)? };
+        let label = if l.values.iter().flatten().next().is_none() { format!("{name} (no data)") } else { name };
+        anno.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
+    }
+    if !lines.is_empty() {
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(s.font(12.0))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .margin(s.px(6.0))
+            .draw()?;
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn nulls_break_runs() {
+        let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
+        let v = [Some(1e-3), Some(2e-3), None, Some(4e-3), None, None];
+        let r = runs(&t, &v, &Unit::mm());
+        assert_eq!(r, vec![vec![(0.0, 1.0), (1.0, 2.0)], vec![(3.0, 4.0)]]);
+    }
+
+    #[test]
+    fn ranges_are_padded() {
+        assert_eq!(padded_range(std::iter::empty()), (-1.0, 1.0));
+        assert_eq!(padded_range([0.0, 0.0].into_iter()), (-1.0, 1.0));
+        let (lo, hi) = padded_range([1.0, 3.0].into_iter());
+        assert!((lo - 0.9).abs() < 1e-12 && (hi - 3.1).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,185 @@
+//! Presentation units: SI values (m, rad) → what a plot shows (mm, deg, µm).
+//!
+//! This is the only conversion the plots do; every value a caller passes
+//! in or gets back (e.g. [`PlotFrame`](super::PlotFrame)) stays SI.
+
+use std::f64::consts::PI;
+
+/// What a pose or input variable measures.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Kind {
+    /// `x`, `y`, `z`: metres, shown in mm.
+    Length,
+    /// `alpha`, `beta`, `gamma`: radians, shown in degrees.
+    Angle,
+    /// Anything else: shown as is.
+    Other,
+}
+
+/// The kind of the variable called `name` (the api's names).
+pub(crate) fn kind_of(name: &str) -> Kind {
+    match name {
+        "x" | "y" | "z" => Kind::Length,
+        "alpha" | "beta" | "gamma" => Kind::Angle,
+        _ => Kind::Other,
+    }
+}
+
+/// A display unit: shown value = SI value × `factor`.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Unit {
+    /// SI → display factor.
+    pub(crate) factor: f64,
+    /// Label, e.g. `mm` (empty for a plain number).
+    pub(crate) label: String,
+}
+
+impl Unit {
+    fn new(factor: f64, label: &str) -> Self {
+        Unit { factor, label: label.to_owned() }
+    }
+
+    /// Millimetres (from m).
+    pub(crate) fn mm() -> Self {
+        Unit::new(1e3, "mm")
+    }
+
+    /// Micrometres (from m).
+    pub(crate) fn um() -> Self {
+        Unit::new(1e6, "µm")
+    }
+
+    /// Degrees (from rad).
+    pub(crate) fn deg() -> Self {
+        Unit::new(180.0 / PI, "deg")
+    }
+
+    /// No conversion, with a label.
+    pub(crate) fn raw(label: &str) -> Self {
+        Unit::new(1.0, label)
+    }
+
+    /// The unit of a variable of this kind: mm, deg or plain.
+    pub(crate) fn of(kind: Kind) -> Self {
+        match kind {
+            Kind::Length => Unit::mm(),
+            Kind::Angle => Unit::deg(),
+            Kind::Other => Unit::raw(""),
+        }
+    }
+
+    /// The same unit per second / per second squared (`order` 1 or 2).
+    pub(crate) fn per_time(mut self, order: u32) -> Self {
+        let suffix = match order {
+            0 => "",
+            1 => "/s",
+            _ => "/s²",
+        };
+        if self.label.is_empty() {
+            self.label = format!("1{suffix}");
+        } else {
+            self.label.push_str(suffix);
+        }
+        self
+    }
+
+    /// Converts an SI value.
+    pub(crate) fn show(&self, si: f64) -> f64 {
+        si * self.factor
+    }
+
+    /// `" [label]"`, or nothing for a plain number.
+    pub(crate) fn bracket(&self) -> String {
+        if self.label.is_empty() {
+            String::new()
+        } else {
+            format!(" [{}]", self.label)
+        }
+    }
+}
+
+/// The symbol of a variable: `x`, `y`, `z`, `α`, `β`, `γ`.
+pub(crate) fn symbol(name: &str) -> &str {
+    match name {
+        "alpha" => "α",
+        "beta" => "β",
+        "gamma" => "γ",
+        other => other,
+    }
+}
+
+/// The paper's short mode name: lengths upper case, angles Greek
+/// (`["z", "alpha", "beta"]` → `Zαβ`).
+pub(crate) fn mode_name(mode: &[String]) -> String {
+    mode.iter()
+        .map(|v| match kind_of(v) {
+            Kind::Length => v.to_uppercase(),
+            _ => symbol(v).to_owned(),
+        })
+        .collect()
+}
+
+/// Superscript for small powers (`²`, `³`); empty for 1.
+pub(crate) fn power(n: usize) -> String {
+    match n {
+        0 | 1 => String::new(),
+        2 => "²".to_owned(),
+        3 => "³".to_owned(),
+        n => format!("^{n}"),
+    }
+}
+
+/// A compact tick label: at most four significant digits, scientific
+/// notation outside 1e-3 ≤ |v| < 1e5, and no `-0`.
+pub(crate) fn tick(v: f64) -> String {
+    if !v.is_finite() {
+        return String::new();
+    }
+    if v == 0.0 {
+        return "0".to_owned();
+    }
+    let a = v.abs();
+    if !(1e-3..1e5).contains(&a) {
+        let s = format!("{v:.2e}");
+        // 1.50e-5 → 1.5e-5
+        return match s.split_once('e') {
+            Some((m, e)) => {
+                let m = m.trim_end_matches('0').trim_end_matches('.');
+                format!("{m}e{e}")
+            }
+            None => s,
+        };
+    }
+    let decimals = (3 - a.log10().floor() as i32).clamp(0, 6) as usize;
+    let s = format!("{v:.decimals$}");
+    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_owned() } else { s };
+    if s == "-0" {
+        "0".to_owned()
+    } else {
+        s
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ticks_are_compact() {
+        assert_eq!(tick(0.0), "0");
+        assert_eq!(tick(250.0), "250");
+        assert_eq!(tick(-12.5), "-12.5");
+        assert_eq!(tick(0.12345), "0.1235");
+        assert_eq!(tick(1.5e-5), "1.5e-5");
+        assert_eq!(tick(2.0e6), "2e6");
+        assert_eq!(tick(-0.00001), "-1e-5");
+    }
+
+    #[test]
+    fn units_convert() {
+        assert_eq!(Unit::of(kind_of("z")).show(0.25), 250.0);
+        assert!((Unit::of(kind_of("alpha")).show(PI) - 180.0).abs() < 1e-12);
+        assert_eq!(Unit::mm().per_time(2).label, "mm/s²");
+        assert_eq!(mode_name(&["z".into(), "alpha".into(), "beta".into()]), "Zαβ");
+    }
+}

@@ -1,0 +1,378 @@
+//! The WebAssembly face: JSON requests in, JSON responses out, and the
+//! plots drawn on a `<canvas>`. Compiled only for `wasm32`.
+//!
+//! Everything that comes from JavaScript goes through `JSON.stringify` and
+//! `serde_path_to_error`, so a wrong field is reported by its path. Every
+//! error is a `JsError` whose message is the JSON text of an
+//! [`ApiError`]: `{"field": "task.sweep.u.count", "message": "..."}`.
+//! Draw on the main thread: plotters measures text through the DOM, which
+//! a worker does not have.
+
+// wasm-bindgen exports must be `pub`; JavaScript reaches them, Rust does not.
+#![allow(unreachable_pub)]
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use plotters_canvas::CanvasBackend;
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use wasm_bindgen::prelude::*;
+use wasm_bindgen::{Clamped, JsCast};
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
+
+use crate::api::{AnalysisResult, ApiError, SweepResult, TrajectoryResult};
+use crate::plot::{self, HeatmapOptions, PlotBackend, PlotError, RobotView, SeriesOptions};
+
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &str = r#"
+/** SI units (m, rad) throughout. See src/api/request.rs. */
+/** Named Api* so they do not shadow the Fetch API's Request/Response. */
+export interface ApiRequest {
+  geometry?: { a?: number; legAngles?: [number, number, number];
+               branchAngles?: [number, number, number]; h?: number };
+  limits?: { stroke?: [number, number]; branchLength?: [number, number | null];
+             maxTilt?: number | null };
+  task: Task;
+}
+export type PoseVariable = "x" | "y" | "z" | "alpha" | "beta" | "gamma";
+export type Vec3 = [number, number, number];
+export type ModeMatrixKind = "poseRates" | "twist";
+export type Task =
+  | { modes: {} }
+  | { analysis: AnalysisTask }
+  | { forward: { q: Vec3; initialPose?: [number, number, number, number, number, number] } }
+  | { trajectory: TrajectoryTask }
+  | { sweep: SweepTask };
+export interface AnalysisTask {
+  mode: PoseVariable[]; inputs: Vec3; branch?: string; modeMatrix?: ModeMatrixKind;
+  actuatorTolerance?: Vec3; poseTolerance?: Vec3;
+  wrench?: [number, number, number, number, number, number];
+  inputRates?: Vec3; inputAccelerations?: Vec3; rankTolerance?: number;
+}
+export type PathInput =
+  | { line: { start: Vec3; end: Vec3 } }
+  | { circle: { center: Vec3; radius: number; axes?: [number, number]; turns?: number } }
+  | { helix: { center: Vec3; radius: number; axes?: [number, number]; pitch: number; turns?: number } }
+  | { samples: { times: number[]; inputs: Vec3[] } };
+export interface TrajectoryTask {
+  mode: PoseVariable[]; path: PathInput; duration?: number; samples?: number;
+  timing?: "uniform" | "cycloidal"; branch?: string;
+}
+export interface AxisInput { min: number; max: number; count: number }
+export interface SweepTask {
+  mode: PoseVariable[]; fixedIndex?: number; fixedValue: number; u: AxisInput; v: AxisInput;
+  branch?: string; modeMatrix?: ModeMatrixKind; actuatorTolerance?: Vec3;
+  poseTolerance?: Vec3; refineBoundary?: boolean;
+}
+
+/** See src/api/response.rs. null = undefined/unbounded there. */
+export type ApiResponse =
+  | { modes: ModesResult } | { analysis: AnalysisResult } | { forward: ForwardResult }
+  | { trajectory: TrajectoryResult } | { sweep: SweepResult };
+export interface RobotEcho {
+  a: number; legAngles: Vec3; branchAngles: Vec3; h: number; stroke: [number, number];
+  branchLength: [number, number | null]; maxTilt: number | null;
+}
+export interface ModesResult {
+  robot: RobotEcho;
+  modes: { variables: [string, string, string]; name: string; feasible: boolean; rank: number; reason: string }[];
+}
+export interface PoseOut { x: number; y: number; z: number; alpha: number; beta: number; gamma: number }
+export interface Violation { limit: string; leg: number; value: number; min: number | null; max: number | null }
+export interface ConfigurationOut {
+  branch: string; pose: PoseOut; q: Vec3; b: Vec3; residual: number; iterations: number;
+  inWorkspace: boolean; violations: Violation[];
+}
+export type Matrix = number[][];
+export interface JacobiansOut {
+  jac: Matrix; jms: Matrix; jijm: Matrix | null; jc: Matrix; jfijm: Matrix | null;
+  jdjm: Matrix | null; jacOverall: Matrix; joijm: Matrix; jodjm: Matrix | null;
+  mode: { kind: ModeMatrixKind; rows: [string, string, string]; matrix: Matrix | null;
+          inverse: Matrix | null; other: Matrix | null };
+}
+export interface SingularityOut {
+  rankTolerance: number; detJac: number; rankJms: number; rankJc: number; detJfijm: number;
+  condJfijm: number | null; sigmaMinJfijm: number; detMode: number; condMode: number | null;
+  sigmaMinMode: number; singular: string[]; nearSingular: boolean;
+}
+export interface DirectSensitivityOut {
+  actuatorTolerance: Vec3; maxError: Vec3; planarNorm: number; volume: number; vertices: Vec3[];
+  ballPosition: number | null; ballRotation: number | null;
+}
+export interface InverseSensitivityOut {
+  poseTolerance: Vec3; bounded: boolean; maxActuatorError: Vec3 | null; volume: number | null;
+  vertices: Vec3[] | null; ballPosition: number | null; ballRotation: number | null;
+}
+export interface RobotPointsOut {
+  base: [Vec3, Vec3, Vec3]; spherical: [Vec3, Vec3, Vec3]; centre: Vec3; tip: Vec3;
+  normal: Vec3; branches: [Vec3, Vec3, Vec3];
+}
+type Vec6 = [number, number, number, number, number, number];
+export interface AnalysisResult {
+  robot: RobotEcho; mode: [string, string, string]; inputs: Vec3; solutions: ConfigurationOut[];
+  points: RobotPointsOut; chosen: number; jacobians: JacobiansOut; singularity: SingularityOut;
+  sensitivity: { direct: DirectSensitivityOut | null; inverse: InverseSensitivityOut };
+  statics: { wrench: Vec6; forces: Vec3 } | null;
+  velocity: { inputRates: Vec3; qDot: Vec3; twist: Vec6; poseRates: Vec6; bDot: Vec3 } | null;
+  acceleration: { inputAccelerations: Vec3; qDdot: Vec3; twistDot: Vec6;
+                  poseAccelerations: Vec6; bDdot: Vec3 } | null;
+}
+export interface ForwardResult { robot: RobotEcho; configuration: ConfigurationOut }
+type Series = (number | null)[];
+export interface TrajectoryResult {
+  robot: RobotEcho; mode: [string, string, string]; times: number[];
+  failures: (string | null)[]; inWorkspace: boolean[]; inputs: [number[], number[], number[]];
+  q: [Series, Series, Series]; pose: [Series, Series, Series, Series, Series, Series];
+  b: [Series, Series, Series]; qDot: [Series, Series, Series]; qDdot: [Series, Series, Series];
+  poseRates: [Series, Series, Series, Series, Series, Series];
+  poseAccelerations: [Series, Series, Series, Series, Series, Series];
+}
+export interface Extreme { value: number; u: number; v: number }
+/** Cell (iu, iv) is at index iv * u.count + iu. */
+export interface SweepResult {
+  robot: RobotEcho; mode: [string, string, string]; fixedIndex: number; fixedValue: number;
+  axisNames: [string, string]; u: AxisInput; v: AxisInput;
+  /** 0 reachable, 1 IKS, 2 no solution, 3 stroke, 4 branch length, 5 tilt,
+   *  6 direct singularity. */
+  status: number[];
+  det: Series; directMax: [Series, Series, Series]; planarNorm: Series; directVolume: Series;
+  inverseMax: [Series, Series, Series]; inverseVolume: Series;
+  maximax: [Extreme | null, Extreme | null, Extreme | null]; maximaxPlanarNorm: Extreme | null;
+  minimax: [Extreme | null, Extreme | null, Extreme | null];
+  reachableCount: number; singularCount: number;
+}
+/** The message of every error thrown by this module, as JSON text. */
+export interface ApiError { field: string; message: string }
+
+/** Which sweep grid to show. */
+export type HeatmapField =
+  | "det" | "planarNorm" | "directVolume" | "inverseVolume"
+  | "directMax0" | "directMax1" | "directMax2"
+  | "inverseMax0" | "inverseMax1" | "inverseMax2"
+  | { directMax: 0 | 1 | 2 } | { inverseMax: 0 | 1 | 2 };
+export interface HeatmapOptions {
+  field: HeatmapField;
+  marks?: {
+    /** maximax (directMax, planarNorm) / minimax (inverseMax) marker; default true. */
+    extreme?: boolean;
+    /** Current pose [u, v] in SI units; default none. Alias: current. */
+    pose?: [number, number] | null;
+    current?: [number, number] | null;
+    /** det = 0 contour; default true. */
+    contour?: boolean;
+  };
+  /** log10 colour scale (not for det); default false. */
+  logScale?: boolean;
+  /** Set the canvas backing store to CSS size × devicePixelRatio and pass
+   *  devicePixelRatio here: fonts and lines scale by it. Default 1. */
+  pixelRatio?: number;
+}
+/** Returned by draw_heatmap. Pixels are canvas backing-store pixels
+ *  (event.offsetX * devicePixelRatio). Plot area: columns left..right,
+ *  rows top..bottom (inclusive).
+ *  u(px) = uLeft + (px - left) / (right - left) * (uRight - uLeft)
+ *  v(py) = vTop + (py - top) / (bottom - top) * (vBottom - vTop)
+ *  iu = round((u - u.min) / (u.max - u.min) * (u.count - 1)), likewise iv;
+ *  valid when 0 <= iu < u.count and 0 <= iv < v.count; index = iv * u.count + iu.
+ *  Shown value = SI value * factor, in unit. */
+export interface PlotFrame {
+  left: number; right: number; top: number; bottom: number;
+  uLeft: number; uRight: number; vTop: number; vBottom: number;
+  u: AxisInput; v: AxisInput; uName: string; vName: string;
+  uFactor: number; uUnit: string; vFactor: number; vUnit: string;
+  valueFactor: number; valueUnit: string; valueLabel: string;
+}
+export interface RobotView {
+  /** rad, default 0.6 */ yaw?: number;
+  /** rad, default 0.35 */ pitch?: number;
+  /** Magnification of errors at the tip (XYZ modes); null/omitted = auto. */
+  errorScale?: number | null;
+  /** Error parallelepiped in input coordinates, top right; default true. */
+  inset?: boolean;
+  pixelRatio?: number;
+}
+export type SeriesQuantity =
+  | "inputs" | "q" | "pose" | "parasitic" | "b" | "qDot" | "qDdot" | "poseRates" | "poseAccelerations";
+export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number }
+"#;
+
+#[wasm_bindgen(start)]
+fn start() {
+    console_error_panic_hook::set_once();
+}
+
+/// A `JsError` whose message is the JSON text of `{field, message}`.
+fn error(field: &str, message: &str) -> JsError {
+    api_error(&ApiError { field: field.to_owned(), message: message.to_owned() })
+}
+
+fn api_error(e: &ApiError) -> JsError {
+    match serde_json::to_string(e) {
+        Ok(text) => JsError::new(&text),
+        Err(_) => JsError::new(&e.message),
+    }
+}
+
+/// JSON text of a JS value: a string is taken as JSON text already.
+fn json_of(value: &JsValue, what: &str) -> Result<String, JsError> {
+    if let Some(text) = value.as_string() {
+        return Ok(text);
+    }
+    js_sys::JSON::stringify(value)
+        .ok()
+        .and_then(|s| s.as_string())
+        .ok_or_else(|| error(what, "is missing or not JSON-serialisable"))
+}
+
+/// Deserialises `value` (an object or JSON text), naming the failing field
+/// as `what.path`.
+fn from_js<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsError> {
+    let text = json_of(value, what)?;
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    serde_path_to_error::deserialize(de).map_err(|e| {
+        let path = e.path().to_string();
+        let field = if path == "." { what.to_owned() } else { format!("{what}.{path}") };
+        error(&field, &e.inner().to_string())
+    })
+}
+
+/// A response part: the bare result, or the `{"<key>": result}` response
+/// around it, as an object or as JSON text.
+fn result_from_js<T: DeserializeOwned>(value: JsValue, key: &str) -> Result<T, JsError> {
+    if value.is_object() {
+        if let Ok(inner) = js_sys::Reflect::get(&value, &JsValue::from_str(key)) {
+            if inner.is_object() {
+                return from_js(&inner, key);
+            }
+        }
+        return from_js(&value, key);
+    }
+    let text = json_of(&value, key)?;
+    let wrapped =
+        text.trim_start().strip_prefix('{').is_some_and(|rest| rest.trim_start().starts_with(&format!("\"{key}\"")));
+    if !wrapped {
+        return from_js(&value, key);
+    }
+    // {"sweep": {...}}: a one-key map, so error paths read `sweep.u.count`.
+    let de = &mut serde_json::Deserializer::from_str(&text);
+    let mut map: std::collections::BTreeMap<String, T> =
+        serde_path_to_error::deserialize(de).map_err(|e| error(&e.path().to_string(), &e.inner().to_string()))?;
+    map.remove(key).ok_or_else(|| error(key, "is missing"))
+}
+
+fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
+    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| error("", &e.to_string()))
+}
+
+/// Runs a request and returns the response as plain objects.
+///
+/// # Errors
+///
+/// The [`ApiError`] JSON of `run_json`.
+#[wasm_bindgen(unchecked_return_type = "ApiResponse")]
+pub fn run(#[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue) -> Result<JsValue, JsError> {
+    let text = json_of(&request, "request")?;
+    let response = crate::run_json(&text).map_err(|e| api_error(&e))?;
+    js_sys::JSON::parse(&response).map_err(|_| error("", "response is not JSON"))
+}
+
+/// Runs a request given as JSON text; returns the response as JSON text.
+///
+/// # Errors
+///
+/// The [`ApiError`] JSON, e.g. `{"field": "task.sweep.u", "message": ...}`.
+#[wasm_bindgen]
+pub fn run_json(request: &str) -> Result<String, JsError> {
+    crate::run_json(request).map_err(|e| api_error(&e))
+}
+
+/// Draws on a canvas through plotters; heatmap cells go through one
+/// `putImageData`.
+fn with_canvas<T>(
+    canvas: HtmlCanvasElement,
+    draw: impl FnOnce(&DrawingArea<PlotBackend<'_, CanvasBackend>, Shift>) -> Result<T, PlotError>,
+) -> Result<T, JsError> {
+    let context = canvas
+        .get_context("2d")
+        .ok()
+        .flatten()
+        .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok())
+        .ok_or_else(|| error("canvas", "has no 2d context"))?;
+    let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| error("canvas", "has no 2d context"))?;
+    let backend = PlotBackend::new(backend).blit_hook(move |pos, size, rgb| put_rgb(&context, pos, size, rgb));
+    let root = backend.into_drawing_area();
+    let fail = |e: PlotError| error("plot", &e.to_string());
+    let out = draw(&root).map_err(fail)?;
+    root.present().map_err(|e| fail(e.into()))?;
+    Ok(out)
+}
+
+/// Puts an RGB image on the canvas at `pos`; false if the browser refuses.
+fn put_rgb(context: &CanvasRenderingContext2d, (x, y): (i32, i32), (w, h): (u32, u32), rgb: &[u8]) -> bool {
+    let n = w as usize * h as usize;
+    if n == 0 || rgb.len() < 3 * n {
+        return n == 0;
+    }
+    let mut rgba = Vec::with_capacity(4 * n);
+    for p in rgb[..3 * n].chunks_exact(3) {
+        rgba.extend_from_slice(&[p[0], p[1], p[2], 255]);
+    }
+    match ImageData::new_with_u8_clamped_array_and_sh(Clamped(&rgba), w, h) {
+        Ok(image) => context.put_image_data(&image, f64::from(x), f64::from(y)).is_ok(),
+        Err(_) => false,
+    }
+}
+
+/// Draws a sweep heatmap on `canvas`; returns where the cells are.
+///
+/// `sweep`: a `SweepResult` or the `{sweep: ...}` response around it, as
+/// an object or as JSON text (e.g. straight from `run_json`).
+///
+/// # Errors
+///
+/// `{field: "sweep.…" | "options.…" | "canvas" | "plot", message}`.
+#[wasm_bindgen(unchecked_return_type = "PlotFrame")]
+pub fn draw_heatmap(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(unchecked_param_type = "SweepResult | { sweep: SweepResult } | string")] sweep: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "HeatmapOptions")] options: JsValue,
+) -> Result<JsValue, JsError> {
+    let sweep: SweepResult = result_from_js(sweep, "sweep")?;
+    let options: HeatmapOptions = from_js(&options, "options")?;
+    let frame = with_canvas(canvas, |area| plot::draw_heatmap(area, &sweep, &options))?;
+    to_js(&frame)
+}
+
+/// Draws the robot of an analysis on `canvas`.
+///
+/// # Errors
+///
+/// `{field: "analysis.…" | "view.…" | "canvas" | "plot", message}`.
+#[wasm_bindgen]
+pub fn draw_robot(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(unchecked_param_type = "AnalysisResult | { analysis: AnalysisResult } | string")] analysis: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "RobotView")] view: JsValue,
+) -> Result<(), JsError> {
+    let analysis: AnalysisResult = result_from_js(analysis, "analysis")?;
+    let view: RobotView =
+        if view.is_undefined() || view.is_null() { RobotView::default() } else { from_js(&view, "view")? };
+    with_canvas(canvas, |area| plot::draw_robot(area, &analysis, &view))
+}
+
+/// Draws trajectory series on `canvas`.
+///
+/// # Errors
+///
+/// `{field: "trajectory.…" | "options.…" | "canvas" | "plot", message}`.
+#[wasm_bindgen]
+pub fn draw_series(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(unchecked_param_type = "TrajectoryResult | { trajectory: TrajectoryResult } | string")]
+    trajectory: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "SeriesOptions")] options: JsValue,
+) -> Result<(), JsError> {
+    let traj: TrajectoryResult = result_from_js(trajectory, "trajectory")?;
+    let options: SeriesOptions = from_js(&options, "options")?;
+    with_canvas(canvas, |area| plot::draw_series(area, &traj, &options))
+}
