@@ -50,6 +50,12 @@ fn main() {
             println!("{name:<46} refineBoundary={refine:<5}  {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         }
     }
+    // The same sweeps through run_json (JSON in and out), as the wasm
+    // benchmark (scripts/bench-wasm.mjs) runs them: the wasm/native ratio.
+    for (name, req) in json_sweeps() {
+        let t = best_of(5, || psp3::run_json(&req).unwrap());
+        println!("{name:<46} via run_json          {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
+    }
     let req = r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.0128, 0.0221, 0.2],
         "wrench": [1,2,3,0.1,0.2,0.3], "inputRates": [0.01,0,0], "inputAccelerations": [0,0.02,0]}}}"#;
     let t = best_of(20, || psp3::run_json(req).unwrap());
@@ -57,4 +63,20 @@ fn main() {
     let req = r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2, -0.3, 0.5]}}}"#;
     let t = best_of(20, || psp3::run_json(req).unwrap());
     println!("(d') one full Zαβ analysis through run_json         {:8.3} ms", t * 1e3);
+}
+
+/// The sweep requests shared with scripts/bench-wasm.mjs (keep in step).
+fn json_sweeps() -> Vec<(&'static str, String)> {
+    let sweep = |h: f64, mode: &str, r: f64| {
+        format!(
+            r#"{{"geometry": {{"h": {h}}}, "task": {{"sweep": {{"mode": {mode}, "fixedValue": 0.2, "u": {{"min": {}, "max": {r}, "count": 201}}, "v": {{"min": {}, "max": {r}, "count": 201}}}}}}}}"#,
+            -r, -r
+        )
+    };
+    let deg30 = 30f64.to_radians();
+    vec![
+        ("(a) Zαβ, h = 0", sweep(0.0, r#"["z","alpha","beta"]"#, deg30)),
+        ("(b) XYZ, h = 0", sweep(0.0, r#"["x","y","z"]"#, 0.06)),
+        ("(c) XYZ, h = 0.08 m", sweep(0.08, r#"["x","y","z"]"#, 0.06)),
+    ]
 }
