@@ -13,10 +13,7 @@
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
-use super::closed_form::{centre_xy, configuration};
-use super::closure::Configuration;
 use super::geometry::Geometry;
-use super::pose::RotationJet;
 
 /// tip_xy(α, β) and its Jacobian (columns ∂/∂α, ∂/∂β) for base radius `a`
 /// and tool length `h`.
@@ -51,16 +48,25 @@ pub fn tip_xy(a: f64, h: f64, alpha: f64, beta: f64) -> (Vector2<f64>, Matrix2<f
 }
 
 /// Newton on tip_xy(α, β) = `target` from `start`; `None` when it does not
-/// converge to 1e-14 m within 16 steps or leaves |α|, |β| < 89.5°.
+/// converge to 1e-14 m within 16 steps, with the residual shrinking at every step, or leaves |α|, |β| < 89.5°.
 pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> Option<Vector2<f64>> {
     let mut x = start;
     let limit = 89.5f64.to_radians();
+    let mut last = f64::INFINITY;
     for _ in 0..16 {
         let (f, j) = tip_xy(a, h, x.x, x.y);
         let r = f - target;
-        if r.amax() < 1e-14 {
+        let norm = r.amax();
+        if norm < 1e-14 {
             return Some(x);
         }
+        // From a start near the root Newton shrinks the residual every step;
+        // growth means a fold is in the way: give up early, the caller
+        // shortens its step.
+        if norm >= last {
+            return None;
+        }
+        last = norm;
         let step = j.try_inverse()? * r;
         let scale = (step.amax() / 0.2).max(1.0);
         x -= step / scale;
@@ -138,43 +144,80 @@ fn complex_sqrt(re: f64, im: f64) -> (f64, f64) {
     ((0.5 * (m + re)).sqrt(), (0.5 * (m - re)).sqrt().copysign(if im == 0.0 { 1.0 } else { im }))
 }
 
-/// The configuration at (z_tip, α, β) and K = ∂q/∂(z, α, β) (columns).
-pub fn actuator_jacobian(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> (Configuration, Matrix3<f64>) {
-    let c = configuration(g, z_tip, alpha, beta);
+/// Actuators, passive lengths and K = ∂q/∂(z, α, β) at one tilt, from the
+/// sines and cosines alone (γ enters through cos γ = (cα + cβ)/D,
+/// sin γ = sα sβ/D, D = 1 + cα cβ).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Kernel {
+    /// q_i, m.
+    pub q: Vector3<f64>,
+    /// b_i, m.
+    pub b: Vector3<f64>,
+    /// K = ∂q/∂(z, α, β), columns in that order.
+    pub k: Matrix3<f64>,
+    /// cos α cos β = z_B · m (cosine of the tilt).
+    pub cos_tilt: f64,
+}
+
+/// The [`Kernel`] at tool-tip height `z_tip` and tilt (α, β).
+///
+/// Derivatives of b̂_i = R u_i use ∂R/∂α = R [x̂]×, ∂R/∂β = R [Rxᵀŷ]×,
+/// ∂R/∂γ = [ẑ]× R for R = Rz Ry Rx.
+pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();
     let d = 1.0 + ca * cb;
+    let (cg, sg) = ((ca + cb) / d, sa * sb / d);
+    let r = Matrix3::new(
+        cg * cb,
+        cg * sb * sa - sg * ca,
+        cg * sb * ca + sg * sa,
+        sg * cb,
+        sg * sb * sa + cg * ca,
+        sg * sb * ca - cg * sa,
+        -sb,
+        cb * sa,
+        cb * ca,
+    );
     let gamma_d = [sb / d, sa / d];
-    let jet = RotationJet::new(alpha, beta, c.pose.gamma);
-    let (_, tj) = tip_xy(g.a(), 0.0, alpha, beta); // t_xy's Jacobian (h = 0)
-    let txy = centre_xy(g.a(), alpha, beta);
-    let tz_d = [g.h() * sa * cb, g.h() * ca * sb]; // ∂t_z/∂(α, β) = −h ∂(cα cβ)
-    let mut k = Matrix3::zeros();
+    let (txy, tj) = tip_xy(g.a(), 0.0, alpha, beta); // t_xy and its Jacobian (h = 0)
+    let h = g.h();
+    let tz = z_tip - h * ca * cb;
+    let tz_d = [h * sa * cb, h * ca * sb]; // ∂t_z/∂(α, β) = −h ∂(cα cβ)
+    let col2 = r.column(2).into_owned();
+    let mut out = Kernel { q: Vector3::zeros(), b: Vector3::zeros(), k: Matrix3::zeros(), cos_tilt: ca * cb };
     for i in 0..3 {
         let u = g.branch_dir(i);
-        let w = jet.r * u;
+        let (ct, st) = (u.x, u.y);
+        let w = r.column(0) * ct + r.column(1) * st;
+        let w_a = col2 * st;
+        let w_b = r * Vector3::new(sa * st, -sa * ct, -ca * ct);
+        let w_g = Vector3::new(-w.y, w.x, 0.0);
         let wxy = Vector2::new(w.x, w.y);
         let ai = g.base_point(i);
-        let dvec = Vector2::new(ai.x, ai.y) - txy;
-        let (s, n) = (dvec.dot(&wxy), wxy.norm_squared());
-        let b = s / n;
-        k[(i, 0)] = 1.0;
-        for t in 0..2 {
-            let dw: Vector3<f64> = (jet.d[t] + jet.d[2] * gamma_d[t]) * u;
+        let dvec = Vector2::new(ai.x - txy.x, ai.y - txy.y);
+        let (s_, n) = (dvec.dot(&wxy), wxy.norm_squared());
+        let b = s_ / n;
+        out.b[i] = b;
+        out.q[i] = tz + b * w.z;
+        out.k[(i, 0)] = 1.0;
+        for (t, w_t) in [w_a, w_b].iter().enumerate() {
+            let dw = w_t + w_g * gamma_d[t];
             let dwxy = Vector2::new(dw.x, dw.y);
             let dt = Vector2::new(tj[(0, t)], tj[(1, t)]);
             let ds = -dt.dot(&wxy) + dvec.dot(&dwxy);
             let dn = 2.0 * wxy.dot(&dwxy);
-            let db = (ds * n - s * dn) / (n * n);
-            k[(i, 1 + t)] = tz_d[t] + db * w.z + b * dw.z;
+            let db = (ds * n - s_ * dn) / (n * n);
+            out.k[(i, 1 + t)] = tz_d[t] + db * w.z + b * dw.z;
         }
     }
-    (c, k)
+    out
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::closed_form::configuration;
 
     #[test]
     fn tip_jacobian_matches_central_differences() {
@@ -196,10 +239,13 @@ mod tests {
     }
 
     #[test]
-    fn actuator_jacobian_matches_central_differences() {
+    fn kernel_matches_the_closed_form_and_central_differences() {
         let g = Geometry::fum(0.08);
         let (z, al, be) = (0.2, 0.35, -0.25);
-        let (_, k) = actuator_jacobian(&g, z, al, be);
+        let kern = kernel(&g, z, al, be);
+        let c = configuration(&g, z, al, be);
+        assert!((kern.q - c.q).amax() < 1e-15 && (kern.b - c.b).amax() < 1e-15);
+        let k = kern.k;
         let e = 1e-6;
         let q = |z, a, b| configuration(&g, z, a, b).q;
         let cols = [

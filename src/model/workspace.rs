@@ -80,6 +80,21 @@ pub fn violations(limits: &Limits, c: &Configuration) -> Vec<Violation> {
     out
 }
 
+/// The first violated limit (stroke, then branch length, then tilt), without
+/// allocating: the per-cell check of a sweep.
+pub fn first_violation(limits: &Limits, q: &Vector3<f64>, b: &Vector3<f64>, cos_tilt: f64) -> Option<LimitKind> {
+    let inside = |v: f64, r: [f64; 2]| v >= r[0] && v <= r[1];
+    if !q.iter().all(|&v| inside(v, limits.stroke)) {
+        Some(LimitKind::Stroke)
+    } else if !b.iter().all(|&v| inside(v, limits.branch_length)) {
+        Some(LimitKind::BranchLength)
+    } else if cos_tilt.clamp(-1.0, 1.0).acos() > limits.max_tilt {
+        Some(LimitKind::Tilt)
+    } else {
+        None
+    }
+}
+
 /// The state of one sweep cell. The discriminant is the JSON status code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[repr(u8)]
@@ -193,11 +208,18 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
 
 /// The status of the first violated limit, if any.
 fn limit_status(limits: &Limits, c: &Configuration) -> Option<CellStatus> {
-    violations(limits, c).first().map(|v| match v.kind {
-        LimitKind::Stroke => CellStatus::Stroke,
-        LimitKind::BranchLength => CellStatus::BranchLength,
-        LimitKind::Tilt => CellStatus::Tilt,
-    })
+    let cos_tilt = c.pose.alpha.cos() * c.pose.beta.cos();
+    first_violation(limits, &c.q, &c.b, cos_tilt).map(CellStatus::from)
+}
+
+impl From<LimitKind> for CellStatus {
+    fn from(k: LimitKind) -> CellStatus {
+        match k {
+            LimitKind::Stroke => CellStatus::Stroke,
+            LimitKind::BranchLength => CellStatus::BranchLength,
+            LimitKind::Tilt => CellStatus::Tilt,
+        }
+    }
 }
 
 /// Cell metrics from the mode matrix `m` (q̇ → input rates).
@@ -258,12 +280,12 @@ fn evaluate_fast(
         (tilt, tilt.map(|t| fast::tip_xy(g.a(), g.h(), t.x, t.y).1))
     };
     let Some(tilt) = tilt else { return (CellMetrics::empty(CellStatus::NoSolution), None) };
-    let (c, k) = fast::actuator_jacobian(g, z, tilt.x, tilt.y);
-    if let Some(status) = limit_status(spec.limits, &c) {
-        return (CellMetrics::empty(status), Some(tilt));
+    let kern = fast::kernel(g, z, tilt.x, tilt.y);
+    if let Some(kind) = first_violation(spec.limits, &kern.q, &kern.b, kern.cos_tilt) {
+        return (CellMetrics::empty(kind.into()), Some(tilt));
     }
     // K⁻¹ = ∂(z, α, β)/∂q; rows of the mode matrix in the caller's order.
-    let Some(k_inv) = k.try_inverse() else { return (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)) };
+    let Some(k_inv) = kern.k.try_inverse() else { return (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)) };
     let row = |v: PoseVar| -> nalgebra::RowVector3<f64> {
         match (v, &p) {
             (PoseVar::Z, _) => k_inv.row(0).into_owned(),
