@@ -96,7 +96,8 @@ export interface SingularityOut {
   sigmaMinMode: number; singular: string[]; nearSingular: boolean;
 }
 export interface DirectSensitivityOut {
-  actuatorTolerance: Vec3; maxError: Vec3; planarNorm: number; volume: number; vertices: Vec3[];
+  actuatorTolerance: Vec3; maxError: Vec3; planarPair: [string, string]; planarNorm: number;
+  volume: number; vertices: Vec3[];
   ballPosition: number | null; ballRotation: number | null;
 }
 export interface InverseSensitivityOut {
@@ -131,7 +132,8 @@ export interface Extreme { value: number; u: number; v: number }
 /** Cell (iu, iv) is at index iv * u.count + iu. */
 export interface SweepResult {
   robot: RobotEcho; mode: [string, string, string]; fixedIndex: number; fixedValue: number;
-  axisNames: [string, string]; u: AxisInput; v: AxisInput;
+  axisNames: [string, string]; planarPair: [string, string]; u: AxisInput; v: AxisInput;
+  uValues: number[]; vValues: number[];
   /** 0 reachable, 1 IKS, 2 no solution, 3 stroke, 4 branch length, 5 tilt,
    *  6 direct singularity. */
   status: number[];
@@ -299,12 +301,27 @@ fn with_canvas<T>(
         .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok())
         .ok_or_else(|| error("canvas", "has no 2d context"))?;
     let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| error("canvas", "has no 2d context"))?;
-    let backend = PlotBackend::new(backend).blit_hook(move |pos, size, rgb| put_rgb(&context, pos, size, rgb));
+    let measurer = context.clone();
+    let backend = PlotBackend::new(backend)
+        .blit_hook(move |pos, size, rgb| put_rgb(&context, pos, size, rgb))
+        .measure_text(move |text, font| measure(&measurer, text, font));
     let root = backend.into_drawing_area();
     let fail = |e: PlotError| error("plot", &e.to_string());
     let out = draw(&root).map_err(fail)?;
     root.present().map_err(|e| fail(e.into()))?;
     Ok(out)
+}
+
+/// Text size by the canvas' `measureText` (plotters' own measure builds a
+/// styled `<span>`, which the page's CSP forbids). Height: the font size,
+/// as the canvas backend lays text out by it.
+fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option<(u32, u32)> {
+    let saved = context.font();
+    context.set_font(font);
+    let width = context.measure_text(text).ok().map(|m| m.width());
+    context.set_font(&saved);
+    let size: f64 = font.split_whitespace().find_map(|w| w.strip_suffix("px")?.parse().ok())?;
+    Some((width?.ceil() as u32, size.ceil() as u32))
 }
 
 /// Puts an RGB image on the canvas at `pos`; false if the browser refuses.

@@ -212,8 +212,10 @@ pub struct DirectSensitivityOut {
     pub actuator_tolerance: [f64; 3],
     /// Max |error| per input (m or rad).
     pub max_error: [f64; 3],
-    /// Max over the 8 vertices of the norm of the planar pair's errors (the
-    /// inputs other than z: XYZ (δx, δy), Zαβ (δα, δβ)).
+    /// The two inputs of the planar norm: those other than z (XYZ: x, y;
+    /// Zαβ: alpha, beta).
+    pub planar_pair: [String; 2],
+    /// Max over the 8 vertices of the norm of the planar pair's errors.
     pub planar_norm: f64,
     /// |det J| Π 2δq_j.
     pub volume: f64,
@@ -414,10 +416,16 @@ pub struct SweepResult {
     pub fixed_value: f64,
     /// Names of u and v (input variable names).
     pub axis_names: [String; 2],
+    /// The two inputs of `planarNorm` (those other than z).
+    pub planar_pair: [String; 2],
     /// The u axis.
     pub u: super::request::AxisInput,
     /// The v axis.
     pub v: super::request::AxisInput,
+    /// The u grid values, `u.count` of them.
+    pub u_values: Vec<f64>,
+    /// The v grid values, `v.count` of them.
+    pub v_values: Vec<f64>,
     /// Per cell: 0 reachable, 1 reachable at a mode singularity (IKS),
     /// 2 no inverse solution, 3 stroke, 4 branch length, 5 tilt limit,
     /// 6 direct singularity (JDJM undefined).

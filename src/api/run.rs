@@ -146,6 +146,10 @@ fn points(g: &Geometry, c: &Configuration, lv: &LegVectors) -> RobotPointsOut {
     }
 }
 
+fn planar_pair(mode: crate::model::Mode) -> [String; 2] {
+    mode.planar_pair().map(|k| mode.vars()[k].name().to_string())
+}
+
 fn vertices(v: &[Vector3<f64>; 8]) -> Vec<[f64; 3]> {
     v.iter().map(arr3).collect()
 }
@@ -217,6 +221,7 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
         let d = sensitivity::direct(&m, &dq, mode);
         DirectSensitivityOut {
             actuator_tolerance: arr3(&dq),
+            planar_pair: planar_pair(mode),
             max_error: arr3(&d.max_error),
             planar_norm: d.planar_norm,
             volume: d.volume,
@@ -544,8 +549,11 @@ fn sweep_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &SweepTask) -> Resu
         fixed_index: fixed,
         fixed_value: t.fixed_value,
         axis_names: [vars[iu].name().into(), vars[iv].name().into()],
+        planar_pair: planar_pair(mode),
         u: t.u,
         v: t.v,
+        u_values: (0..u.count).map(|k| u.value(k)).collect(),
+        v_values: (0..v.count).map(|k| v.value(k)).collect(),
         status,
         det: opt(&s.det),
         direct_max: [opt(&s.direct_max[0]), opt(&s.direct_max[1]), opt(&s.direct_max[2])],

@@ -161,8 +161,8 @@ pub struct Kernel {
 
 /// The [`Kernel`] at tool-tip height `z_tip` and tilt (α, β).
 ///
-/// Derivatives of b̂_i = R u_i use ∂R/∂α = R [x̂]×, ∂R/∂β = R [Rxᵀŷ]×,
-/// ∂R/∂γ = [ẑ]× R for R = Rz Ry Rx.
+/// Derivatives of b̂_i = R u_i use ∂R/∂α = R `[x̂]×`, ∂R/∂β = R `[Rxᵀŷ]×`,
+/// ∂R/∂γ = `[ẑ]×` R for R = Rz Ry Rx.
 pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
     let (sa, ca) = alpha.sin_cos();
     let (sb, cb) = beta.sin_cos();

@@ -16,6 +16,10 @@ use plotters_backend::{BackendColor, BackendCoord, BackendStyle, BackendTextStyl
 /// inner backend draw it instead.
 pub type BlitHook<'h> = Box<dyn FnMut(BackendCoord, (u32, u32), &[u8]) -> bool + 'h>;
 
+/// A text measurer: (text, CSS font such as `normal 12px sans-serif`) →
+/// (width, height) in pixels, or `None` to fall back to the inner backend.
+type TextMeasure<'h> = Box<dyn Fn(&str, &str) -> Option<(u32, u32)> + 'h>;
+
 enum Blit<'h> {
     Native,
     Rects,
@@ -44,12 +48,13 @@ pub struct PlotBackend<'h, DB> {
     inner: DB,
     text: bool,
     blit: Blit<'h>,
+    measure: Option<TextMeasure<'h>>,
 }
 
 impl<'h, DB: DrawingBackend> PlotBackend<'h, DB> {
     /// Passes everything through unchanged.
     pub fn new(inner: DB) -> Self {
-        PlotBackend { inner, text: true, blit: Blit::Native }
+        PlotBackend { inner, text: true, blit: Blit::Native, measure: None }
     }
 
     /// For vector backends (SVG): `PlotBackend::new(inner).rects_for_bitmaps()`.
@@ -83,6 +88,15 @@ impl<'h, DB: DrawingBackend> PlotBackend<'h, DB> {
     /// canvas with `putImageData`.
     pub fn blit_hook(mut self, hook: impl FnMut(BackendCoord, (u32, u32), &[u8]) -> bool + 'h) -> Self {
         self.blit = Blit::Hook(Box::new(hook));
+        self
+    }
+
+    /// Measures text with `measure` instead of the inner backend. On wasm,
+    /// plotters measures text through a styled DOM `<span>`, which a strict
+    /// Content-Security-Policy (`style-src 'self'`) blocks; the wasm module
+    /// measures with the canvas' `measureText` instead.
+    pub fn measure_text(mut self, measure: impl Fn(&str, &str) -> Option<(u32, u32)> + 'h) -> Self {
+        self.measure = Some(Box::new(measure));
         self
     }
 
@@ -178,6 +192,12 @@ impl<DB: DrawingBackend> DrawingBackend for PlotBackend<'_, DB> {
         text: &str,
         style: &TStyle,
     ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
+        if let Some(measure) = &self.measure {
+            let font = format!("{} {}px {}", style.style().as_str(), style.size(), style.family().as_str());
+            if let Some(size) = measure(text, &font) {
+                return Ok(size);
+            }
+        }
         self.inner.estimate_text_size(text, style)
     }
 

@@ -6,7 +6,7 @@ use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::units::{self, kind_of, symbol, Kind, Unit};
-use super::{PlotError, Scale};
+use super::{draw_legend, legend_height, PlotError, Scale, Swatch};
 use crate::api::TrajectoryResult;
 
 /// Which series of a trajectory to plot. In JSON the names of
@@ -213,6 +213,24 @@ pub fn draw_series<DB: DrawingBackend>(
     let (r0, r1) = padded_range(shown(true));
 
     area.fill(&WHITE)?;
+    // The legend is drawn below the chart by the module's own legend code:
+    // plotters' series labels measure text through a styled DOM <span> on
+    // wasm, which the page's Content-Security-Policy blocks.
+    let legend: Vec<(Swatch, String)> = lines
+        .iter()
+        .enumerate()
+        .map(|(k, l)| {
+            let style = PALETTE[k % PALETTE.len()].stroke_width(s.px(2.0));
+            let name = if on_right(l) { format!("{} (right)", l.name) } else { l.name.clone() };
+            let label = if l.values.iter().flatten().next().is_none() { format!("{name} (no data)") } else { name };
+            (Swatch::Line(style), label)
+        })
+        .collect();
+    let legend_x = s.ipx(64.0 + 10.0);
+    let legend_h = legend_height(area, &legend, legend_x, s)?;
+    let (_, h) = area.dim_in_pixel();
+    let (area, legend_area) = area.split_vertically(h.saturating_sub(legend_h));
+    let area = &area;
     let mut chart = ChartBuilder::on(area)
         .caption(format!("{title} ({} mode)", units::mode_name(&traj.mode)), s.font(16.0))
         .margin(s.px(10.0))
@@ -262,12 +280,10 @@ pub fn draw_series<DB: DrawingBackend>(
         let colour = PALETTE[k % PALETTE.len()];
         let style = colour.stroke_width(s.px(2.0));
         let u = unit_of(l);
-        let name = if on_right(l) { format!("{} (right)", l.name) } else { l.name.clone() };
         let values = &l.values[..l.values.len().min(n)];
         let pieces = runs(&traj.times, values, &u);
         let dot = s.px(2.5);
-        // Each run is a line (or a dot if it has one sample); the legend
-        // entry goes with the first element drawn.
+        // Each run is a line (or a dot if it has one sample).
         let elements: Vec<DynElement<'static, DB, (f64, f64)>> = pieces
             .into_iter()
             .map(|run| {
@@ -278,20 +294,13 @@ pub fn draw_series<DB: DrawingBackend>(
                 }
             })
             .collect();
-        let anno = if on_right(l) { chart.draw_secondary_series(elements)? } else { chart.draw_series(elements)? };
-        let label = if l.values.iter().flatten().next().is_none() { format!("{name} (no data)") } else { name };
-        anno.label(label).legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], style));
+        if on_right(l) {
+            chart.draw_secondary_series(elements)?;
+        } else {
+            chart.draw_series(elements)?;
+        }
     }
-    if !lines.is_empty() {
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(s.font(12.0))
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .margin(s.px(6.0))
-            .draw()?;
-    }
+    draw_legend(&legend_area, &legend, legend_x, s)?;
     Ok(())
 }
 

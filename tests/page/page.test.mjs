@@ -1,0 +1,367 @@
+//! Page test: serves www/ (with the built www/pkg) on a free localhost port,
+//! drives Debian's /usr/bin/chromium headless through playwright-core, and
+//! checks what a user sees: the home pose's published numbers, a drawn
+//! heatmap, the tolerance → sensitivity wiring, error marking, the URL state,
+//! embed mode, and that hostile links inject nothing. Saves a screenshot to
+//! artifacts/page.png (PSP3_UPDATE_SCREENSHOT=1 also copies it to
+//! docs/screenshot.png).
+//!
+//! Run: node tests/page/page.test.mjs   (after scripts/build-wasm.sh)
+//! PSP3_PAGE_URL=http://localhost:8000/ tests a running server instead.
+
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import http from 'node:http';
+import fs from 'node:fs';
+import fsp from 'node:fs/promises';
+import os from 'node:os';
+import path from 'node:path';
+import { fileURLToPath } from 'node:url';
+import { chromium } from 'playwright-core';
+
+const HERE = path.dirname(fileURLToPath(import.meta.url));
+const ROOT = path.resolve(HERE, '..', '..');
+const WWW = path.join(ROOT, 'www');
+const ARTIFACTS = path.join(ROOT, 'artifacts');
+const CHROMIUM = process.env.PSP3_CHROMIUM || '/usr/bin/chromium';
+const FLAGS = [
+  '--headless',
+  '--no-sandbox',
+  '--disable-gpu',
+  '--disable-quic',
+  '--no-first-run',
+  '--disable-background-networking',
+  '--disable-component-update',
+  '--disable-sync',
+];
+const TIMEOUT = 30_000;
+
+const MIME = {
+  '.html': 'text/html; charset=utf-8',
+  '.js': 'text/javascript; charset=utf-8',
+  '.mjs': 'text/javascript; charset=utf-8',
+  '.css': 'text/css; charset=utf-8',
+  '.wasm': 'application/wasm',
+  '.json': 'application/json',
+  '.png': 'image/png',
+  '.svg': 'image/svg+xml',
+  '.ts': 'text/plain; charset=utf-8',
+};
+
+/** A static server for www/ on a free port (127.0.0.1). */
+function serve(root) {
+  const server = http.createServer(async (req, res) => {
+    try {
+      const url = new URL(req.url, 'http://localhost');
+      let file = path.normalize(path.join(root, decodeURIComponent(url.pathname)));
+      if (!file.startsWith(root)) throw Object.assign(new Error('outside root'), { code: 'ENOENT' });
+      if ((await fsp.stat(file)).isDirectory()) file = path.join(file, 'index.html');
+      const body = await fsp.readFile(file);
+      res.writeHead(200, {
+        'Content-Type': MIME[path.extname(file)] ?? 'application/octet-stream',
+        'Cache-Control': 'no-cache',
+      });
+      res.end(body);
+    } catch {
+      res.writeHead(404, { 'Content-Type': 'text/plain' });
+      res.end('not found');
+    }
+  });
+  return new Promise((resolve) => {
+    server.listen(0, '127.0.0.1', () => resolve(server));
+  });
+}
+
+let server;
+let browser;
+let base;
+let profile;
+
+before(async () => {
+  if (process.env.PSP3_PAGE_URL) {
+    base = process.env.PSP3_PAGE_URL;
+  } else {
+    assert.ok(fs.existsSync(path.join(WWW, 'pkg', 'psp3.js')), 'www/pkg/psp3.js is missing: run scripts/build-wasm.sh first');
+    server = await serve(WWW);
+    base = `http://127.0.0.1:${server.address().port}/`;
+  }
+  assert.ok(fs.existsSync(CHROMIUM), `${CHROMIUM} is missing: run scripts/setup.sh --with-browser`);
+  // A fresh profile for every run; Playwright passes it as --user-data-dir.
+  profile = await fsp.mkdtemp(path.join(os.tmpdir(), 'psp3-page-'));
+  browser = await chromium.launchPersistentContext(profile, {
+    executablePath: CHROMIUM,
+    args: FLAGS,
+    headless: true,
+    acceptDownloads: true,
+    viewport: { width: 1400, height: 1000 },
+    deviceScaleFactor: 1,
+  });
+  await fsp.mkdir(ARTIFACTS, { recursive: true });
+  console.log(`# testing ${base} in ${CHROMIUM}`);
+});
+
+after(async () => {
+  await browser?.close();
+  server?.close();
+  if (profile) await fsp.rm(profile, { recursive: true, force: true });
+});
+
+/** A new page that records console errors, page errors and dialogs. */
+async function open(url) {
+  const page = await browser.newPage();
+  const log = { errors: [], dialogs: [] };
+  page.on('console', (m) => {
+    if (m.type() === 'error') log.errors.push(m.text());
+  });
+  page.on('pageerror', (e) => log.errors.push(`pageerror: ${e.message}`));
+  page.on('dialog', async (d) => {
+    log.dialogs.push(d.message());
+    await d.dismiss();
+  });
+  await page.goto(url);
+  await page.waitForSelector('#results[data-state="ready"], #results[data-state="error"]', { timeout: TIMEOUT });
+  return { page, log };
+}
+
+const num = async (page, sel) => {
+  const text = (await page.textContent(sel)).trim();
+  const value = Number(text);
+  assert.ok(Number.isFinite(value), `${sel} shows “${text}”, not a number`);
+  return value;
+};
+
+/** Distinct RGBA colours drawn on a canvas (read back in the page). */
+const colours = (page, sel) => page.$eval(sel, (c) => {
+  const data = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  const seen = new Set();
+  for (let i = 0; i < data.length; i += 4) seen.add((data[i] << 24) | (data[i + 1] << 16) | (data[i + 2] << 8) | data[i + 3]);
+  return seen.size;
+});
+
+/** The canvas's box in viewport coordinates, after scrolling it into view. */
+async function canvasBox(page, sel) {
+  await page.$eval(sel, (c) => c.scrollIntoView({ block: 'center' }));
+  return page.$eval(sel, (c) => { const r = c.getBoundingClientRect(); return { x: r.x, y: r.y, w: r.width, h: r.height }; });
+}
+
+/** Click `sel`, wait for the download it starts, and return its bytes. */
+async function downloaded(page, sel) {
+  const [dl] = await Promise.all([page.waitForEvent('download', { timeout: TIMEOUT }), page.click(sel)]);
+  return fsp.readFile(await dl.path());
+}
+
+const injected = (page) => page.evaluate(() => ({
+  img: document.querySelectorAll('img').length,
+  inlineScripts: [...document.scripts].filter((s) => !s.src).length,
+  iframes: document.querySelectorAll('iframe, object, embed').length,
+  xss: Boolean(window.__psp3_xss),
+}));
+
+let main;
+
+test('home pose: published numbers are shown on load', async () => {
+  main = await open(base);
+  const { page } = main;
+  assert.equal(await page.getAttribute('#results', 'data-state'), 'ready', await page.textContent('#form-status'));
+  assert.equal(await page.$eval('#mode', (s) => s.value), 'z,alpha,beta');
+  // Zαβ home pose z = 200 mm, α = β = 0: every actuator at q = 0.2 m.
+  for (const leg of [1, 2, 3]) {
+    const q = await num(page, `#q-${leg}`);
+    assert.ok(Math.abs(q - 200) < 1e-6, `q_${leg} = ${q} mm, want 200`);
+  }
+  assert.ok(Math.abs((await num(page, '#pose-z')) - 200) < 1e-6);
+  // Published det of the Zαβ mode matrix at home: 11.75 (four digits).
+  const det = await num(page, '#det-mode');
+  assert.ok(Math.abs(det - 11.75) < 0.005, `det = ${det}, want 11.75`);
+  assert.equal(await page.isVisible('#notice'), false, 'no notice on a plain load');
+  assert.equal(await page.$$eval('.field-error', (n) => n.length), 0);
+  // Every Jacobian is rendered, each with a copy button holding TSV.
+  const tsv = await page.$$eval('figure.matrix button.copy', (b) => b.map((x) => x.dataset.tsv));
+  assert.ok(tsv.length >= 10, `only ${tsv.length} matrices shown`);
+  assert.ok(tsv.every((t) => t.split('\n').length >= 3 && t.includes('\t')));
+});
+
+test('heatmap: the sweep runs in the worker and draws several colours', async () => {
+  const { page } = main;
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const n = await colours(page, '#map-canvas');
+  assert.ok(n >= 5, `heatmap has only ${n} distinct colours`);
+  const canvas = await page.$eval('#map-canvas', (c) => ({ w: c.width, cw: c.getBoundingClientRect().width, dpr: devicePixelRatio }));
+  assert.ok(Math.abs(canvas.w - Math.round(canvas.cw * canvas.dpr)) <= 1, 'canvas backing store follows devicePixelRatio');
+  assert.match(await page.textContent('#map-status'), /reachable/);
+  // Another field redraws.
+  await page.selectOption('#map-field', 'directMax1');
+  assert.ok((await colours(page, '#map-canvas')) >= 5);
+  // Hover reads a value under the mouse.
+  const box = await canvasBox(page, '#map-canvas');
+  await page.mouse.move(box.x + box.w * 0.5, box.y + box.h * 0.45);
+  assert.match(await page.textContent('#map-hover'), /=/);
+});
+
+test('a running sweep can be cancelled, and the map exports', async () => {
+  const { page } = main;
+  await page.fill('#map-u-count', '401');
+  await page.fill('#map-v-count', '401');
+  await page.click('#map-run');
+  await page.waitForSelector('#maps[data-state="running"]', { timeout: TIMEOUT });
+  assert.equal(await page.isVisible('#map-progress'), true, 'progress bar shown while running');
+  await page.click('#map-cancel');
+  await page.waitForFunction(() => document.querySelector('#map-status').textContent === 'cancelled', null, { timeout: TIMEOUT });
+  await page.fill('#map-u-count', '61');
+  await page.fill('#map-v-count', '61');
+  await page.click('#map-run');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+
+  const csv = await downloaded(page, '#map-csv');
+  const lines = csv.toString('utf8').trim().split('\n');
+  assert.equal(lines.length, 2 + 61 * 61, 'CSV: comment, header, one line per cell');
+  assert.match(lines[1], /^alpha \(rad\),beta \(rad\),status,det,/);
+  const png = await downloaded(page, '#map-png');
+  assert.deepEqual([...png.subarray(0, 4)], [0x89, 0x50, 0x4e, 0x47], 'PNG signature');
+  const json = JSON.parse((await downloaded(page, '#export-json')).toString('utf8'));
+  assert.deepEqual(json.request.task.analysis.mode, ['z', 'alpha', 'beta']);
+  assert.ok(json.response.analysis.jacobians.jdjm, 'analysis JSON holds the Jacobians');
+});
+
+test('3D view and trajectory plots are drawn', async () => {
+  const { page } = main;
+  assert.ok((await colours(page, '#robot-canvas')) >= 2, 'robot view is blank');
+  await page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.ok((await colours(page, '#traj-canvas')) >= 3, 'trajectory plot is blank');
+  assert.match(await page.textContent('#traj-status'), /samples/);
+});
+
+test('actuator tolerance drives the direct sensitivity', async () => {
+  const { page } = main;
+  const before = await Promise.all([0, 1, 2].map((k) => num(page, `#direct-max-${k}`)));
+  await page.fill('#tol-q-0', '2');
+  await page.waitForFunction((old) => document.querySelector('#direct-max-1')?.textContent.trim() !== old, String(before[1]), { timeout: TIMEOUT });
+  const now = await Promise.all([0, 1, 2].map((k) => num(page, `#direct-max-${k}`)));
+  now.forEach((v, k) => assert.notEqual(v, before[k], `direct max error ${k} did not change`));
+  // The link now carries the new tolerance: 2 mm = 0.002 m for all legs.
+  const hash = await page.evaluate(() => location.hash);
+  const state = JSON.parse(decodeURIComponent(hash.match(/state=([^&]*)/)[1]));
+  assert.deepEqual(state.task.analysis.actuatorTolerance, [0.002, 0.002, 0.002]);
+  const again = await open(base + hash);
+  assert.equal(await again.page.inputValue('#tol-q-0'), '2');
+  assert.equal(await again.page.isVisible('#notice'), false);
+  assert.deepEqual(again.log.errors, []);
+  await again.page.close();
+  await page.fill('#tol-q-0', '1');
+  await page.waitForFunction((old) => document.querySelector('#direct-max-1')?.textContent.trim() === old, String(before[1]), { timeout: TIMEOUT });
+});
+
+test('invalid input marks the field the core names', async () => {
+  const { page } = main;
+  await page.click('#geometry-box summary');
+  await page.fill('#geo-a', '-5');
+  await page.waitForSelector('#geo-a[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
+  assert.match(await page.textContent('#geo-a + .field-error'), /radius|> 0|positive/i);
+  assert.equal(await page.getAttribute('#results', 'data-state'), 'error');
+  await page.fill('#geo-a', '181');
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  assert.equal(await page.$$eval('.field-error', (n) => n.length), 0);
+});
+
+test('XYZ at the home pose is an IKS: warning and unbounded inverse sensitivity', async () => {
+  const { page } = main;
+  await page.selectOption('#mode', 'x,y,z');
+  await page.waitForFunction(() => document.querySelector('#input-label-0')?.textContent.startsWith('x'), null, { timeout: TIMEOUT });
+  await page.waitForSelector('#singular-warning:not([hidden])', { timeout: TIMEOUT });
+  assert.match(await page.textContent('#singular-warning'), /singular/i);
+  assert.equal((await page.textContent('#inverse-max-0')).trim(), 'unbounded');
+  await page.selectOption('#mode', 'z,alpha,beta');
+  await page.waitForSelector('#singular-warning', { state: 'hidden', timeout: TIMEOUT });
+});
+
+test('clicking the heatmap moves the robot to that cell', async () => {
+  const { page } = main;
+  await page.selectOption('#map-field', 'det');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await canvasBox(page, '#map-canvas');
+  // The viewport point of the grid value (u, v) = (α, β) = (20°, −8°), grid points of the 61-point grid over ±40°, from
+  // the PlotFrame the wasm returned (canvas pixels ↔ axis values).
+  const target = await page.$eval('#map-canvas', (c, [u, v]) => {
+    const f = JSON.parse(c.dataset.frame);
+    const r = c.getBoundingClientRect();
+    const px = f.left + ((u - f.uLeft) / (f.uRight - f.uLeft)) * (f.right - f.left);
+    const py = f.top + ((v - f.vTop) / (f.vBottom - f.vTop)) * (f.bottom - f.top);
+    return { x: r.x + (px * r.width) / c.width, y: r.y + (py * r.height) / c.height };
+  }, [(20 * Math.PI) / 180, (-8 * Math.PI) / 180]);
+  await page.mouse.move(target.x, target.y);
+  assert.match(await page.textContent('#map-hover'), /α = 20 °, β = -8 °/);
+  await page.mouse.click(target.x, target.y);
+  await page.waitForFunction(() => document.querySelector('#input-1').value === '20', null, { timeout: TIMEOUT });
+  assert.equal(await page.inputValue('#input-2'), '-8');
+  assert.equal(await page.inputValue('#input-0'), '200');
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  assert.ok(Math.abs((await num(page, '#pose-alpha')) - 20) < 1e-6);
+});
+
+test('no console errors on the main page', async () => {
+  const { page, log } = main;
+  await page.screenshot({ path: path.join(ARTIFACTS, 'page-after.png'), fullPage: true });
+  assert.deepEqual(log.errors, []);
+  assert.deepEqual(log.dialogs, []);
+});
+
+test('embed mode shows only the calculator', async () => {
+  for (const suffix of ['?embed', '#embed']) {
+    const { page, log } = await open(base + suffix);
+    assert.equal(await page.isVisible('#calculator'), true);
+    assert.equal(await page.isVisible('header.site'), false, `${suffix}: header shown`);
+    assert.equal(await page.isVisible('#maps'), false, `${suffix}: maps shown`);
+    assert.equal(await page.isVisible('#trajectory'), false, `${suffix}: trajectory shown`);
+    assert.ok(Math.abs((await num(page, '#q-1')) - 200) < 1e-6);
+    assert.deepEqual(log.errors, []);
+    await page.close();
+  }
+});
+
+test('hostile hashes inject nothing and say so', async () => {
+  const markup = '<img src=x onerror="window.__psp3_xss=1;alert(1)">';
+  const payload = { task: { analysis: { mode: [markup, 'alpha', 'beta'], inputs: [0.2, 0, 0] } } };
+  const cases = [
+    { hash: '#<img src=x onerror=alert(1)>', expect: /link/i },
+    { hash: `#state=${encodeURIComponent(JSON.stringify(payload))}`, expect: /invalid/i },
+    { hash: `#state=${encodeURIComponent('{"task": <b>bold</b>}')}&map=%E0%A4%A`, expect: /link/i },
+    { hash: `#map=${encodeURIComponent(JSON.stringify({ field: markup, u: { min: markup, count: 1e9 } }))}`, expect: null },
+  ];
+  for (const { hash, expect } of cases) {
+    const { page, log } = await open(base + hash);
+    await page.waitForTimeout(300); // let any onerror handler run
+    assert.deepEqual(await injected(page), { img: 0, inlineScripts: 0, iframes: 0, xss: false }, hash);
+    assert.deepEqual(log.dialogs, [], `${hash}: a dialog opened`);
+    if (expect) {
+      assert.equal(await page.isVisible('#notice'), true, `${hash}: no message shown`);
+      assert.match(await page.textContent('#notice-text'), expect);
+    }
+    // The calculator still starts at the home pose.
+    assert.ok(Math.abs((await num(page, '#q-1')) - 200) < 1e-6, hash);
+    assert.deepEqual(log.errors, [], `${hash}: console errors`);
+    await page.close();
+  }
+  // The payload's markup is shown as text, never parsed.
+  const { page } = await open(base + cases[1].hash);
+  assert.ok((await page.textContent('#notice-text')).includes('<img'), 'markup shown as text');
+  await page.close();
+});
+
+test('screenshot', async () => {
+  const { page } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
+  await fsp.mkdir(ARTIFACTS, { recursive: true });
+  const file = path.join(ARTIFACTS, 'page.png');
+  await page.screenshot({ path: file, fullPage: true });
+  // The first screen (inputs and results), small enough for the README.
+  const top = path.join(ARTIFACTS, 'page-top.png');
+  await page.evaluate(() => window.scrollTo(0, 0));
+  await page.screenshot({ path: top });
+  console.log(`# screenshots: ${path.relative(ROOT, file)} (whole page), ${path.relative(ROOT, top)} (first screen)`);
+  if (process.env.PSP3_UPDATE_SCREENSHOT === '1') {
+    await fsp.copyFile(top, path.join(ROOT, 'docs', 'screenshot.png'));
+    console.log('# copied the first screen to docs/screenshot.png');
+  }
+  await page.close();
+});

@@ -1,0 +1,95 @@
+//! Tiny DOM helpers. Everything the page shows is built with createElement
+//! and textContent, never parsed from a string, so no data can become markup.
+
+/**
+ * Create an element. `props`: `class`, `text`, `title`, `id`, `dataset`
+ * (object), `attrs` (object of attributes), `on` (object of listeners), and
+ * any other key is assigned as a property (`type`, `value`, `disabled`…).
+ * Children are nodes or strings (strings become text nodes).
+ */
+export function h(tag, props = {}, ...children) {
+  const node = document.createElement(tag);
+  for (const [key, value] of Object.entries(props)) {
+    if (value === undefined || value === null) continue;
+    if (key === 'class') node.className = value;
+    else if (key === 'text') node.textContent = String(value);
+    else if (key === 'dataset') Object.assign(node.dataset, value);
+    else if (key === 'attrs') for (const [k, v] of Object.entries(value)) node.setAttribute(k, String(v));
+    else if (key === 'on') for (const [k, v] of Object.entries(value)) node.addEventListener(k, v);
+    else node[key] = value;
+  }
+  append(node, children);
+  return node;
+}
+
+function append(node, children) {
+  for (const child of children.flat()) {
+    if (child === null || child === undefined || child === false) continue;
+    node.append(child instanceof Node ? child : document.createTextNode(String(child)));
+  }
+}
+
+/** Replace all children of `node`. */
+export function fill(node, ...children) {
+  node.replaceChildren();
+  append(node, children);
+  return node;
+}
+
+/** `document.getElementById` that fails loudly on a missing id. */
+export function byId(id) {
+  const node = document.getElementById(id);
+  if (!node) throw new Error(`page is missing #${id}`);
+  return node;
+}
+
+/**
+ * A table. `head`: array of header cells (or null); `rows`: arrays of
+ * cells; a cell is a string, a node, or `{text, id, class, title, th}`.
+ */
+export function table({ head = null, rows = [], className = '', caption = null } = {}) {
+  const cell = (c, tag) => {
+    if (c instanceof Node) return h(tag, {}, c);
+    if (c !== null && typeof c === 'object') {
+      return h(c.th ? 'th' : tag, { text: c.text, id: c.id, class: c.class, title: c.title, attrs: c.th ? { scope: 'row' } : undefined }, c.node);
+    }
+    return h(tag, { text: c });
+  };
+  return h(
+    'table',
+    { class: className },
+    caption ? h('caption', { text: caption }) : null,
+    head ? h('thead', {}, h('tr', {}, head.map((c) => cell(c, 'th')))) : null,
+    h('tbody', {}, rows.map((r) => h('tr', {}, r.map((c) => cell(c, 'td'))))),
+  );
+}
+
+/** Offer `blob` as a download called `name`. */
+export function download(name, blob) {
+  const url = URL.createObjectURL(blob);
+  const a = h('a', { href: url, download: name });
+  document.body.append(a);
+  a.click();
+  a.remove();
+  setTimeout(() => URL.revokeObjectURL(url), 1000);
+}
+
+/** Put `text` on the clipboard (falls back to a hidden textarea). */
+export async function copyText(text) {
+  try {
+    await navigator.clipboard.writeText(text);
+    return true;
+  } catch {
+    const area = h('textarea', { value: text, class: 'offscreen', readOnly: true });
+    document.body.append(area);
+    area.select();
+    let ok = false;
+    try {
+      ok = document.execCommand('copy');
+    } catch {
+      ok = false;
+    }
+    area.remove();
+    return ok;
+  }
+}

@@ -1,0 +1,39 @@
+//! Module worker for long requests (workspace sweeps): loads its own copy of
+//! the wasm module and answers {id, request} with {id, progress} once it
+//! starts, then {id, response} or {id, error: {field, message}}. The page
+//! cancels a sweep by terminating this worker and starting a fresh one.
+
+import init, { run } from './pkg/psp3.js';
+
+const ready = init();
+
+/** The core's error as {field, message}; its JsError message is that JSON. */
+function describe(err) {
+  const text = err && typeof err.message === 'string' ? err.message : String(err);
+  try {
+    const parsed = JSON.parse(text);
+    if (parsed && typeof parsed === 'object' && typeof parsed.message === 'string') {
+      return { field: typeof parsed.field === 'string' ? parsed.field : '', message: parsed.message };
+    }
+  } catch {
+    // not JSON: an internal error (a panic or a load failure)
+  }
+  return { field: '', message: text };
+}
+
+self.onmessage = async (event) => {
+  const { id, request } = event.data ?? {};
+  try {
+    await ready;
+  } catch (err) {
+    self.postMessage({ id, error: { field: '', message: `could not load the wasm module: ${describe(err).message}` } });
+    return;
+  }
+  self.postMessage({ id, progress: { started: Date.now() } });
+  try {
+    const response = run(request);
+    self.postMessage({ id, response });
+  } catch (err) {
+    self.postMessage({ id, error: describe(err) });
+  }
+};
