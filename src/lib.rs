@@ -21,7 +21,7 @@ pub mod api;
 pub mod model;
 mod plot;
 #[cfg(target_arch = "wasm32")]
-mod wasm;
+pub mod wasm;
 
 pub use api::{run, run_json, ApiError};
 pub use plot::{

@@ -278,6 +278,26 @@ pub fn run(#[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request
     js_sys::JSON::parse(&response).map_err(|_| error("", "response is not JSON"))
 }
 
+/// [`run`], calling `progress(fraction)` after each grid row of a sweep, so
+/// a worker can post progress while it computes. Errors thrown by
+/// `progress` are ignored.
+///
+/// # Errors
+///
+/// The [`ApiError`] JSON of `run_json`.
+#[wasm_bindgen(unchecked_return_type = "ApiResponse")]
+pub fn run_with_progress(
+    #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
+) -> Result<JsValue, JsError> {
+    let text = json_of(&request, "request")?;
+    let mut report = |f: f64| {
+        let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
+    };
+    let response = crate::api::run_json_with_progress(&text, &mut report).map_err(|e| api_error(&e))?;
+    js_sys::JSON::parse(&response).map_err(|_| error("", "response is not JSON"))
+}
+
 /// Runs a request given as JSON text; returns the response as JSON text.
 ///
 /// # Errors

@@ -238,3 +238,13 @@ fn cli_prints_the_response_and_fails_with_a_json_error() {
     let out = Command::new(bin).arg("--frobnicate").output().unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+#[test]
+fn sweeps_report_progress_row_by_row() {
+    let req: psp3::api::Request =
+        serde_json::from_str(&std::fs::read_to_string(data("sweep.request.json")).unwrap()).unwrap();
+    let mut seen = Vec::new();
+    psp3::api::run_with_progress(&req, &mut |f| seen.push(f)).unwrap();
+    // 3 rows: after each, the fraction of rows done.
+    assert_eq!(seen, [1.0 / 3.0, 2.0 / 3.0, 1.0]);
+}

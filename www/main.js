@@ -895,8 +895,16 @@ function startSweep(req, key) {
   status.textContent = `computing ${u.count} × ${v.count} cells…`;
   const t0 = performance.now();
   sweeper
-    .run(req, () => {
-      status.textContent = `computing ${u.count} × ${v.count} cells in the worker…`;
+    .run(req, (progress) => {
+      const bar = $('map-progress');
+      if (typeof progress.fraction === 'number') {
+        bar.max = 1;
+        bar.value = progress.fraction;
+        status.textContent = `computing ${u.count} × ${v.count} cells in the worker… ${Math.round(100 * progress.fraction)} %`;
+      } else {
+        bar.removeAttribute('value');
+        status.textContent = `computing ${u.count} × ${v.count} cells in the worker…`;
+      }
     })
     .then((response) => {
       if (!response || !response.sweep) throw new CoreError({ field: '', message: 'the core answered without a “sweep” result' });

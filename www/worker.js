@@ -1,9 +1,10 @@
 //! Module worker for long requests (workspace sweeps): loads its own copy of
 //! the wasm module and answers {id, request} with {id, progress} once it
-//! starts, then {id, response} or {id, error: {field, message}}. The page
+//! starts and {id, progress: {fraction}} after each grid row of a sweep (from
+//! the core), then {id, response} or {id, error: {field, message}}. The page
 //! cancels a sweep by terminating this worker and starting a fresh one.
 
-import init, { run } from './pkg/psp3.js';
+import init, { run_with_progress } from './pkg/psp3.js';
 
 const ready = init();
 
@@ -31,7 +32,14 @@ self.onmessage = async (event) => {
   }
   self.postMessage({ id, progress: { started: Date.now() } });
   try {
-    const response = run(request);
+    let last = 0;
+    const response = run_with_progress(request, (fraction) => {
+      // At most ~50 messages a sweep.
+      if (fraction - last >= 0.02 || fraction === 1) {
+        last = fraction;
+        self.postMessage({ id, progress: { fraction } });
+      }
+    });
     self.postMessage({ id, response });
   } catch (err) {
     self.postMessage({ id, error: describe(err) });

@@ -11,5 +11,5 @@ mod validate;
 pub use error::ApiError;
 pub use request::*;
 pub use response::*;
-pub use run::{run, run_json, MAX_SAMPLES};
+pub use run::{run, run_json, run_json_with_progress, run_with_progress, MAX_SAMPLES};
 pub use validate::MAX_GRID;

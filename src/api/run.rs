@@ -31,7 +31,16 @@ const DEFAULT_POSE_TOLERANCE: f64 = 1e-5;
 /// An [`ApiError`] naming the field at fault when the request is invalid or
 /// the computation has no answer (e.g. an unreachable pose).
 pub fn run(request: &Request) -> Result<Response, ApiError> {
-    let response = answer(request)?;
+    run_with_progress(request, &mut |_| {})
+}
+
+/// [`run`], reporting the fraction done (0 to 1) of a sweep after each grid
+/// row through `progress` (other tasks do not call it).
+///
+/// # Errors
+/// As [`run`].
+pub fn run_with_progress(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, ApiError> {
+    let response = answer(request, progress)?;
     // serde_json would print NaN or ∞ as `null`, silently: refuse instead.
     match super::finite::first_non_finite(&response) {
         None => Ok(response),
@@ -42,7 +51,7 @@ pub fn run(request: &Request) -> Result<Response, ApiError> {
     }
 }
 
-fn answer(request: &Request) -> Result<Response, ApiError> {
+fn answer(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, ApiError> {
     let g = validate::geometry(&request.geometry)?;
     let limits = validate::limits(&request.limits)?;
     let robot = echo(&g, &limits);
@@ -51,7 +60,7 @@ fn answer(request: &Request) -> Result<Response, ApiError> {
         Task::Analysis(t) => analysis(&g, &limits, robot, t).map(|r| Response::Analysis(Box::new(r))),
         Task::Forward(t) => forward_task(&g, &limits, robot, t),
         Task::Trajectory(t) => trajectory_task(&g, &limits, robot, t),
-        Task::Sweep(t) => sweep_task(&g, &limits, robot, t),
+        Task::Sweep(t) => sweep_task(&g, &limits, robot, t, progress),
     }
 }
 
@@ -61,12 +70,20 @@ fn answer(request: &Request) -> Result<Response, ApiError> {
 /// An [`ApiError`] whose `field` is the JSON path of a malformed value
 /// (e.g. `task.analysis.inputs[1]`), or the error of [`run`].
 pub fn run_json(request: &str) -> Result<String, ApiError> {
+    run_json_with_progress(request, &mut |_| {})
+}
+
+/// [`run_json`] with the progress reports of [`run_with_progress`].
+///
+/// # Errors
+/// As [`run_json`].
+pub fn run_json_with_progress(request: &str, progress: &mut dyn FnMut(f64)) -> Result<String, ApiError> {
     let de = &mut serde_json::Deserializer::from_str(request);
     let req: Request = serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
         ApiError::new(if path == "." { "request".into() } else { path }, e.into_inner().to_string())
     })?;
-    let resp = run(&req)?;
+    let resp = run_with_progress(&req, progress)?;
     serde_json::to_string(&resp).map_err(|e| ApiError::new("response", e.to_string()))
 }
 
@@ -483,7 +500,13 @@ fn trajectory_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &TrajectoryTas
     Ok(Response::Trajectory(Box::new(out)))
 }
 
-fn sweep_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &SweepTask) -> Result<Response, ApiError> {
+fn sweep_task(
+    g: &Geometry,
+    l: &Limits,
+    robot: RobotEcho,
+    t: &SweepTask,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Response, ApiError> {
     const F: &str = "task.sweep";
     let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
     let fixed = match t.fixed_index {
@@ -536,8 +559,8 @@ fn sweep_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &SweepTask) -> Resu
             ));
         }
     }
-    let s =
-        workspace::sweep(&spec, &plane, t.refine_boundary.unwrap_or(true)).map_err(|e| ApiError::from_core(F, e))?;
+    let s = workspace::sweep_with_progress(&spec, &plane, t.refine_boundary.unwrap_or(true), progress)
+        .map_err(|e| ApiError::from_core(F, e))?;
     let opt = |v: &Vec<f64>| v.iter().map(|x| finite(*x)).collect::<Vec<_>>();
     let ext = |e: &Option<workspace::Extreme>| e.map(|e| Extreme { value: e.value, u: e.u, v: e.v });
     let status: Vec<u8> = s.status.iter().map(|&c| c as u8).collect();

@@ -2,7 +2,7 @@
 //! JSON response on stdout. A bad request prints `{"error": {"field", "message"}}`
 //! and exits with status 1; bad command-line usage exits with status 2.
 
-use std::io::Read;
+use std::io::{Read, Write};
 use std::process::ExitCode;
 
 use psp3::api::{AnalysisResult, Response};
@@ -44,30 +44,39 @@ fn main() -> ExitCode {
     let text = match read(path.as_deref()) {
         Ok(t) => t,
         Err(e) => {
-            println!("{}", psp3::ApiError::new("request", e).to_json());
+            emit(&psp3::ApiError::new("request", e).to_json());
             return ExitCode::FAILURE;
         }
     };
     match psp3::run_json(&text) {
         Ok(json) => {
-            match format {
-                Format::Compact => println!("{json}"),
-                Format::Pretty => {
-                    let v: serde_json::Value = serde_json::from_str(&json).expect("run_json returns valid JSON");
-                    println!("{}", serde_json::to_string_pretty(&v).expect("a Value serialises"));
-                }
-                Format::Table => match serde_json::from_str::<Response>(&json) {
-                    Ok(Response::Analysis(a)) => print!("{}", table(&a)),
-                    _ => println!("{json}"),
+            let out = match format {
+                Format::Compact => json,
+                Format::Pretty => match serde_json::from_str::<serde_json::Value>(&json) {
+                    Ok(v) => serde_json::to_string_pretty(&v).unwrap_or(json),
+                    Err(_) => json,
                 },
-            }
+                Format::Table => match serde_json::from_str::<Response>(&json) {
+                    Ok(Response::Analysis(a)) => table(&a),
+                    _ => json,
+                },
+            };
+            emit(&out);
             ExitCode::SUCCESS
         }
         Err(e) => {
-            println!("{}", e.to_json());
+            emit(&e.to_json());
             ExitCode::FAILURE
         }
     }
+}
+
+/// Writes `text` and a newline to stdout; a closed pipe (`psp3 … | head`)
+/// is not an error worth a panic.
+fn emit(text: &str) {
+    let mut out = std::io::stdout().lock();
+    let _ =
+        out.write_all(text.as_bytes()).and_then(|()| if text.ends_with('\n') { Ok(()) } else { out.write_all(b"\n") });
 }
 
 fn read(path: Option<&str>) -> Result<String, String> {

@@ -403,6 +403,20 @@ pub const MAX_CELLS: usize = 1_000_000;
 /// [`Error::InvalidGeometry`] (field `u`/`v`) when an axis has fewer than 2
 /// values or the grid exceeds [`MAX_CELLS`]; a cell never fails the sweep.
 pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Result<Sweep, Error> {
+    sweep_with_progress(spec, plane, refine_boundary, &mut |_| {})
+}
+
+/// [`sweep`], calling `progress` with the fraction of rows done (0 to 1)
+/// after each row of the grid.
+///
+/// # Errors
+/// As [`sweep`].
+pub fn sweep_with_progress(
+    spec: &CellSpec<'_>,
+    plane: &Plane,
+    refine_boundary: bool,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Sweep, Error> {
     for (name, a) in [("u", plane.u), ("v", plane.v)] {
         if a.count < 2 {
             return Err(Error::InvalidGeometry {
@@ -461,6 +475,7 @@ pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Resul
             }
             s.consider(&m, u, v);
         }
+        progress((iv + 1) as f64 / nv as f64);
     }
     if refine_boundary {
         let mut extra = Vec::new();

@@ -1,0 +1,81 @@
+//! The wasm draw functions on a real canvas in headless Chromium
+//! (`wasm_bindgen_test_configure!(run_in_browser)`; scripts/test.sh runs it
+//! through chromedriver): a heatmap of a real sweep, the robot and a
+//! trajectory plot leave pixels of several colours, and bad options are
+//! JSON errors that name the option.
+
+#![cfg(target_arch = "wasm32")]
+
+use std::collections::HashSet;
+
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::{wasm_bindgen_test, wasm_bindgen_test_configure};
+use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement};
+
+wasm_bindgen_test_configure!(run_in_browser);
+
+fn canvas(w: u32, h: u32) -> HtmlCanvasElement {
+    let doc = web_sys::window().unwrap().document().unwrap();
+    let c: HtmlCanvasElement = doc.create_element("canvas").unwrap().dyn_into().unwrap();
+    c.set_width(w);
+    c.set_height(h);
+    doc.body().unwrap().append_child(&c).unwrap();
+    c
+}
+
+fn colours(c: &HtmlCanvasElement) -> usize {
+    let ctx: CanvasRenderingContext2d = c.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+    let data = ctx.get_image_data(0.0, 0.0, f64::from(c.width()), f64::from(c.height())).unwrap().data();
+    data.chunks_exact(4).map(|p| (p[0], p[1], p[2])).collect::<HashSet<_>>().len()
+}
+
+fn js(json: &str) -> JsValue {
+    js_sys::JSON::parse(json).unwrap()
+}
+
+fn response(request: &str) -> JsValue {
+    js(&psp3::run_json(request).unwrap())
+}
+
+#[wasm_bindgen_test]
+fn heatmap_of_a_real_sweep_draws_many_colours() {
+    let sweep = response(
+        r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+            "u": {"min": -0.07, "max": 0.07, "count": 41}, "v": {"min": -0.07, "max": 0.07, "count": 41}}}}"#,
+    );
+    let c = canvas(640, 480);
+    let frame = psp3::wasm::draw_heatmap(c.clone(), sweep, js(r#"{"field": "directMax0"}"#)).unwrap();
+    let left = js_sys::Reflect::get(&frame, &"left".into()).unwrap().as_f64().unwrap();
+    let right = js_sys::Reflect::get(&frame, &"right".into()).unwrap().as_f64().unwrap();
+    assert!(left > 0.0 && right > left && right < 640.0, "plot area {left}..{right}");
+    // A colour map, the unreachable grey, axes, labels: many colours.
+    assert!(colours(&c) >= 20, "only {} colours", colours(&c));
+}
+
+#[wasm_bindgen_test]
+fn robot_and_trajectory_are_drawn() {
+    let analysis = response(r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.0128, 0.0221, 0.2]}}}"#);
+    let c = canvas(500, 400);
+    psp3::wasm::draw_robot(c.clone(), analysis, JsValue::UNDEFINED).unwrap();
+    assert!(colours(&c) >= 5);
+    let traj = response(
+        r#"{"task": {"trajectory": {"mode": ["z","alpha","beta"],
+            "path": {"circle": {"center": [0.2, 0, 0], "radius": 0.2, "axes": [1, 2]}}, "samples": 41}}}"#,
+    );
+    let c = canvas(500, 300);
+    psp3::wasm::draw_series(c.clone(), traj, js(r#"{"quantity": "q"}"#)).unwrap();
+    assert!(colours(&c) >= 5);
+}
+
+#[wasm_bindgen_test]
+fn bad_options_name_the_option() {
+    let sweep = response(
+        r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
+            "u": {"min": -0.3, "max": 0.3, "count": 5}, "v": {"min": -0.3, "max": 0.3, "count": 5}}}}"#,
+    );
+    let err = psp3::wasm::draw_heatmap(canvas(200, 200), sweep, js(r#"{"field": "nope"}"#)).unwrap_err();
+    let message = JsValue::from(err);
+    let text = js_sys::Reflect::get(&message, &"message".into()).unwrap().as_string().unwrap();
+    let e: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert!(e["field"].as_str().unwrap().starts_with("options"), "{text}");
+}
