@@ -20,7 +20,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::{Clamped, JsCast};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
-use crate::api::{AnalysisResult, ApiError, SweepResult, TrajectoryResult};
+use crate::api::{AnalysisResult, ApiError, PackedSweep, Response, SweepResult, TrajectoryResult};
 use crate::plot::{self, HeatmapOptions, PlotBackend, PlotError, RobotView, SeriesOptions};
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -143,6 +143,10 @@ export interface SweepResult {
   minimax: [Extreme | null, Extreme | null, Extreme | null];
   reachableCount: number; singularCount: number;
 }
+/** A sweep from run_sweep_packed: the per-cell arrays of `meta` are empty;
+ *  `values` holds det, directMax0..2, planarNorm, directVolume,
+ *  inverseMax0..2, inverseVolume (each status.length long), NaN for null. */
+export interface PackedSweep { meta: SweepResult; status: Uint8Array; values: Float64Array }
 /** The message of every error thrown by this module, as JSON text. */
 export interface ApiError { field: string; message: string }
 
@@ -375,6 +379,67 @@ pub fn draw_heatmap(
     #[wasm_bindgen(unchecked_param_type = "HeatmapOptions")] options: JsValue,
 ) -> Result<JsValue, JsError> {
     let sweep: SweepResult = result_from_js(sweep, "sweep")?;
+    let options: HeatmapOptions = from_js(&options, "options")?;
+    let frame = with_canvas(canvas, |area| plot::draw_heatmap(area, &sweep, &options))?;
+    to_js(&frame)
+}
+
+/// Runs a sweep request and returns it packed for transfer without copying
+/// per cell: `{meta, status, values}`, where `meta` is the `SweepResult`
+/// with its per-cell arrays empty, `status` a `Uint8Array` of the cell
+/// statuses and `values` a `Float64Array` of the ten per-cell fields one
+/// after another (det, directMax0..2, planarNorm, directVolume,
+/// inverseMax0..2, inverseVolume), NaN where the JSON would hold `null`.
+/// A worker can post both arrays as transferables.
+///
+/// # Errors
+///
+/// The [`ApiError`] JSON; `task` when the request is not a sweep.
+#[wasm_bindgen(unchecked_return_type = "PackedSweep")]
+pub fn run_sweep_packed(
+    #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
+) -> Result<JsValue, JsError> {
+    let req: crate::api::Request = from_js(&request, "request")?;
+    let mut report = |f: f64| {
+        let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
+    };
+    let Response::Sweep(sweep) = crate::api::run_with_progress(&req, &mut report).map_err(|e| api_error(&e))? else {
+        return Err(error("task", "run_sweep_packed answers sweep requests only"));
+    };
+    let packed = PackedSweep::pack(*sweep);
+    let out = js_sys::Object::new();
+    let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
+    set("meta", &to_js(&packed.meta)?).map_err(|_| error("", "cannot build the result"))?;
+    set("status", &js_sys::Uint8Array::from(&packed.status[..])).map_err(|_| error("", "cannot build the result"))?;
+    set("values", &js_sys::Float64Array::from(&packed.values[..])).map_err(|_| error("", "cannot build the result"))?;
+    Ok(out.into())
+}
+
+/// [`draw_heatmap`] for a sweep packed by [`run_sweep_packed`].
+///
+/// # Errors
+///
+/// As [`draw_heatmap`]; `packed.status` / `packed.values` when the arrays
+/// do not fit the grid.
+#[wasm_bindgen(unchecked_return_type = "PlotFrame")]
+pub fn draw_heatmap_packed(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(unchecked_param_type = "PackedSweep")] packed: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "HeatmapOptions")] options: JsValue,
+) -> Result<JsValue, JsError> {
+    let get = |k: &str| js_sys::Reflect::get(&packed, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
+    let meta: SweepResult = from_js(&get("meta"), "packed.meta")?;
+    let status = get("status")
+        .dyn_into::<js_sys::Uint8Array>()
+        .map_err(|_| error("packed.status", "must be a Uint8Array"))?
+        .to_vec();
+    let values = get("values")
+        .dyn_into::<js_sys::Float64Array>()
+        .map_err(|_| error("packed.values", "must be a Float64Array"))?
+        .to_vec();
+    let sweep =
+        PackedSweep { meta, status, values }.unpack().map_err(|e| error(&format!("packed.{}", e.field), &e.message))?;
     let options: HeatmapOptions = from_js(&options, "options")?;
     let frame = with_canvas(canvas, |area| plot::draw_heatmap(area, &sweep, &options))?;
     to_js(&frame)

@@ -164,7 +164,7 @@ fn malformed_requests_name_the_field() {
         (
             r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2, "u": {"min": -0.1, "max": 0.1, "count": 0}, "v": {"min": -0.1, "max": 0.1, "count": 5}}}}"#,
             "task.sweep.u.count",
-            "1001",
+            "2 to 1000",
         ),
         (r#"{"task": {"forward": {"q": [0.2, 0.2]}}}"#, "task.forward.q", "invalid length"),
         (

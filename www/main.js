@@ -17,6 +17,7 @@ const state = {
   sweep: null, // last SweepResult
   sweepKey: '', // JSON of the request the sweep (running or done) answers
   sweepFrame: null,
+  lastSweepMs: null, // how long the last sweep took, for the typing debounce
   trajectory: null,
   trajectoryKey: '',
   embed: false,
@@ -703,11 +704,12 @@ function showAnalysis(res, req) {
   $('results').classList.remove('stale');
   fillEmptyTolerances(res);
   updateBranches(res);
+  // Start the map first: the worker computes it while this thread renders.
+  maybeSweep();
   renderAnalysis(res);
   const s = res.singularity;
   setAnalysisStatus(s.singular.length ? 'singular' : s.nearSingular ? 'near-singular' : 'ok', s.singular.length || s.nearSingular ? 'warn' : 'ok');
   writeHash();
-  maybeSweep();
   maybeTrajectory();
 }
 
@@ -766,6 +768,9 @@ class SweepRunner {
     else if (msg.error) {
       this.pending = null;
       p.reject(new CoreError(msg.error));
+    } else if ('packed' in msg) {
+      this.pending = null;
+      p.resolve({ sweep: sweepView(msg.packed) });
     } else if ('response' in msg) {
       this.pending = null;
       p.resolve(plain(msg.response));
@@ -879,15 +884,23 @@ function maybeSweep({ now = false } = {}) {
     if (!sweeper.busy) drawMap();
     return;
   }
-  if (now) startSweep(req, key);
-  else sweepTimer = setTimeout(() => startSweep(req, key), 500);
+  // Typing debounce only for sweeps slow enough to matter: a map that
+  // computes in a blink follows every keystroke.
+  const delay = state.lastSweepMs != null && state.lastSweepMs < 150 ? 0 : 400;
+  if (now || delay === 0) startSweep(req, key);
+  else sweepTimer = setTimeout(() => startSweep(req, key), delay);
 }
+
+let sweepRuns = 0;
 
 function startSweep(req, key) {
   const maps = $('maps');
   const status = $('map-status');
   const { u, v } = req.task.sweep;
   state.sweepKey = key;
+  // Which start this is: a cancelled earlier start (even of the same
+  // request) must not touch the page any more.
+  const run = ++sweepRuns;
   maps.dataset.state = 'running';
   $('map-progress').hidden = false;
   $('map-cancel').disabled = false;
@@ -911,13 +924,14 @@ function startSweep(req, key) {
       state.sweep = response.sweep;
       const s = response.sweep;
       const ms = Math.round(performance.now() - t0);
+      state.lastSweepMs = ms;
       status.textContent = `${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms`;
       drawMap();
       maps.dataset.state = 'drawn';
     })
     .catch((err) => {
       if (err && err.cancelled) {
-        if (state.sweepKey === key) {
+        if (run === sweepRuns) {
           status.textContent = 'cancelled';
           state.sweepKey = '';
           maps.dataset.state = state.sweep ? 'drawn' : 'idle';
@@ -935,6 +949,31 @@ function startSweep(req, key) {
       }
     });
 }
+
+/**
+ * A packed sweep (run_sweep_packed) as a SweepResult-shaped object whose
+ * per-cell fields are views into the one Float64Array (NaN = no value);
+ * `packed` keeps the arrays for drawing.
+ */
+function sweepView(packed) {
+  const meta = plain(packed.meta);
+  const n = packed.status.length;
+  const field = (k) => packed.values.subarray(k * n, (k + 1) * n);
+  return {
+    ...meta,
+    status: packed.status,
+    det: field(0),
+    directMax: [field(1), field(2), field(3)],
+    planarNorm: field(4),
+    directVolume: field(5),
+    inverseMax: [field(6), field(7), field(8)],
+    inverseVolume: field(9),
+    packed,
+  };
+}
+
+/** A per-cell value, or null where the sweep has none (null or NaN). */
+const cellValue = (x) => (typeof x === 'number' && Number.isFinite(x) ? x : null);
 
 /** The per-cell array of a map field. */
 function fieldArray(sweep, field) {
@@ -1016,7 +1055,7 @@ function mapHover(event) {
   }
   const [nu, nv] = s.axisNames;
   const field = $('map-field').value;
-  const value = fieldArray(s, field)[c.index];
+  const value = cellValue(fieldArray(s, field)[c.index]);
   const unit = fieldUnit(s, field);
   // The plot labels its colour bar in these units; read the value the same way.
   if (isNum(frame.valueFactor) && typeof frame.valueUnit === 'string') {
@@ -1060,7 +1099,7 @@ function exportCsv() {
   for (let iv = 0; iv < s.v.count; iv++) {
     for (let iu = 0; iu < s.u.count; iu++) {
       const i = iv * s.u.count + iu;
-      lines.push([s.uValues[iu], s.vValues[iv], s.status[i], ...cols.map((c) => (c[i] == null ? '' : c[i]))].join(','));
+      lines.push([s.uValues[iu], s.vValues[iv], s.status[i], ...cols.map((c) => cellValue(c[i]) ?? '')].join(','));
     }
   }
   download(`psp3-sweep-${s.mode.join('')}-${$('map-field').value}.csv`, new Blob([`${lines.join('\n')}\n`], { type: 'text/csv' }));
@@ -1367,7 +1406,8 @@ function wire() {
   form.addEventListener('submit', (e) => e.preventDefault());
   form.addEventListener('input', (e) => {
     if (e.target.id === 'mode') return;
-    scheduleAnalysis(200);
+    // An analysis takes well under a millisecond: follow every keystroke.
+    scheduleAnalysis(0);
   });
   form.addEventListener('change', (e) => {
     if (e.target.id === 'mode') onModeChange();

@@ -3,12 +3,14 @@
 
 mod error;
 mod finite;
+mod packed;
 mod request;
 mod response;
 mod run;
 mod validate;
 
 pub use error::ApiError;
+pub use packed::{PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;
 pub use run::{run, run_json, run_json_with_progress, run_with_progress, MAX_SAMPLES};

@@ -9,7 +9,7 @@ use crate::model::mode::classify_all;
 use crate::model::{Geometry, Limits, Mode, PoseVar};
 
 /// Largest number of values on one sweep axis.
-pub const MAX_GRID: usize = 1001;
+pub const MAX_GRID: usize = 1000;
 
 /// The geometry, FUM defaults filled in.
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {

@@ -200,8 +200,9 @@ test('heatmap: the sweep runs in the worker and draws several colours', async ()
 
 test('a running sweep can be cancelled, and the map exports', async () => {
   const { page } = main;
-  await page.fill('#map-u-count', '401');
-  await page.fill('#map-v-count', '401');
+  // The largest grid (1000 × 1000): long enough to be caught running.
+  await page.fill('#map-u-count', '1000');
+  await page.fill('#map-v-count', '1000');
   await page.click('#map-run');
   await page.waitForSelector('#maps[data-state="running"]', { timeout: TIMEOUT });
   assert.equal(await page.isVisible('#map-progress'), true, 'progress bar shown while running');

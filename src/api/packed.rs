@@ -1,0 +1,114 @@
+//! A sweep in flat arrays, for handing to JavaScript as typed arrays
+//! without a per-cell JSON round trip: the [`SweepResult`] with its per-cell
+//! arrays emptied (the "meta"), the statuses as bytes, and the ten per-cell
+//! fields as one `f64` array in which NaN stands for `null`.
+
+use super::error::ApiError;
+use super::response::SweepResult;
+
+/// The per-cell fields of [`SweepResult`] in the packed order, each
+/// `cells` long: det, directMax[0..3], planarNorm, directVolume,
+/// inverseMax[0..3], inverseVolume.
+pub const PACKED_FIELDS: [&str; 10] = [
+    "det",
+    "directMax0",
+    "directMax1",
+    "directMax2",
+    "planarNorm",
+    "directVolume",
+    "inverseMax0",
+    "inverseMax1",
+    "inverseMax2",
+    "inverseVolume",
+];
+
+/// A sweep split into its small part and two flat arrays.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PackedSweep {
+    /// The sweep with `status` and every per-cell array empty.
+    pub meta: SweepResult,
+    /// Status per cell (as `SweepResult::status`).
+    pub status: Vec<u8>,
+    /// [`PACKED_FIELDS`] one after the other, NaN for `null`.
+    pub values: Vec<f64>,
+}
+
+fn fields_mut(s: &mut SweepResult) -> [&mut Vec<Option<f64>>; 10] {
+    let [d0, d1, d2] = &mut s.direct_max;
+    let [i0, i1, i2] = &mut s.inverse_max;
+    [&mut s.det, d0, d1, d2, &mut s.planar_norm, &mut s.direct_volume, i0, i1, i2, &mut s.inverse_volume]
+}
+
+impl PackedSweep {
+    /// Packs a sweep.
+    pub fn pack(mut sweep: SweepResult) -> PackedSweep {
+        let status = std::mem::take(&mut sweep.status);
+        let mut values = Vec::with_capacity(10 * status.len());
+        for field in fields_mut(&mut sweep) {
+            values.extend(std::mem::take(field).into_iter().map(|v| v.unwrap_or(f64::NAN)));
+        }
+        PackedSweep { meta: sweep, status, values }
+    }
+
+    /// Unpacks into a [`SweepResult`]; non-finite values become `null`.
+    ///
+    /// # Errors
+    /// When the lengths do not match the grid of `meta` (`field` names the
+    /// array at fault).
+    pub fn unpack(self) -> Result<SweepResult, ApiError> {
+        let PackedSweep { mut meta, status, values } = self;
+        let cells = meta.u.count.saturating_mul(meta.v.count);
+        if status.len() != cells {
+            return Err(ApiError::new("status", format!("{} statuses for a grid of {cells} cells", status.len())));
+        }
+        if values.len() != 10 * cells {
+            return Err(ApiError::new("values", format!("{} values; need 10 × {cells}", values.len())));
+        }
+        meta.status = status;
+        for (k, field) in fields_mut(&mut meta).into_iter().enumerate() {
+            *field = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
+        }
+        Ok(meta)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::{Response, Task};
+
+    #[test]
+    fn pack_then_unpack_is_the_identity() {
+        let req = crate::api::Request {
+            geometry: Default::default(),
+            limits: Default::default(),
+            task: Task::Sweep(
+                serde_json::from_str(
+                    r#"{"mode": ["x","y","z"], "fixedValue": 0.2,
+                        "u": {"min": -0.07, "max": 0.07, "count": 9}, "v": {"min": -0.07, "max": 0.07, "count": 7}}"#,
+                )
+                .unwrap(),
+            ),
+        };
+        let Ok(Response::Sweep(s)) = crate::run(&req) else { panic!("sweep failed") };
+        // The grid has reachable, IKS and unreachable cells, so nulls too.
+        assert!(s.status.contains(&0) && s.status.contains(&1) && s.status.iter().any(|&c| c >= 2));
+        let packed = PackedSweep::pack((*s).clone());
+        assert_eq!(packed.values.len(), 10 * 63);
+        assert!(packed.meta.det.is_empty() && packed.meta.status.is_empty());
+        assert_eq!(packed.unpack().unwrap(), *s);
+    }
+
+    #[test]
+    fn unpack_checks_lengths() {
+        let req: crate::api::Request = serde_json::from_str(
+            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
+                "u": {"min": -0.1, "max": 0.1, "count": 3}, "v": {"min": -0.1, "max": 0.1, "count": 3}}}}"#,
+        )
+        .unwrap();
+        let Ok(Response::Sweep(s)) = crate::run(&req) else { panic!("sweep failed") };
+        let mut p = PackedSweep::pack(*s);
+        p.values.pop();
+        assert_eq!(p.unpack().unwrap_err().field, "values");
+    }
+}
