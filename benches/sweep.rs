@@ -55,6 +55,15 @@ fn main() {
     for (name, req) in json_sweeps() {
         let t = best_of(5, || psp3::run_json(&req).unwrap());
         println!("{name:<46} via run_json          {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
+        // What the page's worker does: parse, sweep, pack into flat arrays.
+        let t = best_of(5, || {
+            let r: psp3::api::Request = serde_json::from_str(&req).unwrap();
+            match psp3::api::run_with_progress(&r, &mut |_| {}).unwrap() {
+                psp3::api::Response::Sweep(s) => psp3::api::PackedSweep::pack(*s),
+                _ => unreachable!("a sweep request"),
+            }
+        });
+        println!("{name:<46} packed                {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
     }
     let req = r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.0128, 0.0221, 0.2],
         "wrench": [1,2,3,0.1,0.2,0.3], "inputRates": [0.01,0,0], "inputAccelerations": [0,0.02,0]}}}"#;

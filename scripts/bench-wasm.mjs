@@ -21,13 +21,21 @@ const cases = [
   ['(c) XYZ, h = 0.08 m', sweep(0.08, ['x', 'y', 'z'], 0.06)],
 ];
 const cells = 201 * 201;
-console.log(`wasm under Node ${process.version}: 201×201 sweeps via run_json, best of 5`);
-for (const [name, req] of cases) {
+console.log(`wasm under Node ${process.version}: 201×201 sweeps, best of 5`);
+const time = (f) => {
   let best = Infinity;
   for (let k = 0; k < 5; k++) {
     const t = performance.now();
-    pkg.run_json(req);
+    f();
     best = Math.min(best, performance.now() - t);
   }
-  console.log(`${name.padEnd(46)} ${best.toFixed(1).padStart(8)} ms  ${Math.round(cells / (best / 1000)).toString().padStart(12)} cells/s`);
+  return best;
+};
+const row = (name, how, ms) =>
+  console.log(`${name.padEnd(46)} ${how.padEnd(22)}${ms.toFixed(1).padStart(8)} ms  ${Math.round(cells / (ms / 1000)).toString().padStart(12)} cells/s`);
+for (const [name, req] of cases) {
+  row(name, 'via run_json', time(() => pkg.run_json(req)));
+  // What the page's worker does (request as an object, typed arrays out).
+  const obj = JSON.parse(req);
+  row(name, 'packed', time(() => pkg.run_sweep_packed(obj, () => {})));
 }
