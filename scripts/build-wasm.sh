@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Build the WebAssembly module and its JS glue into www/pkg (git-ignored):
 #   cargo build --lib --target wasm32-unknown-unknown --release
-#   wasm-bindgen --target web --out-dir www/pkg --out-name psp3 <the .wasm>
+#   wasm-bindgen --target web --remove-name-section --remove-producers-section --out-dir www/pkg --out-name psp3 <the .wasm>
 # Run scripts/setup.sh first if the target or wasm-bindgen is missing.
 set -euo pipefail
 # shellcheck source=scripts/lib.sh
@@ -20,5 +20,5 @@ have="$(wasm-bindgen --version | awk '{print $2}')"
 [ "$have" = "$want" ] || die "wasm-bindgen is $have but Cargo.toml pins $want; run scripts/setup.sh"
 
 say "generating JS bindings into www/pkg"
-run wasm-bindgen --target web --out-dir www/pkg --out-name psp3 "$wasm"
+run wasm-bindgen --target web --remove-name-section --remove-producers-section --out-dir www/pkg --out-name psp3 "$wasm"
 say "www/pkg: $(find www/pkg -maxdepth 1 -type f -printf '%f ')"

@@ -96,9 +96,9 @@ proptest! {
         prop_assert!(residual_norm(&g, &fc) < 1e-12);
         let (pa, pb) = (fc.pose.to_array(), c.pose.to_array());
         for k in 0..6 {
-            prop_assert!((pa[k] - pb[k]).abs() < 1e-10, "pose[{}]: FK {} vs IK {}", k, pa[k], pb[k]);
+            prop_assert!((pa[k] - pb[k]).abs() < 1e-12, "pose[{}]: FK {} vs IK {}", k, pa[k], pb[k]);
         }
-        prop_assert!((fc.b - c.b).amax() < 1e-10);
+        prop_assert!((fc.b - c.b).amax() < 1e-12);
     }
 
     #[test]
@@ -168,7 +168,7 @@ proptest! {
             .config;
         let (pa, pb) = (fc.pose.to_array(), c.pose.to_array());
         for k in 0..6 {
-            prop_assert!((pa[k] - pb[k]).abs() < 1e-10, "pose[{}]: FK {} vs IK {}", k, pa[k], pb[k]);
+            prop_assert!((pa[k] - pb[k]).abs() < 1e-12, "pose[{}]: FK {} vs IK {}", k, pa[k], pb[k]);
         }
         // MODEL §7: det JFIJM never vanishes and Zαβ has no IKS below 90°
         // of tilt: both keep the sign they have at home, where by hand
