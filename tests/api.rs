@@ -248,3 +248,28 @@ fn sweeps_report_progress_row_by_row() {
     // 3 rows: after each, the fraction of rows done.
     assert_eq!(seen, [1.0 / 3.0, 2.0 / 3.0, 1.0]);
 }
+
+#[test]
+fn sweeps_with_singular_and_unreachable_cells_hold_no_nan() {
+    // XYZ, h = 0, through the IKS at the centre and out past the stroke.
+    let out = psp3::run_json(
+        r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+            "u": {"min": -0.09, "max": 0.09, "count": 19}, "v": {"min": -0.09, "max": 0.09, "count": 19}}}}"#,
+    )
+    .unwrap();
+    assert!(!out.contains("NaN") && !out.contains("inf"), "non-finite text in the response");
+    let v: Value = serde_json::from_str(&out).unwrap();
+    let s = &v["sweep"];
+    let status: Vec<u64> = s["status"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
+    assert_eq!(status[9 * 19 + 9], 1, "the centre is the IKS");
+    assert!(status.iter().any(|&c| c == 3), "some cells beyond the stroke");
+    for (k, &c) in status.iter().enumerate() {
+        let inv = &s["inverseMax"][0][k];
+        let det = &s["det"][k];
+        match c {
+            0 => assert!(inv.is_f64() && det.is_f64(), "cell {k}"),
+            1 => assert!(inv.is_null() && det.is_f64(), "IKS cell {k}: inverse unbounded, det defined"),
+            _ => assert!(inv.is_null() && det.is_null(), "unreachable cell {k}"),
+        }
+    }
+}

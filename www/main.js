@@ -6,6 +6,7 @@
 import init, * as wasm from './pkg/psp3.js';
 import * as draw from './draw.js';
 import { h, fill, byId as $, table, download, copyText } from './dom.js';
+import { CoreError, describe } from './errors.js';
 import * as U from './units.js';
 
 // ---------------------------------------------------------------- state --
@@ -41,28 +42,6 @@ const STATUS_TEXT = [
 
 // ------------------------------------------------------------ core calls --
 
-/** An error the core reported: `field` is a JSON path, `message` its words. */
-class CoreError extends Error {
-  constructor({ field, message }) {
-    super(message);
-    this.field = field || '';
-  }
-}
-
-/** The core's error as {field, message}; its JsError message is that JSON. */
-function describe(err) {
-  if (err instanceof CoreError) return { field: err.field, message: err.message };
-  const text = err && typeof err.message === 'string' ? err.message : String(err);
-  try {
-    const parsed = JSON.parse(text);
-    if (parsed && typeof parsed === 'object' && typeof parsed.message === 'string') {
-      return { field: typeof parsed.field === 'string' ? parsed.field : '', message: parsed.message };
-    }
-  } catch {
-    // not JSON: an internal error
-  }
-  return { field: '', message: text };
-}
 
 function plain(value) {
   return value instanceof Map ? Object.fromEntries(value) : value;

@@ -6,22 +6,10 @@
 //! cancels a sweep by terminating this worker and starting a fresh one.
 
 import init, { run_with_progress, run_sweep_packed } from './pkg/psp3.js';
+import { describe } from './errors.js';
 
 const ready = init();
 
-/** The core's error as {field, message}; its JsError message is that JSON. */
-function describe(err) {
-  const text = err && typeof err.message === 'string' ? err.message : String(err);
-  try {
-    const parsed = JSON.parse(text);
-    if (parsed && typeof parsed === 'object' && typeof parsed.message === 'string') {
-      return { field: typeof parsed.field === 'string' ? parsed.field : '', message: parsed.message };
-    }
-  } catch {
-    // not JSON: an internal error (a panic or a load failure)
-  }
-  return { field: '', message: text };
-}
 
 self.onmessage = async (event) => {
   const { id, request } = event.data ?? {};
