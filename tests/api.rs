@@ -262,7 +262,7 @@ fn sweeps_with_singular_and_unreachable_cells_hold_no_nan() {
     let s = &v["sweep"];
     let status: Vec<u64> = s["status"].as_array().unwrap().iter().map(|x| x.as_u64().unwrap()).collect();
     assert_eq!(status[9 * 19 + 9], 1, "the centre is the IKS");
-    assert!(status.iter().any(|&c| c == 3), "some cells beyond the stroke");
+    assert!(status.contains(&3), "some cells beyond the stroke");
     for (k, &c) in status.iter().enumerate() {
         let inv = &s["inverseMax"][0][k];
         let det = &s["det"][k];
