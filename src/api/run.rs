@@ -1,6 +1,6 @@
 //! The one entry point: a validated request in, a response out.
 
-use nalgebra::{Matrix3, SMatrix, Vector3, Vector6};
+use nalgebra::{SMatrix, Vector3, Vector6};
 
 use super::error::ApiError;
 use super::request::*;
@@ -303,7 +303,6 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
         _ => None,
     };
 
-    let mrows = |x: &Matrix3<f64>| rows(x);
     Ok(AnalysisResult {
         robot,
         mode: mode.vars().map(|v| v.name().to_string()),
@@ -324,9 +323,9 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
             mode: ModeMatrixOut {
                 kind,
                 rows: mode_row_names(mode, pose_rates).map(String::from),
-                matrix: m.as_ref().map(mrows),
-                inverse: m_inv.as_ref().map(mrows),
-                other: other.as_ref().map(mrows),
+                matrix: m.as_ref().map(rows),
+                inverse: m_inv.as_ref().map(rows),
+                other: other.as_ref().map(rows),
             },
         },
         singularity: SingularityOut {

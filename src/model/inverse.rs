@@ -15,7 +15,7 @@ use super::error::Error;
 use super::geometry::Geometry;
 use super::mode::Mode;
 use super::pose::{Pose, PoseVar};
-use super::solver::{solve, Solved, RESIDUAL_TOLERANCE};
+use super::solver::{solve, Solved};
 
 /// One inverse-position solution with its branch name.
 #[derive(Debug, Clone, PartialEq)]
@@ -336,11 +336,6 @@ fn principal_region(c: &Configuration) -> bool {
 
 fn same(a: &Configuration, b: &Configuration) -> bool {
     (a.coords() - b.coords()).amax() < 1e-5
-}
-
-/// True when `c` closes the loop to the solver's tolerance.
-pub fn closes(g: &Geometry, c: &Configuration) -> bool {
-    residual_norm(g, c) < 1e3 * RESIDUAL_TOLERANCE
 }
 
 /// A configuration away from every special locus (tilted, off-centre), for

@@ -139,15 +139,6 @@ impl Jacobians {
     }
 }
 
-/// Twist rows → pose-variable rates: (v, ω) ↦ (v, E⁻¹ ω).
-/// `None` at β = ±90°, where the Euler rates are undefined.
-pub fn pose_rates_from_twist(beta: f64, gamma: f64) -> Option<Matrix6<f64>> {
-    let e_inv = euler_rate_matrix(beta, gamma).try_inverse()?;
-    let mut m = Matrix6::identity();
-    m.fixed_view_mut::<3, 3>(3, 3).copy_from(&e_inv);
-    Some(m)
-}
-
 /// The 3×3 mode matrix from JDJM.
 ///
 /// `pose_rates = true`: ∂(inputs)/∂q, rows of [v; E⁻¹ω] JDJM (the default,

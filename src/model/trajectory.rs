@@ -3,8 +3,6 @@
 
 use std::f64::consts::PI;
 
-use nalgebra::Vector3;
-
 use super::closure::{Configuration, Coords};
 use super::error::Error;
 use super::geometry::Geometry;
@@ -192,9 +190,4 @@ pub fn solve(g: &Geometry, mode: Mode, samples: &[PathSample], branch: Option<&s
             TrajectoryPoint { sample: *s, state }
         })
         .collect()
-}
-
-/// Convenience: actuator values of a solved point.
-pub fn actuators(p: &TrajectoryPoint) -> Option<Vector3<f64>> {
-    p.state.as_ref().ok().map(|(c, _, _)| c.q)
 }
