@@ -139,6 +139,64 @@ fn ray(a: f64, h: f64, target: Vector2<f64>, seed: impl Fn(f64) -> Vector2<f64>,
     Some(x)
 }
 
+/// Where the XYZ `flat` branch ends along rays from the centre (h ≠ 0): the
+/// fold radius at 720 directions, found once per robot (the tip's plane
+/// motion tip_xy(α, β) does not depend on z). Used only to reject cells
+/// that lie clearly beyond the fold without continuing a ray to each of
+/// them; every other cell is still decided by [`xyz_tilt`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FoldTable {
+    radius: Vec<f64>,
+}
+
+/// Directions of a [`FoldTable`]: a 0.5° step.
+const FOLD_DIRECTIONS: usize = 720;
+/// Relative margin over the larger of the two bracketing radii. Near a cusp
+/// the fold radius falls off linearly with the angle; at a 0.5° step that
+/// loses well under 1 % (0.2 % for the FUM robot at h = 0.08 m).
+const FOLD_MARGIN: f64 = 1.03;
+
+impl FoldTable {
+    /// The table for base radius `a` and tool length `h ≠ 0`.
+    pub fn new(a: f64, h: f64) -> FoldTable {
+        let radius = (0..FOLD_DIRECTIONS)
+            .map(|k| {
+                let t = 2.0 * std::f64::consts::PI * k as f64 / FOLD_DIRECTIONS as f64;
+                fold_radius(a, h, Vector2::new(t.cos(), t.sin()))
+            })
+            .collect();
+        FoldTable { radius }
+    }
+
+    /// True when `target` lies beyond the fold by more than the margin, so
+    /// the flat branch certainly has no solution there.
+    pub fn surely_outside(&self, target: Vector2<f64>) -> bool {
+        let r = target.norm();
+        let t = target.y.atan2(target.x).rem_euclid(2.0 * std::f64::consts::PI);
+        let x = t / (2.0 * std::f64::consts::PI) * FOLD_DIRECTIONS as f64;
+        let k = (x.floor() as usize) % FOLD_DIRECTIONS;
+        let bound = self.radius[k].max(self.radius[(k + 1) % FOLD_DIRECTIONS]);
+        r > FOLD_MARGIN * bound
+    }
+}
+
+/// Marches the flat branch outward along `dir` until it ends (fold, or the
+/// tilt limit) and returns that radius (at most 1 m).
+fn fold_radius(a: f64, h: f64, dir: Vector2<f64>) -> f64 {
+    let (mut r, mut dr, mut x) = (0.0, 0.004, Vector2::zeros());
+    while dr > 1e-7 && r < 1.0 {
+        match solve_tilt(a, h, dir * (r + dr), x) {
+            Some(y) if (y - x).amax() < 0.3 && tip_xy(a, h, y.x, y.y).1.determinant() > 0.0 => {
+                x = y;
+                r += dr;
+                dr = (dr * 1.5).min(0.01);
+            }
+            _ => dr *= 0.5,
+        }
+    }
+    r
+}
+
 fn complex_sqrt(re: f64, im: f64) -> (f64, f64) {
     let m = re.hypot(im);
     ((0.5 * (m + re)).sqrt(), (0.5 * (m - re)).sqrt().copysign(if im == 0.0 { 1.0 } else { im }))
@@ -227,6 +285,23 @@ mod tests {
             let da = (tip_xy(0.181, h, al + e, be).0 - tip_xy(0.181, h, al - e, be).0) / (2.0 * e);
             let db = (tip_xy(0.181, h, al, be + e).0 - tip_xy(0.181, h, al, be - e).0) / (2.0 * e);
             assert!((j.column(0) - da).amax() < 1e-8 && (j.column(1) - db).amax() < 1e-8, "h={h}");
+        }
+    }
+
+    #[test]
+    fn fold_table_brackets_the_cusps_and_rejects_only_outside() {
+        let (a, h) = (0.181, 0.08);
+        let table = FoldTable::new(a, h);
+        // MODEL §7: the cusps of the h = 0.08 m fold lie at r ≈ 0.0645 m.
+        let max = table.radius.iter().copied().fold(0.0, f64::max);
+        assert!((max - 0.0645).abs() < 1e-3, "largest fold radius {max}");
+        // No cell the ray continuation reaches is rejected.
+        for k in 0..360 {
+            let t = (k as f64).to_radians() + 0.0013;
+            let dir = Vector2::new(t.cos(), t.sin());
+            let r = fold_radius(a, h, dir);
+            assert!(!table.surely_outside(dir * (r * 0.999)), "direction {k}°");
+            assert!(table.surely_outside(dir * (r * 1.05 + 1e-3)), "direction {k}°");
         }
     }
 

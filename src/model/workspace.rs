@@ -261,10 +261,25 @@ fn fast_path(spec: &CellSpec<'_>) -> bool {
                 && if g.h() == 0.0 { branch_ok(&["principal", "mirror"]) } else { branch_ok(&["flat"]) }))
 }
 
+/// What the fast path precomputes per sweep: for XYZ with h ≠ 0 on the
+/// flat branch, the fold table that rejects cells beyond the IKS locus.
+struct FastContext {
+    fold: Option<fast::FoldTable>,
+}
+
+impl FastContext {
+    fn new(spec: &CellSpec<'_>) -> FastContext {
+        let g = spec.geometry;
+        let flat = spec.mode.is_xyz() && g.h() != 0.0 && spec.branch.is_none_or(|b| b == "flat");
+        FastContext { fold: flat.then(|| fast::FoldTable::new(g.a(), g.h())) }
+    }
+}
+
 /// Evaluates one cell by the fast path, warm-started from a neighbour's
 /// tilt; also returns this cell's tilt for its neighbours.
 fn evaluate_fast(
     spec: &CellSpec<'_>,
+    ctx: &FastContext,
     inputs: [f64; 3],
     warm: Option<Vector2<f64>>,
 ) -> (CellMetrics, Option<Vector2<f64>>) {
@@ -275,6 +290,9 @@ fn evaluate_fast(
         (Some(Vector2::new(at(PoseVar::Alpha), at(PoseVar::Beta))), None)
     } else {
         let target = Vector2::new(at(PoseVar::X), at(PoseVar::Y));
+        if ctx.fold.as_ref().is_some_and(|f| f.surely_outside(target)) {
+            return (CellMetrics::empty(CellStatus::NoSolution), None);
+        }
         let default = if g.h() == 0.0 { "principal" } else { "flat" };
         let tilt = fast::xyz_tilt(g, target, spec.branch.unwrap_or(default), warm);
         (tilt, tilt.map(|t| fast::tip_xy(g.a(), g.h(), t.x, t.y).1))
@@ -447,7 +465,7 @@ pub fn sweep_with_progress(
         maximax_planar_norm: None,
         minimax: [None; 3],
     };
-    let fast = fast_path(spec);
+    let fast = fast_path(spec).then(|| FastContext::new(spec));
     // Tilt of each cell of the previous row and of the previous cell, to
     // warm-start the fast XYZ inverse position.
     let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
@@ -455,8 +473,8 @@ pub fn sweep_with_progress(
         let mut left: Option<Vector2<f64>> = None;
         for (iu, up) in above.iter_mut().enumerate() {
             let (u, v) = (plane.u.value(iu), plane.v.value(iv));
-            let m = if fast {
-                let (m, tilt) = evaluate_fast(spec, plane.inputs(u, v), left.or(*up));
+            let m = if let Some(ctx) = &fast {
+                let (m, tilt) = evaluate_fast(spec, ctx, plane.inputs(u, v), left.or(*up));
                 left = tilt;
                 *up = tilt;
                 m
@@ -493,7 +511,7 @@ pub fn sweep_with_progress(
             }
         }
         for (inside, outside) in extra {
-            if let Some((m, u, v)) = boundary_point(spec, fast, plane, inside, outside) {
+            if let Some((m, u, v)) = boundary_point(spec, fast.as_ref(), plane, inside, outside) {
                 s.consider(&m, u, v);
             }
         }
@@ -504,7 +522,7 @@ pub fn sweep_with_progress(
 /// The last reachable point between `inside` and `outside` (bisection).
 fn boundary_point(
     spec: &CellSpec<'_>,
-    fast: bool,
+    fast: Option<&FastContext>,
     plane: &Plane,
     inside: (f64, f64),
     outside: (f64, f64),
@@ -515,7 +533,10 @@ fn boundary_point(
     for _ in 0..12 {
         let mid = 0.5 * (lo + hi);
         let (u, v) = at(mid);
-        let m = if fast { evaluate_fast(spec, plane.inputs(u, v), None).0 } else { evaluate(spec, plane.inputs(u, v)) };
+        let m = match fast {
+            Some(ctx) => evaluate_fast(spec, ctx, plane.inputs(u, v), None).0,
+            None => evaluate(spec, plane.inputs(u, v)),
+        };
         if m.status.reachable() {
             lo = mid;
             best = Some((m, u, v));
@@ -576,6 +597,7 @@ mod tests {
                 singular_tolerance: 1e-9,
             };
             assert!(fast_path(&spec));
+            let ctx = FastContext::new(&spec);
             let fixed = mode.position(PoseVar::Z).unwrap();
             let axis = Axis { min: -range, max: range * 0.9, count: 15 };
             let plane = Plane { fixed, value: 0.2, u: axis, v: axis };
@@ -583,7 +605,7 @@ mod tests {
             for iv in 0..15 {
                 for iu in 0..15 {
                     let x = plane.inputs(axis.value(iu), axis.value(iv));
-                    let (f, _) = evaluate_fast(&spec, x, None);
+                    let (f, _) = evaluate_fast(&spec, &ctx, x, None);
                     let s = evaluate(&spec, x);
                     assert_eq!(f.status, s.status, "h={h} {} at {x:?}", mode.name());
                     if !f.status.reachable() {
@@ -603,5 +625,42 @@ mod tests {
             }
             assert!(compared >= 30, "only {compared} reachable cells compared");
         }
+    }
+
+    /// Near the fold of the h = 0.08 m flat branch (cusps at r ≈ 0.0645 m)
+    /// the fast path with its fold table and the generic 9×9 continuation
+    /// must agree on which cells have a solution.
+    #[test]
+    fn fast_path_agrees_with_the_generic_route_at_the_fold() {
+        let g = Geometry::fum(0.08);
+        let limits = Limits::new([-1.0, 1.0], [0.0, f64::INFINITY], None).unwrap();
+        let spec = CellSpec {
+            geometry: &g,
+            limits: &limits,
+            mode: Mode::XYZ,
+            branch: None,
+            pose_rates: true,
+            actuator_tolerance: Vector3::repeat(1e-3),
+            pose_tolerance: Vector3::repeat(1e-5),
+            singular_tolerance: 1e-9,
+        };
+        let ctx = FastContext::new(&spec);
+        let (mut inside, mut outside) = (0, 0);
+        for k in 0..72 {
+            let t = (5.0 * k as f64 + 0.37).to_radians();
+            for r in [0.030, 0.040, 0.050, 0.058, 0.062, 0.064, 0.066, 0.070, 0.080] {
+                let x = [r * t.cos(), r * t.sin(), 0.2];
+                let f = evaluate_fast(&spec, &ctx, x, None).0.status;
+                let s = evaluate(&spec, x).status;
+                let reach = |c: CellStatus| c != CellStatus::NoSolution;
+                assert_eq!(reach(f), reach(s), "at r = {r}, θ = {:.2}°: fast {f:?}, generic {s:?}", t.to_degrees());
+                if reach(f) {
+                    inside += 1
+                } else {
+                    outside += 1
+                }
+            }
+        }
+        assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
     }
 }
