@@ -168,6 +168,11 @@ fn malformed_requests_name_the_field() {
         ),
         (r#"{"task": {"forward": {"q": [0.2, 0.2]}}}"#, "task.forward.q", "invalid length"),
         (
+            r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2, "branch": "other0", "u": {"min": -0.1, "max": 0.1, "count": 3}, "v": {"min": -0.1, "max": 0.1, "count": 3}}}}"#,
+            "task.sweep.branch",
+            "unknown branch",
+        ),
+        (
             r#"{"task": {"trajectory": {"mode": ["z","alpha","beta"], "path": {"line": {"start": [0.2,0,0], "end": [0.3,0,0]}}, "samples": 1}}}"#,
             "task.trajectory.samples",
             "2 to",

@@ -230,9 +230,6 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
             singular.push(name.to_string());
         }
     }
-    let near_singular = report.mode_iks()
-        || report.cond_mode().is_none_or(|k| k > 1e6)
-        || report.sigma_mode[2] <= 1e3 * tol * report.sigma_mode[0];
 
     let direct = m.map(|m| {
         let d = sensitivity::direct(&m, &dq, mode);
@@ -340,7 +337,7 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
             cond_mode: report.cond_mode(),
             sigma_min_mode: report.sigma_mode[2],
             singular,
-            near_singular,
+            near_singular: report.near_singular(),
         },
         sensitivity: SensitivityOut { direct, inverse },
         statics,
@@ -550,11 +547,10 @@ fn sweep_task(
         singular_tolerance: DEFAULT_RANK_TOLERANCE,
     };
     if let Some(b) = &t.branch {
-        let names = ["principal", "mirror", "flat", "newton"];
-        if !names.contains(&b.as_str()) && !b.starts_with("other") {
+        if !crate::model::inverse::is_branch_name(b) {
             return Err(ApiError::new(
                 format!("{F}.branch"),
-                format!("unknown branch `{b}`; branches are {names:?} or otherN"),
+                format!("unknown branch `{b}`; branches are {:?} or otherN", crate::model::inverse::BRANCH_NAMES),
             ));
         }
     }

@@ -24,6 +24,17 @@ pub fn centre_xy(a: f64, alpha: f64, beta: f64) -> Vector2<f64> {
     Vector2::new(tx, ty)
 }
 
+/// The small-angle inverse of [`centre_xy`]: from x + iy ≈ (a/4)(α − iβ)²,
+/// the tilt (α, β) with α − iβ = √(4 (x + iy)/a) on the principal square
+/// root (α ≥ 0). The seed of the XYZ `principal` branch for h = 0; the
+/// `mirror` branch is its negative.
+pub fn small_tilt(a: f64, x: f64, y: f64) -> (f64, f64) {
+    let (re, im) = (4.0 * x / a, 4.0 * y / a);
+    let m = re.hypot(im);
+    let (sr, si) = ((0.5 * (m + re)).sqrt(), (0.5 * (m - re)).sqrt().copysign(if im == 0.0 { 1.0 } else { im }));
+    (sr, -si)
+}
+
 /// The configuration with MS tilt (α, β) whose tool tip is at height
 /// `z_tip`, for the symmetric layout: γ, t_xy from the closed forms, b_i
 /// from the x, y rows of the loop, q_i = t_z + b_i (R u_i)_z.
@@ -62,6 +73,17 @@ mod tests {
                 assert!(residual_norm(&g, &c) < 1e-14, "h={h} α={a} β={b}: {}", residual_norm(&g, &c));
                 assert!((c.pose.position.z - 0.2).abs() < 1e-15);
             }
+        }
+    }
+
+    #[test]
+    fn small_tilt_inverts_the_centre_motion_to_leading_order() {
+        let a = 0.181;
+        for (x, y) in [(1e-6, 0.0), (-1e-6, 0.0), (3e-7, -8e-7), (-5e-7, 4e-7)] {
+            let (al, be) = small_tilt(a, x, y);
+            assert!(al >= 0.0);
+            let t = centre_xy(a, al, be);
+            assert!((t.x - x).abs() < 1e-3 * 1e-6 && (t.y - y).abs() < 1e-3 * 1e-6, "({x}, {y}) → {t:?}");
         }
     }
 

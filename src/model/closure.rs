@@ -118,6 +118,12 @@ pub fn jacobian(g: &Geometry, c: &Configuration) -> ClosureJacobian {
     j
 }
 
+/// The 9×9 block of a [`ClosureJacobian`] for the coordinates `unknowns`
+/// (the system every solve and rate computation of the loop works with).
+pub fn block(full: &ClosureJacobian, unknowns: &[usize; 9]) -> SMatrix<f64, 9, 9> {
+    SMatrix::<f64, 9, 9>::from_fn(|r, k| full[(r, unknowns[k])])
+}
+
 /// The velocity-product part of d²F/dt² along coordinate rates `rates`:
 /// `F̈ = J c̈ + bias`, with `bias_i = Σ_jk R_jk θ̇_j θ̇_k (b_i u_i − h_T) + 2 ḃ_i Ṙ u_i`.
 pub fn acceleration_bias(g: &Geometry, c: &Configuration, rates: &Coords) -> SVector<f64, 9> {

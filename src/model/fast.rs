@@ -13,6 +13,7 @@
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
+use super::closed_form::small_tilt;
 use super::geometry::Geometry;
 
 /// tip_xy(α, β) and its Jacobian (columns ∂/∂α, ∂/∂β) for base radius `a`
@@ -95,8 +96,8 @@ pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<V
         if target == Vector2::zeros() {
             return Some(Vector2::zeros());
         }
-        let (sr, si) = complex_sqrt(4.0 * target.x / a, 4.0 * target.y / a);
-        let seed = Vector2::new(sr, -si);
+        let (alpha, beta) = small_tilt(a, target.x, target.y);
+        let seed = Vector2::new(alpha, beta);
         let x = warm
             .and_then(|w| solve_tilt(a, 0.0, target, w))
             .or_else(|| ray(a, 0.0, target, |s| seed * s.sqrt(), 1.0 / 16.0))?;
@@ -195,11 +196,6 @@ fn fold_radius(a: f64, h: f64, dir: Vector2<f64>) -> f64 {
         }
     }
     r
-}
-
-fn complex_sqrt(re: f64, im: f64) -> (f64, f64) {
-    let m = re.hypot(im);
-    ((0.5 * (m + re)).sqrt(), (0.5 * (m - re)).sqrt().copysign(if im == 0.0 { 1.0 } else { im }))
 }
 
 /// Actuators, passive lengths and K = ∂q/∂(z, α, β) at one tilt, from the

@@ -7,10 +7,10 @@
 //! multi-start search for the others; for every other case Newton on the 9
 //! loop equations from several starts off the flat pose.
 
-use nalgebra::{Matrix3, SMatrix, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 use super::closed_form;
-use super::closure::{jacobian, residual_norm, Configuration};
+use super::closure::{block, jacobian, residual_norm, Configuration};
 use super::error::Error;
 use super::geometry::Geometry;
 use super::mode::Mode;
@@ -24,6 +24,15 @@ pub struct Solution {
     pub branch: String,
     /// The configuration and its residual.
     pub solved: Solved,
+}
+
+/// The named branches; further solutions of the multi-start are `other1`,
+/// `other2`, ….
+pub const BRANCH_NAMES: [&str; 4] = ["principal", "mirror", "flat", "newton"];
+
+/// True for a name [`solve_all`] can give a solution.
+pub fn is_branch_name(name: &str) -> bool {
+    BRANCH_NAMES.contains(&name) || name.strip_prefix("other").is_some_and(|n| n.parse::<usize>().is_ok_and(|k| k > 0))
 }
 
 /// Name of the branch used when the caller names none.
@@ -210,8 +219,8 @@ fn xyz_branches(g: &Geometry, target: Vector3<f64>) -> Result<Vec<Solution>, Err
         }
         // α − iβ ≈ √(4 (x + iy)/a) at a small fraction of the ray.
         let s0 = 1.0 / 16.0;
-        let (ar, ai) = complex_sqrt(4.0 * s0 * target.x / g.a(), 4.0 * s0 * target.y / g.a());
-        let start = closed_form::configuration(g, target.z, ar, -ai);
+        let (alpha, beta) = closed_form::small_tilt(g.a(), s0 * target.x, s0 * target.y);
+        let start = closed_form::configuration(g, target.z, alpha, beta);
         let p = continue_ray(g, target, start, s0, "principal")?;
         let (alpha, beta) = (p.solved.config.pose.alpha, p.solved.config.pose.beta);
         let m = closed_form::configuration(g, target.z, -alpha, -beta);
@@ -275,20 +284,13 @@ fn continue_ray(
 
 fn det_sign(g: &Geometry, c: &Configuration, unknowns: &[usize; 9]) -> f64 {
     let full = jacobian(g, c);
-    let j = SMatrix::<f64, 9, 9>::from_fn(|r, k| full[(r, unknowns[k])]);
+    let j = block(&full, unknowns);
     let d = j.determinant();
     if d == 0.0 {
         0.0
     } else {
         d.signum()
     }
-}
-
-fn complex_sqrt(re: f64, im: f64) -> (f64, f64) {
-    let m = re.hypot(im);
-    let r = ((m + re) / 2.0).sqrt();
-    let i = ((m - re) / 2.0).sqrt().copysign(if im == 0.0 { 1.0 } else { im });
-    (r, i)
 }
 
 /// Writes the input values into a configuration.

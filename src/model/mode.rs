@@ -1,9 +1,7 @@
 //! Operational modes (MODEL.md §2): which three pose variables are the
 //! inputs, and whether that choice makes the 9×9 loop system regular.
 
-use nalgebra::SMatrix;
-
-use super::closure::{jacobian, Configuration, Coord};
+use super::closure::{block, jacobian, Configuration, Coord};
 use super::error::Error;
 use super::geometry::Geometry;
 use super::pose::PoseVar;
@@ -121,7 +119,7 @@ const RANK_TOLERANCE: f64 = 1e-9;
 pub fn system_rank(g: &Geometry, mode: Mode, c: &Configuration) -> usize {
     let full = jacobian(g, c);
     let u = mode.unknown_coords();
-    let j = SMatrix::<f64, 9, 9>::from_fn(|r, k| full[(r, u[k])]);
+    let j = block(&full, &u);
     let sv = j.singular_values();
     let max = sv.max();
     sv.iter().filter(|&&s| s > RANK_TOLERANCE * max).count()

@@ -8,7 +8,7 @@
 
 use nalgebra::{SMatrix, SVector, Vector3, Vector6};
 
-use super::closure::{acceleration_bias, jacobian, Configuration, Coords};
+use super::closure::{acceleration_bias, block, jacobian, Configuration, Coords};
 use super::jacobian::{Jacobians, LegVectors};
 use super::pose::{euler_rate_matrix, euler_rate_matrix_dot};
 use super::solver::complement;
@@ -40,7 +40,7 @@ pub fn coordinate_rates(
 ) -> Option<Coords> {
     let full = jacobian(g, c);
     let unknown = complement(known);
-    let ju = SMatrix::<f64, 9, 9>::from_fn(|r, k| full[(r, unknown[k])]);
+    let ju = block(&full, &unknown);
     let mut rhs = SVector::<f64, 9>::zeros();
     for (k, &idx) in known.iter().enumerate() {
         rhs -= full.column(idx) * known_rates[k];
@@ -67,7 +67,7 @@ pub fn coordinate_accelerations(
 ) -> Option<Coords> {
     let full = jacobian(g, c);
     let unknown = complement(known);
-    let ju = SMatrix::<f64, 9, 9>::from_fn(|r, k| full[(r, unknown[k])]);
+    let ju = block(&full, &unknown);
     let mut rhs = -acceleration_bias(g, c, rates);
     for (k, &idx) in known.iter().enumerate() {
         rhs -= full.column(idx) * known_acc[k];

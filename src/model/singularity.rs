@@ -22,6 +22,8 @@ pub struct SingularityReport {
     pub sigma_jfijm: [f64; 6],
     /// det of the mode matrix: zero at an IKS of the mode.
     pub det_mode: f64,
+    /// The mode matrix is singular by [`is_singular`] (an IKS of the mode).
+    pub mode_singular: bool,
     /// Singular values of the mode matrix, largest first.
     pub sigma_mode: [f64; 3],
 }
@@ -54,6 +56,7 @@ impl SingularityReport {
             det_jfijm: jf.determinant(),
             sigma_jfijm,
             det_mode: m.determinant(),
+            mode_singular: is_singular(&m, tolerance),
             sigma_mode: sorted([svm[0], svm[1], svm[2]]),
         }
     }
@@ -63,9 +66,10 @@ impl SingularityReport {
         cond(&self.sigma_jfijm, self.tolerance)
     }
 
-    /// Condition number of the mode matrix (`None`: singular).
+    /// Condition number of the mode matrix (`None` at an IKS of the mode).
     pub fn cond_mode(&self) -> Option<f64> {
-        cond(&self.sigma_mode, self.tolerance)
+        let (max, min) = (self.sigma_mode[0], self.sigma_mode[2]);
+        (!self.mode_singular && min > 0.0).then(|| max / min)
     }
 
     /// True at an inverse-kinematic singularity (z_B · m = 0 on a leg).
@@ -83,10 +87,28 @@ impl SingularityReport {
         self.rank_jc < 3
     }
 
-    /// True at an IKS of the mode: σ_min/σ_max of the mode matrix ≤ tolerance.
+    /// True at an IKS of the mode (the criterion sweeps use too).
     pub fn mode_iks(&self) -> bool {
-        self.cond_mode().is_none()
+        self.mode_singular
     }
+
+    /// Close to an IKS of the mode: singular, condition number above 10⁶,
+    /// or σ_min/σ_max within 10³ × the tolerance.
+    pub fn near_singular(&self) -> bool {
+        self.mode_iks()
+            || self.cond_mode().is_none_or(|k| k > 1e6)
+            || self.sigma_mode[2] <= 1e3 * self.tolerance * self.sigma_mode[0]
+    }
+}
+
+/// True when the 3×3 mode matrix `m` is singular to the relative tolerance
+/// `tol`: the Hadamard ratio |det m| / Π‖row_k‖ ∈ [0, 1] is at most `tol`
+/// (scale-free per row, so rows in m/m and rad/m compare fairly). The one
+/// IKS criterion of psp3: analyses and sweeps both use it.
+pub fn is_singular(m: &Matrix3<f64>, tol: f64) -> bool {
+    let rows = m.row(0).norm() * m.row(1).norm() * m.row(2).norm();
+    let det = m.determinant().abs();
+    det.is_nan() || det <= tol * rows
 }
 
 fn cond(sv: &[f64], tol: f64) -> Option<f64> {

@@ -2,9 +2,9 @@
 //! the other 3 held fixed: the generic inverse position (any mode, any
 //! geometry) and the forward kinematics.
 
-use nalgebra::{SMatrix, SVector};
+use nalgebra::SVector;
 
-use super::closure::{jacobian, residual, Configuration, Coords};
+use super::closure::{block, jacobian, residual, Configuration, Coords};
 use super::error::Error;
 use super::geometry::Geometry;
 
@@ -51,7 +51,7 @@ pub fn solve(g: &Geometry, start: &Configuration, unknowns: &[usize; 9]) -> Resu
         }
         let c = Configuration::from_coords(&x);
         let full = jacobian(g, &c);
-        let j = SMatrix::<f64, 9, 9>::from_fn(|r, k| full[(r, unknowns[k])]);
+        let j = block(&full, unknowns);
         let Some(step) = j.lu().solve(&(-res)) else { break };
         let worst = (0..9).map(|k| step[k].abs() / step_scale(unknowns[k], scale)).fold(0.0, f64::max);
         let damp = if worst > MAX_STEP { MAX_STEP / worst } else { 1.0 };

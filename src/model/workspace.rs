@@ -16,6 +16,7 @@ use super::jacobian::{jdjm, mode_matrix, LegVectors};
 use super::mode::Mode;
 use super::pose::PoseVar;
 use super::sensitivity;
+use super::singularity::is_singular;
 
 /// Which limit a configuration violates.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -174,15 +175,6 @@ impl CellMetrics {
             inverse_volume: f64::NAN,
         }
     }
-}
-
-/// True when `m` is singular to the relative tolerance `tol`: the Hadamard
-/// ratio |det m| / Π‖row_k‖ ∈ [0, 1] is at most `tol` (scale-free per row,
-/// so rows in m/m and rad/m compare fairly).
-pub fn is_singular(m: &Matrix3<f64>, tol: f64) -> bool {
-    let rows = m.row(0).norm() * m.row(1).norm() * m.row(2).norm();
-    let det = m.determinant().abs();
-    det.is_nan() || det <= tol * rows
 }
 
 /// Evaluates one cell at `inputs` (mode order) by the generic route.
