@@ -50,6 +50,8 @@ fn main() {
             println!("{name:<46} refineBoundary={refine:<5}  {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         }
     }
+    let t = best_of(5, || psp3::model::fast::FoldTable::new(0.181, 0.08));
+    println!("fold table of (c), built once per XYZ sweep with h ≠ 0    {:8.2} ms", t * 1e3);
     // The same sweeps through run_json (JSON in and out), as the wasm
     // benchmark (scripts/bench-wasm.mjs) runs them: the wasm/native ratio.
     for (name, req) in json_sweeps() {

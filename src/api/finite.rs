@@ -12,8 +12,30 @@ pub(crate) fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
 }
 
 struct Checker {
-    path: Vec<String>,
+    path: Vec<Segment>,
     found: Option<String>,
+}
+
+/// One step of the path to a number, formatted only when a non-finite one
+/// is found (the guard walks every number of every response).
+#[derive(Clone, Copy)]
+enum Segment {
+    /// `[k]`: a sequence element or map value.
+    Index(usize),
+    /// `.name`: a struct field.
+    Field(&'static str),
+    /// `name`: the variant of an externally tagged enum.
+    Variant(&'static str),
+}
+
+impl std::fmt::Display for Segment {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Segment::Index(k) => write!(f, "[{k}]"),
+            Segment::Field(name) => write!(f, ".{name}"),
+            Segment::Variant(name) => f.write_str(name),
+        }
+    }
 }
 
 #[derive(Debug)]
@@ -36,11 +58,11 @@ impl Checker {
         if v.is_finite() {
             Ok(())
         } else {
-            self.found = Some(self.path.concat());
+            self.found = Some(self.path.iter().map(ToString::to_string).collect());
             Err(Stop)
         }
     }
-    fn nested<T: Serialize + ?Sized>(&mut self, key: String, v: &T) -> Result<(), Stop> {
+    fn nested<T: Serialize + ?Sized>(&mut self, key: Segment, v: &T) -> Result<(), Stop> {
         self.path.push(key);
         let r = v.serialize(&mut *self);
         self.path.pop();
@@ -104,7 +126,7 @@ impl<'a> ser::Serializer for &'a mut Checker {
         variant: &'static str,
         v: &T,
     ) -> Result<(), Stop> {
-        self.nested(variant.to_string(), v)
+        self.nested(Segment::Variant(variant), v)
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
         Ok(Compound { c: self, index: 0 })
@@ -137,12 +159,12 @@ impl<'a> ser::Serializer for &'a mut Checker {
 
 impl Compound<'_> {
     fn element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
-        let key = format!("[{}]", self.index);
+        let key = Segment::Index(self.index);
         self.index += 1;
         self.c.nested(key, v)
     }
-    fn field<T: Serialize + ?Sized>(&mut self, key: &str, v: &T) -> Result<(), Stop> {
-        self.c.nested(format!(".{key}"), v)
+    fn field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), Stop> {
+        self.c.nested(Segment::Field(key), v)
     }
 }
 

@@ -16,11 +16,41 @@ use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 use super::closed_form::small_tilt;
 use super::geometry::Geometry;
 
+/// Sines and cosines of a tilt (α, β), computed once and shared by every
+/// closed form of a cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trig {
+    /// sin α.
+    pub sa: f64,
+    /// cos α.
+    pub ca: f64,
+    /// sin β.
+    pub sb: f64,
+    /// cos β.
+    pub cb: f64,
+}
+
+impl Trig {
+    /// The sines and cosines of (α, β).
+    pub fn new(alpha: f64, beta: f64) -> Trig {
+        let (sa, ca) = alpha.sin_cos();
+        let (sb, cb) = beta.sin_cos();
+        Trig { sa, ca, sb, cb }
+    }
+}
+
 /// tip_xy(α, β) and its Jacobian (columns ∂/∂α, ∂/∂β) for base radius `a`
 /// and tool length `h`.
 pub fn tip_xy(a: f64, h: f64, alpha: f64, beta: f64) -> (Vector2<f64>, Matrix2<f64>) {
-    let (sa, ca) = alpha.sin_cos();
-    let (sb, cb) = beta.sin_cos();
+    let t = Trig::new(alpha, beta);
+    let (txy, tj) = t_xy(a, &t);
+    (txy + tool_offset(h, &t), tj + tool_offset_jacobian(h, &t))
+}
+
+/// The MS centre's plane position t_xy(α, β) (MODEL.md §3) and its
+/// Jacobian, from the sines and cosines alone.
+fn t_xy(a: f64, t: &Trig) -> (Vector2<f64>, Matrix2<f64>) {
+    let Trig { sa, ca, sb, cb } = *t;
     let d = 1.0 + ca * cb;
     let (da, db) = (-sa * cb, -ca * sb);
     let s = ca + cb;
@@ -43,14 +73,30 @@ pub fn tip_xy(a: f64, h: f64, alpha: f64, beta: f64) -> (Vector2<f64>, Matrix2<f
     let ty = a * sb * ta * m / (2.0 * d2);
     let ty_a = a / 2.0 * (sb * m / (ca * ca * d2) + sb * ta * m_a / d2 - 2.0 * sb * ta * m * da / (d2 * d));
     let ty_b = a / 2.0 * (cb * ta * m / d2 + sb * ta * m_b / d2 - 2.0 * sb * ta * m * db / (d2 * d));
-    let value = Vector2::new(tx + h * sb, ty - h * sa * cb);
-    let jac = Matrix2::new(tx_a, tx_b + h * cb, ty_a - h * ca * cb, ty_b + h * sa * sb);
-    (value, jac)
+    (Vector2::new(tx, ty), Matrix2::new(tx_a, tx_b, ty_a, ty_b))
 }
 
-/// Newton on tip_xy(α, β) = `target` from `start`; `None` when it does not
-/// converge to 1e-14 m within 16 steps, with the residual shrinking at every step, or leaves |α|, |β| < 89.5°.
-pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> Option<Vector2<f64>> {
+/// The tool's plane offset h (m_x, m_y) = h (sin β, −sin α cos β).
+fn tool_offset(h: f64, t: &Trig) -> Vector2<f64> {
+    Vector2::new(h * t.sb, -h * t.sa * t.cb)
+}
+
+/// ∂/∂(α, β) of [`tool_offset`].
+fn tool_offset_jacobian(h: f64, t: &Trig) -> Matrix2<f64> {
+    Matrix2::new(0.0, h * t.cb, -h * t.ca * t.cb, h * t.sa * t.sb)
+}
+
+/// Newton steps below this (rad) end [`solve_tilt`]: Newton converges
+/// quadratically there, so the last step leaves an error of order its
+/// square, far below 1e-14 m at the tip.
+const STEP_TOLERANCE: f64 = 1e-8;
+
+/// Newton on tip_xy(α, β) = `target` from `start`: the tilt, and the tip
+/// Jacobian at the last point evaluated (within [`STEP_TOLERANCE`] of the
+/// tilt; good for its sign). `None` unless it converges (residual below
+/// 1e-14 m or a step below [`STEP_TOLERANCE`]) within 16 steps with the
+/// residual shrinking at every step, and stays within |α|, |β| < 89.5°.
+pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> Option<(Vector2<f64>, Matrix2<f64>)> {
     let mut x = start;
     let limit = 89.5f64.to_radians();
     let mut last = f64::INFINITY;
@@ -59,7 +105,7 @@ pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> 
         let r = f - target;
         let norm = r.amax();
         if norm < 1e-14 {
-            return Some(x);
+            return Some((x, j));
         }
         // From a start near the root Newton shrinks the residual every step;
         // growth means a fold is in the way: give up early, the caller
@@ -69,10 +115,13 @@ pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> 
         }
         last = norm;
         let step = j.try_inverse()? * r;
-        let scale = (step.amax() / 0.2).max(1.0);
-        x -= step / scale;
+        let size = step.amax();
+        x -= step / (size / 0.2).max(1.0);
         if x.x.abs() > limit || x.y.abs() > limit {
             return None;
+        }
+        if size < STEP_TOLERANCE {
+            return Some((x, j));
         }
     }
     None
@@ -100,6 +149,7 @@ pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<V
         let seed = Vector2::new(alpha, beta);
         let x = warm
             .and_then(|w| solve_tilt(a, 0.0, target, w))
+            .map(|(x, _)| x)
             .or_else(|| ray(a, 0.0, target, |s| seed * s.sqrt(), 1.0 / 16.0))?;
         // Orient by the half-plane of √(x + iy): Re((α − iβ) conj(seed)) > 0.
         let along = x.x * seed.x + x.y * seed.y;
@@ -108,27 +158,26 @@ pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<V
     if branch != "flat" {
         return None;
     }
-    let on_branch = |x: &Vector2<f64>| tip_xy(a, h, x.x, x.y).1.determinant() * h * h > 0.0;
     if let Some(w) = warm {
-        if let Some(x) = solve_tilt(a, h, target, w) {
-            if on_branch(&x) && (x - w).amax() < 0.2 {
+        if let Some((x, j)) = solve_tilt(a, h, target, w) {
+            if j.determinant() > 0.0 && (x - w).amax() < 0.2 {
                 return Some(x);
             }
         }
     }
-    ray(a, h, target, |_| Vector2::zeros(), 0.0).filter(on_branch)
+    ray(a, h, target, |_| Vector2::zeros(), 0.0)
 }
 
 /// Continuation along the ray from `s0 · target` to `target`, step halving
-/// on failure or on a fold (sign change of det ∂tip/∂(α, β)).
+/// on failure or, for h ≠ 0, on a fold (det ∂tip/∂(α, β) leaving the sign
+/// h² it has at the centre).
 fn ray(a: f64, h: f64, target: Vector2<f64>, seed: impl Fn(f64) -> Vector2<f64>, s0: f64) -> Option<Vector2<f64>> {
-    let mut x = if s0 > 0.0 { solve_tilt(a, h, target * s0, seed(s0))? } else { seed(0.0) };
-    let sign = if h == 0.0 { 0.0 } else { 1.0 };
+    let mut x = if s0 > 0.0 { solve_tilt(a, h, target * s0, seed(s0))?.0 } else { seed(0.0) };
     let (mut s, mut ds) = (s0, (1.0 - s0) / 4.0);
     while s < 1.0 {
         let next = (s + ds).min(1.0);
         match solve_tilt(a, h, target * next, x) {
-            Some(y) if (y - x).amax() < 0.3 && (sign == 0.0 || tip_xy(a, h, y.x, y.y).1.determinant() > 0.0) => {
+            Some((y, j)) if (y - x).amax() < 0.3 && (h == 0.0 || j.determinant() > 0.0) => {
                 x = y;
                 s = next;
                 ds = (ds * 2.0).min(0.5);
@@ -159,14 +208,18 @@ const FOLD_MARGIN: f64 = 1.03;
 
 impl FoldTable {
     /// The table for base radius `a` and tool length `h ≠ 0`.
+    ///
+    /// The symmetric layout is unchanged by a 120° turn that relabels the
+    /// legs, so the fold radius has period 120°: one third of the rays are
+    /// marched and repeated.
     pub fn new(a: f64, h: f64) -> FoldTable {
-        let radius = (0..FOLD_DIRECTIONS)
+        let third: Vec<f64> = (0..FOLD_DIRECTIONS / 3)
             .map(|k| {
                 let t = 2.0 * std::f64::consts::PI * k as f64 / FOLD_DIRECTIONS as f64;
                 fold_radius(a, h, Vector2::new(t.cos(), t.sin()))
             })
             .collect();
-        FoldTable { radius }
+        FoldTable { radius: third.repeat(3) }
     }
 
     /// True when `target` lies beyond the fold by more than the margin, so
@@ -182,12 +235,13 @@ impl FoldTable {
 }
 
 /// Marches the flat branch outward along `dir` until it ends (fold, or the
-/// tilt limit) and returns that radius (at most 1 m).
+/// tilt limit) and returns that radius (at most 1 m), to 10 µm: far inside
+/// the table's 3 % margin.
 fn fold_radius(a: f64, h: f64, dir: Vector2<f64>) -> f64 {
     let (mut r, mut dr, mut x) = (0.0, 0.004, Vector2::zeros());
-    while dr > 1e-7 && r < 1.0 {
+    while dr > 1e-5 && r < 1.0 {
         match solve_tilt(a, h, dir * (r + dr), x) {
-            Some(y) if (y - x).amax() < 0.3 && tip_xy(a, h, y.x, y.y).1.determinant() > 0.0 => {
+            Some((y, j)) if (y - x).amax() < 0.3 && j.determinant() > 0.0 => {
                 x = y;
                 r += dr;
                 dr = (dr * 1.5).min(0.01);
@@ -211,6 +265,8 @@ pub struct Kernel {
     pub k: Matrix3<f64>,
     /// cos α cos β = z_B · m (cosine of the tilt).
     pub cos_tilt: f64,
+    /// ∂tip_xy/∂(α, β), the tool tip's plane Jacobian (columns ∂/∂α, ∂/∂β).
+    pub tip_jac: Matrix2<f64>,
 }
 
 /// The [`Kernel`] at tool-tip height `z_tip` and tilt (α, β).
@@ -218,8 +274,8 @@ pub struct Kernel {
 /// Derivatives of b̂_i = R u_i use ∂R/∂α = R `[x̂]×`, ∂R/∂β = R `[Rxᵀŷ]×`,
 /// ∂R/∂γ = `[ẑ]×` R for R = Rz Ry Rx.
 pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
-    let (sa, ca) = alpha.sin_cos();
-    let (sb, cb) = beta.sin_cos();
+    let trig = Trig::new(alpha, beta);
+    let Trig { sa, ca, sb, cb } = trig;
     let d = 1.0 + ca * cb;
     let (cg, sg) = ((ca + cb) / d, sa * sb / d);
     let r = Matrix3::new(
@@ -234,12 +290,18 @@ pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
         cb * ca,
     );
     let gamma_d = [sb / d, sa / d];
-    let (txy, tj) = tip_xy(g.a(), 0.0, alpha, beta); // t_xy and its Jacobian (h = 0)
+    let (txy, tj) = t_xy(g.a(), &trig);
     let h = g.h();
     let tz = z_tip - h * ca * cb;
     let tz_d = [h * sa * cb, h * ca * sb]; // ∂t_z/∂(α, β) = −h ∂(cα cβ)
     let col2 = r.column(2).into_owned();
-    let mut out = Kernel { q: Vector3::zeros(), b: Vector3::zeros(), k: Matrix3::zeros(), cos_tilt: ca * cb };
+    let mut out = Kernel {
+        q: Vector3::zeros(),
+        b: Vector3::zeros(),
+        k: Matrix3::zeros(),
+        cos_tilt: ca * cb,
+        tip_jac: tj + tool_offset_jacobian(h, &trig),
+    };
     for i in 0..3 {
         let u = g.branch_dir(i);
         let (ct, st) = (u.x, u.y);

@@ -195,6 +195,17 @@ impl Limits {
         };
         Ok(Limits { stroke, branch_length, max_tilt })
     }
+
+    /// cos of the tilt cone: a configuration violates the cone when
+    /// cos α cos β (the cosine of its tilt) is below this; −∞ without a
+    /// cone. Comparing cosines spares a sweep one inverse cosine per cell.
+    pub fn min_cos_tilt(&self) -> f64 {
+        if self.max_tilt.is_finite() {
+            self.max_tilt.cos()
+        } else {
+            f64::NEG_INFINITY
+        }
+    }
 }
 
 impl Default for Limits {

@@ -82,14 +82,22 @@ pub fn violations(limits: &Limits, c: &Configuration) -> Vec<Violation> {
 }
 
 /// The first violated limit (stroke, then branch length, then tilt), without
-/// allocating: the per-cell check of a sweep.
-pub fn first_violation(limits: &Limits, q: &Vector3<f64>, b: &Vector3<f64>, cos_tilt: f64) -> Option<LimitKind> {
+/// allocating or an inverse cosine: the per-cell check of a sweep.
+/// `min_cos_tilt` is [`Limits::min_cos_tilt`], passed in so a sweep
+/// computes it once.
+pub fn first_violation(
+    limits: &Limits,
+    q: &Vector3<f64>,
+    b: &Vector3<f64>,
+    cos_tilt: f64,
+    min_cos_tilt: f64,
+) -> Option<LimitKind> {
     let inside = |v: f64, r: [f64; 2]| v >= r[0] && v <= r[1];
     if !q.iter().all(|&v| inside(v, limits.stroke)) {
         Some(LimitKind::Stroke)
     } else if !b.iter().all(|&v| inside(v, limits.branch_length)) {
         Some(LimitKind::BranchLength)
-    } else if cos_tilt.clamp(-1.0, 1.0).acos() > limits.max_tilt {
+    } else if cos_tilt < min_cos_tilt {
         Some(LimitKind::Tilt)
     } else {
         None
@@ -201,7 +209,7 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
 /// The status of the first violated limit, if any.
 fn limit_status(limits: &Limits, c: &Configuration) -> Option<CellStatus> {
     let cos_tilt = c.pose.alpha.cos() * c.pose.beta.cos();
-    first_violation(limits, &c.q, &c.b, cos_tilt).map(CellStatus::from)
+    first_violation(limits, &c.q, &c.b, cos_tilt, limits.min_cos_tilt()).map(CellStatus::from)
 }
 
 impl From<LimitKind> for CellStatus {
@@ -218,16 +226,18 @@ impl From<LimitKind> for CellStatus {
 pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>) -> CellMetrics {
     let [a, b] = spec.mode.planar_pair();
     let dq = &spec.actuator_tolerance;
-    let planar = (0..8).map(|k| {
+    // The box is symmetric (vertex 7 − k = −vertex k), so four vertices
+    // give the largest planar norm; compare squares, one root at the end.
+    let planar_sq = (0..4).map(|k| {
         let v = m * sensitivity::vertex(k, dq);
-        v[a].hypot(v[b])
+        v[a] * v[a] + v[b] * v[b]
     });
     let det = m.determinant();
     let mut out = CellMetrics {
         status: CellStatus::Reachable,
         det,
         direct_max: sensitivity::box_max(m, dq).into(),
-        planar_norm: planar.fold(0.0, f64::max),
+        planar_norm: planar_sq.fold(0.0, f64::max).sqrt(),
         direct_volume: det.abs() * 8.0 * dq.product(),
         ..CellMetrics::empty(CellStatus::Reachable)
     };
@@ -257,13 +267,15 @@ fn fast_path(spec: &CellSpec<'_>) -> bool {
 /// flat branch, the fold table that rejects cells beyond the IKS locus.
 struct FastContext {
     fold: Option<fast::FoldTable>,
+    /// [`Limits::min_cos_tilt`], once per sweep.
+    min_cos_tilt: f64,
 }
 
 impl FastContext {
     fn new(spec: &CellSpec<'_>) -> FastContext {
         let g = spec.geometry;
         let flat = spec.mode.is_xyz() && g.h() != 0.0 && spec.branch.is_none_or(|b| b == "flat");
-        FastContext { fold: flat.then(|| fast::FoldTable::new(g.a(), g.h())) }
+        FastContext { fold: flat.then(|| fast::FoldTable::new(g.a(), g.h())), min_cos_tilt: spec.limits.min_cos_tilt() }
     }
 }
 
@@ -278,32 +290,33 @@ fn evaluate_fast(
     let g = spec.geometry;
     let at = |v| spec.mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
     let z = at(PoseVar::Z);
-    let (tilt, p) = if spec.mode.is_zab() {
-        (Some(Vector2::new(at(PoseVar::Alpha), at(PoseVar::Beta))), None)
+    let tilt = if spec.mode.is_zab() {
+        Some(Vector2::new(at(PoseVar::Alpha), at(PoseVar::Beta)))
     } else {
         let target = Vector2::new(at(PoseVar::X), at(PoseVar::Y));
         if ctx.fold.as_ref().is_some_and(|f| f.surely_outside(target)) {
             return (CellMetrics::empty(CellStatus::NoSolution), None);
         }
         let default = if g.h() == 0.0 { "principal" } else { "flat" };
-        let tilt = fast::xyz_tilt(g, target, spec.branch.unwrap_or(default), warm);
-        (tilt, tilt.map(|t| fast::tip_xy(g.a(), g.h(), t.x, t.y).1))
+        fast::xyz_tilt(g, target, spec.branch.unwrap_or(default), warm)
     };
     let Some(tilt) = tilt else { return (CellMetrics::empty(CellStatus::NoSolution), None) };
     let kern = fast::kernel(g, z, tilt.x, tilt.y);
-    if let Some(kind) = first_violation(spec.limits, &kern.q, &kern.b, kern.cos_tilt) {
+    if let Some(kind) = first_violation(spec.limits, &kern.q, &kern.b, kern.cos_tilt, ctx.min_cos_tilt) {
         return (CellMetrics::empty(kind.into()), Some(tilt));
     }
-    // K⁻¹ = ∂(z, α, β)/∂q; rows of the mode matrix in the caller's order.
+    // K⁻¹ = ∂(z, α, β)/∂q; rows of the mode matrix in the caller's order,
+    // x and y through the tip Jacobian ∂(x, y)/∂(α, β).
     let Some(k_inv) = kern.k.try_inverse() else { return (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)) };
+    let t = &kern.tip_jac;
     let row = |v: PoseVar| -> nalgebra::RowVector3<f64> {
-        match (v, &p) {
-            (PoseVar::Z, _) => k_inv.row(0).into_owned(),
-            (PoseVar::Alpha, None) => k_inv.row(1).into_owned(),
-            (PoseVar::Beta, None) => k_inv.row(2).into_owned(),
-            (PoseVar::X, Some(t)) => k_inv.row(1) * t[(0, 0)] + k_inv.row(2) * t[(0, 1)],
-            (_, Some(t)) => k_inv.row(1) * t[(1, 0)] + k_inv.row(2) * t[(1, 1)],
-            _ => unreachable!("fast_path admits only XYZ and Zαβ"),
+        match v {
+            PoseVar::Z => k_inv.row(0).into_owned(),
+            PoseVar::Alpha => k_inv.row(1).into_owned(),
+            PoseVar::Beta => k_inv.row(2).into_owned(),
+            PoseVar::X => k_inv.row(1) * t[(0, 0)] + k_inv.row(2) * t[(0, 1)],
+            PoseVar::Y => k_inv.row(1) * t[(1, 0)] + k_inv.row(2) * t[(1, 1)],
+            PoseVar::Gamma => unreachable!("fast_path admits only XYZ and Zαβ"),
         }
     };
     let vars = spec.mode.vars();
@@ -458,17 +471,29 @@ pub fn sweep_with_progress(
         minimax: [None; 3],
     };
     let fast = fast_path(spec).then(|| FastContext::new(spec));
-    // Tilt of each cell of the previous row and of the previous cell, to
-    // warm-start the fast XYZ inverse position.
+    // Tilt of each cell of the previous row and of the two previous cells,
+    // to warm-start the fast XYZ inverse position: from the line through
+    // the two cells to the left when both have one (an error of second
+    // order in the grid step), else from the nearest neighbour.
     let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
+    // Every cell's tilt, kept to warm-start the boundary bisections.
+    let mut tilts: Vec<Option<Vector2<f64>>> =
+        if refine_boundary && fast.is_some() { vec![None; n] } else { Vec::new() };
     for iv in 0..nv {
-        let mut left: Option<Vector2<f64>> = None;
+        let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
         for (iu, up) in above.iter_mut().enumerate() {
             let (u, v) = (plane.u.value(iu), plane.v.value(iv));
             let m = if let Some(ctx) = &fast {
-                let (m, tilt) = evaluate_fast(spec, ctx, plane.inputs(u, v), left.or(*up));
-                left = tilt;
+                let warm = match (left, left2) {
+                    (Some(l), Some(l2)) => Some(2.0 * l - l2),
+                    (l, _) => l.or(*up),
+                };
+                let (m, tilt) = evaluate_fast(spec, ctx, plane.inputs(u, v), warm);
+                (left, left2) = (tilt, left);
                 *up = tilt;
+                if let Some(t) = tilts.get_mut(iv * nu + iu) {
+                    *t = tilt;
+                }
                 m
             } else {
                 evaluate(spec, plane.inputs(u, v))
@@ -497,13 +522,15 @@ pub fn sweep_with_progress(
                 let neighbours = [(iu.wrapping_sub(1), iv), (iu + 1, iv), (iu, iv.wrapping_sub(1)), (iu, iv + 1)];
                 for (ju, jv) in neighbours {
                     if ju < nu && jv < nv && !s.status[jv * nu + ju].reachable() {
-                        extra.push(((plane.u.value(iu), plane.v.value(iv)), (plane.u.value(ju), plane.v.value(jv))));
+                        let warm = tilts.get(iv * nu + iu).copied().flatten();
+                        let ends = ((plane.u.value(iu), plane.v.value(iv)), (plane.u.value(ju), plane.v.value(jv)));
+                        extra.push((ends, warm));
                     }
                 }
             }
         }
-        for (inside, outside) in extra {
-            if let Some((m, u, v)) = boundary_point(spec, fast.as_ref(), plane, inside, outside) {
+        for ((inside, outside), warm) in extra {
+            if let Some((m, u, v)) = boundary_point(spec, fast.as_ref(), plane, inside, outside, warm) {
                 s.consider(&m, u, v);
             }
         }
@@ -511,13 +538,16 @@ pub fn sweep_with_progress(
     Ok(s)
 }
 
-/// The last reachable point between `inside` and `outside` (bisection).
+/// The last reachable point between `inside` and `outside` (bisection);
+/// the fast path warm-starts from `warm`, the inside cell's tilt, and then
+/// from the last reachable point's.
 fn boundary_point(
     spec: &CellSpec<'_>,
     fast: Option<&FastContext>,
     plane: &Plane,
     inside: (f64, f64),
     outside: (f64, f64),
+    mut warm: Option<Vector2<f64>>,
 ) -> Option<(CellMetrics, f64, f64)> {
     let (mut lo, mut hi) = (0.0, 1.0);
     let at = |t: f64| (inside.0 + (outside.0 - inside.0) * t, inside.1 + (outside.1 - inside.1) * t);
@@ -525,13 +555,14 @@ fn boundary_point(
     for _ in 0..12 {
         let mid = 0.5 * (lo + hi);
         let (u, v) = at(mid);
-        let m = match fast {
-            Some(ctx) => evaluate_fast(spec, ctx, plane.inputs(u, v), None).0,
-            None => evaluate(spec, plane.inputs(u, v)),
+        let (m, tilt) = match fast {
+            Some(ctx) => evaluate_fast(spec, ctx, plane.inputs(u, v), warm),
+            None => (evaluate(spec, plane.inputs(u, v)), None),
         };
         if m.status.reachable() {
             lo = mid;
             best = Some((m, u, v));
+            warm = tilt;
         } else {
             hi = mid;
         }
