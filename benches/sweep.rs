@@ -60,10 +60,7 @@ fn main() {
         // What the page's worker does: parse, sweep, pack into flat arrays.
         let t = best_of(5, || {
             let r: psp3::api::Request = serde_json::from_str(&req).unwrap();
-            match psp3::api::run_with_progress(&r, &mut |_| {}).unwrap() {
-                psp3::api::Response::Sweep(s) => psp3::api::PackedSweep::pack(*s),
-                _ => unreachable!("a sweep request"),
-            }
+            psp3::api::run_sweep_packed(&r, &mut |_| {}).unwrap()
         });
         println!("{name:<46} packed                {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
     }

@@ -20,7 +20,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::{Clamped, JsCast};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
-use crate::api::{AnalysisResult, ApiError, PackedSweep, Response, SweepResult, TrajectoryResult};
+use crate::api::{AnalysisResult, ApiError, PackedSweep, SweepResult, TrajectoryResult};
 use crate::plot::{self, HeatmapOptions, PlotBackend, PlotError, RobotView, SeriesOptions};
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -338,12 +338,12 @@ fn with_canvas<T>(
 
 /// Text size by the canvas' `measureText` (plotters' own measure builds a
 /// styled `<span>`, which the page's CSP forbids). Height: the font size,
-/// as the canvas backend lays text out by it.
+/// as the canvas backend lays text out by it. The font is left set: the
+/// canvas backend sets its own before every text it draws, and setting a
+/// font (parsing CSS) is what a measure costs.
 fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option<(u32, u32)> {
-    let saved = context.font();
     context.set_font(font);
     let width = context.measure_text(text).ok().map(|m| m.width());
-    context.set_font(&saved);
     let size: f64 = font.split_whitespace().find_map(|w| w.strip_suffix("px")?.parse().ok())?;
     Some((width?.ceil() as u32, size.ceil() as u32))
 }
@@ -404,10 +404,7 @@ pub fn run_sweep_packed(
     let mut report = |f: f64| {
         let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
     };
-    let Response::Sweep(sweep) = crate::api::run_with_progress(&req, &mut report).map_err(|e| api_error(&e))? else {
-        return Err(error("task", "run_sweep_packed answers sweep requests only"));
-    };
-    let packed = PackedSweep::pack(*sweep);
+    let packed = crate::api::run_sweep_packed(&req, &mut report).map_err(|e| api_error(&e))?;
     let out = js_sys::Object::new();
     let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
     set("meta", &to_js(&packed.meta)?).map_err(|_| error("", "cannot build the result"))?;

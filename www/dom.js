@@ -15,12 +15,22 @@ export function h(tag, props = {}, ...children) {
     else if (key === 'text') node.textContent = String(value);
     else if (key === 'dataset') Object.assign(node.dataset, value);
     else if (key === 'attrs') for (const [k, v] of Object.entries(value)) node.setAttribute(k, String(v));
-    else if (key === 'on') for (const [k, v] of Object.entries(value)) node.addEventListener(k, v);
-    else node[key] = value;
+    else if (key === 'on') {
+      for (const [k, v] of Object.entries(value)) node.addEventListener(k, v);
+      stateful.add(node);
+    } else {
+      node[key] = value;
+      // A property that is not an attribute (value, checked, onclick…):
+      // only a fresh node carries it over.
+      if (!(node.getAttribute(key) !== null || key === 'className')) stateful.add(node);
+    }
   }
   append(node, children);
   return node;
 }
+
+/** Nodes whose listeners or properties [`fill`] cannot copy: always replaced. */
+const stateful = new WeakSet();
 
 function append(node, children) {
   for (const child of children.flat()) {
@@ -29,12 +39,43 @@ function append(node, children) {
   }
 }
 
-/** Replace all children of `node`. */
+/**
+ * Replace all children of `node` with `children`. Nodes already there that
+ * have the same shape as the new ones are kept and only their text and
+ * attributes updated, so a panel rebuilt on every keystroke costs the
+ * browser a small re-layout instead of a new subtree. Nodes built with
+ * listeners or non-attribute properties are always replaced.
+ */
 export function fill(node, ...children) {
-  node.replaceChildren();
-  append(node, children);
+  const fresh = document.createDocumentFragment();
+  append(fresh, children);
+  morphChildren(node, [...fresh.childNodes]);
   return node;
 }
+
+function morphChildren(parent, fresh) {
+  const old = [...parent.childNodes];
+  fresh.forEach((neu, i) => (i < old.length ? morph(old[i], neu) : parent.append(neu)));
+  for (const extra of old.slice(fresh.length)) extra.remove();
+}
+
+function morph(old, neu) {
+  const same = old.nodeName === neu.nodeName && !stateful.has(old) && !stateful.has(neu);
+  if (!same || FORM_CONTROLS.has(neu.nodeName)) {
+    old.replaceWith(neu);
+  } else if (old.nodeType === Node.TEXT_NODE) {
+    if (old.data !== neu.data) old.data = neu.data;
+  } else if (old.nodeType === Node.ELEMENT_NODE) {
+    for (const { name } of [...old.attributes]) if (!neu.hasAttribute(name)) old.removeAttribute(name);
+    for (const { name, value } of neu.attributes) if (old.getAttribute(name) !== value) old.setAttribute(name, value);
+    morphChildren(old, [...neu.childNodes]);
+  } else {
+    old.replaceWith(neu);
+  }
+}
+
+/** Elements whose state lives in properties, not attributes. */
+const FORM_CONTROLS = new Set(['INPUT', 'SELECT', 'TEXTAREA', 'OPTION', 'BUTTON', 'CANVAS']);
 
 /** `document.getElementById` that fails loudly on a missing id. */
 export function byId(id) {

@@ -13,13 +13,36 @@ function exported(name) {
   return f;
 }
 
+// The canvases' CSS border boxes, kept current by a ResizeObserver: reading
+// getBoundingClientRect right after the page's tables were rebuilt forces a
+// synchronous layout (10–20 ms), once per plot.
+const boxes = new WeakMap();
+const sizes = new ResizeObserver((entries) => {
+  for (const e of entries) {
+    const b = e.borderBoxSize && e.borderBoxSize[0];
+    if (b) boxes.set(e.target, { width: b.inlineSize, height: b.blockSize });
+  }
+});
+
+/** A canvas's CSS box: the observed one, or measured once to start. */
+function cssBox(canvas) {
+  let box = boxes.get(canvas);
+  if (!box) {
+    const r = canvas.getBoundingClientRect();
+    box = { width: r.width, height: r.height };
+    boxes.set(canvas, box);
+    sizes.observe(canvas);
+  }
+  return box;
+}
+
 /**
  * Size the canvas backing store to its CSS box times devicePixelRatio, so
  * plots are sharp on HiDPI screens. Returns the ratio used.
  */
 export function fitCanvas(canvas) {
   const dpr = window.devicePixelRatio || 1;
-  const rect = canvas.getBoundingClientRect();
+  const rect = cssBox(canvas);
   const w = Math.max(1, Math.round(rect.width * dpr));
   const hgt = Math.max(1, Math.round(rect.height * dpr));
   if (canvas.width !== w) canvas.width = w;

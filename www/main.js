@@ -1286,7 +1286,20 @@ function parseLink() {
   return out;
 }
 
+let hashTimer = 0;
+
+/**
+ * Keep the link in the URL current. history.replaceState costs a few
+ * milliseconds in Chromium, so while the user types it runs once, 250 ms
+ * after the last change; flushHash() writes it at once (copy link).
+ */
 function writeHash() {
+  clearTimeout(hashTimer);
+  hashTimer = setTimeout(flushHash, 250);
+}
+
+function flushHash() {
+  clearTimeout(hashTimer);
   if (!state.booted || !state.analysisRequest) return;
   const r = new Reader();
   const sweep = readSweepRequest(r);
@@ -1431,6 +1444,7 @@ function wire() {
   $('map-csv').addEventListener('click', exportCsv);
   $('export-json').addEventListener('click', exportJson);
   $('copy-link').addEventListener('click', async (e) => {
+    flushHash();
     const ok = await copyText(location.href);
     e.target.textContent = ok ? 'link copied' : 'copy failed';
     setTimeout(() => (e.target.textContent = 'Copy link to this pose'), 1500);

@@ -13,5 +13,5 @@ pub use error::ApiError;
 pub use packed::{PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;
-pub use run::{run, run_json, run_json_with_progress, run_with_progress, MAX_SAMPLES};
+pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress, MAX_SAMPLES};
 pub use validate::MAX_GRID;

@@ -5,6 +5,7 @@
 
 use super::error::ApiError;
 use super::response::SweepResult;
+use crate::model::workspace::Sweep;
 
 /// The per-cell fields of [`SweepResult`] in the packed order, each
 /// `cells` long: det, directMax[0..3], planarNorm, directVolume,
@@ -40,6 +41,19 @@ fn fields_mut(s: &mut SweepResult) -> [&mut Vec<Option<f64>>; 10] {
 }
 
 impl PackedSweep {
+    /// Packs the core's sweep `s` under `meta` (its [`SweepResult`] with
+    /// the per-cell arrays empty); non-finite values become NaN (`null`).
+    pub(crate) fn from_core(meta: SweepResult, s: &Sweep) -> PackedSweep {
+        let [d0, d1, d2] = &s.direct_max;
+        let [i0, i1, i2] = &s.inverse_max;
+        let fields = [&s.det, d0, d1, d2, &s.planar_norm, &s.direct_volume, i0, i1, i2, &s.inverse_volume];
+        let mut values = Vec::with_capacity(10 * s.status.len());
+        for field in fields {
+            values.extend(field.iter().map(|&v| if v.is_finite() { v } else { f64::NAN }));
+        }
+        PackedSweep { meta, status: s.status.iter().map(|&c| c as u8).collect(), values }
+    }
+
     /// Packs a sweep.
     pub fn pack(mut sweep: SweepResult) -> PackedSweep {
         let status = std::mem::take(&mut sweep.status);
@@ -96,6 +110,12 @@ mod tests {
         let packed = PackedSweep::pack((*s).clone());
         assert_eq!(packed.values.len(), 10 * 63);
         assert!(packed.meta.det.is_empty() && packed.meta.status.is_empty());
+        // The direct route from the core packs the same arrays.
+        let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
+        assert_eq!(direct.meta, packed.meta);
+        assert_eq!(direct.status, packed.status);
+        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+        assert!(direct.values.iter().zip(&packed.values).all(|(&a, &b)| same(a, b)));
         assert_eq!(packed.unpack().unwrap(), *s);
     }
 

@@ -3,6 +3,7 @@
 use nalgebra::{SMatrix, Vector3, Vector6};
 
 use super::error::ApiError;
+use super::packed::PackedSweep;
 use super::request::*;
 use super::response::*;
 use super::validate;
@@ -40,8 +41,11 @@ pub fn run(request: &Request) -> Result<Response, ApiError> {
 /// # Errors
 /// As [`run`].
 pub fn run_with_progress(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, ApiError> {
-    let response = answer(request, progress)?;
-    // serde_json would print NaN or ∞ as `null`, silently: refuse instead.
+    all_finite(answer(request, progress)?)
+}
+
+/// serde_json would print NaN or ∞ as `null`, silently: refuse instead.
+fn all_finite<T: serde::Serialize>(response: T) -> Result<T, ApiError> {
     match super::finite::first_non_finite(&response) {
         None => Ok(response),
         Some(path) => Err(ApiError::new(
@@ -49,6 +53,23 @@ pub fn run_with_progress(request: &Request, progress: &mut dyn FnMut(f64)) -> Re
             format!("the result holds a non-finite number at response{path}; this is a bug, please report the request"),
         )),
     }
+}
+
+/// Answers a sweep request straight into flat arrays ([`PackedSweep`]), as
+/// a page's worker hands them to JavaScript: the same sweep as [`run`]
+/// without building a `null`-able array per field. Progress as in
+/// [`run_with_progress`].
+///
+/// # Errors
+/// As [`run`]; `task` when the request is not a sweep.
+pub fn run_sweep_packed(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<PackedSweep, ApiError> {
+    let Task::Sweep(t) = &request.task else {
+        return Err(ApiError::new("task", "a packed answer is for sweep requests only"));
+    };
+    let g = validate::geometry(&request.geometry)?;
+    let limits = validate::limits(&request.limits)?;
+    let (meta, s) = sweep_parts(&g, &limits, echo(&g, &limits), t, progress)?;
+    Ok(PackedSweep::from_core(all_finite(meta)?, &s))
 }
 
 fn answer(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, ApiError> {
@@ -503,6 +524,27 @@ fn sweep_task(
     t: &SweepTask,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Response, ApiError> {
+    let (mut out, s) = sweep_parts(g, l, robot, t, progress)?;
+    let opt = |v: &Vec<f64>| v.iter().map(|x| finite(*x)).collect::<Vec<_>>();
+    out.status = s.status.iter().map(|&c| c as u8).collect();
+    out.det = opt(&s.det);
+    out.direct_max = [opt(&s.direct_max[0]), opt(&s.direct_max[1]), opt(&s.direct_max[2])];
+    out.planar_norm = opt(&s.planar_norm);
+    out.direct_volume = opt(&s.direct_volume);
+    out.inverse_max = [opt(&s.inverse_max[0]), opt(&s.inverse_max[1]), opt(&s.inverse_max[2])];
+    out.inverse_volume = opt(&s.inverse_volume);
+    Ok(Response::Sweep(Box::new(out)))
+}
+
+/// Validates and runs a sweep: the [`SweepResult`] with its per-cell arrays
+/// left empty, and the core's sweep that fills them.
+fn sweep_parts(
+    g: &Geometry,
+    l: &Limits,
+    robot: RobotEcho,
+    t: &SweepTask,
+    progress: &mut dyn FnMut(f64),
+) -> Result<(SweepResult, workspace::Sweep), ApiError> {
     const F: &str = "task.sweep";
     let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
     let fixed = match t.fixed_index {
@@ -556,12 +598,10 @@ fn sweep_task(
     }
     let s = workspace::sweep_with_progress(&spec, &plane, t.refine_boundary.unwrap_or(true), progress)
         .map_err(|e| ApiError::from_core(F, e))?;
-    let opt = |v: &Vec<f64>| v.iter().map(|x| finite(*x)).collect::<Vec<_>>();
     let ext = |e: &Option<workspace::Extreme>| e.map(|e| Extreme { value: e.value, u: e.u, v: e.v });
-    let status: Vec<u8> = s.status.iter().map(|&c| c as u8).collect();
     let reachable_count = s.status.iter().filter(|c| c.reachable()).count();
     let singular_count = s.status.iter().filter(|&&c| c == workspace::CellStatus::Singular).count();
-    Ok(Response::Sweep(Box::new(SweepResult {
+    let meta = SweepResult {
         robot,
         mode: vars.map(|v| v.name().to_string()),
         fixed_index: fixed,
@@ -572,17 +612,18 @@ fn sweep_task(
         v: t.v,
         u_values: (0..u.count).map(|k| u.value(k)).collect(),
         v_values: (0..v.count).map(|k| v.value(k)).collect(),
-        status,
-        det: opt(&s.det),
-        direct_max: [opt(&s.direct_max[0]), opt(&s.direct_max[1]), opt(&s.direct_max[2])],
-        planar_norm: opt(&s.planar_norm),
-        direct_volume: opt(&s.direct_volume),
-        inverse_max: [opt(&s.inverse_max[0]), opt(&s.inverse_max[1]), opt(&s.inverse_max[2])],
-        inverse_volume: opt(&s.inverse_volume),
+        status: Vec::new(),
+        det: Vec::new(),
+        direct_max: Default::default(),
+        planar_norm: Vec::new(),
+        direct_volume: Vec::new(),
+        inverse_max: Default::default(),
+        inverse_volume: Vec::new(),
         maximax: [ext(&s.maximax[0]), ext(&s.maximax[1]), ext(&s.maximax[2])],
         maximax_planar_norm: ext(&s.maximax_planar_norm),
         minimax: [ext(&s.minimax[0]), ext(&s.minimax[1]), ext(&s.minimax[2])],
         reachable_count,
         singular_count,
-    })))
+    };
+    Ok((meta, s))
 }

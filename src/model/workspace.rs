@@ -440,6 +440,18 @@ pub fn sweep_with_progress(
     refine_boundary: bool,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Sweep, Error> {
+    sweep_by(spec, plane, refine_boundary, progress, fast_path(spec))
+}
+
+/// [`sweep_with_progress`] by the fast path (when `fast`, which the caller
+/// checked with [`fast_path`]) or the generic route.
+fn sweep_by(
+    spec: &CellSpec<'_>,
+    plane: &Plane,
+    refine_boundary: bool,
+    progress: &mut dyn FnMut(f64),
+    fast: bool,
+) -> Result<Sweep, Error> {
     for (name, a) in [("u", plane.u), ("v", plane.v)] {
         if a.count < 2 {
             return Err(Error::InvalidGeometry {
@@ -470,7 +482,7 @@ pub fn sweep_with_progress(
         maximax_planar_norm: None,
         minimax: [None; 3],
     };
-    let fast = fast_path(spec).then(|| FastContext::new(spec));
+    let fast = fast.then(|| FastContext::new(spec));
     // Tilt of each cell of the previous row and of the two previous cells,
     // to warm-start the fast XYZ inverse position: from the line through
     // the two cells to the left when both have one (an error of second
@@ -648,6 +660,65 @@ mod tests {
             }
             assert!(compared >= 30, "only {compared} reachable cells compared");
         }
+    }
+
+    /// Whole sweeps with boundary refinement: the fast path (warm-started
+    /// cells and bisections) and the generic route (every point solved on
+    /// its own) find the same extremes.
+    #[test]
+    fn refined_extremes_agree_between_the_routes() {
+        let limits = Limits::new([0.05, 0.3], [0.0, f64::INFINITY], Some(0.5)).unwrap();
+        for (h, mode, range) in [(0.0, Mode::XYZ, 0.07), (0.08, Mode::XYZ, 0.07), (0.0, Mode::ZAB, 0.6)] {
+            let g = Geometry::fum(h);
+            let spec = CellSpec {
+                geometry: &g,
+                limits: &limits,
+                mode,
+                branch: None,
+                pose_rates: true,
+                actuator_tolerance: Vector3::new(1e-3, 2e-3, 0.5e-3),
+                pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
+                singular_tolerance: 1e-9,
+            };
+            let axis = Axis { min: -range, max: range * 0.93, count: 13 };
+            let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
+            let fast = sweep_by(&spec, &plane, true, &mut |_| {}, true).unwrap();
+            let slow = sweep_by(&spec, &plane, true, &mut |_| {}, false).unwrap();
+            assert_eq!(fast.status, slow.status, "h = {h}, {}", mode.name());
+            assert!(fast.status.iter().any(|c| !c.reachable()), "no boundary to refine");
+            let coarse = sweep_by(&spec, &plane, false, &mut |_| {}, true).unwrap();
+            assert_ne!(coarse.maximax, fast.maximax, "h = {h}: the refinement found nothing beyond the grid");
+            let pairs = fast.maximax.iter().zip(&slow.maximax).chain(fast.minimax.iter().zip(&slow.minimax));
+            for (f, s) in pairs.chain([(&fast.maximax_planar_norm, &slow.maximax_planar_norm)]) {
+                let (f, s) = (f.unwrap(), s.unwrap());
+                let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * b.abs().max(1e-3);
+                // Values only: where the maximum ties (the Zαβ map's z
+                // error is flat along lines) the two may name other places.
+                assert!(close(f.value, s.value, 1e-8), "h = {h}: {f:?} vs {s:?}");
+            }
+        }
+    }
+
+    /// The cone test by cosines (`min_cos_tilt`) flags exactly the
+    /// configurations whose tilt acos(cos α cos β) exceeds the cone.
+    #[test]
+    fn the_cone_by_cosines_agrees_with_the_tilt_angle() {
+        let g = Geometry::fum(0.0);
+        let limits = Limits::new([-1.0, 1.0], [-1.0, f64::INFINITY], Some(0.4)).unwrap();
+        let mut flagged = 0;
+        for i in -20..=20 {
+            for j in -20..=20 {
+                let (alpha, beta) = (0.03 * i as f64, 0.0301 * j as f64);
+                let c = crate::model::closed_form::configuration(&g, 0.2, alpha, beta);
+                let by_angle = violations(&limits, &c).iter().any(|v| v.kind == LimitKind::Tilt);
+                let cos_tilt = alpha.cos() * beta.cos();
+                let by_cos = first_violation(&limits, &c.q, &c.b, cos_tilt, limits.min_cos_tilt());
+                assert_eq!(by_cos == Some(LimitKind::Tilt), by_angle, "α = {alpha}, β = {beta}");
+                flagged += usize::from(by_angle);
+            }
+        }
+        assert!(flagged > 100 && flagged < 41 * 41 - 100, "{flagged} cells beyond the cone");
+        assert_eq!(Limits::default().min_cos_tilt(), f64::NEG_INFINITY);
     }
 
     /// Near the fold of the h = 0.08 m flat branch (cusps at r ≈ 0.0645 m)

@@ -239,7 +239,9 @@ test('actuator tolerance drives the direct sensitivity', async () => {
   await page.waitForFunction((old) => document.querySelector('#direct-max-1')?.textContent.trim() !== old, String(before[1]), { timeout: TIMEOUT });
   const now = await Promise.all([0, 1, 2].map((k) => num(page, `#direct-max-${k}`)));
   now.forEach((v, k) => assert.notEqual(v, before[k], `direct max error ${k} did not change`));
-  // The link now carries the new tolerance: 2 mm = 0.002 m for all legs.
+  // The link now carries the new tolerance: 2 mm = 0.002 m for all legs
+  // (written 250 ms after the last change).
+  await page.waitForFunction(() => location.hash.includes(encodeURIComponent('[0.002,0.002,0.002]')), null, { timeout: TIMEOUT });
   const hash = await page.evaluate(() => location.hash);
   const state = JSON.parse(decodeURIComponent(hash.match(/state=([^&]*)/)[1]));
   assert.deepEqual(state.task.analysis.actuatorTolerance, [0.002, 0.002, 0.002]);
