@@ -86,6 +86,8 @@ for (const [mode, values] of [
     await page.fill('#map-v-max', '60');
   }
   await grid(201);
+  // The user watches the map while changing an input.
+  await page.evaluate(() => document.getElementById('map-canvas').scrollIntoView({ block: 'center' }));
   const times = [];
   for (const v of values) times.push(await timeChange('tol-q-0', v));
   times.sort((a, b) => a.total - b.total);
@@ -95,6 +97,34 @@ for (const [mode, values] of [
       `(input → sweep start ${m.toStart.toFixed(0)} ms, sweep + transfer + draw ${m.sweep.toFixed(0)} ms), ` +
       `best ${times[0].total.toFixed(0)} ms; all: ${times.map((t) => t.total.toFixed(0)).join(', ')}`,
   );
+}
+// The core sweeps of scripts/bench-wasm.mjs ("packed" rows), in this
+// browser's wasm engine rather than Node's.
+const engine = await page.evaluate(async () => {
+  const pkg = await import('./pkg/psp3.js');
+  await pkg.default();
+  const deg30 = (30 * Math.PI) / 180;
+  const sweep = (h, mode, r) => ({
+    geometry: { h },
+    task: { sweep: { mode, fixedValue: 0.2, u: { min: -r, max: r, count: 201 }, v: { min: -r, max: r, count: 201 } } },
+  });
+  const cases = [
+    ['(a) Zαβ, h = 0', sweep(0, ['z', 'alpha', 'beta'], deg30)],
+    ['(b) XYZ, h = 0', sweep(0, ['x', 'y', 'z'], 0.06)],
+    ['(c) XYZ, h = 0.08 m', sweep(0.08, ['x', 'y', 'z'], 0.06)],
+  ];
+  return cases.map(([name, req]) => {
+    let best = Infinity;
+    for (let k = 0; k < 5; k++) {
+      const t = performance.now();
+      pkg.run_sweep_packed(req, () => {});
+      best = Math.min(best, performance.now() - t);
+    }
+    return [name, best];
+  });
+});
+for (const [name, ms] of engine) {
+  console.log(`wasm in Chromium, ${name.padEnd(22)} packed ${ms.toFixed(1).padStart(7)} ms  ${Math.round((201 * 201) / (ms / 1000))} cells/s`);
 }
 await browser.close();
 server.close();
