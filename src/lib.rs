@@ -25,7 +25,7 @@ pub mod wasm;
 
 pub use api::{run, run_json, ApiError};
 pub use plot::{
-    draw_heatmap, draw_robot, draw_series, field_value, BlitHook, HeatmapField, HeatmapOptions, Marks, PlotBackend,
-    PlotError, PlotFrame, RobotView, SeriesOptions, SeriesQuantity, DIRECT_SINGULAR_RGB, EXTREME_RGB, NO_VALUE_RGB,
-    POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB,
+    draw_heatmap, draw_robot, draw_series, field_value, BlitHook, HeatmapData, HeatmapField, HeatmapOptions, Marks,
+    PlotBackend, PlotError, PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions, SeriesQuantity,
+    DIRECT_SINGULAR_RGB, EXTREME_RGB, NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB,
 };

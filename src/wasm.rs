@@ -20,8 +20,11 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::{Clamped, JsCast};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
-use crate::api::{AnalysisResult, ApiError, PackedSweep, Response, SweepResult, TrajectoryResult};
-use crate::plot::{self, HeatmapOptions, PlotBackend, PlotError, RobotView, SeriesOptions};
+use crate::api::{ApiError, PackedSweep, Response, PACKED_FIELDS};
+use crate::plot::{
+    self, HeatmapData, HeatmapField, HeatmapOptions, PlotBackend, PlotError, RobotData, RobotView, SeriesData,
+    SeriesOptions,
+};
 
 #[wasm_bindgen(typescript_custom_section)]
 const TS_TYPES: &str = r#"
@@ -243,31 +246,29 @@ fn from_js<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsErro
 }
 
 /// A response part: the bare result, or the `{"<key>": result}` response
-/// around it, as an object or as JSON text.
+/// around it, as an object or as JSON text. `T` is what the plot reads of
+/// the result (unknown fields are ignored), so error paths read
+/// `sweep.u.count` either way.
 fn result_from_js<T: DeserializeOwned>(value: JsValue, key: &str) -> Result<T, JsError> {
+    let value = match value.as_string() {
+        Some(text) => js_sys::JSON::parse(&text).map_err(|_| error(key, "is not JSON text"))?,
+        None => value,
+    };
     if value.is_object() {
         if let Ok(inner) = js_sys::Reflect::get(&value, &JsValue::from_str(key)) {
             if inner.is_object() {
                 return from_js(&inner, key);
             }
         }
-        return from_js(&value, key);
     }
-    let text = json_of(&value, key)?;
-    let wrapped =
-        text.trim_start().strip_prefix('{').is_some_and(|rest| rest.trim_start().starts_with(&format!("\"{key}\"")));
-    if !wrapped {
-        return from_js(&value, key);
-    }
-    // {"sweep": {...}}: a one-key map, so error paths read `sweep.u.count`.
-    let de = &mut serde_json::Deserializer::from_str(&text);
-    let mut map: std::collections::BTreeMap<String, T> =
-        serde_path_to_error::deserialize(de).map_err(|e| error(&e.path().to_string(), &e.inner().to_string()))?;
-    map.remove(key).ok_or_else(|| error(key, "is missing"))
+    from_js(&value, key)
 }
 
+/// A plain JS object of `value`, through JSON text (`JSON.parse` of
+/// serde_json's output), so every type has one `Serialize` instance.
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
-    value.serialize(&serde_wasm_bindgen::Serializer::json_compatible()).map_err(|e| error("", &e.to_string()))
+    let text = serde_json::to_string(value).map_err(|e| error("", &e.to_string()))?;
+    js_sys::JSON::parse(&text).map_err(|_| error("", "result is not JSON"))
 }
 
 /// Runs a request and returns the response as plain objects.
@@ -344,8 +345,20 @@ fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option
     context.set_font(font);
     let width = context.measure_text(text).ok().map(|m| m.width());
     context.set_font(&saved);
-    let size: f64 = font.split_whitespace().find_map(|w| w.strip_suffix("px")?.parse().ok())?;
-    Some((width?.ceil() as u32, size.ceil() as u32))
+    Some((width?.ceil() as u32, font_px(font)?))
+}
+
+/// The size of a CSS font such as `bold 19.5px sans-serif` in px, rounded
+/// up; read by hand, as `str::parse::<f64>` would ship a float parser for
+/// this alone.
+fn font_px(font: &str) -> Option<u32> {
+    let size = font.split_whitespace().find_map(|w| w.strip_suffix("px"))?;
+    let (whole, fraction) = size.split_once('.').unwrap_or((size, ""));
+    let whole: u32 = whole.parse().ok()?;
+    if !fraction.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some(whole + u32::from(fraction.bytes().any(|b| b != b'0')))
 }
 
 /// Puts an RGB image on the canvas at `pos`; false if the browser refuses.
@@ -378,7 +391,7 @@ pub fn draw_heatmap(
     #[wasm_bindgen(unchecked_param_type = "SweepResult | { sweep: SweepResult } | string")] sweep: JsValue,
     #[wasm_bindgen(unchecked_param_type = "HeatmapOptions")] options: JsValue,
 ) -> Result<JsValue, JsError> {
-    let sweep: SweepResult = result_from_js(sweep, "sweep")?;
+    let sweep: HeatmapData = result_from_js(sweep, "sweep")?;
     let options: HeatmapOptions = from_js(&options, "options")?;
     let frame = with_canvas(canvas, |area| plot::draw_heatmap(area, &sweep, &options))?;
     to_js(&frame)
@@ -429,7 +442,7 @@ pub fn draw_heatmap_packed(
     #[wasm_bindgen(unchecked_param_type = "HeatmapOptions")] options: JsValue,
 ) -> Result<JsValue, JsError> {
     let get = |k: &str| js_sys::Reflect::get(&packed, &JsValue::from_str(k)).unwrap_or(JsValue::UNDEFINED);
-    let meta: SweepResult = from_js(&get("meta"), "packed.meta")?;
+    let meta: HeatmapData = from_js(&get("meta"), "packed.meta")?;
     let status = get("status")
         .dyn_into::<js_sys::Uint8Array>()
         .map_err(|_| error("packed.status", "must be a Uint8Array"))?
@@ -438,11 +451,33 @@ pub fn draw_heatmap_packed(
         .dyn_into::<js_sys::Float64Array>()
         .map_err(|_| error("packed.values", "must be a Float64Array"))?
         .to_vec();
-    let sweep =
-        PackedSweep { meta, status, values }.unpack().map_err(|e| error(&format!("packed.{}", e.field), &e.message))?;
+    let sweep = unpack(meta, status, values)?;
     let options: HeatmapOptions = from_js(&options, "options")?;
     let frame = with_canvas(canvas, |area| plot::draw_heatmap(area, &sweep, &options))?;
     to_js(&frame)
+}
+
+/// The grids of a packed sweep (see [`PackedSweep`]: [`PACKED_FIELDS`] one
+/// after the other, NaN for `null`) put into its meta.
+fn unpack(mut sweep: HeatmapData, status: Vec<u8>, values: Vec<f64>) -> Result<HeatmapData, JsError> {
+    let cells = sweep.u.count.saturating_mul(sweep.v.count);
+    if status.len() != cells {
+        return Err(error("packed.status", &format!("{} statuses for a grid of {cells} cells", status.len())));
+    }
+    if values.len() != PACKED_FIELDS.len() * cells {
+        return Err(error(
+            "packed.values",
+            &format!("{} values; need {} × {cells}", values.len(), PACKED_FIELDS.len()),
+        ));
+    }
+    sweep.status = status;
+    for (k, name) in PACKED_FIELDS.iter().enumerate() {
+        let grid = HeatmapField::from_name(name)
+            .and_then(|field| sweep.grid_mut(field))
+            .ok_or_else(|| error("packed.values", &format!("no heatmap field {name}")))?;
+        *grid = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
+    }
+    Ok(sweep)
 }
 
 /// Draws the robot of an analysis on `canvas`.
@@ -456,7 +491,7 @@ pub fn draw_robot(
     #[wasm_bindgen(unchecked_param_type = "AnalysisResult | { analysis: AnalysisResult } | string")] analysis: JsValue,
     #[wasm_bindgen(unchecked_optional_param_type = "RobotView")] view: JsValue,
 ) -> Result<(), JsError> {
-    let analysis: AnalysisResult = result_from_js(analysis, "analysis")?;
+    let analysis: RobotData = result_from_js(analysis, "analysis")?;
     let view: RobotView =
         if view.is_undefined() || view.is_null() { RobotView::default() } else { from_js(&view, "view")? };
     with_canvas(canvas, |area| plot::draw_robot(area, &analysis, &view))
@@ -474,7 +509,7 @@ pub fn draw_series(
     trajectory: JsValue,
     #[wasm_bindgen(unchecked_param_type = "SeriesOptions")] options: JsValue,
 ) -> Result<(), JsError> {
-    let traj: TrajectoryResult = result_from_js(trajectory, "trajectory")?;
+    let traj: SeriesData = result_from_js(trajectory, "trajectory")?;
     let options: SeriesOptions = from_js(&options, "options")?;
     with_canvas(canvas, |area| plot::draw_series(area, &traj, &options))
 }

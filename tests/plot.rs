@@ -11,9 +11,9 @@ use psp3::api::{
     TrajectoryResult,
 };
 use psp3::{
-    draw_heatmap, draw_robot, draw_series, field_value, HeatmapField, HeatmapOptions, Marks, PlotBackend, PlotError,
-    PlotFrame, RobotView, SeriesOptions, SeriesQuantity, DIRECT_SINGULAR_RGB, EXTREME_RGB, NO_VALUE_RGB, POSE_RGB,
-    SINGULAR_RGB, UNREACHABLE_RGB,
+    draw_heatmap, draw_robot, draw_series, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotBackend,
+    PlotError, PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions, SeriesQuantity, DIRECT_SINGULAR_RGB,
+    EXTREME_RGB, NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB,
 };
 
 const W: u32 = 640;
@@ -40,7 +40,12 @@ const HOLE: (usize, usize) = (4, 3);
 /// rows. Cell `HOLE` (u = 20 mm, v = 15 mm) is unreachable (status 3).
 /// directMax[0] = (1 + |u|/10 mm) mm, largest (3 mm) at u = ±20 mm; the
 /// maximax is recorded at (−20 mm, 15 mm). inverseMax is null at IKS.
-fn sweep() -> SweepResult {
+fn sweep() -> HeatmapData {
+    sweep_result().into()
+}
+
+/// The [`SweepResult`] that [`sweep`] draws.
+fn sweep_result() -> SweepResult {
     let u = AxisInput { min: -0.02, max: 0.02, count: 5 };
     let v = AxisInput { min: -0.015, max: 0.015, count: 4 };
     let mut status = Vec::new();
@@ -400,7 +405,12 @@ fn unit(v: [f64; 3]) -> [f64; 3] {
 }
 
 /// The FUM robot at roughly P = (10, 0, 290) mm, with a sheared error box.
-fn analysis(mode: [&str; 3], direct: bool) -> AnalysisResult {
+fn analysis(mode: [&str; 3], direct: bool) -> RobotData {
+    RobotData::from(&analysis_result(mode, direct))
+}
+
+/// The [`AnalysisResult`] that [`analysis`] draws.
+fn analysis_result(mode: [&str; 3], direct: bool) -> AnalysisResult {
     let a = 0.181;
     let th = [0.0_f64, 2.0 * std::f64::consts::FRAC_PI_3, 4.0 * std::f64::consts::FRAC_PI_3];
     let q = [0.22, 0.25, 0.24];
@@ -543,7 +553,12 @@ fn robot_with_angles_uses_the_inset_only() {
 
 /// 11 samples over 1 s in the Zαβ mode; q1 is null at t = 0.5 s, b is
 /// all null.
-fn trajectory() -> TrajectoryResult {
+fn trajectory() -> SeriesData {
+    trajectory_result().into()
+}
+
+/// The [`TrajectoryResult`] that [`trajectory`] draws.
+fn trajectory_result() -> TrajectoryResult {
     let n = 11;
     let times: Vec<f64> = (0..n).map(|i| i as f64 / 10.0).collect();
     let s = |f: &dyn Fn(f64) -> f64| times.iter().map(|t| Some(f(*t))).collect::<Vec<_>>();
@@ -645,9 +660,10 @@ fn real_sweep(mode: [&str; 3], fixed: f64, range: f64, count: usize) -> SweepRes
 fn real_xyz_sweep_marks_every_unreachable_cell() {
     // The FUM robot's XYZ workspace at z = 250 mm is small: a ±40 mm
     // square holds reachable and unreachable cells.
-    let sweep = real_sweep(["x", "y", "z"], 0.25, 0.04, 21);
-    let n = sweep.status.len();
-    assert!(sweep.reachable_count > 0 && sweep.reachable_count < n);
+    let result = real_sweep(["x", "y", "z"], 0.25, 0.04, 21);
+    let n = result.status.len();
+    assert!(result.reachable_count > 0 && result.reachable_count < n);
+    let sweep = HeatmapData::from(result);
     for field in [HeatmapField::Det, HeatmapField::DirectMax(0), HeatmapField::InverseMax(1)] {
         let (buf, frame) =
             bitmap((W, H), false, |root| draw_heatmap(root, &sweep, &HeatmapOptions::new(field)).unwrap());
@@ -682,7 +698,7 @@ fn real_xyz_sweep_marks_every_unreachable_cell() {
 
 #[test]
 fn real_zab_sweep_labels_angles_in_degrees() {
-    let sweep = real_sweep(["z", "alpha", "beta"], 0.25, 0.5, 15);
+    let sweep = HeatmapData::from(real_sweep(["z", "alpha", "beta"], 0.25, 0.5, 15));
     assert_eq!(sweep.axis_names, ["alpha".to_owned(), "beta".to_owned()]);
     let (s, frame) = svg(|root| draw_heatmap(root, &sweep, &HeatmapOptions::new(HeatmapField::PlanarNorm)).unwrap());
     assert!((frame.u_factor - 180.0 / std::f64::consts::PI).abs() < 1e-12);
@@ -695,20 +711,22 @@ fn real_zab_sweep_labels_angles_in_degrees() {
 fn real_analysis_and_trajectory_render() {
     for (mode, inputs) in [(["x", "y", "z"], [0.01, -0.01, 0.25]), (["z", "alpha", "beta"], [0.25, 0.1, -0.1])] {
         let task = serde_json::json!({"analysis": {"mode": mode, "inputs": inputs}});
-        let psp3::api::Response::Analysis(a) = run_request(task) else { panic!("not an analysis") };
+        let psp3::api::Response::Analysis(result) = run_request(task) else { panic!("not an analysis") };
+        let a = RobotData::from(&*result);
         let (buf, r) = bitmap((W, H), false, |root| draw_robot(root, &a, &RobotView::default()));
         r.unwrap();
         let red = buf.chunks(3).filter(|p| *p == [220, 20, 60]).count();
         assert!(red > 20, "{mode:?}: error box drawn");
         let (s, r) = svg(|root| draw_robot(root, &a, &RobotView::default()));
         r.unwrap();
-        let q1 = a.solutions[a.chosen].q[0] * 1e3;
+        let q1 = result.solutions[result.chosen].q[0] * 1e3;
         assert!(s.contains("q1 = "), "{mode:?}");
         assert!(q1.is_finite());
     }
     let task = serde_json::json!({"trajectory": {"mode": ["z", "alpha", "beta"],
         "path": {"line": {"start": [0.25, 0.0, 0.0], "end": [0.27, 0.1, -0.1]}}, "samples": 21}});
     let psp3::api::Response::Trajectory(t) = run_request(task) else { panic!("not a trajectory") };
+    let t = SeriesData::from(*t);
     for q in [SeriesQuantity::Parasitic, SeriesQuantity::Q, SeriesQuantity::PoseRates] {
         let (s, r) = svg(|root| draw_series(root, &t, &SeriesOptions::new(q)));
         r.unwrap();
@@ -716,4 +734,59 @@ fn real_analysis_and_trajectory_render() {
     }
     let (s, _) = svg(|root| draw_series(root, &t, &SeriesOptions::new(SeriesQuantity::Parasitic)));
     assert!(s.contains("γ (right)") && s.contains("\nx\n") && s.contains("\ny\n"));
+}
+
+// ------------------------------------- the plot inputs read response JSON
+
+/// What the wasm face does: the response's JSON, deserialised into what
+/// the plot reads (the other fields ignored), equals the conversion from
+/// the response type read from the same JSON (serde_json's float parsing
+/// may differ from the original in the last bit, so the original is not
+/// the reference).
+fn same_as_response<R, D>(response: &R) -> D
+where
+    R: serde::Serialize + serde::de::DeserializeOwned,
+    D: serde::de::DeserializeOwned + for<'a> From<&'a R> + PartialEq + std::fmt::Debug,
+{
+    let json = serde_json::to_string(response).unwrap();
+    let data: D = serde_json::from_str(&json).unwrap();
+    assert_eq!(data, D::from(&serde_json::from_str::<R>(&json).unwrap()));
+    data
+}
+
+#[test]
+fn plot_data_deserialise_from_response_json() {
+    let _: HeatmapData = same_as_response(&sweep_result());
+    for direct in [true, false] {
+        let data: RobotData = same_as_response(&analysis_result(["x", "y", "z"], direct));
+        assert_eq!(data.chosen, Some(("principal".to_owned(), [0.22, 0.25, 0.24])));
+        assert_eq!(data.error_box.is_some(), direct);
+    }
+    let mut none_chosen = analysis_result(["x", "y", "z"], true);
+    none_chosen.chosen = 3;
+    let data: RobotData = same_as_response(&none_chosen);
+    assert_eq!(data.chosen, None);
+    let _: SeriesData = same_as_response(&trajectory_result());
+
+    // A real response of each kind, as the page hands it over.
+    let task = serde_json::json!({"analysis": {"mode": ["x", "y", "z"], "inputs": [0.01, -0.01, 0.25]}});
+    let psp3::api::Response::Analysis(a) = run_request(task) else { panic!("not an analysis") };
+    let _: RobotData = same_as_response(&*a);
+    let _: HeatmapData = same_as_response(&real_sweep(["z", "alpha", "beta"], 0.25, 0.5, 5));
+    let task = serde_json::json!({"trajectory": {"mode": ["z", "alpha", "beta"],
+        "path": {"line": {"start": [0.25, 0.0, 0.0], "end": [0.27, 0.1, -0.1]}}, "samples": 5}});
+    let psp3::api::Response::Trajectory(t) = run_request(task) else { panic!("not a trajectory") };
+    let _: SeriesData = same_as_response(&*t);
+}
+
+#[test]
+fn plot_data_errors_name_the_json_field() {
+    let mut json: serde_json::Value = serde_json::to_value(sweep_result()).unwrap();
+    json["u"]["count"] = serde_json::json!("five");
+    let e = serde_path_to_error::deserialize::<_, HeatmapData>(json).unwrap_err();
+    assert_eq!(e.path().to_string(), "u.count");
+    let mut json: serde_json::Value = serde_json::to_value(analysis_result(["x", "y", "z"], true)).unwrap();
+    json["points"]["tip"] = serde_json::json!([0, 0]);
+    let e = serde_path_to_error::deserialize::<_, RobotData>(json).unwrap_err();
+    assert_eq!(e.path().to_string(), "points.tip");
 }

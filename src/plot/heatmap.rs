@@ -16,6 +16,95 @@ use super::{
 };
 use crate::api::{AxisInput, Extreme, SweepResult};
 
+/// What [`draw_heatmap`] reads of a sweep: the grid, the per-cell fields
+/// and the extremes, named and laid out as in [`SweepResult`] (cell (iu,
+/// iv) at index `iv · u.count + iu`).
+///
+/// It deserialises from a `SweepResult`'s JSON, whose other fields are
+/// ignored, so the page hands over a response as it came and the wasm
+/// module holds no deserialiser for the whole response; natively, convert
+/// with `From<SweepResult>` or `From<&SweepResult>`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct HeatmapData {
+    /// Mode variables.
+    pub mode: [String; 3],
+    /// Index of the fixed input.
+    pub fixed_index: usize,
+    /// Its value (SI).
+    pub fixed_value: f64,
+    /// Names of u and v.
+    pub axis_names: [String; 2],
+    /// The u axis.
+    pub u: AxisInput,
+    /// The v axis.
+    pub v: AxisInput,
+    /// Status per cell, as [`SweepResult::status`].
+    pub status: Vec<u8>,
+    /// det of the mode matrix per cell.
+    pub det: Vec<Option<f64>>,
+    /// Direct max error per input, 3 grids.
+    pub direct_max: [Vec<Option<f64>>; 3],
+    /// Direct max planar norm.
+    pub planar_norm: Vec<Option<f64>>,
+    /// Direct error volume.
+    pub direct_volume: Vec<Option<f64>>,
+    /// Inverse max actuator error, 3 grids.
+    pub inverse_max: [Vec<Option<f64>>; 3],
+    /// Inverse error volume.
+    pub inverse_volume: Vec<Option<f64>>,
+    /// Maximax of `directMax` per input.
+    pub maximax: [Option<Extreme>; 3],
+    /// Maximax of the planar norm.
+    pub maximax_planar_norm: Option<Extreme>,
+    /// Minimax of `inverseMax` per actuator.
+    pub minimax: [Option<Extreme>; 3],
+}
+
+impl From<SweepResult> for HeatmapData {
+    fn from(s: SweepResult) -> Self {
+        HeatmapData {
+            mode: s.mode,
+            fixed_index: s.fixed_index,
+            fixed_value: s.fixed_value,
+            axis_names: s.axis_names,
+            u: s.u,
+            v: s.v,
+            status: s.status,
+            det: s.det,
+            direct_max: s.direct_max,
+            planar_norm: s.planar_norm,
+            direct_volume: s.direct_volume,
+            inverse_max: s.inverse_max,
+            inverse_volume: s.inverse_volume,
+            maximax: s.maximax,
+            maximax_planar_norm: s.maximax_planar_norm,
+            minimax: s.minimax,
+        }
+    }
+}
+
+impl From<&SweepResult> for HeatmapData {
+    fn from(s: &SweepResult) -> Self {
+        s.clone().into()
+    }
+}
+
+impl HeatmapData {
+    /// The per-cell grid of `field`, to fill it (e.g. from packed arrays);
+    /// `None` for a `directMax`/`inverseMax` index above 2.
+    pub fn grid_mut(&mut self, field: HeatmapField) -> Option<&mut Vec<Option<f64>>> {
+        Some(match field {
+            HeatmapField::Det => &mut self.det,
+            HeatmapField::DirectMax(k) => self.direct_max.get_mut(k)?,
+            HeatmapField::PlanarNorm => &mut self.planar_norm,
+            HeatmapField::DirectVolume => &mut self.direct_volume,
+            HeatmapField::InverseMax(k) => self.inverse_max.get_mut(k)?,
+            HeatmapField::InverseVolume => &mut self.inverse_volume,
+        })
+    }
+}
+
 /// Colour of cells with status 2..=5 (no solution or a limit violated) and
 /// any status this plot does not know.
 pub const UNREACHABLE_RGB: [u8; 3] = [150, 150, 150];
@@ -180,7 +269,7 @@ impl HeatmapOptions {
 /// v(py) = vTop  + (py − top)  / (bottom − top) · (vBottom − vTop)
 /// iu    = round((u − u.min) / (u.max − u.min) · (u.count − 1))   (0 if count = 1)
 /// iv    likewise; the cell is valid if 0 ≤ iu < u.count, 0 ≤ iv < v.count
-/// index = iv · u.count + iu   (as in SweepResult)
+/// index = iv · u.count + iu   (as in SweepResult and HeatmapData)
 /// ```
 ///
 /// `uLeft`/`uRight` are the outer edges of the first and last cells (grid
@@ -309,7 +398,7 @@ fn axis_value(axis: &AxisInput, i: usize) -> f64 {
 
 /// The value of `field` at cell (`iu`, `iv`) in SI units, if the cell
 /// exists and the value is a finite number.
-pub fn field_value(sweep: &SweepResult, field: HeatmapField, iu: usize, iv: usize) -> Option<f64> {
+pub fn field_value(sweep: &HeatmapData, field: HeatmapField, iu: usize, iv: usize) -> Option<f64> {
     if iu >= sweep.u.count || iv >= sweep.v.count {
         return None;
     }
@@ -317,7 +406,7 @@ pub fn field_value(sweep: &SweepResult, field: HeatmapField, iu: usize, iv: usiz
     grid.get(iv * sweep.u.count + iu).copied().flatten().filter(|x| x.is_finite())
 }
 
-fn grid_of(sweep: &SweepResult, field: HeatmapField) -> Result<&[Option<f64>], PlotError> {
+fn grid_of(sweep: &HeatmapData, field: HeatmapField) -> Result<&[Option<f64>], PlotError> {
     let bad = |name: &str, k: usize| PlotError::InvalidOption(format!("{name} index {k} is not 0, 1 or 2"));
     Ok(match field {
         HeatmapField::Det => &sweep.det,
@@ -341,7 +430,7 @@ struct FieldInfo<'a> {
     extreme: Option<(Extreme, &'static str)>,
 }
 
-fn describe(sweep: &SweepResult, field: HeatmapField) -> Result<FieldInfo<'_>, PlotError> {
+fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<FieldInfo<'_>, PlotError> {
     let grid = grid_of(sweep, field)?;
     let kinds: Vec<Kind> = sweep.mode.iter().map(|v| kind_of(v)).collect();
     let sym = |k: usize| symbol(&sweep.mode[k]).to_owned();
@@ -544,7 +633,7 @@ fn edges(axis: &AxisInput, kind: Kind) -> Result<(f64, f64), PlotError> {
 }
 
 /// Checks that every grid has u.count × v.count cells; returns that count.
-fn cell_count(sweep: &SweepResult, grid: &[Option<f64>]) -> Result<usize, PlotError> {
+fn cell_count(sweep: &HeatmapData, grid: &[Option<f64>]) -> Result<usize, PlotError> {
     let n = sweep.u.count.checked_mul(sweep.v.count).ok_or_else(|| PlotError::Data("grid size overflows".into()))?;
     let check = |name: &str, len: usize| {
         if len == n {
@@ -584,7 +673,7 @@ fn unreachable(status: u8) -> bool {
 /// centres, by marching squares with linear interpolation. Only squares
 /// whose four corners have status 0, 1 or 6 and a finite det take part; det = 0
 /// counts as positive, so a zero grid line is drawn once.
-fn det_contour(sweep: &SweepResult) -> Vec<[(f64, f64); 2]> {
+fn det_contour(sweep: &HeatmapData) -> Vec<[(f64, f64); 2]> {
     let (nu, nv) = (sweep.u.count, sweep.v.count);
     let det = |iu: usize, iv: usize| -> Option<f64> {
         let i = iv * nu + iu;
@@ -689,7 +778,7 @@ fn blit<DB: DrawingBackend>(
 /// axis range is not finite; [`PlotError::Backend`] if drawing fails.
 pub fn draw_heatmap<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    sweep: &SweepResult,
+    sweep: &HeatmapData,
     options: &HeatmapOptions,
 ) -> Result<PlotFrame, PlotError> {
     let s = Scale::new(options.pixel_ratio);

@@ -1,9 +1,11 @@
 //! Plots of api results, generic over plotters' [`DrawingBackend`]: a
 //! workspace heatmap, a 3D view of the robot, and trajectory series.
 //!
-//! A face, not a ring: it reads the api's response types and does no
-//! numerics beyond unit conversion (m → mm, rad → deg, [`units`]) and colour
-//! mapping. The page passes a canvas backend, the tests and the CLI an SVG
+//! A face, not a ring: it reads what it draws of the api's response types
+//! ([`HeatmapData`] of a sweep, [`RobotData`] of an analysis, [`SeriesData`]
+//! of a trajectory: each converts from the response type and deserialises
+//! from its JSON) and does no numerics beyond unit conversion (m → mm,
+//! rad → deg, [`units`]) and colour mapping. The page passes a canvas backend, the tests and the CLI an SVG
 //! or bitmap backend, each wrapped in a [`PlotBackend`] that says what the
 //! backend cannot do well (see there).
 //!
@@ -23,11 +25,11 @@ mod units;
 
 pub use backend::{BlitHook, PlotBackend};
 pub use heatmap::{
-    draw_heatmap, field_value, HeatmapField, HeatmapOptions, Marks, PlotFrame, DIRECT_SINGULAR_RGB, EXTREME_RGB,
-    NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB,
+    draw_heatmap, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotFrame, DIRECT_SINGULAR_RGB,
+    EXTREME_RGB, NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB,
 };
-pub use robot3d::{draw_robot, RobotView};
-pub use series::{draw_series, SeriesOptions, SeriesQuantity};
+pub use robot3d::{draw_robot, RobotData, RobotView};
+pub use series::{draw_series, SeriesData, SeriesOptions, SeriesQuantity};
 
 /// Why a plot could not be drawn.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]

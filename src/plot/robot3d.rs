@@ -7,7 +7,102 @@ use serde::{Deserialize, Serialize};
 
 use super::units::{self, kind_of, symbol, Kind, Unit};
 use super::{centred_note, draw_legend, legend_height, PlotError, Scale, Swatch};
-use crate::api::AnalysisResult;
+use crate::api::{AnalysisResult, RobotPointsOut};
+
+/// What [`draw_robot`] reads of an analysis: the mode and its inputs, the
+/// robot's points and size, the chosen solution's branch and actuator
+/// coordinates, and the direct error parallelepiped. SI units.
+///
+/// It deserialises from an `AnalysisResult`'s JSON, whose other fields are
+/// ignored (error paths name the JSON fields, e.g. `points.tip[2]`), so the
+/// page hands over a response as it came and the wasm module holds no
+/// deserialiser for the whole response; natively, convert with
+/// `From<&AnalysisResult>`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(from = "AnalysisJson")]
+pub struct RobotData {
+    /// Mode variables.
+    pub mode: [String; 3],
+    /// The mode inputs.
+    pub inputs: [f64; 3],
+    /// Base radius `robot.a` (m): scales the tool arrow and the error box.
+    pub a: f64,
+    /// Top of the actuator stroke `robot.stroke[1]` (m): the rods' length.
+    pub q_max: f64,
+    /// The robot's points.
+    pub points: RobotPointsOut,
+    /// Branch name and q of `solutions[chosen]`, if there is that solution.
+    pub chosen: Option<(String, [f64; 3])>,
+    /// `sensitivity.direct.vertices`, in the mode's input coordinates;
+    /// `None` at a direct singularity (no `direct`).
+    pub error_box: Option<Vec<[f64; 3]>>,
+}
+
+impl From<&AnalysisResult> for RobotData {
+    fn from(a: &AnalysisResult) -> Self {
+        RobotData {
+            mode: a.mode.clone(),
+            inputs: a.inputs,
+            a: a.robot.a,
+            q_max: a.robot.stroke[1],
+            points: a.points.clone(),
+            chosen: a.solutions.get(a.chosen).map(|c| (c.branch.clone(), c.q)),
+            error_box: a.sensitivity.direct.as_ref().map(|d| d.vertices.clone()),
+        }
+    }
+}
+
+/// The parts of an `AnalysisResult`'s JSON that [`RobotData`] reads, at
+/// their JSON paths.
+#[derive(Deserialize)]
+#[serde(rename_all = "camelCase")]
+struct AnalysisJson {
+    mode: [String; 3],
+    inputs: [f64; 3],
+    robot: RobotJson,
+    points: RobotPointsOut,
+    chosen: usize,
+    solutions: Vec<SolutionJson>,
+    sensitivity: SensitivityJson,
+}
+
+#[derive(Deserialize)]
+struct RobotJson {
+    a: f64,
+    stroke: [f64; 2],
+}
+
+#[derive(Deserialize)]
+struct SolutionJson {
+    branch: String,
+    q: [f64; 3],
+}
+
+#[derive(Deserialize)]
+struct SensitivityJson {
+    direct: Option<DirectJson>,
+}
+
+#[derive(Deserialize)]
+struct DirectJson {
+    vertices: Vec<[f64; 3]>,
+}
+
+impl From<AnalysisJson> for RobotData {
+    fn from(j: AnalysisJson) -> Self {
+        let mut solutions = j.solutions;
+        let chosen = (j.chosen < solutions.len()).then(|| solutions.swap_remove(j.chosen));
+        RobotData {
+            mode: j.mode,
+            inputs: j.inputs,
+            a: j.robot.a,
+            q_max: j.robot.stroke[1],
+            points: j.points,
+            chosen: chosen.map(|c| (c.branch, c.q)),
+            error_box: j.sensitivity.direct.map(|d| d.vertices),
+        }
+    }
+}
 
 /// How to look at the robot. In JSON: `{"yaw": 0.6, "pitch": 0.35,
 /// "errorScale": null, "inset": true, "pixelRatio": 1}`, all optional.
@@ -93,19 +188,19 @@ const LEG_RGB: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(255, 127, 14), 
 const TOOL_RGB: RGBColor = RGBColor(148, 0, 211);
 const ERROR_RGB: RGBColor = RGBColor(220, 20, 60);
 
-/// Draws the robot at `analysis.chosen` in 3D, axes in mm (robot z up),
+/// Draws the robot at its chosen solution in 3D, axes in mm (robot z up),
 /// on `area` filled white.
 ///
 /// Drawn: the base triangle through `points.base`; each rod along z_B from
-/// A_i to A_i + q_max z_B (thin grey, `q_max` = `robot.stroke[1]`) with its
+/// A_i to A_i + q_max z_B (thin grey, [`RobotData::q_max`]) with its
 /// extended part A_i → S_i in the leg's colour; the spherical joints S_i;
 /// the moving star T → S_i; the tool T → P (or a short normal arrow if the
 /// tool length is 0). The direct error parallelepiped
-/// (`sensitivity.direct.vertices`, in the mode's input coordinates): for a
+/// ([`RobotData::error_box`], in the mode's input coordinates): for a
 /// mode whose inputs are all lengths, at the tip, magnified by
 /// [`RobotView::error_scale`]; for every mode, in an inset with axes δ(input)
 /// in mm / deg ([`RobotView::inset`]). At a direct singularity (no
-/// `direct`) the inset says so.
+/// error box) the inset says so.
 ///
 /// # Errors
 ///
@@ -113,12 +208,12 @@ const ERROR_RGB: RGBColor = RGBColor(220, 20, 60);
 /// drawing fails.
 pub fn draw_robot<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    analysis: &AnalysisResult,
+    data: &RobotData,
     view: &RobotView,
 ) -> Result<(), PlotError> {
     let s = Scale::new(view.pixel_ratio);
-    let pts = &analysis.points;
-    let q_max = analysis.robot.stroke[1];
+    let pts = &data.points;
+    let q_max = data.q_max;
     let z_b = [0.0, 0.0, 1.0];
 
     let rod_tops: Vec<P3> = (0..3)
@@ -128,28 +223,24 @@ pub fn draw_robot<DB: DrawingBackend>(
         })
         .collect();
     let tool_len = norm(sub(pts.tip, pts.centre));
-    let arrow = if tool_len > 1e-9 {
-        pts.tip
-    } else {
-        add(pts.centre, mul(0.3 * analysis.robot.a.abs().max(1e-3), pts.normal))
-    };
+    let arrow = if tool_len > 1e-9 { pts.tip } else { add(pts.centre, mul(0.3 * data.a.abs().max(1e-3), pts.normal)) };
 
     // Errors at the tip, for modes in x, y, z only.
-    let direct = analysis.sensitivity.direct.as_ref();
+    let direct = data.error_box.as_ref();
     let axes: Option<[usize; 3]> = {
-        let pos = |name: &str| analysis.mode.iter().position(|m| m == name);
+        let pos = |name: &str| data.mode.iter().position(|m| m == name);
         match (pos("x"), pos("y"), pos("z")) {
             (Some(a), Some(b), Some(c)) => Some([a, b, c]),
             _ => None,
         }
     };
     let tip_box: Option<(Vec<P3>, f64)> = match (direct, axes) {
-        (Some(d), Some([ix, iy, iz])) if d.vertices.len() == 8 => {
-            let as_xyz: Vec<P3> = d.vertices.iter().map(|e| [e[ix], e[iy], e[iz]]).collect();
+        (Some(vertices), Some([ix, iy, iz])) if vertices.len() == 8 => {
+            let as_xyz: Vec<P3> = vertices.iter().map(|e| [e[ix], e[iy], e[iz]]).collect();
             let largest = as_xyz.iter().map(|e| norm(*e)).fold(0.0, f64::max);
             let scale = match view.error_scale {
                 Some(k) if k.is_finite() && k > 0.0 => k,
-                _ if largest > 0.0 => 0.25 * analysis.robot.a.abs().max(1e-3) / largest,
+                _ if largest > 0.0 => 0.25 * data.a.abs().max(1e-3) / largest,
                 _ => 1.0,
             };
             let corners = as_xyz.iter().map(|e| add(pts.tip, mul(scale, *e))).collect();
@@ -177,11 +268,11 @@ pub fn draw_robot<DB: DrawingBackend>(
     let mid = |k: usize| (lo[k] + hi[k]) / 2.0;
     let range = |k: usize| (mid(k) - half) * 1e3..(mid(k) + half) * 1e3;
 
-    let chosen = analysis.solutions.get(analysis.chosen);
-    let inputs: Vec<String> = analysis
+    let chosen = data.chosen.as_ref();
+    let inputs: Vec<String> = data
         .mode
         .iter()
-        .zip(analysis.inputs)
+        .zip(data.inputs)
         .map(|(name, x)| {
             let u = Unit::of(kind_of(name));
             format!("{} = {} {}", symbol(name), units::tick(u.show(x)), u.label)
@@ -189,8 +280,8 @@ pub fn draw_robot<DB: DrawingBackend>(
         .collect();
     let title = format!(
         "{} mode{}: {}",
-        units::mode_name(&analysis.mode),
-        chosen.map(|c| format!(", {} branch", c.branch)).unwrap_or_default(),
+        units::mode_name(&data.mode),
+        chosen.map(|(branch, _)| format!(", {branch} branch")).unwrap_or_default(),
         inputs.join(", ")
     );
 
@@ -203,7 +294,7 @@ pub fn draw_robot<DB: DrawingBackend>(
     let mut legend: Vec<(Swatch, String)> =
         vec![(Swatch::Line(base_style), "base".into()), (Swatch::Line(rod_style), "rods (stroke)".into())];
     for i in 0..3 {
-        let q = chosen.map_or_else(String::new, |c| format!(" = {} mm", units::tick(c.q[i] * 1e3)));
+        let q = chosen.map_or_else(String::new, |(_, q)| format!(" = {} mm", units::tick(q[i] * 1e3)));
         legend.push((Swatch::Line(leg_style(i)), format!("q{}{q}", i + 1)));
     }
     legend.push((Swatch::Line(star_style), "moving star".into()));
@@ -273,18 +364,14 @@ pub fn draw_robot<DB: DrawingBackend>(
     draw_legend(&legend_area, &legend, legend_x, s)?;
 
     if view.inset {
-        draw_inset(&chart_area, analysis, s)?;
+        draw_inset(&chart_area, data, s)?;
     }
     Ok(())
 }
 
 /// The direct error parallelepiped in the mode's input coordinates, in a
 /// box at the top right of `area`.
-fn draw_inset<DB: DrawingBackend>(
-    area: &DrawingArea<DB, Shift>,
-    analysis: &AnalysisResult,
-    s: Scale,
-) -> Result<(), PlotError> {
+fn draw_inset<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &RobotData, s: Scale) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let (iw, ih) = ((w as f64 * 0.34) as u32, (h as f64 * 0.4) as u32);
     if iw < s.px(60.0) || ih < s.px(60.0) {
@@ -294,21 +381,21 @@ fn draw_inset<DB: DrawingBackend>(
     let inset = area.clone().shrink((w - iw - s.px(6.0), top), (iw, ih));
     inset.fill(&WHITE)?;
     inset.draw(&Rectangle::new([(0, 0), (iw as i32 - 1, ih as i32 - 1)], BLACK.stroke_width(1)))?;
-    let names: Vec<String> = analysis.mode.iter().map(|m| format!("δ{}", symbol(m))).collect();
-    let Some(direct) = analysis.sensitivity.direct.as_ref() else {
+    let names: Vec<String> = data.mode.iter().map(|m| format!("δ{}", symbol(m))).collect();
+    let Some(vertices) = data.error_box.as_ref() else {
         return centred_note(&inset, "direct singularity: errors unbounded", s);
     };
-    if direct.vertices.len() != 8 {
+    if vertices.len() != 8 {
         return centred_note(&inset, "no error parallelepiped", s);
     }
-    let unit: Vec<Unit> = analysis.mode.iter().map(|m| Unit::of(kind_of(m))).collect();
+    let unit: Vec<Unit> = data.mode.iter().map(|m| Unit::of(kind_of(m))).collect();
     let shown: Vec<P3> =
-        direct.vertices.iter().map(|e| [unit[0].show(e[0]), unit[1].show(e[1]), unit[2].show(e[2])]).collect();
+        vertices.iter().map(|e| [unit[0].show(e[0]), unit[1].show(e[1]), unit[2].show(e[2])]).collect();
     if shown.iter().flatten().any(|x| !x.is_finite()) {
         return Err(PlotError::Data("an error vertex is not finite".into()));
     }
     // Input k on chart axis: z (if an input) up, the others across.
-    let up = analysis.mode.iter().position(|m| m == "z").unwrap_or(2);
+    let up = data.mode.iter().position(|m| m == "z").unwrap_or(2);
     let across: Vec<usize> = (0..3).filter(|&k| k != up).collect();
     let order = [across[0], up, across[1]];
     let mut r: Vec<f64> = order
@@ -316,7 +403,7 @@ fn draw_inset<DB: DrawingBackend>(
         .map(|&k| shown.iter().map(|p| p[k].abs()).fold(0.0, f64::max) * 1.15)
         .map(|x| if x > 0.0 { x } else { 1.0 })
         .collect();
-    let kinds: Vec<Kind> = analysis.mode.iter().map(|m| kind_of(m)).collect();
+    let kinds: Vec<Kind> = data.mode.iter().map(|m| kind_of(m)).collect();
     if kinds.iter().all(|k| *k == kinds[0]) {
         // Same units: keep the true shape.
         let m = r.iter().copied().fold(0.0, f64::max);

@@ -9,8 +9,64 @@ use super::units::{self, kind_of, symbol, Kind, Unit};
 use super::{draw_legend, legend_height, PlotError, Scale, Swatch};
 use crate::api::TrajectoryResult;
 
+/// What [`draw_series`] reads of a trajectory: the mode, the times and
+/// the series, named and laid out as in [`TrajectoryResult`] (SI units,
+/// `None` where a sample has no value).
+///
+/// It deserialises from a `TrajectoryResult`'s JSON, whose other fields
+/// are ignored, so the page hands over a response as it came and the wasm
+/// module holds no deserialiser for the whole response; natively, convert
+/// with `From<TrajectoryResult>` or `From<&TrajectoryResult>`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SeriesData {
+    /// Mode variables.
+    pub mode: [String; 3],
+    /// Sample times in s.
+    pub times: Vec<f64>,
+    /// Inputs, 3 series.
+    pub inputs: [Vec<f64>; 3],
+    /// q_i, 3 series (m).
+    pub q: [Vec<Option<f64>>; 3],
+    /// Pose (x, y, z, α, β, γ), 6 series.
+    pub pose: [Vec<Option<f64>>; 6],
+    /// b_i, 3 series.
+    pub b: [Vec<Option<f64>>; 3],
+    /// q̇_i, 3 series.
+    pub q_dot: [Vec<Option<f64>>; 3],
+    /// q̈_i, 3 series.
+    pub q_ddot: [Vec<Option<f64>>; 3],
+    /// Pose rates, 6 series.
+    pub pose_rates: [Vec<Option<f64>>; 6],
+    /// Pose accelerations, 6 series.
+    pub pose_accelerations: [Vec<Option<f64>>; 6],
+}
+
+impl From<TrajectoryResult> for SeriesData {
+    fn from(t: TrajectoryResult) -> Self {
+        SeriesData {
+            mode: t.mode,
+            times: t.times,
+            inputs: t.inputs,
+            q: t.q,
+            pose: t.pose,
+            b: t.b,
+            q_dot: t.q_dot,
+            q_ddot: t.q_ddot,
+            pose_rates: t.pose_rates,
+            pose_accelerations: t.pose_accelerations,
+        }
+    }
+}
+
+impl From<&TrajectoryResult> for SeriesData {
+    fn from(t: &TrajectoryResult) -> Self {
+        t.clone().into()
+    }
+}
+
 /// Which series of a trajectory to plot. In JSON the names of
-/// [`TrajectoryResult`]'s fields plus `parasitic`: `"inputs"`, `"q"`,
+/// [`SeriesData`]'s (and [`TrajectoryResult`]'s) fields plus `parasitic`: `"inputs"`, `"q"`,
 /// `"pose"`, `"parasitic"`, `"b"`, `"qDot"`, `"qDdot"`, `"poseRates"`,
 /// `"poseAccelerations"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -70,7 +126,7 @@ fn line(name: String, kind: Kind, values: Vec<Option<f64>>) -> Line {
 }
 
 /// The lines of a quantity, its title and its time-derivative order.
-fn lines(traj: &TrajectoryResult, q: SeriesQuantity) -> (Vec<Line>, &'static str, u32) {
+fn lines(traj: &SeriesData, q: SeriesQuantity) -> (Vec<Line>, &'static str, u32) {
     let legs = |prefix: &str, suffix: &str, series: &[Vec<Option<f64>>; 3]| -> Vec<Line> {
         (0..3).map(|i| line(format!("{prefix}{}{suffix}", i + 1), Kind::Length, series[i].clone())).collect()
     };
@@ -174,7 +230,7 @@ const PALETTE: [RGBColor; 6] = [
 /// `times` are cut to the shorter length.
 pub fn draw_series<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    traj: &TrajectoryResult,
+    traj: &SeriesData,
     options: &SeriesOptions,
 ) -> Result<(), PlotError> {
     let s = Scale::new(options.pixel_ratio);

@@ -113,7 +113,7 @@ pub(crate) fn symbol(name: &str) -> &str {
 pub(crate) fn mode_name(mode: &[String]) -> String {
     mode.iter()
         .map(|v| match kind_of(v) {
-            Kind::Length => v.to_uppercase(),
+            Kind::Length => v.to_ascii_uppercase(),
             _ => symbol(v).to_owned(),
         })
         .collect()
