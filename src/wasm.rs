@@ -2,9 +2,9 @@
 //! plots drawn on a `<canvas>`. Compiled only for `wasm32`.
 //!
 //! Everything that comes from JavaScript goes through `JSON.stringify` and
-//! `serde_path_to_error`, so a wrong field is reported by its path. Every
-//! error is a `JsError` whose message is the JSON text of an
-//! [`ApiError`]: `{"field": "task.sweep.u.count", "message": "..."}`.
+//! [`from_json`](crate::api::from_json), so a wrong field is reported by
+//! its path. Every error is a `JsError` whose message is the JSON text of
+//! an [`ApiError`]: `{"field": "task.sweep.u.count", "message": "..."}`.
 //! Draw on the main thread: plotters measures text through the DOM, which
 //! a worker does not have.
 
@@ -237,11 +237,9 @@ fn json_of(value: &JsValue, what: &str) -> Result<String, JsError> {
 /// as `what.path`.
 fn from_js<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsError> {
     let text = json_of(value, what)?;
-    let de = &mut serde_json::Deserializer::from_str(&text);
-    serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        let field = if path == "." { what.to_owned() } else { format!("{what}.{path}") };
-        error(&field, &e.inner().to_string())
+    crate::api::from_json(&text).map_err(|e| {
+        let field = if e.path.is_empty() { what.to_owned() } else { format!("{what}.{}", e.path) };
+        error(&field, &e.message)
     })
 }
 

@@ -783,10 +783,10 @@ fn plot_data_deserialise_from_response_json() {
 fn plot_data_errors_name_the_json_field() {
     let mut json: serde_json::Value = serde_json::to_value(sweep_result()).unwrap();
     json["u"]["count"] = serde_json::json!("five");
-    let e = serde_path_to_error::deserialize::<_, HeatmapData>(json).unwrap_err();
-    assert_eq!(e.path().to_string(), "u.count");
+    let e = psp3::api::from_json::<HeatmapData>(&json.to_string()).unwrap_err();
+    assert_eq!(e.path, "u.count");
     let mut json: serde_json::Value = serde_json::to_value(analysis_result(["x", "y", "z"], true)).unwrap();
     json["points"]["tip"] = serde_json::json!([0, 0]);
-    let e = serde_path_to_error::deserialize::<_, RobotData>(json).unwrap_err();
-    assert_eq!(e.path().to_string(), "points.tip");
+    let e = psp3::api::from_json::<RobotData>(&json.to_string()).unwrap_err();
+    assert_eq!(e.path, "points.tip");
 }

@@ -3,6 +3,7 @@
 
 mod error;
 mod finite;
+mod json_path;
 mod packed;
 mod request;
 mod response;
@@ -10,6 +11,7 @@ mod run;
 mod validate;
 
 pub use error::ApiError;
+pub use json_path::{from_json, JsonError};
 pub use packed::{PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;

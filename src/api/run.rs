@@ -78,11 +78,8 @@ pub fn run_json(request: &str) -> Result<String, ApiError> {
 /// # Errors
 /// As [`run_json`].
 pub fn run_json_with_progress(request: &str, progress: &mut dyn FnMut(f64)) -> Result<String, ApiError> {
-    let de = &mut serde_json::Deserializer::from_str(request);
-    let req: Request = serde_path_to_error::deserialize(de).map_err(|e| {
-        let path = e.path().to_string();
-        ApiError::new(if path == "." { "request".into() } else { path }, e.into_inner().to_string())
-    })?;
+    let req: Request = super::from_json(request)
+        .map_err(|e| ApiError::new(if e.path.is_empty() { "request".into() } else { e.path }, e.message))?;
     let resp = run_with_progress(&req, progress)?;
     serde_json::to_string(&resp).map_err(|e| ApiError::new("response", e.to_string()))
 }

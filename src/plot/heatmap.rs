@@ -180,31 +180,45 @@ impl Serialize for HeatmapField {
     }
 }
 
+/// What [`HeatmapField`]'s JSON may be, for error messages.
+const FIELD_NAMES: &str = "det, directMax0..2, planarNorm, directVolume, inverseMax0..2, inverseVolume, \
+                           or {\"directMax\": k} / {\"inverseMax\": k}";
+
+/// Reads a name or a one-key map by hand (no untagged enum, which would
+/// buffer the value and lose where in the text a bad name was).
+struct FieldVisitor;
+
+impl<'de> serde::de::Visitor<'de> for FieldVisitor {
+    type Value = HeatmapField;
+
+    fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "a heatmap field: {FIELD_NAMES}")
+    }
+
+    fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<HeatmapField, E> {
+        HeatmapField::from_name(name)
+            .ok_or_else(|| E::custom(format!("unknown heatmap field {name:?}; expected {FIELD_NAMES}")))
+    }
+
+    fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<HeatmapField, A::Error> {
+        use serde::de::Error;
+        const TAGS: &[&str] = &["directMax", "inverseMax"];
+        let field = match map.next_key::<String>()?.as_deref() {
+            Some("directMax") => HeatmapField::DirectMax(map.next_value()?),
+            Some("inverseMax") => HeatmapField::InverseMax(map.next_value()?),
+            Some(other) => return Err(A::Error::unknown_variant(other, TAGS)),
+            None => return Err(A::Error::invalid_length(0, &self)),
+        };
+        match map.next_key::<serde::de::IgnoredAny>()? {
+            None => Ok(field),
+            Some(_) => Err(A::Error::invalid_length(2, &self)),
+        }
+    }
+}
+
 impl<'de> Deserialize<'de> for HeatmapField {
     fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
-        #[derive(Deserialize)]
-        #[serde(rename_all = "camelCase")]
-        enum Tagged {
-            DirectMax(usize),
-            InverseMax(usize),
-        }
-        #[derive(Deserialize)]
-        #[serde(untagged)]
-        enum Repr {
-            Name(String),
-            Tagged(Tagged),
-        }
-        let expected = "det, directMax0..2, planarNorm, directVolume, inverseMax0..2, \
-                        inverseVolume, or {\"directMax\": k} / {\"inverseMax\": k}";
-        match Repr::deserialize(deserializer)
-            .map_err(|_| serde::de::Error::custom(format!("a heatmap field must be one of {expected}")))?
-        {
-            Repr::Name(name) => HeatmapField::from_name(&name).ok_or_else(|| {
-                serde::de::Error::custom(format!("unknown heatmap field {name:?}; expected {expected}"))
-            }),
-            Repr::Tagged(Tagged::DirectMax(k)) => Ok(HeatmapField::DirectMax(k)),
-            Repr::Tagged(Tagged::InverseMax(k)) => Ok(HeatmapField::InverseMax(k)),
-        }
+        deserializer.deserialize_any(FieldVisitor)
     }
 }
 

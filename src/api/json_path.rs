@@ -1,0 +1,259 @@
+//! Deserialisation that names the field at fault: serde_json reports where
+//! in the text it stopped, and [`path_at`] turns that position into the
+//! JSON path of the value there (`task.sweep.u.count`,
+//! `task.analysis.inputs[1]`).
+//!
+//! A path-tracking deserialiser (serde_path_to_error) does the same by
+//! wrapping every visitor, which doubled the code of every `Deserialize`
+//! in the wasm module; reading the path off the text afterwards costs
+//! nothing until there is an error. `tests/json_path.rs` checks that both
+//! name the same field.
+
+use serde::de::DeserializeOwned;
+use serde_json::error::Category;
+
+/// Why a JSON text did not deserialise.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct JsonError {
+    /// JSON path of the value at fault (`task.analysis.inputs[1]`); empty
+    /// for the text as a whole.
+    pub path: String,
+    /// serde_json's message (with its line and column).
+    pub message: String,
+}
+
+/// Deserialises `text`; on error, the path of the value at fault.
+///
+/// # Errors
+///
+/// A [`JsonError`] when `text` is not JSON or not a `T`.
+pub fn from_json<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
+    serde_json::from_str(text).map_err(|e| {
+        let message = e.to_string();
+        let at = match e.line() {
+            0 => 0,
+            line => line_start(text, line) + e.column(),
+        };
+        let mut scan = Scanner::default();
+        let bytes = &text.as_bytes()[..at.min(text.len())];
+        let path = match e.classify() {
+            // At a syntax error serde_json points at the offending byte,
+            // which it peeked at and did not read; except a closing bracket
+            // that closes what is open (`{"task": {"modes": {}, "x": 1}}`:
+            // the task's value ends there, and what follows is an error of
+            // the task).
+            Category::Syntax => {
+                let (before, last) = bytes.split_at(bytes.len().saturating_sub(1));
+                scan.read(before);
+                let closed = last.first().is_some_and(|b| scan.closes(*b));
+                if closed {
+                    scan.read(last);
+                }
+                scan.path(closed || CONTAINER_ERRORS.iter().any(|m| message.starts_with(m)), false)
+            }
+            Category::Eof => {
+                scan.read(bytes);
+                scan.path(CONTAINER_ERRORS.iter().any(|m| message.starts_with(m)), false)
+            }
+            Category::Data | Category::Io => {
+                scan.read(bytes);
+                // An array or object of the wrong type is entered when read
+                // through `deserialize_any`: the opened container is the
+                // value at fault, unless the error is about what follows.
+                let next = text.as_bytes()[bytes.len()..].iter().find(|b| !b.is_ascii_whitespace());
+                let entered = scan.opened && message.starts_with("invalid type") && !matches!(next, Some(b'[' | b'{'));
+                scan.path(entered, message.starts_with("unknown variant") || message.starts_with("invalid length"))
+            }
+        };
+        JsonError { path, message }
+    })
+}
+
+/// serde_json's syntax errors that belong to the object or array being
+/// read, not to its current member or element (a list too long, a
+/// separator missing).
+const CONTAINER_ERRORS: [&str; 7] = [
+    "trailing characters",
+    "trailing comma",
+    "expected `,` or `]`",
+    "expected `,` or `}`",
+    "expected `:`",
+    "EOF while parsing a list",
+    "EOF while parsing an object",
+];
+
+/// Byte offset of line `line` (1-based) of `text`.
+fn line_start(text: &str, line: usize) -> usize {
+    match line {
+        0 | 1 => 0,
+        _ => text.match_indices('\n').nth(line - 2).map_or(text.len(), |(i, _)| i + 1),
+    }
+}
+
+/// One open object or array.
+enum Frame {
+    /// In an object: the key of the member being read, once it is read.
+    Object(Option<String>),
+    /// In an array: the index of the element being read.
+    Array(usize),
+}
+
+/// Reads JSON text as far as serde_json got, keeping the open objects and
+/// arrays. Works on bytes: the end may fall inside a multi-byte character.
+#[derive(Default)]
+struct Scanner {
+    stack: Vec<Frame>,
+    /// The last token read is an object key.
+    at_key: bool,
+    /// A separator (`:` or `,`) or a key was read and no value after it.
+    pending: bool,
+    /// The last token read opens an object or array.
+    opened: bool,
+}
+
+impl Scanner {
+    fn read(&mut self, bytes: &[u8]) {
+        let mut i = 0;
+        while i < bytes.len() {
+            let b = bytes[i];
+            i += 1;
+            if b.is_ascii_whitespace() {
+                continue;
+            }
+            self.at_key = false;
+            self.pending = matches!(b, b':' | b',');
+            self.opened = matches!(b, b'{' | b'[');
+            match b {
+                b'{' => self.stack.push(Frame::Object(None)),
+                b'[' => self.stack.push(Frame::Array(0)),
+                b'}' | b']' => {
+                    self.stack.pop();
+                }
+                b',' => match self.stack.last_mut() {
+                    Some(Frame::Object(key)) => *key = None,
+                    Some(Frame::Array(index)) => *index += 1,
+                    None => {}
+                },
+                b'"' => {
+                    let start = i - 1;
+                    i = string_end(bytes, start);
+                    if let Some(Frame::Object(key @ None)) = self.stack.last_mut() {
+                        *key = Some(unescape(&String::from_utf8_lossy(&bytes[start..i])));
+                        self.at_key = true;
+                        self.pending = true;
+                    }
+                }
+                _ => {}
+            }
+        }
+    }
+
+    /// Whether `b` closes the innermost object or array after a member or
+    /// element (not right after a `:`, `,` or key, nor an empty one: an
+    /// enum object is never empty, and serde_json reports `{}` for one at
+    /// its `}`).
+    fn closes(&self, b: u8) -> bool {
+        !self.pending
+            && !self.opened
+            && matches!((b, self.stack.last()), (b'}', Some(Frame::Object(_))) | (b']', Some(Frame::Array(_))))
+    }
+
+    /// The path of the open members and elements. `of_container`: the error
+    /// belongs to the innermost object or array, not to its current member
+    /// or element; `key_of_enum`: so does an error at an object key (an
+    /// unknown enum variant, `{"bogus": {}}` for a task, or a second key in
+    /// a one-key map, belongs to the enum).
+    fn path(&self, of_container: bool, key_of_enum: bool) -> String {
+        // Each frame names its current member; leaving out the innermost
+        // one's names that container itself.
+        let skip_last = of_container || (key_of_enum && self.at_key);
+        let frames = &self.stack[..self.stack.len() - usize::from(skip_last && !self.stack.is_empty())];
+        let mut path = String::new();
+        for frame in frames {
+            match frame {
+                Frame::Object(Some(key)) => {
+                    if !path.is_empty() {
+                        path.push('.');
+                    }
+                    path.push_str(key);
+                }
+                Frame::Object(None) => {}
+                Frame::Array(index) => path.push_str(&format!("[{index}]")),
+            }
+        }
+        path
+    }
+}
+
+/// The index just past the string starting at `bytes[start]` (a `"`), or
+/// the end of `bytes` if it is not closed there.
+fn string_end(bytes: &[u8], start: usize) -> usize {
+    let mut i = start + 1;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\\' => i += 2,
+            b'"' => return i + 1,
+            _ => i += 1,
+        }
+    }
+    bytes.len()
+}
+
+/// The text of a JSON string token (escapes decoded); the raw token
+/// without its quotes if it does not decode (e.g. cut short).
+fn unescape(token: &str) -> String {
+    serde_json::from_str(token).unwrap_or_else(|_| token.trim_matches('"').to_owned())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The path after reading `text` up to and including `marker`.
+    fn at(text: &str, marker: &str, of_container: bool, key_of_enum: bool) -> String {
+        let mut scan = Scanner::default();
+        scan.read(&text.as_bytes()[..text.find(marker).unwrap() + marker.len()]);
+        scan.path(of_container, key_of_enum)
+    }
+
+    #[test]
+    fn paths_of_members_elements_and_closed_values() {
+        let t = r#"{"task": {"analysis": {"mode": ["z", "a"], "inputs": [0.2, "x", 0]}}}"#;
+        assert_eq!(at(t, r#""x""#, false, false), "task.analysis.inputs[1]");
+        assert_eq!(at(t, r#""a"]"#, false, false), "task.analysis.mode");
+        assert_eq!(at(t, r#""a""#, false, false), "task.analysis.mode[1]");
+        assert_eq!(at(t, r#""inputs""#, false, false), "task.analysis.inputs");
+        assert_eq!(at(t, r#"0]}"#, false, false), "task.analysis");
+        assert_eq!(at(t, r#"0]}}}"#, false, false), "");
+        assert_eq!(at(t, r#"0.2,"#, false, false), "task.analysis.inputs[1]");
+        assert_eq!(at(t, r#"0.2,"#, true, false), "task.analysis.inputs");
+    }
+
+    #[test]
+    fn keys_are_decoded_and_variants_belong_to_their_enum() {
+        let t = r#"{"ta\"sk": {"b\u00e9": [[1, 2], [3"#;
+        assert_eq!(at(t, "[3", false, false), "ta\"sk.bé[1][0]");
+        let t = r#"{"task": {"bogus": {}}}"#;
+        assert_eq!(at(t, r#""bogus""#, false, true), "task");
+        assert_eq!(at(t, r#""bogus""#, false, false), "task.bogus");
+        assert_eq!(at(t, r#""bogus": {"#, false, true), "task.bogus");
+        // A string cut short: no panic.
+        assert_eq!(at(r#"{"aé"#, "a", false, false), "a");
+    }
+
+    #[test]
+    fn errors_carry_the_path_and_serde_json_message() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Axis {
+            count: u8,
+        }
+        let e = from_json::<Vec<Axis>>("[{\"count\": 1},\n {\"count\": 300}]").unwrap_err();
+        assert_eq!(e.path, "[1].count");
+        assert!(e.message.contains("line 2"), "{}", e.message);
+        assert_eq!(from_json::<Vec<Axis>>("nope").unwrap_err().path, "");
+        assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1} {}]").unwrap_err().path, "");
+        assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1}, {\"count\": }]").unwrap_err().path, "[1].count");
+        assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1}, {}]").unwrap_err().path, "[1]");
+    }
+}
