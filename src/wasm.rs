@@ -444,33 +444,40 @@ pub fn draw_heatmap_packed(
         .to_vec();
     let values = get("values")
         .dyn_into::<js_sys::Float64Array>()
-        .map_err(|_| error("packed.values", "must be a Float64Array"))?
-        .to_vec();
-    let sweep = unpack(meta, status, values)?;
+        .map_err(|_| error("packed.values", "must be a Float64Array"))?;
     let options: HeatmapOptions = from_js(&options, "options")?;
+    let sweep = unpack(meta, status, &values, &[options.field, HeatmapField::Det])?;
     let frame = with_canvas(canvas, |area| plot::draw_heatmap(area, &sweep, &options))?;
     to_js(&frame)
 }
 
-/// The grids of a packed sweep (see [`PackedSweep`]: [`PACKED_FIELDS`] one
-/// after the other, NaN for `null`) put into its meta.
-fn unpack(mut sweep: HeatmapData, status: Vec<u8>, values: Vec<f64>) -> Result<HeatmapData, JsError> {
+/// The grids of a packed sweep (see [`PackedSweep`]: [`PACKED_FIELDS`]
+/// one after the other, NaN for `null`) that a heatmap of `fields` reads,
+/// put into its meta; only those are copied out of JavaScript (the drawn
+/// field and det for the IKS contour), the other grids stay empty.
+fn unpack(
+    mut sweep: HeatmapData,
+    status: Vec<u8>,
+    values: &js_sys::Float64Array,
+    fields: &[HeatmapField],
+) -> Result<HeatmapData, JsError> {
     let cells = sweep.u.count.saturating_mul(sweep.v.count);
     if status.len() != cells {
         return Err(error("packed.status", &format!("{} statuses for a grid of {cells} cells", status.len())));
     }
-    if values.len() != PACKED_FIELDS.len() * cells {
-        return Err(error(
-            "packed.values",
-            &format!("{} values; need {} × {cells}", values.len(), PACKED_FIELDS.len()),
-        ));
+    let len = values.length() as usize;
+    if len != PACKED_FIELDS.len() * cells {
+        return Err(error("packed.values", &format!("{len} values; need {} × {cells}", PACKED_FIELDS.len())));
     }
     sweep.status = status;
-    for (k, name) in PACKED_FIELDS.iter().enumerate() {
-        let grid = HeatmapField::from_name(name)
-            .and_then(|field| sweep.grid_mut(field))
-            .ok_or_else(|| error("packed.values", &format!("no heatmap field {name}")))?;
-        *grid = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
+    for &field in fields {
+        let k = PACKED_FIELDS
+            .iter()
+            .position(|name| HeatmapField::from_name(name) == Some(field))
+            .ok_or_else(|| error("options.field", &format!("{} is not a packed field", field.name())))?;
+        let grid = values.subarray((k * cells) as u32, ((k + 1) * cells) as u32).to_vec();
+        let into = sweep.grid_mut(field).ok_or_else(|| error("options.field", &format!("no grid {}", field.name())))?;
+        *into = grid.into_iter().map(|v| v.is_finite().then_some(v)).collect();
     }
     Ok(sweep)
 }

@@ -77,6 +77,46 @@ function morph(old, neu) {
 /** Elements whose state lives in properties, not attributes. */
 const FORM_CONTROLS = new Set(['INPUT', 'SELECT', 'TEXTAREA', 'OPTION', 'BUTTON', 'CANVAS']);
 
+// Sections drawn only while on screen: the latest render of each waits in
+// `waiting` until its section scrolls into view (200 px ahead).
+const onScreen = new WeakSet();
+const observed = new WeakSet();
+const waiting = new Map();
+const visibility = new IntersectionObserver(
+  (entries) => {
+    for (const e of entries) {
+      if (!e.isIntersecting) {
+        onScreen.delete(e.target);
+        continue;
+      }
+      onScreen.add(e.target);
+      const render = waiting.get(e.target);
+      waiting.delete(e.target);
+      if (render) render();
+    }
+  },
+  { rootMargin: '200px' },
+);
+
+/**
+ * Run `render` now if `section` is on screen (or not watched yet), else
+ * when it scrolls into view; a newer render replaces a waiting one. The
+ * page rebuilds its panels on every keystroke; the ones out of view then
+ * cost nothing.
+ */
+export function whenVisible(section, render) {
+  if (!observed.has(section)) {
+    observed.add(section);
+    visibility.observe(section);
+    render();
+  } else if (onScreen.has(section)) {
+    waiting.delete(section);
+    render();
+  } else {
+    waiting.set(section, render);
+  }
+}
+
 /** `document.getElementById` that fails loudly on a missing id. */
 export function byId(id) {
   const node = document.getElementById(id);

@@ -5,7 +5,7 @@
 
 import init, * as wasm from './pkg/psp3.js';
 import * as draw from './draw.js';
-import { h, fill, byId as $, table, download, copyText } from './dom.js';
+import { h, fill, byId as $, table, download, copyText, whenVisible } from './dom.js';
 import { CoreError, describe } from './errors.js';
 import * as U from './units.js';
 
@@ -627,8 +627,9 @@ function renderAnalysis(res) {
   renderInverse(res);
   renderMotion(res);
   renderSolutions(res);
-  renderMatrices(res);
-  drawRobot();
+  // Off screen until scrolled to: drawn when they come into view.
+  whenVisible($('jacobians'), () => renderMatrices(res));
+  whenVisible($('view'), drawRobot);
 }
 
 // -------------------------------------------------------------- analysis --

@@ -18,7 +18,9 @@ use crate::api::{AxisInput, Extreme, SweepResult};
 
 /// What [`draw_heatmap`] reads of a sweep: the grid, the per-cell fields
 /// and the extremes, named and laid out as in [`SweepResult`] (cell (iu,
-/// iv) at index `iv · u.count + iu`).
+/// iv) at index `iv · u.count + iu`). A heatmap reads only the grid it
+/// shows, `det` (the IKS contour) and `status`; the other grids may be
+/// left empty.
 ///
 /// It deserialises from a `SweepResult`'s JSON, whose other fields are
 /// ignored, so the page hands over a response as it came and the wasm

@@ -301,6 +301,26 @@ test('clicking the heatmap moves the robot to that cell', async () => {
   assert.ok(Math.abs((await num(page, '#pose-alpha')) - 20) < 1e-6);
 });
 
+test('panels out of view are drawn when scrolled to, with the latest numbers', async () => {
+  const { page } = main;
+  const matrices = () => page.$$eval('figure.matrix button.copy', (b) => b.map((x) => x.dataset.tsv).join('|'));
+  const before = await matrices();
+  await page.evaluate(() => window.scrollTo(0, document.body.scrollHeight));
+  const offScreen = await page.$eval('#jacobians', (e) => {
+    const r = e.getBoundingClientRect();
+    return r.bottom < -200 || r.top > innerHeight + 200;
+  });
+  assert.ok(offScreen, 'the Jacobians are still on screen at the bottom of the page');
+  await page.fill('#input-0', '230');
+  await page.waitForFunction(() => Math.abs(parseFloat(document.querySelector('#pose-z').textContent) - 230) < 1e-9, null, { timeout: TIMEOUT });
+  assert.equal(await matrices(), before, 'off-screen matrices were rebuilt');
+  await page.$eval('#jacobians', (e) => e.scrollIntoView());
+  await page.waitForFunction((old) => [...document.querySelectorAll('figure.matrix button.copy')].map((x) => x.dataset.tsv).join('|') !== old, before, { timeout: TIMEOUT });
+  await page.fill('#input-0', '200');
+  await page.waitForFunction(() => Math.abs(parseFloat(document.querySelector('#pose-z').textContent) - 200) < 1e-9, null, { timeout: TIMEOUT });
+  await page.waitForFunction((old) => [...document.querySelectorAll('figure.matrix button.copy')].map((x) => x.dataset.tsv).join('|') === old, before, { timeout: TIMEOUT });
+});
+
 test('no console errors on the main page', async () => {
   const { page, log } = main;
   await page.screenshot({ path: path.join(ARTIFACTS, 'page-after.png'), fullPage: true });
