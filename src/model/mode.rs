@@ -120,8 +120,8 @@ pub fn system_rank(g: &Geometry, mode: Mode, c: &Configuration) -> usize {
     let full = jacobian(g, c);
     let u = mode.unknown_coords();
     let j = block(&full, &u);
-    let sv = j.singular_values();
-    let max = sv.max();
+    let sv = super::singularity::singular_values(&j);
+    let max = sv.iter().copied().fold(0.0, f64::max);
     sv.iter().filter(|&&s| s > RANK_TOLERANCE * max).count()
 }
 

@@ -20,9 +20,9 @@ pub const RATE_SYSTEM_TOLERANCE: f64 = 1e-10;
 /// Solves the 9×9 rate system, or `None` when σ_min/σ_max of `j` is at most
 /// [`RATE_SYSTEM_TOLERANCE`].
 fn solve_regular(j: SMatrix<f64, 9, 9>, rhs: &SVector<f64, 9>) -> Option<SVector<f64, 9>> {
-    let sv = j.singular_values();
-    let (min, max) = (sv.min(), sv.max());
-    if min.is_nan() || min <= RATE_SYSTEM_TOLERANCE * max {
+    let sv = super::singularity::singular_values(&j);
+    let max = sv.iter().copied().fold(0.0, f64::max);
+    if sv.iter().any(|&s| s.is_nan() || s <= RATE_SYSTEM_TOLERANCE * max) {
         return None;
     }
     j.lu().solve(rhs)

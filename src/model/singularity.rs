@@ -1,7 +1,7 @@
 //! The singularity report (MODEL.md §7): determinants, ranks with the
 //! tolerance used, condition numbers and smallest singular values.
 
-use nalgebra::{Matrix3, Matrix6};
+use nalgebra::{DMatrix, Matrix3, Matrix6, SMatrix};
 
 use super::jacobian::Jacobians;
 
@@ -28,6 +28,14 @@ pub struct SingularityReport {
     pub sigma_mode: [f64; 3],
 }
 
+/// Singular values of an `R × C` matrix, in no particular order, through
+/// one dynamic-size SVD for every size: a fixed-size SVD is compiled once
+/// per size (four here, ~20 kB of the wasm module). None of the callers is
+/// on a sweep's per-cell path.
+pub(crate) fn singular_values<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<f64> {
+    DMatrix::from_column_slice(R, C, m.as_slice()).singular_values().as_slice().to_vec()
+}
+
 /// Relative rank: singular values above `tol · σ_max`.
 fn rank(sv: &[f64], tol: f64) -> usize {
     let max = sv.iter().copied().fold(0.0, f64::max);
@@ -42,12 +50,13 @@ fn sorted<const N: usize>(mut v: [f64; N]) -> [f64; N] {
 impl SingularityReport {
     /// The report for `j` and mode matrix `mode` (`None`: direct singular).
     pub fn new(j: &Jacobians, mode: Option<&Matrix3<f64>>, tolerance: f64) -> SingularityReport {
-        let sv_jms: Vec<f64> = j.jms.singular_values().iter().copied().collect();
-        let sv_jc: Vec<f64> = j.jc.singular_values().iter().copied().collect();
+        let sv_jms = singular_values(&j.jms);
+        let sv_jc = singular_values(&j.jc);
         let jf = j.jfijm.unwrap_or_else(Matrix6::zeros);
-        let sigma_jfijm = sorted(std::array::from_fn(|k| jf.singular_values()[k]));
+        let sv_jf = singular_values(&jf);
+        let sigma_jfijm = sorted(std::array::from_fn(|k| sv_jf[k]));
         let m = mode.copied().unwrap_or_else(Matrix3::zeros);
-        let svm = m.singular_values();
+        let svm = singular_values(&m);
         SingularityReport {
             tolerance,
             det_jac: j.jac.determinant(),
