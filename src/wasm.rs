@@ -462,7 +462,7 @@ fn unpack(mut sweep: HeatmapData, status: Vec<u8>, values: Vec<f64>) -> Result<H
     if status.len() != cells {
         return Err(error("packed.status", &format!("{} statuses for a grid of {cells} cells", status.len())));
     }
-    if values.len() != PACKED_FIELDS.len() * cells {
+    if values.len() != PACKED_FIELDS.len().saturating_mul(cells) {
         return Err(error(
             "packed.values",
             &format!("{} values; need {} × {cells}", values.len(), PACKED_FIELDS.len()),
