@@ -466,7 +466,7 @@ fn unpack(
         return Err(error("packed.status", &format!("{} statuses for a grid of {cells} cells", status.len())));
     }
     let len = values.length() as usize;
-    if len != PACKED_FIELDS.len() * cells {
+    if len != PACKED_FIELDS.len().saturating_mul(cells) {
         return Err(error("packed.values", &format!("{len} values; need {} × {cells}", PACKED_FIELDS.len())));
     }
     sweep.status = status;
