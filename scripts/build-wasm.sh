@@ -1,10 +1,9 @@
 #!/usr/bin/env bash
 # Build the WebAssembly module and its JS glue into www/pkg (git-ignored):
-#   RUSTFLAGS="-C llvm-args=-inline-threshold=100" \
-#     cargo build --lib --target wasm32-unknown-unknown --profile wasm-release
+#   cargo build --lib --target wasm32-unknown-unknown --profile wasm-release
 #   wasm-bindgen --target web --remove-name-section --remove-producers-section --out-dir www/pkg --out-name psp3 <the .wasm>
-# The profile (Cargo.toml) and the inline threshold keep the module small
-# without slowing the numerics (BENCHMARKS.md, "Shipped size").
+# The profile (Cargo.toml) keeps the module small without slowing the
+# numerics (BENCHMARKS.md, "Shipped size").
 # Run scripts/setup.sh first if the target or wasm-bindgen is missing.
 set -euo pipefail
 # shellcheck source=scripts/lib.sh
@@ -15,8 +14,7 @@ target_dir="${CARGO_TARGET_DIR:-$PSP3_ROOT/target}"
 wasm="$target_dir/wasm32-unknown-unknown/wasm-release/psp3.wasm"
 
 say "building the wasm library (profile wasm-release)"
-RUSTFLAGS="${RUSTFLAGS:-} -C llvm-args=-inline-threshold=100" \
-    run cargo build --lib --target wasm32-unknown-unknown --profile wasm-release
+run cargo build --lib --target wasm32-unknown-unknown --profile wasm-release
 
 command -v wasm-bindgen >/dev/null 2>&1 || die "wasm-bindgen not found; run scripts/setup.sh"
 want="$(wasm_bindgen_pin)"

@@ -23,7 +23,7 @@ n=0
 current="(none)"
 passed=()
 skipped=()
-started=$SECONDS
+started=$(date +%s)
 
 stage() {
     n=$((n + 1))
@@ -141,7 +141,7 @@ run node tests/page/page.test.mjs
 ok
 
 finished=1
-printf '\n%s━━━━ all stages passed in %ds ━━━━%s\n' "$C_GREEN" "$((SECONDS - started))" "$C_OFF"
+printf '\n%s━━━━ all stages passed in %ds ━━━━%s\n' "$C_GREEN" "$(($(date +%s) - started))" "$C_OFF"
 for s in "${passed[@]}"; do printf '  ✓ %s\n' "$s"; done
 if [ "${#skipped[@]}" -gt 0 ]; then
     printf '%s' "$C_YELLOW"
