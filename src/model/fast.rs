@@ -89,7 +89,7 @@ fn tool_offset_jacobian(h: f64, t: &Trig) -> Matrix2<f64> {
 /// Newton steps below this (rad) end [`solve_tilt`]: Newton converges
 /// quadratically there, so the last step leaves an error of order its
 /// square, far below 1e-14 m at the tip.
-const STEP_TOLERANCE: f64 = 1e-8;
+pub const STEP_TOLERANCE: f64 = 1e-8;
 
 /// Newton on tip_xy(α, β) = `target` from `start`: the tilt, and the tip
 /// Jacobian at the last point evaluated (within [`STEP_TOLERANCE`] of the
