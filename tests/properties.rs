@@ -10,8 +10,9 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Rotation3, SMatrix, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use psp3::model::closure::residual_norm;
+use psp3::model::closure::{block, jacobian, residual_norm};
 use psp3::model::inverse::{forward, solve_all};
+use psp3::model::solver::RESIDUAL_TOLERANCE;
 use psp3::model::{Configuration, Geometry, Jacobians, Mode};
 
 fn deg(x: f64) -> f64 {
@@ -68,6 +69,16 @@ fn config() -> Config {
 }
 
 /// The default-branch Zαβ inverse position.
+/// How far FK's pose and b may be from the exact ones: forward kinematics
+/// stops once the loop residual is below [`RESIDUAL_TOLERANCE`], which
+/// leaves the unknowns off by up to that over σ_min of the 9×9 loop
+/// Jacobian in (pose, b) — 1e-12 at a well-conditioned pose, more near a
+/// direct singularity (factor 10 for the norm and the solver's scale).
+fn fk_tolerance(g: &Geometry, c: &Configuration) -> f64 {
+    let j = block(&jacobian(g, c), &[3, 4, 5, 6, 7, 8, 9, 10, 11]);
+    1e-12f64.max(10.0 * RESIDUAL_TOLERANCE / j.singular_values().min())
+}
+
 fn ik(g: &Geometry, x: [f64; 3]) -> Result<Configuration, TestCaseError> {
     let sols = solve_all(g, Mode::ZAB, x).map_err(|e| TestCaseError::fail(format!("IK failed: {e}")))?;
     Ok(sols[0].solved.config)
@@ -95,10 +106,11 @@ proptest! {
         let fc = back.solved.config;
         prop_assert!(residual_norm(&g, &fc) < 1e-12);
         let (pa, pb) = (fc.pose.to_array(), c.pose.to_array());
+        let tol = fk_tolerance(&g, &c);
         for k in 0..6 {
-            prop_assert!((pa[k] - pb[k]).abs() < 1e-12, "pose[{}]: FK {} vs IK {}", k, pa[k], pb[k]);
+            prop_assert!((pa[k] - pb[k]).abs() < tol, "pose[{}]: FK {} vs IK {} (tolerance {:e})", k, pa[k], pb[k], tol);
         }
-        prop_assert!((fc.b - c.b).amax() < 1e-12);
+        prop_assert!((fc.b - c.b).amax() < tol);
     }
 
     #[test]
