@@ -73,7 +73,7 @@ fn main() {
     println!("(d') one full Zαβ analysis through run_json         {:8.3} ms", t * 1e3);
 }
 
-/// The sweep requests shared with scripts/bench-wasm.mjs (keep in step).
+/// The sweep requests of scripts/bench-cases.mjs (keep in step).
 fn json_sweeps() -> Vec<(&'static str, String)> {
     let sweep = |h: f64, mode: &str, r: f64| {
         format!(

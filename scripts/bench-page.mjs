@@ -7,6 +7,7 @@ import http from 'node:http';
 import { readFile } from 'node:fs/promises';
 import { extname, join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { sweepCases, cells } from './bench-cases.mjs';
 import { chromium } from '../tests/page/node_modules/playwright-core/index.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..', 'www');
@@ -100,19 +101,9 @@ for (const [mode, values] of [
 }
 // The core sweeps of scripts/bench-wasm.mjs ("packed" rows), in this
 // browser's wasm engine rather than Node's.
-const engine = await page.evaluate(async () => {
+const engine = await page.evaluate(async (cases) => {
   const pkg = await import('./pkg/psp3.js');
   await pkg.default();
-  const deg30 = (30 * Math.PI) / 180;
-  const sweep = (h, mode, r) => ({
-    geometry: { h },
-    task: { sweep: { mode, fixedValue: 0.2, u: { min: -r, max: r, count: 201 }, v: { min: -r, max: r, count: 201 } } },
-  });
-  const cases = [
-    ['(a) Zαβ, h = 0', sweep(0, ['z', 'alpha', 'beta'], deg30)],
-    ['(b) XYZ, h = 0', sweep(0, ['x', 'y', 'z'], 0.06)],
-    ['(c) XYZ, h = 0.08 m', sweep(0.08, ['x', 'y', 'z'], 0.06)],
-  ];
   return cases.map(([name, req]) => {
     let best = Infinity;
     for (let k = 0; k < 5; k++) {
@@ -122,9 +113,9 @@ const engine = await page.evaluate(async () => {
     }
     return [name, best];
   });
-});
+}, sweepCases);
 for (const [name, ms] of engine) {
-  console.log(`wasm in Chromium, ${name.padEnd(22)} packed ${ms.toFixed(1).padStart(7)} ms  ${Math.round((201 * 201) / (ms / 1000))} cells/s`);
+  console.log(`wasm in Chromium, ${name.padEnd(22)} packed ${ms.toFixed(1).padStart(7)} ms  ${Math.round(cells / (ms / 1000))} cells/s`);
 }
 await browser.close();
 server.close();

@@ -4,23 +4,13 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
+import { sweepCases, cells } from './bench-cases.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const pkg = await import(join(root, 'www/pkg/psp3.js'));
 pkg.initSync({ module: readFileSync(join(root, 'www/pkg/psp3_bg.wasm')) });
 
-const deg30 = (30 * Math.PI) / 180;
-const sweep = (h, mode, r) =>
-  JSON.stringify({
-    geometry: { h },
-    task: { sweep: { mode, fixedValue: 0.2, u: { min: -r, max: r, count: 201 }, v: { min: -r, max: r, count: 201 } } },
-  });
-const cases = [
-  ['(a) Zαβ, h = 0', sweep(0, ['z', 'alpha', 'beta'], deg30)],
-  ['(b) XYZ, h = 0', sweep(0, ['x', 'y', 'z'], 0.06)],
-  ['(c) XYZ, h = 0.08 m', sweep(0.08, ['x', 'y', 'z'], 0.06)],
-];
-const cells = 201 * 201;
+const cases = sweepCases.map(([name, req]) => [name, JSON.stringify(req)]);
 console.log(`wasm under Node ${process.version}: 201×201 sweeps, best of 5`);
 const time = (f) => {
   let best = Infinity;
