@@ -376,7 +376,11 @@ test('screenshot', async () => {
   await page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
   await fsp.mkdir(ARTIFACTS, { recursive: true });
   const file = path.join(ARTIFACTS, 'page.png');
+  // Sections out of view skip rendering on screen (content-visibility);
+  // as printed, the whole page is drawn.
+  await page.emulateMedia({ media: 'print' });
   await page.screenshot({ path: file, fullPage: true });
+  await page.emulateMedia({ media: 'screen' });
   // The first screen (inputs and results), small enough for the README.
   const top = path.join(ARTIFACTS, 'page-top.png');
   await page.evaluate(() => window.scrollTo(0, 0));
