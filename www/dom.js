@@ -22,7 +22,7 @@ export function h(tag, props = {}, ...children) {
       node[key] = value;
       // A property that is not an attribute (value, checked, onclick…):
       // only a fresh node carries it over.
-      if (!(node.getAttribute(key) !== null || key === 'className')) stateful.add(node);
+      if (node.getAttribute(key) === null) stateful.add(node);
     }
   }
   append(node, children);
