@@ -20,7 +20,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::{Clamped, JsCast};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
-use crate::api::{ApiError, PACKED_FIELDS};
+use crate::api::{check_packed_lengths, ApiError, PACKED_FIELDS};
 use crate::plot::{
     self, HeatmapData, HeatmapField, HeatmapOptions, PlotBackend, PlotError, RobotData, RobotView, SeriesData,
     SeriesOptions,
@@ -461,14 +461,8 @@ fn unpack(
     values: &js_sys::Float64Array,
     fields: &[HeatmapField],
 ) -> Result<HeatmapData, JsError> {
-    let cells = sweep.u.count.saturating_mul(sweep.v.count);
-    if status.len() != cells {
-        return Err(error("packed.status", &format!("{} statuses for a grid of {cells} cells", status.len())));
-    }
-    let len = values.length() as usize;
-    if len != PACKED_FIELDS.len().saturating_mul(cells) {
-        return Err(error("packed.values", &format!("{len} values; need {} × {cells}", PACKED_FIELDS.len())));
-    }
+    let cells = check_packed_lengths(sweep.u.count, sweep.v.count, status.len(), values.length() as usize)
+        .map_err(|e| error(&format!("packed.{}", e.field), &e.message))?;
     sweep.status = status;
     for &field in fields {
         let k = PACKED_FIELDS

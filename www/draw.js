@@ -13,16 +13,27 @@ function exported(name) {
   return f;
 }
 
-// The canvases' CSS border boxes, kept current by a ResizeObserver: reading
-// getBoundingClientRect right after the page's tables were rebuilt forces a
-// synchronous layout (10–20 ms), once per plot.
+// The canvases' CSS border boxes, kept current by one ResizeObserver:
+// reading getBoundingClientRect right after the page's tables were rebuilt
+// forces a synchronous layout (10–20 ms), once per plot.
 const boxes = new WeakMap();
+const resized = new Set();
 const sizes = new ResizeObserver((entries) => {
   for (const e of entries) {
     const b = e.borderBoxSize && e.borderBoxSize[0];
     if (b) boxes.set(e.target, { width: b.inlineSize, height: b.blockSize });
   }
+  for (const f of resized) f();
 });
+
+/**
+ * Watch `canvases` and call `onResize` after any of them changes size (the
+ * sizes `fitCanvas` uses are updated first).
+ */
+export function watchSizes(canvases, onResize) {
+  resized.add(onResize);
+  for (const c of canvases) sizes.observe(c);
+}
 
 /** A canvas's CSS box: the observed one, or measured once to start. */
 function cssBox(canvas) {

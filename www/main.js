@@ -214,6 +214,23 @@ class Reader {
   }
 }
 
+/**
+ * Read a request with `read(reader)` after clearing the marks of `scope`
+ * and the error look of `status`. Fields that need a number are marked and
+ * `complaint` goes to `status`; then, or when `read` has no request, null.
+ */
+function readForm(scope, read, status, complaint) {
+  clearMarks(scope);
+  status.classList.remove('error');
+  const r = new Reader();
+  const req = read(r);
+  if (req == null || !r.problems.length) return req;
+  r.report(scope);
+  status.textContent = complaint;
+  status.classList.add('error');
+  return null;
+}
+
 function currentMode() {
   const v = $('mode').value;
   return v ? v.split(',') : HOME.mode;
@@ -651,16 +668,10 @@ function setAnalysisStatus(text, kind) {
 /** Read the form, run the analysis, show it; false on invalid input. */
 function runAnalysis() {
   clearTimeout(analysisTimer);
-  clearMarks('analysis');
   const formStatus = $('form-status');
   formStatus.textContent = '';
-  formStatus.classList.remove('error');
-  const r = new Reader();
-  const req = readAnalysisRequest(r);
-  if (r.problems.length) {
-    r.report('analysis');
-    formStatus.textContent = 'Some fields need a number.';
-    formStatus.classList.add('error');
+  const req = readForm('analysis', readAnalysisRequest, formStatus, 'Some fields need a number.');
+  if (!req) {
     setAnalysisStatus('invalid input', 'error');
     $('results').classList.add('stale');
     return false;
@@ -847,18 +858,8 @@ function readSweepRequest(r) {
 /** Start a sweep if its request differs from the last one; else redraw. */
 function maybeSweep({ now = false } = {}) {
   clearTimeout(sweepTimer);
-  clearMarks('sweep');
-  const status = $('map-status');
-  status.classList.remove('error');
-  const r = new Reader();
-  const req = readSweepRequest(r);
+  const req = readForm('sweep', readSweepRequest, $('map-status'), 'Some map fields need a number.');
   if (!req) return;
-  if (r.problems.length) {
-    r.report('sweep');
-    status.textContent = 'Some map fields need a number.';
-    status.classList.add('error');
-    return;
-  }
   const key = JSON.stringify(req);
   if (key === state.sweepKey && !now) {
     if (!sweeper.busy) drawMap();
@@ -1181,18 +1182,9 @@ function maybeTrajectory({ now = false } = {}) {
 }
 
 function runTrajectory(force) {
-  clearMarks('trajectory');
   const status = $('traj-status');
-  status.classList.remove('error');
-  const r = new Reader();
-  const req = readTrajectoryRequest(r);
+  const req = readForm('trajectory', readTrajectoryRequest, status, 'Some trajectory fields need a number.');
   if (!req) return;
-  if (r.problems.length) {
-    r.report('trajectory');
-    status.textContent = 'Some trajectory fields need a number.';
-    status.classList.add('error');
-    return;
-  }
   const key = JSON.stringify(req);
   if (key === state.trajectoryKey && !force) {
     drawTrajectory();
@@ -1471,8 +1463,7 @@ function wire() {
       drawTrajectory();
     });
   };
-  const ro = new ResizeObserver(redraw);
-  for (const id of ['robot-canvas', 'map-canvas', 'traj-canvas']) ro.observe($(id));
+  draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas'].map($), redraw);
   matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', redraw);
 
   window.addEventListener('hashchange', () => {

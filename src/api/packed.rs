@@ -71,19 +71,30 @@ impl PackedSweep {
     /// array at fault).
     pub fn unpack(self) -> Result<SweepResult, ApiError> {
         let PackedSweep { mut meta, status, values } = self;
-        let cells = meta.u.count.saturating_mul(meta.v.count);
-        if status.len() != cells {
-            return Err(ApiError::new("status", format!("{} statuses for a grid of {cells} cells", status.len())));
-        }
-        if values.len() != 10 * cells {
-            return Err(ApiError::new("values", format!("{} values; need 10 × {cells}", values.len())));
-        }
+        let cells = check_lengths(meta.u.count, meta.v.count, status.len(), values.len())?;
         meta.status = status;
         for (k, field) in fields_mut(&mut meta).into_iter().enumerate() {
             *field = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
         }
         Ok(meta)
     }
+}
+
+/// Checks packed arrays of `status_len` statuses and `values_len` values
+/// against a `nu` × `nv` grid; returns the number of cells.
+///
+/// # Errors
+/// `status` or `values` (the array at fault) with the lengths found and
+/// needed.
+pub fn check_lengths(nu: usize, nv: usize, status_len: usize, values_len: usize) -> Result<usize, ApiError> {
+    let cells = nu.saturating_mul(nv);
+    if status_len != cells {
+        return Err(ApiError::new("status", format!("{status_len} statuses for a grid of {cells} cells")));
+    }
+    if values_len != PACKED_FIELDS.len().saturating_mul(cells) {
+        return Err(ApiError::new("values", format!("{values_len} values; need {} × {cells}", PACKED_FIELDS.len())));
+    }
+    Ok(cells)
 }
 
 #[cfg(test)]
