@@ -1,6 +1,7 @@
 //! The api ring: JSON request/response types, validation, and the one entry
 //! point [`run`]. Only this module (and the faces above it) knows serde.
 
+pub mod defaults;
 mod error;
 mod finite;
 mod json_path;
@@ -15,5 +16,5 @@ pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;
-pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress, MAX_SAMPLES};
-pub use validate::MAX_GRID;
+pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress};
+pub use defaults::{MAX_GRID, MAX_SAMPLES};

@@ -2,6 +2,7 @@
 
 use nalgebra::{SMatrix, Vector3, Vector6};
 
+use super::defaults::*;
 use super::error::ApiError;
 use super::packed::PackedSweep;
 use super::request::*;
@@ -17,14 +18,6 @@ use crate::model::singularity::SingularityReport;
 use crate::model::workspace::{self, CellSpec, Plane};
 use crate::model::{closure, sensitivity, trajectory, Configuration, Geometry, Jacobians, Limits};
 
-/// Largest number of trajectory samples.
-pub const MAX_SAMPLES: usize = 100_001;
-/// Default relative tolerance for ranks and singularity flags.
-const DEFAULT_RANK_TOLERANCE: f64 = 1e-9;
-/// The paper's actuator error, m.
-const DEFAULT_ACTUATOR_TOLERANCE: f64 = 1e-3;
-/// The paper's pose error box, m or rad.
-const DEFAULT_POSE_TOLERANCE: f64 = 1e-5;
 
 /// Answers a request.
 ///
@@ -405,7 +398,7 @@ fn path(t: &TrajectoryTask) -> Result<trajectory::Path, ApiError> {
                 center: *center,
                 radius: positive(format!("{F}.circle.radius"), *radius)?,
                 axes: axes("circle", *a)?,
-                turns: positive(format!("{F}.circle.turns"), turns.unwrap_or(1.0))?,
+                turns: positive(format!("{F}.circle.turns"), turns.unwrap_or(DEFAULT_TURNS))?,
                 pitch: 0.0,
             }
         }
@@ -418,7 +411,7 @@ fn path(t: &TrajectoryTask) -> Result<trajectory::Path, ApiError> {
                 center: *center,
                 radius: positive(format!("{F}.helix.radius"), *radius)?,
                 axes: axes("helix", *a)?,
-                turns: positive(format!("{F}.helix.turns"), turns.unwrap_or(1.0))?,
+                turns: positive(format!("{F}.helix.turns"), turns.unwrap_or(DEFAULT_TURNS))?,
                 pitch: *pitch,
             }
         }
@@ -456,11 +449,11 @@ fn trajectory_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &TrajectoryTas
     const F: &str = "task.trajectory";
     let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
     let p = path(t)?;
-    let duration = t.duration.unwrap_or(1.0);
+    let duration = t.duration.unwrap_or(DEFAULT_DURATION);
     if !(duration.is_finite() && duration > 0.0) {
         return Err(ApiError::new(format!("{F}.duration"), format!("must be finite and > 0 s, got {duration}")));
     }
-    let n = t.samples.unwrap_or(101);
+    let n = t.samples.unwrap_or(DEFAULT_SAMPLES);
     if !(2..=MAX_SAMPLES).contains(&n) {
         return Err(ApiError::new(format!("{F}.samples"), format!("need 2 to {MAX_SAMPLES} samples, got {n}")));
     }
@@ -547,8 +540,7 @@ fn sweep_parts(
     let fixed = match t.fixed_index {
         Some(k) if k < 3 => k,
         Some(k) => return Err(ApiError::new(format!("{F}.fixedIndex"), format!("need an input index 0..=2, got {k}"))),
-        None => mode
-            .position(crate::model::PoseVar::Z)
+        None => default_fixed_index(mode)
             .ok_or_else(|| ApiError::new(format!("{F}.fixedIndex"), "required when z is not an input"))?,
     };
     if !t.fixed_value.is_finite() {

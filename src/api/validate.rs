@@ -2,14 +2,13 @@
 
 use nalgebra::Vector3;
 
+use super::defaults::MAX_GRID;
 use super::error::ApiError;
 use super::request::{AxisInput, GeometryInput, LimitsInput};
 use crate::model::geometry::{FUM_A, FUM_LEG_ANGLES};
 use crate::model::mode::classify_all;
 use crate::model::{Geometry, Limits, Mode, PoseVar};
 
-/// Largest number of values on one sweep axis.
-pub const MAX_GRID: usize = 1000;
 
 /// The geometry, FUM defaults filled in.
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {

@@ -125,6 +125,44 @@ pub enum CellStatus {
 }
 
 impl CellStatus {
+    /// Every status, in code order (`ALL[k] as u8 == k`).
+    pub const ALL: [CellStatus; 7] = [
+        CellStatus::Reachable,
+        CellStatus::Singular,
+        CellStatus::NoSolution,
+        CellStatus::Stroke,
+        CellStatus::BranchLength,
+        CellStatus::Tilt,
+        CellStatus::DirectSingular,
+    ];
+
+    /// The status's name in JSON and on the page: `reachable`, `singular`,
+    /// `noSolution`, `stroke`, `branchLength`, `tilt`, `directSingular`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CellStatus::Reachable => "reachable",
+            CellStatus::Singular => "singular",
+            CellStatus::NoSolution => "noSolution",
+            CellStatus::Stroke => "stroke",
+            CellStatus::BranchLength => "branchLength",
+            CellStatus::Tilt => "tilt",
+            CellStatus::DirectSingular => "directSingular",
+        }
+    }
+
+    /// What the status means, in words, for a legend or a tooltip.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            CellStatus::Reachable => "reachable and regular",
+            CellStatus::Singular => "reachable at an inverse-kinematic singularity of the mode (inverse errors unbounded)",
+            CellStatus::NoSolution => "no inverse-position solution on the branch",
+            CellStatus::Stroke => "outside the actuator stroke",
+            CellStatus::BranchLength => "outside the passive prismatic range",
+            CellStatus::Tilt => "outside the spherical-joint cone",
+            CellStatus::DirectSingular => "direct singularity (JDJM undefined)",
+        }
+    }
+
     /// True for cells that carry metrics.
     pub fn reachable(self) -> bool {
         matches!(self, CellStatus::Reachable | CellStatus::Singular)
@@ -696,6 +734,13 @@ mod tests {
                 // error is flat along lines) the two may name other places.
                 assert!(close(f.value, s.value, 1e-8), "h = {h}: {f:?} vs {s:?}");
             }
+        }
+    }
+
+    #[test]
+    fn statuses_are_listed_in_code_order() {
+        for (k, s) in CellStatus::ALL.iter().enumerate() {
+            assert_eq!(*s as usize, k, "{}", s.name());
         }
     }
 

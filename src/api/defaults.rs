@@ -1,0 +1,30 @@
+//! The api's defaults and limits: the one home of every value a request
+//! may omit and every size bound it is held to. The page reads them through
+//! the `describe` task; nothing else re-types them.
+
+use crate::model::{Mode, PoseVar};
+
+/// Relative tolerance for ranks and singularity flags when a request gives
+/// none.
+pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-9;
+/// The paper's actuator error bound δq_i, m (Section 8).
+pub const DEFAULT_ACTUATOR_TOLERANCE: f64 = 1e-3;
+/// The paper's pose error bound per input, m or rad (Section 8).
+pub const DEFAULT_POSE_TOLERANCE: f64 = 1e-5;
+/// Trajectory duration when a request gives none, s.
+pub const DEFAULT_DURATION: f64 = 1.0;
+/// Trajectory samples when a request gives none.
+pub const DEFAULT_SAMPLES: usize = 101;
+/// Turns of a circle or helix when a request gives none.
+pub const DEFAULT_TURNS: f64 = 1.0;
+/// Largest number of trajectory samples.
+pub const MAX_SAMPLES: usize = 100_001;
+/// Largest number of values on one sweep axis.
+pub const MAX_GRID: usize = 1000;
+
+/// The input a sweep holds fixed when a request names none: z, the height
+/// of the workspace plane; `None` when z is not an input (the request must
+/// then say).
+pub fn default_fixed_index(mode: Mode) -> Option<usize> {
+    mode.position(PoseVar::Z)
+}
