@@ -18,7 +18,6 @@ use crate::model::singularity::SingularityReport;
 use crate::model::workspace::{self, CellSpec, Plane};
 use crate::model::{closure, sensitivity, trajectory, Configuration, Geometry, Jacobians, Limits};
 
-
 /// Answers a request.
 ///
 /// # Errors

@@ -9,7 +9,6 @@ use crate::model::geometry::{FUM_A, FUM_LEG_ANGLES};
 use crate::model::mode::classify_all;
 use crate::model::{Geometry, Limits, Mode, PoseVar};
 
-
 /// The geometry, FUM defaults filled in.
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
     let legs = g.leg_angles.unwrap_or(FUM_LEG_ANGLES);

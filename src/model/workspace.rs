@@ -154,7 +154,9 @@ impl CellStatus {
     pub fn meaning(self) -> &'static str {
         match self {
             CellStatus::Reachable => "reachable and regular",
-            CellStatus::Singular => "reachable at an inverse-kinematic singularity of the mode (inverse errors unbounded)",
+            CellStatus::Singular => {
+                "reachable at an inverse-kinematic singularity of the mode (inverse errors unbounded)"
+            }
             CellStatus::NoSolution => "no inverse-position solution on the branch",
             CellStatus::Stroke => "outside the actuator stroke",
             CellStatus::BranchLength => "outside the passive prismatic range",
