@@ -8,8 +8,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use nalgebra::Vector3;
-use psp3::model::workspace::{sweep, Axis, CellSpec, Plane};
-use psp3::model::{Geometry, Limits, Mode};
+use psp3::model::{sweep, Axis, CellSpec, Geometry, Limits, Mode, Plane};
 
 fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
     (0..runs)
@@ -50,7 +49,7 @@ fn main() {
             println!("{name:<46} refineBoundary={refine:<5}  {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         }
     }
-    let t = best_of(5, || psp3::model::fast::FoldTable::new(0.181, 0.08));
+    let t = best_of(5, || psp3::model::internals::FoldTable::new(0.181, 0.08));
     println!("fold table of (c), built once per XYZ sweep with h ≠ 0    {:8.2} ms", t * 1e3);
     // The same sweeps through run_json (JSON in and out), as the wasm
     // benchmark (scripts/bench-wasm.mjs) runs them: the wasm/native ratio.

@@ -4,15 +4,15 @@
 //! finite differences in time of the solved positions; plus a hand check
 //! on a pure vertical translation.
 
-use nalgebra::{Matrix3, Vector3, Vector6};
-use psp3::model::closure::Coords;
-use psp3::model::jacobian::LegVectors;
-use psp3::model::motion::{
-    coordinate_accelerations, coordinate_rates, direct_acceleration, direct_velocity, twist_dot_from_accelerations,
-    twist_from_rates,
+use nalgebra::{Vector3, Vector6};
+use psp3::model::{
+    coordinate_accelerations, coordinate_rates, direct_acceleration, direct_velocity, sample_path as sample,
+    solve_path as solve, twist_dot_from_accelerations, twist_from_rates, Branch, Configuration, Coords, Geometry,
+    InputPath as Path, Jacobians, LegVectors, Mode, PathSample, TimeLaw as Timing,
 };
-use psp3::model::trajectory::{sample, solve, Path, PathSample, Timing};
-use psp3::model::{Configuration, Geometry, Jacobians, Mode};
+
+mod common;
+use common::{skew_geometry, vee};
 
 /// Duration (s) and sample count: Δt = 1e-4 s. With Newton stopping at a
 /// residual of 1e-13 m the rounding error of a position difference is
@@ -22,21 +22,12 @@ const DURATION: f64 = 2.0;
 const SAMPLES: usize = 20_001;
 const DT: f64 = DURATION / (SAMPLES - 1) as f64;
 
-fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) / 2.0
-}
-
-fn skew_geometry(h: f64) -> Geometry {
-    let d = |x: f64| x.to_radians();
-    Geometry::new(0.2, [0.0, d(110.0), d(235.0)], [d(20.0), d(100.0), d(250.0)], h).unwrap()
-}
-
 struct Case {
     name: &'static str,
     g: Geometry,
     mode: Mode,
     path: Path,
-    branch: Option<&'static str>,
+    branch: Option<Branch>,
 }
 
 fn cases() -> Vec<Case> {
@@ -47,7 +38,7 @@ fn cases() -> Vec<Case> {
             mode: Mode::XYZ,
             // Radius 0.02 m: inside the fold (nearest point ≈ 0.03 m).
             path: Path::Circle { center: [0.0, 0.0, 0.2], radius: 0.02, axes: [0, 1], turns: 1.0, pitch: 0.0 },
-            branch: Some("flat"),
+            branch: Some(Branch::Flat),
         },
         Case {
             name: "XYZ helix, h = 0 principal",
@@ -55,7 +46,7 @@ fn cases() -> Vec<Case> {
             mode: Mode::XYZ,
             // Stays ≥ 0.01 m from the IKS at the centre (tilts up to ~40°).
             path: Path::Circle { center: [0.005, 0.0, 0.18], radius: 0.015, axes: [0, 1], turns: 1.0, pitch: 0.04 },
-            branch: Some("principal"),
+            branch: Some(Branch::Principal),
         },
         Case {
             name: "Zαβ helix, h = 0.08",

@@ -10,14 +10,13 @@ use std::f64::consts::PI;
 use nalgebra::{Matrix3, Rotation3, SMatrix, Vector3};
 use proptest::prelude::*;
 use proptest::test_runner::Config;
-use psp3::model::closure::{block, jacobian, residual_norm};
-use psp3::model::inverse::{forward, solve_all};
-use psp3::model::solver::RESIDUAL_TOLERANCE;
-use psp3::model::{Configuration, Geometry, Jacobians, Mode};
+use psp3::model::{
+    forward, loop_block, loop_jacobian, residual_norm, solve_all, Configuration, Geometry, Jacobians, Mode,
+    RESIDUAL_TOLERANCE,
+};
 
-fn deg(x: f64) -> f64 {
-    x.to_radians()
-}
+mod common;
+use common::deg;
 
 /// Random robot: a ∈ [0.1, 0.3] m, legs within ±15° of 0/120/240°,
 /// branches perturbed independently by up to ±15°, h ∈ [−0.1, 0.1] m.
@@ -75,7 +74,7 @@ fn config() -> Config {
 /// Jacobian in (pose, b) — 1e-12 at a well-conditioned pose, more near a
 /// direct singularity (factor 10 for the norm and the solver's scale).
 fn fk_tolerance(g: &Geometry, c: &Configuration) -> f64 {
-    let j = block(&jacobian(g, c), &[3, 4, 5, 6, 7, 8, 9, 10, 11]);
+    let j = loop_block(&loop_jacobian(g, c), &[3, 4, 5, 6, 7, 8, 9, 10, 11]);
     1e-12f64.max(10.0 * RESIDUAL_TOLERANCE / j.singular_values().min())
 }
 
@@ -187,7 +186,7 @@ proptest! {
         // det JFIJM = 6.75 a³ > 0 and det J_Zαβ = 2/(3√3 a²) > 0.
         let j = Jacobians::new(&g, &c);
         prop_assert!(j.jfijm.unwrap().determinant() > 0.0);
-        let jz = psp3::model::jacobian::mode_matrix(&j.jdjm.unwrap(), &c, Mode::ZAB, true).unwrap();
+        let jz = psp3::model::mode_matrix(&j.jdjm.unwrap(), &c, Mode::ZAB, true).unwrap();
         prop_assert!(jz.determinant() > 0.0);
         // Turning the symmetric robot gives the same robot: the turned pose
         // through the Zαβ closed form has the permuted actuators.
@@ -208,7 +207,7 @@ proptest! {
         // cannot be expected to find a solution there. Keep poses whose XYZ
         // mode matrix ∂(x, y, z)/∂q is well conditioned.
         let jdjm = Jacobians::new(&g, &c).jdjm.unwrap();
-        let sv = psp3::model::jacobian::mode_matrix(&jdjm, &c, Mode::XYZ, true).unwrap().singular_values();
+        let sv = psp3::model::mode_matrix(&jdjm, &c, Mode::XYZ, true).unwrap().singular_values();
         prop_assume!(sv.min() > MIN_XYZ_CONDITION * sv.max());
         let p = c.pose.position;
         let sols = solve_all(&g, Mode::XYZ, [p.x, p.y, p.z])

@@ -34,11 +34,11 @@ impl ApiError {
             Error::InvalidGeometry { field: f, reason } => {
                 let path = match f {
                     "stroke" | "branchLength" | "maxTilt" => format!("limits.{f}"),
-                    "u" | "v" => format!("{field}.{f}"),
                     _ => format!("geometry.{f}"),
                 };
                 ApiError::new(path, reason)
             }
+            Error::InvalidGrid { axis, reason } => ApiError::new(format!("{field}.{axis}"), reason),
             other => ApiError::new(field, other.to_string()),
         }
     }

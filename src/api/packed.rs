@@ -5,7 +5,7 @@
 
 use super::error::ApiError;
 use super::response::SweepResult;
-use crate::model::workspace::Sweep;
+use crate::model::Sweep;
 
 /// The per-cell fields of [`SweepResult`] in the packed order, each
 /// `cells` long: det, directMax[0..3], planarNorm, directVolume,

@@ -8,16 +8,12 @@ use super::packed::PackedSweep;
 use super::request::*;
 use super::response::*;
 use super::validate;
-use crate::model::inverse::{forward, solve_all, Solution};
-use crate::model::jacobian::{actuator_forces, mode_matrix, mode_row_names, LegVectors};
-use crate::model::mode::classify_all;
-use crate::model::motion::{
-    coordinate_accelerations, coordinate_rates, twist_dot_from_accelerations, twist_from_rates,
+use crate::model::{
+    self as core, actuator_forces, classify_all, coordinate_accelerations, coordinate_rates, direct_sensitivity,
+    forward, inverse_sensitivity, mode_matrix, mode_row_names, residual_norm, solve_all, twist_dot_from_accelerations,
+    twist_from_rates, CellSpec, Configuration, Geometry, Jacobians, LegVectors, Limits, Plane, SingularityReport,
+    Solution,
 };
-use crate::model::singularity::SingularityReport;
-use crate::model::workspace::{self, CellSpec, Plane};
-use crate::model::{closure, sensitivity, trajectory, Configuration, Geometry, Jacobians, Limits};
-
 
 /// Answers a request.
 ///
@@ -104,9 +100,9 @@ fn echo(g: &Geometry, l: &Limits) -> RobotEcho {
         leg_angles: g.leg_angles(),
         branch_angles: g.branch_angles(),
         h: g.h(),
-        stroke: l.stroke,
-        branch_length: (l.branch_length[0], l.branch_length[1].is_finite().then_some(l.branch_length[1])),
-        max_tilt: l.max_tilt.is_finite().then_some(l.max_tilt),
+        stroke: l.stroke(),
+        branch_length: (l.branch_length()[0], l.branch_length()[1].is_finite().then_some(l.branch_length()[1])),
+        max_tilt: l.max_tilt().is_finite().then_some(l.max_tilt()),
     }
 }
 
@@ -140,7 +136,7 @@ fn finite(x: f64) -> Option<f64> {
 
 fn configuration_out(g: &Geometry, l: &Limits, s: &Solution) -> ConfigurationOut {
     let c = &s.solved.config;
-    let violations: Vec<Violation> = workspace::violations(l, c)
+    let violations: Vec<Violation> = core::violations(l, c)
         .into_iter()
         .map(|v| Violation {
             limit: v.kind.name().into(),
@@ -152,11 +148,11 @@ fn configuration_out(g: &Geometry, l: &Limits, s: &Solution) -> ConfigurationOut
         .collect();
     let p = c.pose.to_array();
     ConfigurationOut {
-        branch: s.branch.clone(),
+        branch: s.branch.name(),
         pose: PoseOut { x: p[0], y: p[1], z: p[2], alpha: p[3], beta: p[4], gamma: p[5] },
         q: arr3(&c.q),
         b: arr3(&c.b),
-        residual: closure::residual_norm(g, c),
+        residual: residual_norm(g, c),
         iterations: s.solved.iterations,
         in_workspace: violations.is_empty(),
         violations,
@@ -174,7 +170,7 @@ fn points(g: &Geometry, c: &Configuration, lv: &LegVectors) -> RobotPointsOut {
     }
 }
 
-fn planar_pair(mode: crate::model::Mode) -> [String; 2] {
+fn planar_pair(mode: core::Mode) -> [String; 2] {
     mode.planar_pair().map(|k| mode.vars()[k].name().to_string())
 }
 
@@ -214,11 +210,14 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
     let pose_rates = kind == ModeMatrixKind::PoseRates;
 
     let all = solve_all(g, mode, t.inputs).map_err(|e| ApiError::new(format!("{F}.inputs"), e.to_string()))?;
-    let chosen = match &t.branch {
+    let chosen = match validate::branch(&format!("{F}.branch"), t.branch.as_deref())? {
         None => 0,
-        Some(name) => all.iter().position(|s| &s.branch == name).ok_or_else(|| {
-            let names: Vec<&str> = all.iter().map(|s| s.branch.as_str()).collect();
-            ApiError::new(format!("{F}.branch"), format!("no solution named `{name}` here; solutions found: {names:?}"))
+        Some(b) => all.iter().position(|s| s.branch == b).ok_or_else(|| {
+            let names: Vec<String> = all.iter().map(|s| s.branch.name()).collect();
+            ApiError::new(
+                format!("{F}.branch"),
+                format!("no solution on branch `{b}` here; solutions found: {}", names.join(", ")),
+            )
         })?,
     };
     let c = all[chosen].solved.config;
@@ -243,7 +242,7 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
     }
 
     let direct = m.map(|m| {
-        let d = sensitivity::direct(&m, &dq, mode);
+        let d = direct_sensitivity(&m, &dq, mode);
         DirectSensitivityOut {
             actuator_tolerance: arr3(&dq),
             planar_pair: planar_pair(mode),
@@ -255,7 +254,7 @@ fn analysis(g: &Geometry, l: &Limits, robot: RobotEcho, t: &AnalysisTask) -> Res
             ball_rotation: d.ball_rotation,
         }
     });
-    let inv = m_inv.map(|mi| sensitivity::inverse(&mi, &dx, mode));
+    let inv = m_inv.map(|mi| inverse_sensitivity(&mi, &dx, mode));
     let inverse = InverseSensitivityOut {
         pose_tolerance: arr3(&dx),
         bounded: inv.is_some(),
@@ -362,12 +361,12 @@ fn forward_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &ForwardTask) -> 
     if let Some(p) = &t.initial_pose {
         validate::finite("task.forward.initialPose", p, "m, rad")?;
     }
-    let start = t.initial_pose.map(crate::model::Pose::from_array);
+    let start = t.initial_pose.map(core::Pose::from_array);
     let s = forward(g, t.q, start).map_err(|e| ApiError::new("task.forward.q", e.to_string()))?;
     Ok(Response::Forward(ForwardResult { robot, configuration: configuration_out(g, l, &s) }))
 }
 
-fn path(t: &TrajectoryTask) -> Result<trajectory::Path, ApiError> {
+fn path(t: &TrajectoryTask) -> Result<core::InputPath, ApiError> {
     const F: &str = "task.trajectory.path";
     let axes = |field: &str, a: Option<[usize; 2]>| {
         let a = a.unwrap_or([0, 1]);
@@ -390,11 +389,11 @@ fn path(t: &TrajectoryTask) -> Result<trajectory::Path, ApiError> {
         PathInput::Line { start, end } => {
             validate::finite(&format!("{F}.line.start"), start, "m or rad")?;
             validate::finite(&format!("{F}.line.end"), end, "m or rad")?;
-            trajectory::Path::Line { start: *start, end: *end }
+            core::InputPath::Line { start: *start, end: *end }
         }
         PathInput::Circle { center, radius, axes: a, turns } => {
             validate::finite(&format!("{F}.circle.center"), center, "m or rad")?;
-            trajectory::Path::Circle {
+            core::InputPath::Circle {
                 center: *center,
                 radius: positive(format!("{F}.circle.radius"), *radius)?,
                 axes: axes("circle", *a)?,
@@ -407,7 +406,7 @@ fn path(t: &TrajectoryTask) -> Result<trajectory::Path, ApiError> {
             if !pitch.is_finite() {
                 return Err(ApiError::new(format!("{F}.helix.pitch"), format!("must be finite, got {pitch}")));
             }
-            trajectory::Path::Circle {
+            core::InputPath::Circle {
                 center: *center,
                 radius: positive(format!("{F}.helix.radius"), *radius)?,
                 axes: axes("helix", *a)?,
@@ -440,7 +439,7 @@ fn path(t: &TrajectoryTask) -> Result<trajectory::Path, ApiError> {
             for (k, x) in inputs.iter().enumerate() {
                 validate::finite(&format!("{f}.inputs[{k}]"), x, "m or rad")?;
             }
-            trajectory::Path::Samples { times: times.clone(), inputs: inputs.clone() }
+            core::InputPath::Samples { times: times.clone(), inputs: inputs.clone() }
         }
     })
 }
@@ -458,14 +457,15 @@ fn trajectory_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &TrajectoryTas
         return Err(ApiError::new(format!("{F}.samples"), format!("need 2 to {MAX_SAMPLES} samples, got {n}")));
     }
     let law = match t.timing.unwrap_or_default() {
-        Timing::Uniform => trajectory::Timing::Uniform,
-        Timing::Cycloidal => trajectory::Timing::Cycloidal,
+        Timing::Uniform => core::TimeLaw::Uniform,
+        Timing::Cycloidal => core::TimeLaw::Cycloidal,
     };
-    let samples = trajectory::sample(&p, duration, n, law);
+    let samples = core::sample_path(&p, duration, n, law);
     for (k, s) in samples.iter().enumerate() {
         validate::inputs(&format!("{F}.path (sample {k})"), mode, &s.x)?;
     }
-    let points = trajectory::solve(g, mode, &samples, t.branch.as_deref());
+    let branch = validate::branch(&format!("{F}.branch"), t.branch.as_deref())?;
+    let points = core::solve_path(g, mode, &samples, branch);
     let len = points.len();
     let empty3 = || [vec![None; len], vec![None; len], vec![None; len]];
     let empty6 = || std::array::from_fn::<_, 6, _>(|_| vec![None; len]);
@@ -488,7 +488,7 @@ fn trajectory_task(g: &Geometry, l: &Limits, robot: RobotEcho, t: &TrajectoryTas
         match &p.state {
             Err(e) => out.failures[k] = Some(e.to_string()),
             Ok((c, r, a)) => {
-                out.in_workspace[k] = workspace::violations(l, c).is_empty();
+                out.in_workspace[k] = core::violations(l, c).is_empty();
                 let x = c.coords();
                 for i in 0..3 {
                     out.q[i][k] = finite(x[i]);
@@ -534,7 +534,7 @@ fn sweep_parts(
     robot: RobotEcho,
     t: &SweepTask,
     progress: &mut dyn FnMut(f64),
-) -> Result<(SweepResult, workspace::Sweep), ApiError> {
+) -> Result<(SweepResult, core::Sweep), ApiError> {
     const F: &str = "task.sweep";
     let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
     let fixed = match t.fixed_index {
@@ -554,7 +554,7 @@ fn sweep_parts(
     for (name, k, a) in [
         ("u", iu, u),
         ("v", iv, v),
-        ("fixedValue", fixed, workspace::Axis { min: t.fixed_value, max: t.fixed_value, count: 2 }),
+        ("fixedValue", fixed, core::Axis { min: t.fixed_value, max: t.fixed_value, count: 2 }),
     ] {
         if vars[k].is_angle() && a.min.abs().max(a.max.abs()) >= std::f64::consts::FRAC_PI_2 {
             return Err(ApiError::new(
@@ -567,7 +567,7 @@ fn sweep_parts(
         geometry: g,
         limits: l,
         mode,
-        branch: t.branch.as_deref(),
+        branch: validate::branch(&format!("{F}.branch"), t.branch.as_deref())?,
         pose_rates: t.mode_matrix.unwrap_or_default() == ModeMatrixKind::PoseRates,
         actuator_tolerance: validate::tolerance(
             &format!("{F}.actuatorTolerance"),
@@ -577,19 +577,11 @@ fn sweep_parts(
         pose_tolerance: validate::tolerance(&format!("{F}.poseTolerance"), t.pose_tolerance, DEFAULT_POSE_TOLERANCE)?,
         singular_tolerance: DEFAULT_RANK_TOLERANCE,
     };
-    if let Some(b) = &t.branch {
-        if !crate::model::inverse::is_branch_name(b) {
-            return Err(ApiError::new(
-                format!("{F}.branch"),
-                format!("unknown branch `{b}`; branches are {:?} or otherN", crate::model::inverse::BRANCH_NAMES),
-            ));
-        }
-    }
-    let s = workspace::sweep_with_progress(&spec, &plane, t.refine_boundary.unwrap_or(true), progress)
+    let s = core::sweep_with_progress(&spec, &plane, t.refine_boundary.unwrap_or(true), progress)
         .map_err(|e| ApiError::from_core(F, e))?;
-    let ext = |e: &Option<workspace::Extreme>| e.map(|e| Extreme { value: e.value, u: e.u, v: e.v });
+    let ext = |e: &Option<core::Extreme>| e.map(|e| Extreme { value: e.value, u: e.u, v: e.v });
     let reachable_count = s.status.iter().filter(|c| c.reachable()).count();
-    let singular_count = s.status.iter().filter(|&&c| c == workspace::CellStatus::Singular).count();
+    let singular_count = s.status.iter().filter(|&&c| c == core::CellStatus::Singular).count();
     let meta = SweepResult {
         robot,
         mode: vars.map(|v| v.name().to_string()),

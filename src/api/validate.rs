@@ -5,10 +5,7 @@ use nalgebra::Vector3;
 use super::defaults::MAX_GRID;
 use super::error::ApiError;
 use super::request::{AxisInput, GeometryInput, LimitsInput};
-use crate::model::geometry::{FUM_A, FUM_LEG_ANGLES};
-use crate::model::mode::classify_all;
-use crate::model::{Geometry, Limits, Mode, PoseVar};
-
+use crate::model::{classify_all, Axis, Branch, Geometry, Limits, Mode, PoseVar, BRANCH_NAMES, FUM_A, FUM_LEG_ANGLES};
 
 /// The geometry, FUM defaults filled in.
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
@@ -20,8 +17,8 @@ pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
 /// The limits, defaults filled in.
 pub(crate) fn limits(l: &LimitsInput) -> Result<Limits, ApiError> {
     let d = Limits::default();
-    let branch = l.branch_length.map(|(lo, hi)| [lo, hi.unwrap_or(f64::INFINITY)]).unwrap_or(d.branch_length);
-    Limits::new(l.stroke.unwrap_or(d.stroke), branch, l.max_tilt).map_err(|e| ApiError::from_core("limits", e))
+    let branch = l.branch_length.map(|(lo, hi)| [lo, hi.unwrap_or(f64::INFINITY)]).unwrap_or(d.branch_length());
+    Limits::new(l.stroke.unwrap_or(d.stroke()), branch, l.max_tilt).map_err(|e| ApiError::from_core("limits", e))
 }
 
 /// A feasible mode from its variable names.
@@ -88,7 +85,7 @@ pub(crate) fn tolerance(field: &str, v: Option<[f64; 3]>, default: f64) -> Resul
 }
 
 /// A sweep axis.
-pub(crate) fn axis(field: &str, a: &AxisInput) -> Result<crate::model::workspace::Axis, ApiError> {
+pub(crate) fn axis(field: &str, a: &AxisInput) -> Result<Axis, ApiError> {
     if !(a.min.is_finite() && a.max.is_finite()) || a.min >= a.max {
         return Err(ApiError::new(field, format!("need finite min < max, got [{}, {}]", a.min, a.max)));
     }
@@ -98,5 +95,18 @@ pub(crate) fn axis(field: &str, a: &AxisInput) -> Result<crate::model::workspace
             format!("need 2 to {MAX_GRID} grid values, got {}", a.count),
         ));
     }
-    Ok(crate::model::workspace::Axis { min: a.min, max: a.max, count: a.count })
+    Ok(Axis { min: a.min, max: a.max, count: a.count })
+}
+
+/// A branch name, parsed once (`None`: the mode's default branch).
+pub(crate) fn branch(field: &str, name: Option<&str>) -> Result<Option<Branch>, ApiError> {
+    name.map(|n| {
+        Branch::parse(n).ok_or_else(|| {
+            ApiError::new(
+                field,
+                format!("unknown branch `{n}`; branches are {} (N = 1, 2, …)", BRANCH_NAMES.join(", ")),
+            )
+        })
+    })
+    .transpose()
 }

@@ -149,6 +149,19 @@ pub fn acceleration_bias(g: &Geometry, c: &Configuration, rates: &Coords) -> SVe
     out
 }
 
+/// The 9 indices other than `known` (3 distinct indices), ascending.
+pub fn complement(known: [usize; 3]) -> [usize; 9] {
+    let mut out = [0usize; 9];
+    let mut n = 0;
+    for k in 0..12 {
+        if !known.contains(&k) && n < 9 {
+            out[n] = k;
+            n += 1;
+        }
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -3,6 +3,8 @@
 
 use thiserror::Error;
 
+use super::branch::Branch;
+
 /// Why a core computation could not give an answer.
 #[derive(Debug, Clone, PartialEq, Error)]
 #[non_exhaustive]
@@ -12,6 +14,14 @@ pub enum Error {
     InvalidGeometry {
         /// The parameter (`a`, `legAngles`, `stroke` …).
         field: &'static str,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
+    /// A sweep grid is not usable (too few values, too many cells).
+    #[error("{axis}: {reason}")]
+    InvalidGrid {
+        /// The axis at fault: `u` or `v`.
+        axis: &'static str,
         /// What is wrong and what is allowed.
         reason: String,
     },
@@ -26,18 +36,18 @@ pub enum Error {
     /// The requested inverse-position branch has no solution at this pose.
     #[error("no solution on branch `{branch}`: {reason}")]
     NoSolution {
-        /// Branch name.
-        branch: String,
+        /// The branch.
+        branch: Branch,
         /// Why.
         reason: String,
     },
     /// The requested branch name is not among the solutions found.
-    #[error("unknown branch `{name}`; solutions found: {available:?}")]
+    #[error("no solution on branch `{name}` here; solutions found: {}", list(available))]
     UnknownBranch {
-        /// Requested name.
-        name: String,
-        /// Names of the solutions that exist here.
-        available: Vec<String>,
+        /// The requested branch.
+        name: Branch,
+        /// The branches of the solutions that exist here.
+        available: Vec<Branch>,
     },
     /// The mode cannot be used as an input set.
     #[error("operational mode {mode} is not feasible: {reason}")]
@@ -57,4 +67,12 @@ pub enum Error {
         /// The relative tolerance used.
         tolerance: f64,
     },
+}
+
+/// `a, b, c` (or `none`).
+fn list(branches: &[Branch]) -> String {
+    if branches.is_empty() {
+        return "none".into();
+    }
+    branches.iter().map(Branch::name).collect::<Vec<_>>().join(", ")
 }

@@ -1,90 +1,24 @@
-//! The fast path for sweeps on the symmetric layout (XYZ and Zαβ with the
-//! pose-rate mode matrix): closed forms with analytic derivatives, no 9×9
-//! solves, no allocation.
+//! The closed-form route ([`Route::ClosedForm`](super::branch::Route)):
+//! XYZ and Zαβ on the symmetric layout from the closed forms of
+//! [`closed_form`](super::closed_form) with analytic derivatives, no 9×9
+//! solves, no allocation. Used by the inverse position and, cell by cell,
+//! by sweeps.
 //!
-//! Two facts of MODEL.md §3 make it cheap: the MS normal is
-//! m = R z_B = (sin β, −sin α cos β, cos α cos β) once γ(α, β) is
-//! substituted, so the tool tip moves in the plane as
-//! tip_xy(α, β) = t_xy(α, β) + h (sin β, −sin α cos β); and
-//! ∂γ/∂α = sin β / (1 + cos α cos β), ∂γ/∂β = sin α / (1 + cos α cos β).
-//! The actuator Jacobian K = ∂q/∂(z, α, β) follows from
-//! q_i = t_z + b_i (R u_i)_z; the Zαβ mode matrix is K⁻¹ and the XYZ one is
-//! ∂(x, y, z)/∂(z, α, β) · K⁻¹.
+//! The XYZ inverse position is the 2-unknown root problem
+//! tip_xy(α, β) = (x, y), continued from the flat pose by the rule of
+//! [`branch`](super::branch) ([`xyz_tilt`]). The actuator Jacobian
+//! K = ∂q/∂(z, α, β) follows from q_i = t_z + b_i (R u_i)_z ([`kernel`]);
+//! its inverse, with the tip Jacobian and ∂γ/∂(α, β), gives the 6×3
+//! ∂pose/∂q that every downstream formula reads ([`Kernel::pose_jacobian`]).
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
-use super::closed_form::small_tilt;
+use super::branch::Branch;
+use super::closed_form::{centre_xy, gamma_gradient, gamma_sin_cos, small_tilt, tip_xy, tool_offset_xy};
+use super::continuation::{follow, MAX_TILT_JUMP};
 use super::geometry::Geometry;
-
-/// Sines and cosines of a tilt (α, β), computed once and shared by every
-/// closed form of a cell.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Trig {
-    /// sin α.
-    pub sa: f64,
-    /// cos α.
-    pub ca: f64,
-    /// sin β.
-    pub sb: f64,
-    /// cos β.
-    pub cb: f64,
-}
-
-impl Trig {
-    /// The sines and cosines of (α, β).
-    pub fn new(alpha: f64, beta: f64) -> Trig {
-        let (sa, ca) = alpha.sin_cos();
-        let (sb, cb) = beta.sin_cos();
-        Trig { sa, ca, sb, cb }
-    }
-}
-
-/// tip_xy(α, β) and its Jacobian (columns ∂/∂α, ∂/∂β) for base radius `a`
-/// and tool length `h`.
-pub fn tip_xy(a: f64, h: f64, alpha: f64, beta: f64) -> (Vector2<f64>, Matrix2<f64>) {
-    let t = Trig::new(alpha, beta);
-    let (txy, tj) = t_xy(a, &t);
-    (txy + tool_offset(h, &t), tj + tool_offset_jacobian(h, &t))
-}
-
-/// The MS centre's plane position t_xy(α, β) (MODEL.md §3) and its
-/// Jacobian, from the sines and cosines alone.
-fn t_xy(a: f64, t: &Trig) -> (Vector2<f64>, Matrix2<f64>) {
-    let Trig { sa, ca, sb, cb } = *t;
-    let d = 1.0 + ca * cb;
-    let (da, db) = (-sa * cb, -ca * sb);
-    let s = ca + cb;
-    // t_x = a N / (2 ca D²)
-    let n = (cb - ca) * s * s - sa * sa * sb * sb * (ca + 3.0 * cb);
-    let n_a =
-        sa * s * s - 2.0 * (cb - ca) * s * sa - (2.0 * sa * ca * sb * sb * (ca + 3.0 * cb) - sa * sa * sb * sb * sa);
-    let n_b = -sb * s * s
-        - 2.0 * (cb - ca) * s * sb
-        - (2.0 * sb * cb * sa * sa * (ca + 3.0 * cb) - 3.0 * sa * sa * sb * sb * sb);
-    let d2 = d * d;
-    let tx = a * n / (2.0 * ca * d2);
-    let tx_a = a / 2.0 * (n_a / (ca * d2) + n * sa / (ca * ca * d2) - 2.0 * n * da / (ca * d2 * d));
-    let tx_b = a / 2.0 * (n_b / (ca * d2) - 2.0 * n * db / (ca * d2 * d));
-    // t_y = a sb tan α M / (2 D²)
-    let ta = sa / ca;
-    let m = 4.0 * cb * cb - 3.0 * ca * ca * cb * cb - 2.0 * ca * cb - 3.0;
-    let m_a = 6.0 * ca * sa * cb * cb + 2.0 * sa * cb;
-    let m_b = -8.0 * cb * sb + 6.0 * ca * ca * cb * sb + 2.0 * ca * sb;
-    let ty = a * sb * ta * m / (2.0 * d2);
-    let ty_a = a / 2.0 * (sb * m / (ca * ca * d2) + sb * ta * m_a / d2 - 2.0 * sb * ta * m * da / (d2 * d));
-    let ty_b = a / 2.0 * (cb * ta * m / d2 + sb * ta * m_b / d2 - 2.0 * sb * ta * m * db / (d2 * d));
-    (Vector2::new(tx, ty), Matrix2::new(tx_a, tx_b, ty_a, ty_b))
-}
-
-/// The tool's plane offset h (m_x, m_y) = h (sin β, −sin α cos β).
-fn tool_offset(h: f64, t: &Trig) -> Vector2<f64> {
-    Vector2::new(h * t.sb, -h * t.sa * t.cb)
-}
-
-/// ∂/∂(α, β) of [`tool_offset`].
-fn tool_offset_jacobian(h: f64, t: &Trig) -> Matrix2<f64> {
-    Matrix2::new(0.0, h * t.cb, -h * t.ca * t.cb, h * t.sa * t.sb)
-}
+use super::jacobian::Matrix6x3;
+use super::pose::{rotation_from, Trig};
 
 /// Newton steps below this (rad) end [`solve_tilt`]: Newton converges
 /// quadratically there, so the last step leaves an error of order its
@@ -101,7 +35,7 @@ pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> 
     let limit = 89.5f64.to_radians();
     let mut last = f64::INFINITY;
     for _ in 0..16 {
-        let (f, j) = tip_xy(a, h, x.x, x.y);
+        let (f, j) = tip_xy(a, h, &Trig::new(x.x, x.y));
         let r = f - target;
         let norm = r.amax();
         if norm < 1e-14 {
@@ -127,19 +61,27 @@ pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> 
     None
 }
 
-/// XYZ tilt (α, β) on `branch` for the tip at `target` (symmetric layout).
+/// XYZ tilt (α, β) on `branch` for the tip at `target` (symmetric
+/// layout), by the rule of [`branch`](super::branch): continuation along
+/// the ray from the centre (`None` where the branch has no solution).
 ///
-/// h = 0: `principal`/`mirror` are ±(α, β); the principal one is the
-/// continuation from the centre along the ray, i.e. the one whose α − iβ
-/// lies in the half-plane of √(x + iy). h ≠ 0: `flat`, continuous with the
-/// flat pose, where det ∂tip/∂(α, β) keeps the sign h² it has at the centre.
-/// `warm` is a nearby solution on the same branch (a neighbouring cell).
-pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<Vector2<f64>>) -> Option<Vector2<f64>> {
+/// h = 0: `principal`/`mirror` are ±(α, β), the principal one oriented by
+/// the small-angle estimate at the target (along a ray its direction does
+/// not change, so this is the orientation at the start of the path).
+/// h ≠ 0: `flat`, where det ∂tip/∂(α, β) keeps the sign h² it has at the
+/// centre. `warm` is a nearby solution on the same branch (a neighbouring
+/// cell); it is used when Newton from it stays on the sheet.
+pub fn xyz_tilt(
+    g: &Geometry,
+    target: Vector2<f64>,
+    branch: Branch,
+    warm: Option<Vector2<f64>>,
+) -> Option<Vector2<f64>> {
     let (a, h) = (g.a(), g.h());
     if h == 0.0 {
         let sign = match branch {
-            "principal" => 1.0,
-            "mirror" => -1.0,
+            Branch::Principal => 1.0,
+            Branch::Mirror => -1.0,
             _ => return None,
         };
         if target == Vector2::zeros() {
@@ -150,43 +92,41 @@ pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<V
         let x = warm
             .and_then(|w| solve_tilt(a, 0.0, target, w))
             .map(|(x, _)| x)
-            .or_else(|| ray(a, 0.0, target, |s| seed * s.sqrt(), 1.0 / 16.0))?;
+            .or_else(|| ray(a, 0.0, target, seed * RAY_START.sqrt(), RAY_START))?;
         // Orient by the half-plane of √(x + iy): Re((α − iβ) conj(seed)) > 0.
         let along = x.x * seed.x + x.y * seed.y;
         return Some(if along >= 0.0 { x * sign } else { -x * sign });
     }
-    if branch != "flat" {
+    if branch != Branch::Flat {
         return None;
     }
     if let Some(w) = warm {
         if let Some((x, j)) = solve_tilt(a, h, target, w) {
-            if j.determinant() > 0.0 && (x - w).amax() < 0.2 {
+            if j.determinant() > 0.0 && (x - w).amax() < MAX_TILT_JUMP {
                 return Some(x);
             }
         }
     }
-    ray(a, h, target, |_| Vector2::zeros(), 0.0)
+    ray(a, h, target, Vector2::zeros(), 0.0)
 }
 
-/// Continuation along the ray from `s0 · target` to `target`, step halving
-/// on failure or, for h ≠ 0, on a fold (det ∂tip/∂(α, β) leaving the sign
-/// h² it has at the centre).
-fn ray(a: f64, h: f64, target: Vector2<f64>, seed: impl Fn(f64) -> Vector2<f64>, s0: f64) -> Option<Vector2<f64>> {
-    let mut x = if s0 > 0.0 { solve_tilt(a, h, target * s0, seed(s0))?.0 } else { seed(0.0) };
-    let (mut s, mut ds) = (s0, (1.0 - s0) / 4.0);
-    while s < 1.0 {
-        let next = (s + ds).min(1.0);
-        match solve_tilt(a, h, target * next, x) {
-            Some((y, j)) if (y - x).amax() < 0.3 && (h == 0.0 || j.determinant() > 0.0) => {
-                x = y;
-                s = next;
-                ds = (ds * 2.0).min(0.5);
-            }
-            _ if ds > 1.0 / 64.0 => ds *= 0.5,
-            _ => return None,
-        }
-    }
-    Some(x)
+/// Where the h = 0 continuation starts, as a fraction of the ray: the flat
+/// pose is singular, so the path starts off it, from the small-angle seed.
+pub(crate) const RAY_START: f64 = 1.0 / 16.0;
+
+/// The tilt-problem step of a continuation along the tip path `target(s)`:
+/// Newton from `x`, accepted on the same sheet (a tilt jump below
+/// [`MAX_TILT_JUMP`], and for h ≠ 0 det ∂tip/∂(α, β) > 0 as at the centre).
+fn tilt_step(a: f64, h: f64, target: Vector2<f64>, x: &Vector2<f64>) -> Option<Vector2<f64>> {
+    let (y, j) = solve_tilt(a, h, target, *x)?;
+    ((y - x).amax() < MAX_TILT_JUMP && (h == 0.0 || j.determinant() > 0.0)).then_some(y)
+}
+
+/// Continuation of the tilt problem along the ray from `s0 · target` to
+/// `target`, from the tilt `start` there (solved first when `s0 > 0`).
+fn ray(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>, s0: f64) -> Option<Vector2<f64>> {
+    let x0 = if s0 > 0.0 { solve_tilt(a, h, target * s0, start)?.0 } else { start };
+    follow(x0, s0, |s, x| tilt_step(a, h, target * s, x)).ok()
 }
 
 /// Where the XYZ `flat` branch ends along rays from the centre (h ≠ 0): the
@@ -234,22 +174,18 @@ impl FoldTable {
     }
 }
 
-/// Marches the flat branch outward along `dir` until it ends (fold, or the
-/// tilt limit) and returns that radius (at most 1 m), to 10 µm: far inside
-/// the table's 3 % margin.
+/// Longest ray the fold table follows, m.
+const FOLD_RAY: f64 = 1.0;
+
+/// Follows the flat branch outward along `dir` until it ends (a fold, or
+/// the tilt limit) and returns that radius, at most [`FOLD_RAY`]: the same
+/// continuation and step test as a cell's ray, to the continuation's
+/// resolution (0.1 mm here, far inside the table's 3 % margin).
 fn fold_radius(a: f64, h: f64, dir: Vector2<f64>) -> f64 {
-    let (mut r, mut dr, mut x) = (0.0, 0.004, Vector2::zeros());
-    while dr > 1e-5 && r < 1.0 {
-        match solve_tilt(a, h, dir * (r + dr), x) {
-            Some((y, j)) if (y - x).amax() < 0.3 && j.determinant() > 0.0 => {
-                x = y;
-                r += dr;
-                dr = (dr * 1.5).min(0.01);
-            }
-            _ => dr *= 0.5,
-        }
+    match follow(Vector2::zeros(), 0.0, |s, x| tilt_step(a, h, dir * (FOLD_RAY * s), x)) {
+        Ok(_) => FOLD_RAY,
+        Err(s) => FOLD_RAY * s,
     }
-    r
 }
 
 /// Actuators, passive lengths and K = ∂q/∂(z, α, β) at one tilt, from the
@@ -267,6 +203,26 @@ pub struct Kernel {
     pub cos_tilt: f64,
     /// ∂tip_xy/∂(α, β), the tool tip's plane Jacobian (columns ∂/∂α, ∂/∂β).
     pub tip_jac: Matrix2<f64>,
+    /// ∂γ/∂(α, β).
+    pub gamma_grad: [f64; 2],
+}
+
+impl Kernel {
+    /// ∂pose/∂q, the 6×3 map from actuator rates to the pose rates
+    /// (ẋ, ẏ, ż, α̇, β̇, γ̇): K⁻¹ = ∂(z, α, β)/∂q, with x, y through the tip
+    /// Jacobian and γ through ∂γ/∂(α, β). `None` where K is singular (a
+    /// direct singularity).
+    pub fn pose_jacobian(&self) -> Option<Matrix6x3> {
+        let k_inv = self.k.try_inverse()?;
+        let tilt = k_inv.fixed_rows::<2>(1);
+        let xy = self.tip_jac * tilt;
+        let gamma = nalgebra::RowVector2::new(self.gamma_grad[0], self.gamma_grad[1]) * tilt;
+        let mut p = Matrix6x3::zeros();
+        p.fixed_rows_mut::<2>(0).copy_from(&xy);
+        p.fixed_rows_mut::<3>(2).copy_from(&k_inv);
+        p.fixed_rows_mut::<1>(5).copy_from(&gamma);
+        Some(p)
+    }
 }
 
 /// The [`Kernel`] at tool-tip height `z_tip` and tilt (α, β).
@@ -276,21 +232,10 @@ pub struct Kernel {
 pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
     let trig = Trig::new(alpha, beta);
     let Trig { sa, ca, sb, cb } = trig;
-    let d = 1.0 + ca * cb;
-    let (cg, sg) = ((ca + cb) / d, sa * sb / d);
-    let r = Matrix3::new(
-        cg * cb,
-        cg * sb * sa - sg * ca,
-        cg * sb * ca + sg * sa,
-        sg * cb,
-        sg * sb * sa + cg * ca,
-        sg * sb * ca - cg * sa,
-        -sb,
-        cb * sa,
-        cb * ca,
-    );
-    let gamma_d = [sb / d, sa / d];
-    let (txy, tj) = t_xy(g.a(), &trig);
+    let (sg, cg) = gamma_sin_cos(&trig);
+    let r = rotation_from(&trig, sg, cg);
+    let gamma_d = gamma_gradient(&trig);
+    let (txy, tj) = centre_xy(g.a(), &trig);
     let h = g.h();
     let tz = z_tip - h * ca * cb;
     let tz_d = [h * sa * cb, h * ca * sb]; // ∂t_z/∂(α, β) = −h ∂(cα cβ)
@@ -300,7 +245,8 @@ pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
         b: Vector3::zeros(),
         k: Matrix3::zeros(),
         cos_tilt: ca * cb,
-        tip_jac: tj + tool_offset_jacobian(h, &trig),
+        tip_jac: tj + tool_offset_xy(h, &trig).1,
+        gamma_grad: gamma_d,
     };
     for i in 0..3 {
         let u = g.branch_dir(i);
@@ -336,39 +282,29 @@ mod tests {
     use crate::model::closed_form::configuration;
 
     #[test]
-    fn tip_jacobian_matches_central_differences() {
-        for (h, al, be) in [(0.0, 0.3, -0.2), (0.08, -0.5, 0.4), (-0.05, 0.7, 0.6)] {
-            let (_, j) = tip_xy(0.181, h, al, be);
-            let e = 1e-6;
-            let da = (tip_xy(0.181, h, al + e, be).0 - tip_xy(0.181, h, al - e, be).0) / (2.0 * e);
-            let db = (tip_xy(0.181, h, al, be + e).0 - tip_xy(0.181, h, al, be - e).0) / (2.0 * e);
-            assert!((j.column(0) - da).amax() < 1e-8 && (j.column(1) - db).amax() < 1e-8, "h={h}");
-        }
-    }
-
-    #[test]
     fn fold_table_brackets_the_cusps_and_rejects_only_outside() {
         let (a, h) = (0.181, 0.08);
         let table = FoldTable::new(a, h);
         // MODEL §7: the cusps of the h = 0.08 m fold lie at r ≈ 0.0645 m.
         let max = table.radius.iter().copied().fold(0.0, f64::max);
         assert!((max - 0.0645).abs() < 1e-3, "largest fold radius {max}");
-        // No cell the ray continuation reaches is rejected.
+        // No point a cell's own ray continuation reaches is rejected, and
+        // points well beyond the fold are; checked across each direction's
+        // fold radius, between the table's directions.
+        let g = Geometry::fum(h);
         for k in 0..360 {
             let t = (k as f64).to_radians() + 0.0013;
             let dir = Vector2::new(t.cos(), t.sin());
             let r = fold_radius(a, h, dir);
-            assert!(!table.surely_outside(dir * (r * 0.999)), "direction {k}°");
+            for f in [0.9, 0.97, 0.995, 1.005, 1.03] {
+                let p = dir * (r * f);
+                if xyz_tilt(&g, p, Branch::Flat, None).is_some() {
+                    assert!(!table.surely_outside(p), "direction {k}°, {f} of the fold radius");
+                }
+            }
+            assert!(xyz_tilt(&g, dir * (r * 0.99), Branch::Flat, None).is_some(), "direction {k}°");
             assert!(table.surely_outside(dir * (r * 1.05 + 1e-3)), "direction {k}°");
         }
-    }
-
-    #[test]
-    fn tip_matches_the_configuration() {
-        let g = Geometry::fum(0.08);
-        let c = configuration(&g, 0.2, 0.4, -0.3);
-        let (t, _) = tip_xy(g.a(), g.h(), 0.4, -0.3);
-        assert!((t.x - c.pose.position.x).abs() < 1e-15 && (t.y - c.pose.position.y).abs() < 1e-15);
     }
 
     #[test]
@@ -378,6 +314,22 @@ mod tests {
         let kern = kernel(&g, z, al, be);
         let c = configuration(&g, z, al, be);
         assert!((kern.q - c.q).amax() < 1e-15 && (kern.b - c.b).amax() < 1e-15);
+        // ∂pose/∂q against central differences of the configuration in q:
+        // the pose moves by P δ for q moved by K δ (a column of K each).
+        let p = kern.pose_jacobian().unwrap();
+        let pose = |z, a, b| {
+            let c = configuration(&g, z, a, b);
+            nalgebra::Vector6::from(c.pose.to_array())
+        };
+        let e = 1e-6;
+        let dpose = [
+            (pose(z + e, al, be) - pose(z - e, al, be)) / (2.0 * e),
+            (pose(z, al + e, be) - pose(z, al - e, be)) / (2.0 * e),
+            (pose(z, al, be + e) - pose(z, al, be - e)) / (2.0 * e),
+        ];
+        for (t, d) in dpose.iter().enumerate() {
+            assert!((p * kern.k.column(t) - d).amax() < 1e-8, "∂pose/∂ of input {t}: {} vs {d}", p * kern.k.column(t));
+        }
         let k = kern.k;
         let e = 1e-6;
         let q = |z, a, b| configuration(&g, z, a, b).q;

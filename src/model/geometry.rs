@@ -1,4 +1,4 @@
-//! The robot's geometry (MODEL.md §1) and workspace limits (§9).
+//! The robot's geometry (MODEL.md §1), validated on construction.
 
 use std::f64::consts::PI;
 
@@ -26,6 +26,12 @@ pub const FUM_A: f64 = 0.181;
 /// The paper's leg angles 0°, 120°, 240°.
 pub const FUM_LEG_ANGLES: [f64; 3] = [0.0, 2.0 * PI / 3.0, 4.0 * PI / 3.0];
 
+/// The base radii accepted, m: from a 1 mm micro-robot to a 100 m
+/// structure. Outside them the loop equations mix lengths that differ by
+/// many orders of magnitude from the limits' defaults, and no physical
+/// machine is meant.
+pub const BASE_RADIUS_RANGE: [f64; 2] = [1e-3, 100.0];
+
 /// Smallest angular separation between two legs (or two branches) accepted.
 const MIN_SEPARATION: f64 = 1e-3;
 
@@ -36,11 +42,13 @@ impl Geometry {
     ///
     /// # Errors
     /// [`Error::InvalidGeometry`] naming the parameter when a value is not
-    /// finite, `a ≤ 0`, two legs or two branches coincide (closer than
-    /// 1e-3 rad), or |h| ≥ 10 a.
+    /// finite, `a` is outside [`BASE_RADIUS_RANGE`], two legs or two
+    /// branches coincide (closer than 1e-3 rad) or lie within a half-plane,
+    /// or |h| ≥ 10 a.
     pub fn new(a: f64, leg_angles: [f64; 3], branch_angles: [f64; 3], h: f64) -> Result<Geometry, Error> {
-        if !a.is_finite() || a <= 0.0 {
-            return Err(invalid("a", format!("base radius must be a finite length > 0 m, got {a}")));
+        let [a_min, a_max] = BASE_RADIUS_RANGE;
+        if !(a >= a_min && a <= a_max) {
+            return Err(invalid("a", format!("base radius must be > 0, a length from {a_min} m to {a_max} m; got {a}")));
         }
         check_angles("legAngles", &leg_angles)?;
         check_angles("branchAngles", &branch_angles)?;
@@ -93,10 +101,6 @@ impl Geometry {
     pub fn is_symmetric(&self) -> bool {
         self.symmetric
     }
-    /// The same robot with another tool length.
-    pub fn with_h(&self, h: f64) -> Result<Geometry, Error> {
-        Geometry::new(self.a, self.leg_angles, self.branch_angles, h)
-    }
 }
 
 impl Default for Geometry {
@@ -115,7 +119,7 @@ pub(crate) fn wrap(t: f64) -> f64 {
     }
 }
 
-fn invalid(field: &'static str, reason: String) -> Error {
+pub(crate) fn invalid(field: &'static str, reason: String) -> Error {
     Error::InvalidGeometry { field, reason }
 }
 
@@ -153,69 +157,6 @@ fn check_angles(field: &'static str, angles: &[f64; 3]) -> Result<(), Error> {
     Ok(())
 }
 
-/// Workspace limits (MODEL.md §9). Build with [`Limits::new`].
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Limits {
-    /// Actuator stroke [q_min, q_max], m.
-    pub stroke: [f64; 2],
-    /// Passive prismatic range [b_min, b_max], m (b_max may be +∞).
-    pub branch_length: [f64; 2],
-    /// Largest angle between z_B and the MS normal, rad (+∞: none).
-    pub max_tilt: f64,
-}
-
-impl Limits {
-    /// Limits with stroke `[q_min, q_max]`, branch range `[b_min, b_max]`
-    /// (`b_max` = +∞ allowed) and tilt cone (`None`: no limit).
-    ///
-    /// # Errors
-    /// [`Error::InvalidGeometry`] naming `stroke`, `branchLength` or
-    /// `maxTilt` when a bound is not finite or min ≥ max, or the tilt is
-    /// not in (0, π/2].
-    pub fn new(stroke: [f64; 2], branch_length: [f64; 2], max_tilt: Option<f64>) -> Result<Limits, Error> {
-        if !(stroke[0].is_finite() && stroke[1].is_finite()) || stroke[0] >= stroke[1] {
-            return Err(invalid(
-                "stroke",
-                format!("need finite q_min < q_max in m, got [{}, {}]", stroke[0], stroke[1]),
-            ));
-        }
-        if !branch_length[0].is_finite() || branch_length[1].is_nan() || branch_length[0] >= branch_length[1] {
-            return Err(invalid(
-                "branchLength",
-                format!(
-                    "need finite b_min < b_max in m (b_max may be null), got [{}, {}]",
-                    branch_length[0], branch_length[1]
-                ),
-            ));
-        }
-        let max_tilt = match max_tilt {
-            None => f64::INFINITY,
-            Some(t) if t.is_finite() && t > 0.0 && t <= PI / 2.0 => t,
-            Some(t) => return Err(invalid("maxTilt", format!("need a cone angle in (0, π/2] rad, got {t}"))),
-        };
-        Ok(Limits { stroke, branch_length, max_tilt })
-    }
-
-    /// cos of the tilt cone: a configuration violates the cone when
-    /// cos α cos β (the cosine of its tilt) is below this; −∞ without a
-    /// cone. Comparing cosines spares a sweep one inverse cosine per cell.
-    pub fn min_cos_tilt(&self) -> f64 {
-        if self.max_tilt.is_finite() {
-            self.max_tilt.cos()
-        } else {
-            f64::NEG_INFINITY
-        }
-    }
-}
-
-impl Default for Limits {
-    /// Stroke [0, 0.4] m (reproduces the paper's workspace figures), b_i ≥ 0,
-    /// no tilt cone.
-    fn default() -> Self {
-        Limits { stroke: [0.0, 0.4], branch_length: [0.0, f64::INFINITY], max_tilt: f64::INFINITY }
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -228,27 +169,15 @@ mod tests {
         };
         bad(Geometry::new(0.0, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0), "a");
         bad(Geometry::new(f64::NAN, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0), "a");
+        bad(Geometry::new(1e-300, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0), "a");
+        bad(Geometry::new(1e300, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0), "a");
+        assert!(Geometry::new(1e-3, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0).is_ok());
+        assert!(Geometry::new(100.0, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0).is_ok());
         bad(Geometry::new(0.2, [0.0, 0.0, 2.0], FUM_LEG_ANGLES, 0.0), "legAngles");
         bad(Geometry::new(0.2, [0.0, 0.5, 1.0], FUM_LEG_ANGLES, 0.0), "legAngles");
         bad(Geometry::new(0.2, FUM_LEG_ANGLES, [0.0, 2.0 * PI, 3.0], 0.0), "branchAngles");
         bad(Geometry::new(0.2, FUM_LEG_ANGLES, FUM_LEG_ANGLES, f64::INFINITY), "h");
         assert!(Geometry::fum(0.08).is_symmetric());
         assert!(!Geometry::new(0.2, [0.0, 2.0, 4.0], [0.0, 2.0, 4.0], 0.0).unwrap().is_symmetric());
-    }
-
-    #[test]
-    fn rejects_bad_limits_by_name() {
-        assert!(matches!(
-            Limits::new([0.4, 0.4], [0.0, f64::INFINITY], None),
-            Err(Error::InvalidGeometry { field: "stroke", .. })
-        ));
-        assert!(matches!(
-            Limits::new([0.0, 0.4], [0.1, 0.05], None),
-            Err(Error::InvalidGeometry { field: "branchLength", .. })
-        ));
-        assert!(matches!(
-            Limits::new([0.0, 0.4], [0.0, 1.0], Some(2.0)),
-            Err(Error::InvalidGeometry { field: "maxTilt", .. })
-        ));
     }
 }

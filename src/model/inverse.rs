@@ -1,116 +1,91 @@
 //! Inverse position for every feasible mode (MODEL.md §3) and forward
 //! kinematics q → pose.
 //!
-//! Strategy: the Zαβ closed form on the symmetric layout; for XYZ on the
-//! symmetric layout, continuation along the ray from the centre (the mirror
-//! pair `principal`/`mirror` when h = 0, the `flat` branch when h ≠ 0) plus a
-//! multi-start search for the others; for every other case Newton on the 9
-//! loop equations from several starts off the flat pose.
+//! The continued branches ([`branch`](super::branch): Zαβ `principal`, XYZ
+//! `flat` or `principal`/`mirror`) follow one rule on every geometry; the
+//! closed forms compute it on the symmetric layout, the 9 loop equations
+//! continued along the path from the flat pose elsewhere. Every further
+//! solution comes from a multi-start Newton off the flat pose.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, Vector2, Vector3};
 
+use super::branch::{continued_branches, default_branch, route, Branch, Route};
 use super::closed_form;
-use super::closure::{block, jacobian, residual_norm, Configuration};
+use super::closure::{block, complement, jacobian, residual_norm, Configuration};
+use super::continuation::{follow, MAX_TILT_JUMP};
 use super::error::Error;
+use super::fast::{xyz_tilt, RAY_START};
 use super::geometry::Geometry;
 use super::mode::Mode;
 use super::pose::{Pose, PoseVar};
 use super::solver::{solve, Solved};
 
-/// One inverse-position solution with its branch name.
+/// One inverse-position solution with its branch.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
-    /// `principal`, `mirror`, `flat`, `newton`, `otherN`, `forward`.
-    pub branch: String,
+    /// The branch.
+    pub branch: Branch,
     /// The configuration and its residual.
     pub solved: Solved,
 }
 
-/// The named branches; further solutions of the multi-start are `other1`,
-/// `other2`, ….
-pub const BRANCH_NAMES: [&str; 4] = ["principal", "mirror", "flat", "newton"];
-
-/// True for a name [`solve_all`] can give a solution.
-pub fn is_branch_name(name: &str) -> bool {
-    BRANCH_NAMES.contains(&name) || name.strip_prefix("other").is_some_and(|n| n.parse::<usize>().is_ok_and(|k| k > 0))
-}
-
-/// Name of the branch used when the caller names none.
-pub fn default_branch(g: &Geometry, mode: Mode) -> &'static str {
-    if g.is_symmetric() && mode.is_zab() {
-        "principal"
-    } else if g.is_symmetric() && mode.is_xyz() {
-        if g.h() == 0.0 {
-            "principal"
-        } else {
-            "flat"
-        }
-    } else {
-        "newton"
-    }
-}
-
-/// Every solution found for `mode` at `inputs` (m, rad, in mode order), the
-/// default branch first.
+/// Every solution found for `mode` at `inputs` (m, rad, in mode order):
+/// the continued branches first (the default one first of all), then the
+/// multi-start's.
 ///
 /// # Errors
-/// [`Error::NoSolution`] when no start converges; the last Newton failure
-/// is described in the reason.
+/// [`Error::NoSolution`] when nothing converges; the reason says why the
+/// default branch failed or the last Newton failure.
 pub fn solve_all(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solution>, Error> {
-    let mut found: Vec<Solution> = Vec::new();
     let mut last_err = None;
-    match primary(g, mode, inputs) {
-        Ok(sols) => found.extend(sols),
-        Err(e) => last_err = Some(e),
-    }
+    let mut found = match continued(g, mode, inputs) {
+        Ok(sols) => sols,
+        Err(e) => {
+            last_err = Some(e);
+            Vec::new()
+        }
+    };
+    let numbered = !continued_branches(g, mode).is_empty();
     for seed in seeds(g, mode, inputs) {
         match solve(g, &seed, &mode.unknown_coords()) {
             Ok(s) if principal_region(&s.config) => {
                 if !found.iter().any(|f| same(&f.solved.config, &s.config)) {
-                    let name = if found.is_empty() && default_branch(g, mode) == "newton" {
-                        "newton".to_string()
-                    } else {
-                        format!("other{}", found.iter().filter(|f| f.branch.starts_with("other")).count() + 1)
-                    };
-                    found.push(Solution { branch: name, solved: s });
+                    let others = found.iter().filter(|f| matches!(f.branch, Branch::Other(_))).count();
+                    let branch = if !numbered && found.is_empty() { Branch::Newton } else { Branch::Other(others + 1) };
+                    found.push(Solution { branch, solved: s });
                 }
             }
             Ok(_) => {}
-            Err(e) => last_err = Some(e),
+            Err(e) => last_err = last_err.or(Some(e)),
         }
     }
     if found.is_empty() {
-        return Err(Error::NoSolution {
-            branch: default_branch(g, mode).into(),
-            reason: match last_err {
-                Some(e) => format!("no start converged ({e})"),
-                None => "no start converged".into(),
-            },
+        return Err(match last_err {
+            Some(e @ Error::NoSolution { .. }) => e,
+            Some(e) => {
+                Error::NoSolution { branch: default_branch(g, mode), reason: format!("no start converged ({e})") }
+            }
+            None => Error::NoSolution { branch: default_branch(g, mode), reason: "no start converged".into() },
         });
     }
     Ok(found)
 }
 
-/// The solution on `branch` (`None`: the default branch). Faster than
-/// [`solve_all`] for the named branches, which need no multi-start.
+/// The solution on `branch` (`None`: the default branch). A continued
+/// branch is computed on its own, without the multi-start.
 ///
 /// # Errors
 /// [`Error::NoSolution`] when the branch does not exist at these inputs,
-/// [`Error::UnknownBranch`] when no solution has that name.
-pub fn solve_branch(g: &Geometry, mode: Mode, inputs: [f64; 3], branch: Option<&str>) -> Result<Solution, Error> {
+/// [`Error::UnknownBranch`] when no solution is on that branch here.
+pub fn solve_branch(g: &Geometry, mode: Mode, inputs: [f64; 3], branch: Option<Branch>) -> Result<Solution, Error> {
     let want = branch.unwrap_or_else(|| default_branch(g, mode));
-    let has_primary = g.is_symmetric() && (mode.is_xyz() || mode.is_zab());
-    if has_primary && matches!(want, "principal" | "mirror" | "flat") {
-        let sols = primary(g, mode, inputs)?;
-        let names: Vec<String> = sols.iter().map(|s| s.branch.clone()).collect();
-        return sols
-            .into_iter()
-            .find(|s| s.branch == want)
-            .ok_or(Error::UnknownBranch { name: want.into(), available: names });
-    }
-    let all = solve_all(g, mode, inputs)?;
-    let names: Vec<String> = all.iter().map(|s| s.branch.clone()).collect();
-    all.into_iter().find(|s| s.branch == want).ok_or(Error::UnknownBranch { name: want.into(), available: names })
+    let sols = if continued_branches(g, mode).contains(&want) {
+        continued(g, mode, inputs)?
+    } else {
+        solve_all(g, mode, inputs)?
+    };
+    let available: Vec<Branch> = sols.iter().map(|s| s.branch).collect();
+    sols.into_iter().find(|s| s.branch == want).ok_or(Error::UnknownBranch { name: want, available })
 }
 
 /// Newton for `mode` at `inputs` from a nearby configuration (warm start
@@ -124,6 +99,163 @@ pub fn solve_near(g: &Geometry, mode: Mode, inputs: [f64; 3], near: &Configurati
     solve(g, &start, &mode.unknown_coords())
 }
 
+/// The continued branches of `mode` at `inputs` (module docs), in
+/// [`continued_branches`] order; empty for a mode that has none.
+///
+/// # Errors
+/// [`Error::NoSolution`] when the branch ends before the inputs (a fold)
+/// or a tilt input is beyond ±90°.
+fn continued(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solution>, Error> {
+    let branches = continued_branches(g, mode);
+    let Some(&first) = branches.first() else { return Ok(Vec::new()) };
+    let get = |v: PoseVar| mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
+    let half = std::f64::consts::FRAC_PI_2;
+    if mode.is_zab() && (get(PoseVar::Alpha).abs() >= half || get(PoseVar::Beta).abs() >= half) {
+        return Err(Error::NoSolution { branch: first, reason: "|α| and |β| must be below 90°".into() });
+    }
+    let c = match route(g, mode) {
+        Route::ClosedForm if mode.is_zab() => {
+            closed_form::configuration(g, get(PoseVar::Z), get(PoseVar::Alpha), get(PoseVar::Beta))
+        }
+        Route::ClosedForm => {
+            let target = Vector2::new(get(PoseVar::X), get(PoseVar::Y));
+            let tilt = xyz_tilt(g, target, first, None).ok_or_else(|| Error::NoSolution {
+                branch: first,
+                reason:
+                    "the branch does not reach these inputs from the flat pose (beyond its fold: the mode's IKS locus)"
+                        .into(),
+            })?;
+            closed_form::configuration(g, get(PoseVar::Z), tilt.x, tilt.y)
+        }
+        Route::Generic => return continue_generic(g, mode, inputs),
+    };
+    let solved = Solved { config: c, residual: residual_norm(g, &c), iterations: 0 };
+    let mut out = vec![Solution { branch: first, solved }];
+    if branches.contains(&Branch::Mirror) && (c.pose.alpha, c.pose.beta) != (0.0, 0.0) {
+        let m = mirror(&c);
+        out.push(Solution {
+            branch: Branch::Mirror,
+            solved: Solved { config: m, residual: residual_norm(g, &m), iterations: 0 },
+        });
+    }
+    Ok(out)
+}
+
+/// The flat pose (α = β = 0) with the tool tip at height `z`: the Zαβ loop
+/// system solved from the symmetric layout's flat pose (γ near 0).
+///
+/// # Errors
+/// [`Error::NotConverged`] when Newton fails (a far from symmetric layout).
+pub fn flat_pose(g: &Geometry, z: f64) -> Result<Solved, Error> {
+    let start = Configuration {
+        pose: Pose { position: Vector3::new(0.0, 0.0, z), alpha: 0.0, beta: 0.0, gamma: 0.0 },
+        q: Vector3::repeat(z - g.h()),
+        b: Vector3::repeat(g.a()),
+    };
+    solve(g, &start, &Mode::ZAB.unknown_coords())
+}
+
+/// The generic route of [`continued`]: the 9 loop equations continued
+/// along the straight path in the mode's inputs from the flat pose's to
+/// `inputs`, keeping the sign of the 9×9 determinant ([`follow`]).
+fn continue_generic(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solution>, Error> {
+    let branches = continued_branches(g, mode);
+    let branch = branches[0];
+    let unknowns = mode.unknown_coords();
+    let z = mode.position(PoseVar::Z).map(|k| inputs[k]).unwrap_or(0.0);
+    let flat = flat_pose(g, z)?;
+    let from = mode.vars().map(|v| flat.config.pose.get(v));
+    let at = |s: f64| std::array::from_fn::<f64, 3, _>(|k| from[k] + s * (inputs[k] - from[k]));
+    let mut iterations = flat.iterations;
+    let (start, s0) = if branches.contains(&Branch::Mirror) {
+        if at(1.0) == from {
+            // At the centre the two mirror sheets meet in the flat pose.
+            return Ok(vec![Solution { branch, solved: flat }]);
+        }
+        (principal_start(g, mode, &flat.config, at(RAY_START), &mut iterations)?, RAY_START)
+    } else {
+        (flat.config, 0.0)
+    };
+    let sign0 = det_sign(g, &start, &unknowns);
+    let advance = |s: f64, c: &Configuration| {
+        let r = solve_near(g, mode, at(s), c).ok()?;
+        let jump = (r.config.pose.alpha - c.pose.alpha).abs().max((r.config.pose.beta - c.pose.beta).abs());
+        (jump < MAX_TILT_JUMP && (sign0 == 0.0 || det_sign(g, &r.config, &unknowns) == sign0)).then_some(r.config)
+    };
+    let end = follow(start, s0, advance).map_err(|s| Error::NoSolution {
+        branch,
+        reason: format!(
+            "the branch ends at {:.1} % of the way from the flat pose (a fold: the mode's IKS locus)",
+            100.0 * s
+        ),
+    })?;
+    // One Newton at the end: the residual and iteration count reported.
+    let last = solve_near(g, mode, inputs, &end)?;
+    iterations += last.iterations;
+    let mut out = vec![Solution { branch, solved: Solved { iterations, ..last } }];
+    if branches.contains(&Branch::Mirror) {
+        let m = mirror(&last.config);
+        out.push(Solution {
+            branch: Branch::Mirror,
+            solved: Solved { config: m, residual: residual_norm(g, &m), iterations },
+        });
+    }
+    Ok(out)
+}
+
+/// XYZ with h = 0, generic route: the `principal` solution at `inputs`, a
+/// small fraction of the way from the flat pose, where the two mirror
+/// sheets are ±(α, β). Newton from the small-angle estimate of the
+/// symmetric layout, turned in steps of 45° until one converges off the flat
+/// pose; oriented by that estimate ([`Branch::Principal`]).
+fn principal_start(
+    g: &Geometry,
+    mode: Mode,
+    flat: &Configuration,
+    inputs: [f64; 3],
+    iterations: &mut usize,
+) -> Result<Configuration, Error> {
+    let get = |v: PoseVar| mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
+    let d = Vector2::new(get(PoseVar::X), get(PoseVar::Y)) - flat.pose.position.xy();
+    let (alpha, beta) = closed_form::small_tilt(g.a(), d.x, d.y);
+    let estimate = Vector2::new(alpha, beta);
+    let mut last_err = None;
+    for k in 0..8 {
+        let turn = nalgebra::Rotation2::new(std::f64::consts::FRAC_PI_4 * k as f64) * estimate;
+        let mut c = *flat;
+        (c.pose.alpha, c.pose.beta) = (turn.x, turn.y);
+        match solve_near(g, mode, inputs, &c) {
+            Ok(s) if principal_region(&s.config) && (s.config.pose.alpha, s.config.pose.beta) != (0.0, 0.0) => {
+                *iterations += s.iterations;
+                let along = s.config.pose.alpha * estimate.x + s.config.pose.beta * estimate.y;
+                return Ok(if along >= 0.0 { s.config } else { mirror(&s.config) });
+            }
+            Ok(_) => {}
+            Err(e) => last_err = Some(e),
+        }
+    }
+    Err(Error::NoSolution {
+        branch: Branch::Principal,
+        reason: match last_err {
+            Some(e) => format!("no solution off the flat pose near the centre ({e})"),
+            None => "no solution off the flat pose near the centre".into(),
+        },
+    })
+}
+
+/// The mirror image (−α, −β) of a configuration with h = 0: the same tool
+/// tip, γ, b_i, and q_i ↦ 2 z − q_i. Exact on every layout: at fixed γ,
+/// (R u)_xy is even and (R u)_z odd in (α, β) for u in the MS plane, so the
+/// x, y loop rows are unchanged and the z rows flip about t_z = z.
+fn mirror(c: &Configuration) -> Configuration {
+    let z = c.pose.position.z;
+    Configuration {
+        pose: Pose { alpha: -c.pose.alpha, beta: -c.pose.beta, ..c.pose },
+        q: c.q.map(|q| 2.0 * z - q),
+        b: c.b,
+    }
+}
+
 /// Forward kinematics: the pose for actuator coordinates `q` (m), on the
 /// branch continuous with the flat pose at equal q (or near `start`).
 ///
@@ -131,8 +263,7 @@ pub fn solve_near(g: &Geometry, mode: Mode, inputs: [f64; 3], near: &Configurati
 /// [`Error::NotConverged`] when neither the direct start nor the
 /// continuation from equal actuators converges.
 pub fn forward(g: &Geometry, q: [f64; 3], start: Option<Pose>) -> Result<Solution, Error> {
-    let known = [0usize, 1, 2];
-    let unknowns = super::solver::complement(known);
+    let unknowns = complement([0, 1, 2]);
     let q = Vector3::from(q);
     let seed = match start {
         Some(p) => Configuration { pose: p, q, b: Vector3::repeat(g.a()) },
@@ -140,7 +271,7 @@ pub fn forward(g: &Geometry, q: [f64; 3], start: Option<Pose>) -> Result<Solutio
     };
     if let Ok(s) = solve(g, &seed, &unknowns) {
         if principal_region(&s.config) {
-            return Ok(Solution { branch: "forward".into(), solved: s });
+            return Ok(Solution { branch: Branch::Forward, solved: s });
         }
     }
     // Continuation from equal actuators at the mean.
@@ -153,7 +284,7 @@ pub fn forward(g: &Geometry, q: [f64; 3], start: Option<Pose>) -> Result<Solutio
         c.q = Vector3::repeat(mean) + (q - Vector3::repeat(mean)) * s;
         current = solve(g, &c, &unknowns)?;
     }
-    Ok(Solution { branch: "forward".into(), solved: current })
+    Ok(Solution { branch: Branch::Forward, solved: current })
 }
 
 /// Small-angle start for the forward kinematics:
@@ -167,7 +298,7 @@ fn forward_seed(g: &Geometry, q: &Vector3<f64>) -> Configuration {
     });
     let sol = m.lu().solve(q).unwrap_or(Vector3::new(q.mean(), 0.0, 0.0));
     let (tz, alpha, beta) = (sol[0], sol[1].clamp(-1.2, 1.2), sol[2].clamp(-1.2, 1.2));
-    if g.is_symmetric() {
+    if route(g, Mode::ZAB) == Route::ClosedForm {
         let mut c = closed_form::configuration(g, tz + g.h() * alpha.cos() * beta.cos(), alpha, beta);
         c.q = *q;
         c
@@ -180,112 +311,9 @@ fn forward_seed(g: &Geometry, q: &Vector3<f64>) -> Configuration {
     }
 }
 
-/// Solutions from the closed forms / continuation (symmetric XYZ and Zαβ).
-fn primary(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solution>, Error> {
-    if !g.is_symmetric() {
-        return Ok(Vec::new());
-    }
-    let get = |v: PoseVar| mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
-    if mode.is_zab() {
-        let (z, alpha, beta) = (get(PoseVar::Z), get(PoseVar::Alpha), get(PoseVar::Beta));
-        if alpha.abs() >= std::f64::consts::FRAC_PI_2 || beta.abs() >= std::f64::consts::FRAC_PI_2 {
-            return Err(Error::NoSolution {
-                branch: "principal".into(),
-                reason: "|α| and |β| must be below 90°".into(),
-            });
-        }
-        let c = closed_form::configuration(g, z, alpha, beta);
-        let residual = residual_norm(g, &c);
-        return Ok(vec![Solution {
-            branch: "principal".into(),
-            solved: Solved { config: c, residual, iterations: 0 },
-        }]);
-    }
-    if mode.is_xyz() {
-        let target = Vector3::new(get(PoseVar::X), get(PoseVar::Y), get(PoseVar::Z));
-        return xyz_branches(g, target);
-    }
-    Ok(Vec::new())
-}
-
-/// XYZ on the symmetric layout by continuation from the centre.
-fn xyz_branches(g: &Geometry, target: Vector3<f64>) -> Result<Vec<Solution>, Error> {
-    let r = target.xy().norm();
-    if g.h() == 0.0 {
-        if r == 0.0 {
-            let c = closed_form::configuration(g, target.z, 0.0, 0.0);
-            let s = Solved { config: c, residual: residual_norm(g, &c), iterations: 0 };
-            return Ok(vec![Solution { branch: "principal".into(), solved: s }]);
-        }
-        // α − iβ ≈ √(4 (x + iy)/a) at a small fraction of the ray.
-        let s0 = 1.0 / 16.0;
-        let (alpha, beta) = closed_form::small_tilt(g.a(), s0 * target.x, s0 * target.y);
-        let start = closed_form::configuration(g, target.z, alpha, beta);
-        let p = continue_ray(g, target, start, s0, "principal")?;
-        let (alpha, beta) = (p.solved.config.pose.alpha, p.solved.config.pose.beta);
-        let m = closed_form::configuration(g, target.z, -alpha, -beta);
-        let mirror = Solved { config: m, residual: residual_norm(g, &m), iterations: 0 };
-        return Ok(vec![p, Solution { branch: "mirror".into(), solved: mirror }]);
-    }
-    let start = closed_form::configuration(g, target.z, 0.0, 0.0);
-    Ok(vec![continue_ray(g, target, start, 0.0, "flat")?])
-}
-
-/// Follows the XYZ solution from the tip at `s0 · target_xy` (config
-/// `start`) to `target`, halving the step where Newton fails or the 9×9
-/// determinant changes sign (a fold of the branch: the IKS locus).
-fn continue_ray(
-    g: &Geometry,
-    target: Vector3<f64>,
-    start: Configuration,
-    s0: f64,
-    branch: &str,
-) -> Result<Solution, Error> {
-    let unknowns = Mode::XYZ.unknown_coords();
-    let at = |s: f64| Vector3::new(target.x * s, target.y * s, target.z);
-    let mut current = start;
-    set_inputs(&mut current, Mode::XYZ, at(s0).into());
-    let first = solve(g, &current, &unknowns)?;
-    current = first.config;
-    let sign0 = det_sign(g, &current, &unknowns);
-    let (mut s, mut ds, mut iterations) = (s0, (1.0 - s0) / 8.0, first.iterations);
-    let mut last = first;
-    while s < 1.0 {
-        let next = (s + ds).min(1.0);
-        let mut trial = current;
-        set_inputs(&mut trial, Mode::XYZ, at(next).into());
-        let ok = solve(g, &trial, &unknowns).ok().filter(|r| {
-            let jump =
-                (r.config.pose.alpha - current.pose.alpha).abs() + (r.config.pose.beta - current.pose.beta).abs();
-            jump < 0.35 && (sign0 == 0.0 || det_sign(g, &r.config, &unknowns) == sign0)
-        });
-        match ok {
-            Some(r) => {
-                iterations += r.iterations;
-                current = r.config;
-                last = r;
-                s = next;
-                ds = (ds * 1.5).min(0.25);
-            }
-            None if ds > 1e-4 => ds *= 0.5,
-            None => {
-                return Err(Error::NoSolution {
-                    branch: branch.into(),
-                    reason: format!(
-                        "the branch ends at {:.1} % of the way from the centre (a fold: the mode's IKS locus)",
-                        100.0 * s
-                    ),
-                })
-            }
-        }
-    }
-    Ok(Solution { branch: branch.into(), solved: Solved { iterations, ..last } })
-}
-
+/// The sign of det of the mode's 9×9 loop system at `c` (0 when singular).
 fn det_sign(g: &Geometry, c: &Configuration, unknowns: &[usize; 9]) -> f64 {
-    let full = jacobian(g, c);
-    let j = block(&full, unknowns);
-    let d = j.determinant();
+    let d = block(&jacobian(g, c), unknowns).determinant();
     if d == 0.0 {
         0.0
     } else {
@@ -294,7 +322,7 @@ fn det_sign(g: &Geometry, c: &Configuration, unknowns: &[usize; 9]) -> f64 {
 }
 
 /// Writes the input values into a configuration.
-pub(crate) fn set_inputs(c: &mut Configuration, mode: Mode, inputs: [f64; 3]) {
+fn set_inputs(c: &mut Configuration, mode: Mode, inputs: [f64; 3]) {
     let mut p = c.pose.to_array();
     for (k, v) in mode.vars().iter().enumerate() {
         p[v.index()] = inputs[k];
@@ -307,6 +335,7 @@ pub(crate) fn set_inputs(c: &mut Configuration, mode: Mode, inputs: [f64; 3]) {
 fn seeds(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Vec<Configuration> {
     const TILTS: [f64; 6] = [0.08, -0.08, 0.35, -0.35, 0.7, -0.7];
     let free = |v| if mode.position(v).is_some() { &TILTS[..1] } else { &TILTS[..] };
+    let closed = route(g, Mode::ZAB) == Route::ClosedForm;
     let mut out = Vec::new();
     for &a in free(PoseVar::Alpha) {
         for &b in free(PoseVar::Beta) {
@@ -315,7 +344,7 @@ fn seeds(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Vec<Configuration> {
                 p[v.index()] = inputs[k];
             }
             let pose = Pose::from_array(p);
-            let mut c = if g.is_symmetric() {
+            let mut c = if closed {
                 closed_form::configuration(g, pose.position.z, pose.alpha, pose.beta)
             } else {
                 // Close the loop at the seed tilt first (the Zαβ system),
@@ -340,15 +369,41 @@ fn same(a: &Configuration, b: &Configuration) -> bool {
     (a.coords() - b.coords()).amax() < 1e-5
 }
 
-/// A configuration away from every special locus (tilted, off-centre), for
-/// classifying modes: the Zαβ closed form at (0.2 m, 0.23, −0.17 rad) on the
-/// symmetric layout, else the forward kinematics of q = (0.21, 0.18, 0.2) m.
-///
-/// # Errors
-/// [`Error::NotConverged`] if the forward kinematics fails for this geometry.
-pub fn generic_configuration(g: &Geometry) -> Result<Configuration, Error> {
-    if g.is_symmetric() {
-        return Ok(closed_form::configuration(g, 0.2, 0.23, -0.17));
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// On the symmetric layout the closed forms implement the branch rule:
+    /// the generic route (9×9 continuation from the flat pose) finds the
+    /// same configuration on every continued branch.
+    #[test]
+    fn the_closed_forms_implement_the_continuation_rule() {
+        for (h, mode, points) in [
+            (0.0, Mode::XYZ, vec![[0.03, -0.02, 0.2], [-0.05, 0.01, 0.25], [0.0, 0.04, 0.2], [-0.04, 0.0, 0.2]]),
+            (0.08, Mode::XYZ, vec![[0.015, -0.01, 0.2], [-0.01, 0.02, 0.25], [0.0, 0.0, 0.2]]),
+            (0.05, Mode::ZAB, vec![[0.2, 0.3, -0.4], [0.22, -0.9, 0.7]]),
+        ] {
+            let g = Geometry::fum(h);
+            assert_eq!(route(&g, mode), Route::ClosedForm);
+            for x in points {
+                let closed = continued(&g, mode, x).unwrap();
+                let generic = continue_generic(&g, mode, x).unwrap();
+                assert_eq!(closed.len(), generic.len());
+                for (c, s) in closed.iter().zip(&generic) {
+                    assert_eq!(c.branch, s.branch);
+                    let d = (c.solved.config.coords() - s.solved.config.coords()).amax();
+                    assert!(d < 1e-10, "h = {h}, {} at {x:?} on {}: differ by {d}", mode.name(), c.branch);
+                }
+            }
+        }
     }
-    forward(g, [0.21, 0.18, 0.2], None).map(|s| s.solved.config)
+
+    #[test]
+    fn the_mirror_closes_the_loop_on_any_layout() {
+        let g = Geometry::new(0.2, [0.1, 2.0, 4.3], [0.0, 2.2, 4.1], 0.0).unwrap();
+        let c = solve_all(&g, Mode::ZAB, [0.2, 0.3, -0.2]).unwrap()[0].solved.config;
+        let m = mirror(&c);
+        assert!(residual_norm(&g, &c) < 1e-12 && residual_norm(&g, &m) < 1e-12, "{}", residual_norm(&g, &m));
+        assert_eq!(m.pose.position, c.pose.position);
+    }
 }

@@ -139,21 +139,37 @@ impl Jacobians {
     }
 }
 
-/// The 3×3 mode matrix from JDJM.
-///
-/// `pose_rates = true`: ∂(inputs)/∂q, rows of [v; E⁻¹ω] JDJM (the default,
-/// reproduces Tables 5 and 8). `false`: the inputs' twist rows of JDJM
-/// (x→vx … α→ωx, β→ωy, γ→ωz; the paper's Eq. 21 for Zαβ).
-pub fn mode_matrix(jdjm: &Matrix6x3, c: &Configuration, mode: Mode, pose_rates: bool) -> Option<Matrix3<f64>> {
-    let vars = mode.vars();
-    let rows = |m: &Matrix6x3| Matrix3::from_fn(|r, k| m[(vars[r].index(), k)]);
-    if !pose_rates || vars.iter().all(|v| !v.is_angle()) {
-        return Some(rows(jdjm));
-    }
+/// ∂pose/∂q, 6×3: actuator rates q̇ → pose rates (ẋ, ẏ, ż, α̇, β̇, γ̇),
+/// i.e. [v rows of JDJM; E⁻¹ · ω rows of JDJM]. `None` where E is singular
+/// (cos β = 0). Every per-pose sensitivity formula reads this matrix (or
+/// JDJM itself for the twist kind); a fast path may build it another way
+/// ([`Kernel::pose_jacobian`](super::fast::Kernel::pose_jacobian)).
+pub fn pose_jacobian(jdjm: &Matrix6x3, c: &Configuration) -> Option<Matrix6x3> {
     let e_inv = euler_rate_matrix(c.pose.beta, c.pose.gamma).try_inverse()?;
     let ang = e_inv * jdjm.fixed_rows::<3>(3);
-    let full = Matrix6x3::from_fn(|r, k| if r < 3 { jdjm[(r, k)] } else { ang[(r - 3, k)] });
-    Some(rows(&full))
+    Some(Matrix6x3::from_fn(|r, k| if r < 3 { jdjm[(r, k)] } else { ang[(r - 3, k)] }))
+}
+
+/// The 3×3 mode matrix: the rows of the 6×3 map `full` (∂pose/∂q, or JDJM
+/// for the twist kind) for the mode's inputs, in the mode's order. The one
+/// home of "mode matrix = the inputs' rows".
+pub fn mode_rows(full: &Matrix6x3, mode: Mode) -> Matrix3<f64> {
+    let vars = mode.vars();
+    Matrix3::from_fn(|r, k| full[(vars[r].index(), k)])
+}
+
+/// The 3×3 mode matrix from JDJM.
+///
+/// `pose_rates = true`: ∂(inputs)/∂q, the inputs' rows of
+/// [`pose_jacobian`] (the default, reproduces Tables 5 and 8). `false`: the
+/// inputs' twist rows of JDJM (x→vx … α→ωx, β→ωy, γ→ωz; the paper's Eq. 21
+/// for Zαβ). A mode without angle inputs has the same rows either way (and
+/// needs no E⁻¹).
+pub fn mode_matrix(jdjm: &Matrix6x3, c: &Configuration, mode: Mode, pose_rates: bool) -> Option<Matrix3<f64>> {
+    if !pose_rates || mode.vars().iter().all(|v| !v.is_angle()) {
+        return Some(mode_rows(jdjm, mode));
+    }
+    pose_jacobian(jdjm, c).map(|p| mode_rows(&p, mode))
 }
 
 /// Names of the mode matrix rows: `ż α̇ β̇` (pose rates) or `vz ωx ωy`.

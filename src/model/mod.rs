@@ -3,26 +3,78 @@
 //! Units: metres, radians, seconds. Frames: {B} the base (z_B along the
 //! actuators), {T} the moving star. Twist order (vx, vy, vz, ωx, ωy, ωz),
 //! velocity of the tool tip P and angular velocity of the MS, in {B}.
+//!
+//! The modules are private; their contract is re-exported here, flat. They
+//! are layered, each importing only from the ones listed before it
+//! (checked by `tests/architecture.rs`):
+//!
+//! error → pose → geometry → limits → closure → numeric → mode →
+//! closed_form → solver → continuation → branch → jacobian → fast →
+//! inverse → classify → motion → singularity → sensitivity → workspace →
+//! trajectory.
 
-pub mod closed_form;
-pub mod closure;
+mod branch;
+mod classify;
+mod closed_form;
+mod closure;
+mod continuation;
 mod error;
-pub mod fast;
-pub mod geometry;
-pub mod inverse;
-pub mod jacobian;
-pub mod mode;
-pub mod motion;
-pub mod pose;
-pub mod sensitivity;
-pub mod singularity;
-pub mod solver;
-pub mod trajectory;
-pub mod workspace;
+mod fast;
+mod geometry;
+mod inverse;
+mod jacobian;
+mod limits;
+mod mode;
+mod motion;
+mod numeric;
+mod pose;
+mod sensitivity;
+mod singularity;
+mod solver;
+mod trajectory;
+mod workspace;
 
-pub use closure::{Configuration, Coord, Coords};
+pub use branch::{continued_branches, default_branch, route, Branch, Route, BRANCH_NAMES};
+pub use classify::{classify, classify_all, generic_configuration, system_rank, ModeClass};
+pub use closed_form::{
+    centre_xy as parasitic_centre_xy, configuration as closed_form_configuration, gamma as parasitic_gamma, small_tilt,
+    tip_xy,
+};
+pub use closure::{
+    acceleration_bias as loop_acceleration_bias, block as loop_block, complement, jacobian as loop_jacobian,
+    residual as loop_residual, residual_norm, ClosureJacobian, Configuration, Coord, Coords,
+};
 pub use error::Error;
-pub use geometry::{Geometry, Limits};
-pub use jacobian::Jacobians;
+pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES};
+pub use inverse::{flat_pose, forward, solve_all, solve_branch, solve_near, Solution};
+pub use jacobian::{
+    actuator_forces, jac_jms_jc, jdjm, jfijm, mode_matrix, mode_row_names, mode_rows, pose_jacobian, Jacobians,
+    LegVectors, Matrix3x6, Matrix6x3, Matrix9, Matrix9x3,
+};
+pub use limits::{first_violation, tilt, violations, LimitKind, Limits, Violation};
 pub use mode::Mode;
-pub use pose::{Pose, PoseVar};
+pub use motion::{
+    coordinate_accelerations, coordinate_rates, direct_acceleration, direct_velocity, twist_dot_from_accelerations,
+    twist_from_rates,
+};
+pub use numeric::{is_singular, rank, DEFAULT_TOLERANCE};
+pub use pose::{euler_rate_matrix, euler_rate_matrix_dot, rotation, rotation_from, Pose, PoseVar, RotationJet, Trig};
+pub use sensitivity::{
+    box_max, box_vertices, box_volume, direct_sensitivity, inverse_sensitivity, planar_norm, vertex, DirectSensitivity,
+    InverseSensitivity,
+};
+pub use singularity::{SingularityReport, NEAR_FACTOR};
+pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
+pub use trajectory::{sample_path, solve_path, InputPath, PathSample, TimeLaw, TrajectoryPoint};
+pub use workspace::{
+    evaluate, evaluate_config, metrics, sweep, sweep_with_progress, Axis, CellMetrics, CellSpec, CellStatus, Extreme,
+    Plane, Sweep, MAX_CELLS,
+};
+
+/// The closed-form route's building blocks, for benchmarks and tests that
+/// time or check them on their own. Not part of the contract: it may change
+/// with the fast path.
+#[doc(hidden)]
+pub mod internals {
+    pub use super::fast::{kernel, solve_tilt, xyz_tilt, FoldTable, Kernel, STEP_TOLERANCE};
+}

@@ -1,11 +1,10 @@
 //! Operational modes (MODEL.md §2): which three pose variables are the
-//! inputs, and whether that choice makes the 9×9 loop system regular.
+//! inputs. A value type; whether a mode is feasible is
+//! [`classify`](super::classify).
 
-use super::closure::{block, jacobian, Configuration, Coord};
+use super::closure::{complement, Coord};
 use super::error::Error;
-use super::geometry::Geometry;
 use super::pose::PoseVar;
-use super::solver::complement;
 
 /// An operational mode: three distinct input pose variables, in the order
 /// the caller gives them (inputs, mode-matrix rows and tolerances follow it).
@@ -97,80 +96,6 @@ impl Mode {
         }
         out
     }
-}
-
-/// A mode's classification.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ModeClass {
-    /// The mode.
-    pub mode: Mode,
-    /// Regular 9×9 system at a generic pose.
-    pub feasible: bool,
-    /// Numerical rank of the 9×9 system there.
-    pub rank: usize,
-    /// Why, in words.
-    pub reason: String,
-}
-
-/// Relative singular-value tolerance for the generic-pose rank.
-const RANK_TOLERANCE: f64 = 1e-9;
-
-/// Rank of the mode's 9×9 inverse-position system at `c`.
-pub fn system_rank(g: &Geometry, mode: Mode, c: &Configuration) -> usize {
-    let full = jacobian(g, c);
-    let u = mode.unknown_coords();
-    let j = block(&full, &u);
-    let sv = super::singularity::singular_values(&j);
-    let max = sv.iter().copied().fold(0.0, f64::max);
-    sv.iter().filter(|&&s| s > RANK_TOLERANCE * max).count()
-}
-
-/// Classifies `mode` from the rank of its 9×9 system at the generic
-/// configuration `c` (not on any special locus).
-pub fn classify(g: &Geometry, mode: Mode, c: &Configuration) -> ModeClass {
-    let rank = system_rank(g, mode, c);
-    let has = |v| mode.vars.contains(&v);
-    let feasible = rank == 9;
-    let reason = if feasible {
-        let mut r = String::from("regular 9×9 loop system at generic poses");
-        if mode.is_xyz() {
-            r.push_str(
-                "; inverse-kinematics singular at the flat pose (the centre when h = 0, the fold curve when h ≠ 0)",
-            );
-        }
-        if has(PoseVar::Gamma) {
-            r.push_str(
-                "; γ is parasitic (tan γ = sin α sin β/(cos α + cos β)), so it is set through the free tilt angle and the mode \
-                 is singular where γ does not depend on it (e.g. α = 0 for Zαγ, β = 0 for Zβγ); the paper excludes modes with γ",
-            );
-        }
-        r
-    } else if has(PoseVar::Alpha) && has(PoseVar::Beta) && has(PoseVar::Gamma) {
-        format!(
-            "pure rotational (R3): given the orientation the 9 equations are linear in (q, P, b) with infinitely many \
-             solutions, and γ cannot be set independently of α, β (rank {rank})"
-        )
-    } else if !has(PoseVar::Z) {
-        let mut r = format!(
-            "z is not an input and the MS translation along z_B is free: infinitely many solutions (rank {rank})"
-        );
-        if has(PoseVar::Gamma) {
-            r.push_str("; also γ is not independently controllable");
-        }
-        r
-    } else {
-        format!("singular 9×9 loop system at generic poses (rank {rank})")
-    };
-    ModeClass { mode, feasible, rank, reason }
-}
-
-/// Classifies all 20 modes (Table 1) for geometry `g`.
-///
-/// # Errors
-/// When no generic configuration of `g` can be found.
-pub fn classify_all(g: &Geometry) -> Result<Vec<ModeClass>, Error> {
-    let c = super::inverse::generic_configuration(g)?;
-    Ok(Mode::all().into_iter().map(|m| classify(g, m, &c)).collect())
 }
 
 #[cfg(test)]

@@ -8,21 +8,16 @@
 
 use nalgebra::{SMatrix, SVector, Vector3, Vector6};
 
-use super::closure::{acceleration_bias, block, jacobian, Configuration, Coords};
+use super::closure::{acceleration_bias, block, complement, jacobian, Configuration, Coords};
 use super::jacobian::{Jacobians, LegVectors};
+use super::numeric::{is_singular, DEFAULT_TOLERANCE};
 use super::pose::{euler_rate_matrix, euler_rate_matrix_dot};
-use super::solver::complement;
 
-/// Relative size of the smallest singular value below which a rate system
-/// counts as singular (its solution would be noise amplified by 1/σ_min).
-pub const RATE_SYSTEM_TOLERANCE: f64 = 1e-10;
-
-/// Solves the 9×9 rate system, or `None` when σ_min/σ_max of `j` is at most
-/// [`RATE_SYSTEM_TOLERANCE`].
+/// Solves the 9×9 rate system, or `None` when `j` is singular by the rule
+/// of [`numeric`](super::numeric) at its default tolerance (the solution
+/// would be noise amplified by 1/σ_min).
 fn solve_regular(j: SMatrix<f64, 9, 9>, rhs: &SVector<f64, 9>) -> Option<SVector<f64, 9>> {
-    let sv = super::singularity::singular_values(&j);
-    let max = sv.iter().copied().fold(0.0, f64::max);
-    if sv.iter().any(|&s| s.is_nan() || s <= RATE_SYSTEM_TOLERANCE * max) {
+    if is_singular(&j, DEFAULT_TOLERANCE) {
         return None;
     }
     j.lu().solve(rhs)
@@ -30,8 +25,8 @@ fn solve_regular(j: SMatrix<f64, 9, 9>, rhs: &SVector<f64, 9>) -> Option<SVector
 
 /// All 12 coordinate rates given the rates of the coordinates `known`
 /// (3 distinct indices). `None` where that 9×9 system is singular (for mode
-/// inputs: an IKS of the mode; for q: a direct singularity), judged by
-/// [`RATE_SYSTEM_TOLERANCE`].
+/// inputs: an IKS of the mode; for q: a direct singularity), judged by the
+/// rule of [`numeric`](super::numeric).
 pub fn coordinate_rates(
     g: &super::geometry::Geometry,
     c: &Configuration,

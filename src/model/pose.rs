@@ -113,7 +113,48 @@ fn drot(f: fn(f64) -> Matrix3<f64>, axis: usize, theta: f64, n: u32) -> Matrix3<
 
 /// R = Rz(γ) Ry(β) Rx(α).
 pub fn rotation(alpha: f64, beta: f64, gamma: f64) -> Matrix3<f64> {
-    rz(gamma) * ry(beta) * rx(alpha)
+    let (sg, cg) = gamma.sin_cos();
+    rotation_from(&Trig::new(alpha, beta), sg, cg)
+}
+
+/// Sines and cosines of a tilt (α, β), computed once and shared by every
+/// closed form of a configuration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Trig {
+    /// sin α.
+    pub sa: f64,
+    /// cos α.
+    pub ca: f64,
+    /// sin β.
+    pub sb: f64,
+    /// cos β.
+    pub cb: f64,
+}
+
+impl Trig {
+    /// The sines and cosines of (α, β).
+    pub fn new(alpha: f64, beta: f64) -> Trig {
+        let (sa, ca) = alpha.sin_cos();
+        let (sb, cb) = beta.sin_cos();
+        Trig { sa, ca, sb, cb }
+    }
+}
+
+/// R = Rz(γ) Ry(β) Rx(α) from the tilt's sines and cosines and sin γ,
+/// cos γ: the one place R is written out.
+pub fn rotation_from(t: &Trig, sg: f64, cg: f64) -> Matrix3<f64> {
+    let Trig { sa, ca, sb, cb } = *t;
+    Matrix3::new(
+        cg * cb,
+        cg * sb * sa - sg * ca,
+        cg * sb * ca + sg * sa,
+        sg * cb,
+        sg * sb * sa + cg * ca,
+        sg * sb * ca - cg * sa,
+        -sb,
+        cb * sa,
+        cb * ca,
+    )
 }
 
 /// R and its partial derivatives with respect to (α, β, γ).
@@ -137,7 +178,7 @@ impl RotationJet {
 }
 
 /// Second derivatives ∂²R/∂θ_j∂θ_k, (θ1, θ2, θ3) = (α, β, γ).
-pub fn rotation_second(alpha: f64, beta: f64, gamma: f64) -> [[Matrix3<f64>; 3]; 3] {
+pub(crate) fn rotation_second(alpha: f64, beta: f64, gamma: f64) -> [[Matrix3<f64>; 3]; 3] {
     let order = |n: [u32; 3]| drot(rz, 2, gamma, n[2]) * drot(ry, 1, beta, n[1]) * drot(rx, 0, alpha, n[0]);
     let mut out = [[Matrix3::zeros(); 3]; 3];
     for (j, row) in out.iter_mut().enumerate() {
@@ -183,6 +224,13 @@ mod tests {
     fn fd(f: impl Fn(f64) -> Matrix3<f64>, t: f64) -> Matrix3<f64> {
         let h = 1e-6;
         (f(t + h) - f(t - h)) / (2.0 * h)
+    }
+
+    #[test]
+    fn rotation_is_the_product_of_the_elementary_rotations() {
+        for (a, b, g) in [(0.3, -0.4, 0.2), (-1.2, 0.7, 2.9), (0.0, 0.0, 0.0)] {
+            assert!((rotation(a, b, g) - rz(g) * ry(b) * rx(a)).amax() < 1e-15);
+        }
     }
 
     #[test]

@@ -45,6 +45,7 @@ pub fn vertex(k: usize, tol: &Vector3<f64>) -> Vector3<f64> {
     signs(k).component_mul(tol)
 }
 
+/// The signs of vertex `k`: bit j of k set → +1 for component j.
 fn signs(k: usize) -> Vector3<f64> {
     Vector3::new(
         if k & 1 == 0 { -1.0 } else { 1.0 },
@@ -58,9 +59,31 @@ pub fn box_max(m: &Matrix3<f64>, tol: &Vector3<f64>) -> Vector3<f64> {
     m.abs() * tol
 }
 
+/// Largest norm of the planar pair `pair` (two row indices of `m`) of the
+/// errors m·δ over the box |δ_j| ≤ tol_j (MODEL.md §8). The box is
+/// symmetric (vertex 7 − k = −vertex k), so four vertices suffice; squares
+/// are compared and one root taken.
+pub fn planar_norm(m: &Matrix3<f64>, tol: &Vector3<f64>, pair: [usize; 2]) -> f64 {
+    let [a, b] = pair;
+    (0..4)
+        .map(|k| {
+            let v = m * vertex(k, tol);
+            v[a] * v[a] + v[b] * v[b]
+        })
+        .fold(0.0, f64::max)
+        .sqrt()
+}
+
+/// Volume of the image of the box |x_j| ≤ tol_j under a linear map with
+/// determinant `det`: |det| Π 2 tol_j. The direct error volume is
+/// `box_volume(det J, δq)`, the inverse one `box_volume(1 / det J, δX)`.
+pub fn box_volume(det: f64, tol: &Vector3<f64>) -> f64 {
+    det.abs() * 8.0 * tol.product()
+}
+
 /// The 8 images of the box vertices.
 pub fn box_vertices(m: &Matrix3<f64>, tol: &Vector3<f64>) -> [Vector3<f64>; 8] {
-    std::array::from_fn(|k| m * signs(k).component_mul(tol))
+    std::array::from_fn(|k| m * vertex(k, tol))
 }
 
 /// Largest singular value of the rows (`rows = true`) or columns of `m`
@@ -81,16 +104,13 @@ fn length_angle(mode: Mode) -> ([bool; 3], [bool; 3]) {
 
 /// Direct sensitivity for mode matrix `j` (q̇ → input rates) and actuator
 /// error bounds `dq` (m).
-pub fn direct(j: &Matrix3<f64>, dq: &Vector3<f64>, mode: Mode) -> DirectSensitivity {
-    let vertices = box_vertices(j, dq);
-    let [a, b] = mode.planar_pair();
-    let planar_norm = vertices.iter().map(|v| v[a].hypot(v[b])).fold(0.0, f64::max);
+pub fn direct_sensitivity(j: &Matrix3<f64>, dq: &Vector3<f64>, mode: Mode) -> DirectSensitivity {
     let (len, ang) = length_angle(mode);
     DirectSensitivity {
         max_error: box_max(j, dq),
-        planar_norm,
-        volume: j.determinant().abs() * 8.0 * dq.product(),
-        vertices,
+        planar_norm: planar_norm(j, dq, mode.planar_pair()),
+        volume: box_volume(j.determinant(), dq),
+        vertices: box_vertices(j, dq),
         ball_position: sigma_max(j, len, true),
         ball_rotation: sigma_max(j, ang, true),
     }
@@ -98,11 +118,11 @@ pub fn direct(j: &Matrix3<f64>, dq: &Vector3<f64>, mode: Mode) -> DirectSensitiv
 
 /// Inverse sensitivity for the inverse mode matrix `j_inv` (input rates →
 /// q̇) and pose error bounds `dx` (per input).
-pub fn inverse(j_inv: &Matrix3<f64>, dx: &Vector3<f64>, mode: Mode) -> InverseSensitivity {
+pub fn inverse_sensitivity(j_inv: &Matrix3<f64>, dx: &Vector3<f64>, mode: Mode) -> InverseSensitivity {
     let (len, ang) = length_angle(mode);
     InverseSensitivity {
         max_actuator_error: box_max(j_inv, dx),
-        volume: j_inv.determinant().abs() * 8.0 * dx.product(),
+        volume: box_volume(j_inv.determinant(), dx),
         vertices: box_vertices(j_inv, dx),
         ball_position: sigma_max(j_inv, len, false),
         ball_rotation: sigma_max(j_inv, ang, false),
@@ -118,14 +138,21 @@ mod tests {
         // J = [[1, -2, 0], [0, 1, 1], [3, 0, -1]], δq = (1, 2, 3):
         // row maxima 1+4+0 = 5, 0+2+3 = 5, 3+0+3 = 6; det = 1(−1) + 2(0 − 3) = −7.
         let j = Matrix3::new(1.0, -2.0, 0.0, 0.0, 1.0, 1.0, 3.0, 0.0, -1.0);
-        let s = direct(&j, &Vector3::new(1.0, 2.0, 3.0), Mode::XYZ);
+        let s = direct_sensitivity(&j, &Vector3::new(1.0, 2.0, 3.0), Mode::XYZ);
         assert_eq!(s.max_error, Vector3::new(5.0, 5.0, 6.0));
         assert!((s.volume - 7.0 * 48.0).abs() < 1e-12);
         // Planar norm: e1 = s1 − 4 s2, e2 = 2 s2 + 3 s3 over signs s; the
         // vertex (+1, −1, −1) gives (5, −5), the largest: √50.
         assert!((s.planar_norm - 50f64.sqrt()).abs() < 1e-12);
+        // The planar norm by all 8 vertices, by hand: the same.
+        let by_hand = s.vertices.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
+        assert!((planar_norm(&j, &Vector3::new(1.0, 2.0, 3.0), [0, 1]) - by_hand).abs() < 1e-12);
         // A diagonal J has σ_max = its largest |entry|.
-        let d = direct(&Matrix3::from_diagonal(&Vector3::new(2.0, -5.0, 1.0)), &Vector3::repeat(1.0), Mode::XYZ);
+        let d = direct_sensitivity(
+            &Matrix3::from_diagonal(&Vector3::new(2.0, -5.0, 1.0)),
+            &Vector3::repeat(1.0),
+            Mode::XYZ,
+        );
         assert!((d.ball_position.unwrap() - 5.0).abs() < 1e-12);
         assert!(d.ball_rotation.is_none());
     }

@@ -1,9 +1,16 @@
 //! The singularity report (MODEL.md §7): determinants, ranks with the
-//! tolerance used, condition numbers and smallest singular values.
+//! tolerance used, condition numbers and smallest singular values. Every
+//! rank and singularity flag follows the one rule of
+//! [`numeric`](super::numeric); the singular values and condition numbers
+//! reported are those of the unscaled matrices.
 
-use nalgebra::{DMatrix, Matrix3, Matrix6, SMatrix};
+use nalgebra::{Matrix3, Matrix6};
 
 use super::jacobian::Jacobians;
+use super::numeric::{is_singular, rank, singular_values};
+
+/// How much looser than the singularity tolerance "near a singularity" is.
+pub const NEAR_FACTOR: f64 = 1e3;
 
 /// Distances to every kind of singularity at one configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -18,28 +25,18 @@ pub struct SingularityReport {
     pub rank_jc: usize,
     /// det(JFIJM) (0 when Jac is singular).
     pub det_jfijm: f64,
+    /// JFIJM is singular (or undefined).
+    pub jfijm_singular: bool,
     /// Singular values of JFIJM, largest first (zeros when undefined).
     pub sigma_jfijm: [f64; 6],
     /// det of the mode matrix: zero at an IKS of the mode.
     pub det_mode: f64,
-    /// The mode matrix is singular by [`is_singular`] (an IKS of the mode).
+    /// The mode matrix is singular (an IKS of the mode).
     pub mode_singular: bool,
+    /// The mode matrix is singular at [`NEAR_FACTOR`] × the tolerance.
+    pub mode_near_singular: bool,
     /// Singular values of the mode matrix, largest first.
     pub sigma_mode: [f64; 3],
-}
-
-/// Singular values of an `R × C` matrix, in no particular order, through
-/// one dynamic-size SVD for every size: a fixed-size SVD is compiled once
-/// per size (four here, ~20 kB of the wasm module). None of the callers is
-/// on a sweep's per-cell path.
-pub(crate) fn singular_values<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<f64> {
-    DMatrix::from_column_slice(R, C, m.as_slice()).singular_values().as_slice().to_vec()
-}
-
-/// Relative rank: singular values above `tol · σ_max`.
-fn rank(sv: &[f64], tol: f64) -> usize {
-    let max = sv.iter().copied().fold(0.0, f64::max);
-    sv.iter().filter(|&&s| s > tol * max && s > 0.0).count()
 }
 
 fn sorted<const N: usize>(mut v: [f64; N]) -> [f64; N] {
@@ -50,38 +47,37 @@ fn sorted<const N: usize>(mut v: [f64; N]) -> [f64; N] {
 impl SingularityReport {
     /// The report for `j` and mode matrix `mode` (`None`: direct singular).
     pub fn new(j: &Jacobians, mode: Option<&Matrix3<f64>>, tolerance: f64) -> SingularityReport {
-        let sv_jms = singular_values(&j.jms);
-        let sv_jc = singular_values(&j.jc);
         let jf = j.jfijm.unwrap_or_else(Matrix6::zeros);
         let sv_jf = singular_values(&jf);
-        let sigma_jfijm = sorted(std::array::from_fn(|k| sv_jf[k]));
         let m = mode.copied().unwrap_or_else(Matrix3::zeros);
         let svm = singular_values(&m);
         SingularityReport {
             tolerance,
             det_jac: j.jac.determinant(),
-            rank_jms: rank(&sv_jms, tolerance),
-            rank_jc: rank(&sv_jc, tolerance),
+            rank_jms: rank(&j.jms, tolerance),
+            rank_jc: rank(&j.jc, tolerance),
             det_jfijm: jf.determinant(),
-            sigma_jfijm,
+            jfijm_singular: is_singular(&jf, tolerance),
+            sigma_jfijm: sorted(std::array::from_fn(|k| sv_jf[k])),
             det_mode: m.determinant(),
             mode_singular: is_singular(&m, tolerance),
+            mode_near_singular: is_singular(&m, NEAR_FACTOR * tolerance),
             sigma_mode: sorted([svm[0], svm[1], svm[2]]),
         }
     }
 
     /// Condition number σ_max/σ_min of JFIJM (`None`: singular).
     pub fn cond_jfijm(&self) -> Option<f64> {
-        cond(&self.sigma_jfijm, self.tolerance)
+        (!self.jfijm_singular).then(|| self.sigma_jfijm[0] / self.sigma_jfijm[5])
     }
 
     /// Condition number of the mode matrix (`None` at an IKS of the mode).
     pub fn cond_mode(&self) -> Option<f64> {
-        let (max, min) = (self.sigma_mode[0], self.sigma_mode[2]);
-        (!self.mode_singular && min > 0.0).then(|| max / min)
+        (!self.mode_singular).then(|| self.sigma_mode[0] / self.sigma_mode[2])
     }
 
-    /// True at an inverse-kinematic singularity (z_B · m = 0 on a leg).
+    /// True at an inverse-kinematic singularity (z_B · m = 0 on a leg):
+    /// |det Jac| = Π |z_B · m| (unit-free) at most the tolerance.
     pub fn inverse_kinematic(&self) -> bool {
         self.det_jac.abs() <= self.tolerance
     }
@@ -101,26 +97,10 @@ impl SingularityReport {
         self.mode_singular
     }
 
-    /// Close to an IKS of the mode: singular, condition number above 10⁶,
-    /// or σ_min/σ_max within 10³ × the tolerance.
+    /// Close to an IKS of the mode: the mode matrix is singular at
+    /// [`NEAR_FACTOR`] times the tolerance (with the default 1e-9: its
+    /// scaled condition number above 10⁶).
     pub fn near_singular(&self) -> bool {
-        self.mode_iks()
-            || self.cond_mode().is_none_or(|k| k > 1e6)
-            || self.sigma_mode[2] <= 1e3 * self.tolerance * self.sigma_mode[0]
+        self.mode_near_singular
     }
-}
-
-/// True when the 3×3 mode matrix `m` is singular to the relative tolerance
-/// `tol`: the Hadamard ratio |det m| / Π‖row_k‖ ∈ [0, 1] is at most `tol`
-/// (scale-free per row, so rows in m/m and rad/m compare fairly). The one
-/// IKS criterion of psp3: analyses and sweeps both use it.
-pub fn is_singular(m: &Matrix3<f64>, tol: f64) -> bool {
-    let rows = m.row(0).norm() * m.row(1).norm() * m.row(2).norm();
-    let det = m.determinant().abs();
-    det.is_nan() || det <= tol * rows
-}
-
-fn cond(sv: &[f64], tol: f64) -> Option<f64> {
-    let (max, min) = (sv[0], sv[sv.len() - 1]);
-    (max > 0.0 && min > tol * max).then(|| max / min)
 }

@@ -88,16 +88,3 @@ fn apply(x: &mut Coords, unknowns: &[usize; 9], step: &SVector<f64, 9>, lambda: 
         x[unknowns[k]] += lambda * step[k];
     }
 }
-
-/// The 9 indices other than `known` (3 distinct indices), ascending.
-pub fn complement(known: [usize; 3]) -> [usize; 9] {
-    let mut out = [0usize; 9];
-    let mut n = 0;
-    for k in 0..12 {
-        if !known.contains(&k) && n < 9 {
-            out[n] = k;
-            n += 1;
-        }
-    }
-    out
-}

@@ -3,6 +3,7 @@
 
 use std::f64::consts::PI;
 
+use super::branch::Branch;
 use super::closure::{Configuration, Coords};
 use super::error::Error;
 use super::geometry::Geometry;
@@ -12,7 +13,7 @@ use super::motion::{coordinate_accelerations, coordinate_rates};
 
 /// A path in the space of the mode inputs.
 #[derive(Debug, Clone, PartialEq)]
-pub enum Path {
+pub enum InputPath {
     /// Straight line.
     Line {
         /// At t = 0.
@@ -45,7 +46,7 @@ pub enum Path {
 
 /// Time law s(τ), τ = t/T ∈ [0, 1].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Timing {
+pub enum TimeLaw {
     /// s = τ.
     Uniform,
     /// s = τ − sin(2πτ)/2π: at rest at both ends.
@@ -65,10 +66,10 @@ pub struct PathSample {
     pub ddx: [f64; 3],
 }
 
-fn timing(law: Timing, tau: f64, duration: f64) -> (f64, f64, f64) {
+fn timing(law: TimeLaw, tau: f64, duration: f64) -> (f64, f64, f64) {
     match law {
-        Timing::Uniform => (tau, 1.0 / duration, 0.0),
-        Timing::Cycloidal => {
+        TimeLaw::Uniform => (tau, 1.0 / duration, 0.0),
+        TimeLaw::Cycloidal => {
             let w = 2.0 * PI;
             (tau - (w * tau).sin() / w, (1.0 - (w * tau).cos()) / duration, w * (w * tau).sin() / (duration * duration))
         }
@@ -77,9 +78,9 @@ fn timing(law: Timing, tau: f64, duration: f64) -> (f64, f64, f64) {
 
 /// Samples `path` at `n` instants over `duration` (ignored for samples,
 /// whose rates come from second-order finite differences in time).
-pub fn sample(path: &Path, duration: f64, n: usize, law: Timing) -> Vec<PathSample> {
+pub fn sample_path(path: &InputPath, duration: f64, n: usize, law: TimeLaw) -> Vec<PathSample> {
     match path {
-        Path::Samples { times, inputs } => finite_difference_samples(times, inputs),
+        InputPath::Samples { times, inputs } => finite_difference_samples(times, inputs),
         _ => (0..n)
             .map(|k| {
                 let tau = if n > 1 { k as f64 / (n - 1) as f64 } else { 0.0 };
@@ -94,13 +95,13 @@ pub fn sample(path: &Path, duration: f64, n: usize, law: Timing) -> Vec<PathSamp
 }
 
 /// Position, d/ds and d²/ds² of the path at path parameter s ∈ [0, 1].
-fn along(path: &Path, s: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
+fn along(path: &InputPath, s: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
     match path {
-        Path::Line { start, end } => {
+        InputPath::Line { start, end } => {
             let d: [f64; 3] = std::array::from_fn(|i| end[i] - start[i]);
             (std::array::from_fn(|i| start[i] + s * d[i]), d, [0.0; 3])
         }
-        Path::Circle { center, radius, axes, turns, pitch } => {
+        InputPath::Circle { center, radius, axes, turns, pitch } => {
             let w = 2.0 * PI * turns;
             let (sn, cs) = (w * s).sin_cos();
             let third = 3 - axes[0] - axes[1];
@@ -117,7 +118,7 @@ fn along(path: &Path, s: f64) -> ([f64; 3], [f64; 3], [f64; 3]) {
             dx[third] = pitch * turns;
             (x, dx, ddx)
         }
-        Path::Samples { .. } => unreachable!("samples are not parametrised"),
+        InputPath::Samples { .. } => unreachable!("samples are not parametrised"),
     }
 }
 
@@ -167,7 +168,7 @@ pub struct TrajectoryPoint {
 /// Solves the inverse position, velocity and acceleration along the path;
 /// each sample starts from the previous solution, so the branch chosen at
 /// the first sample is followed continuously.
-pub fn solve(g: &Geometry, mode: Mode, samples: &[PathSample], branch: Option<&str>) -> Vec<TrajectoryPoint> {
+pub fn solve_path(g: &Geometry, mode: Mode, samples: &[PathSample], branch: Option<Branch>) -> Vec<TrajectoryPoint> {
     let known = mode.known_coords();
     let mut prev: Option<Configuration> = None;
     samples

@@ -1,0 +1,264 @@
+//! One sweep cell: its status and the paper's per-cell metrics (MODEL.md
+//! §8), by the generic route (the inverse position and JDJM of an analysis)
+//! or by the closed-form route ([`FastCells`]). Both routes hand their mode
+//! matrix to the same [`metrics`], which calls the sensitivity formulas of
+//! [`sensitivity`](crate::model::sensitivity).
+
+use nalgebra::{Matrix3, Vector2, Vector3};
+
+use crate::model::branch::{continued_branches, default_branch, route, Branch, Route};
+use crate::model::closure::Configuration;
+use crate::model::fast::{kernel, xyz_tilt, FoldTable};
+use crate::model::geometry::Geometry;
+use crate::model::inverse::solve_branch;
+use crate::model::jacobian::{jdjm, mode_matrix, mode_rows, LegVectors};
+use crate::model::limits::{first_violation, LimitKind, Limits};
+use crate::model::mode::Mode;
+use crate::model::numeric::is_singular;
+use crate::model::pose::PoseVar;
+use crate::model::sensitivity::{box_max, box_volume, planar_norm};
+
+/// The state of one sweep cell. The discriminant is the JSON status code.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[repr(u8)]
+pub enum CellStatus {
+    /// Reachable and regular.
+    Reachable = 0,
+    /// Reachable at an IKS of the mode (inverse metrics unbounded).
+    Singular = 1,
+    /// No inverse-position solution on the branch.
+    NoSolution = 2,
+    /// Outside the actuator stroke.
+    Stroke = 3,
+    /// Outside the passive prismatic range.
+    BranchLength = 4,
+    /// Outside the spherical-joint cone.
+    Tilt = 5,
+    /// JDJM undefined (direct singularity).
+    DirectSingular = 6,
+}
+
+impl CellStatus {
+    /// Every status, in code order (`ALL[k] as u8 == k`).
+    pub const ALL: [CellStatus; 7] = [
+        CellStatus::Reachable,
+        CellStatus::Singular,
+        CellStatus::NoSolution,
+        CellStatus::Stroke,
+        CellStatus::BranchLength,
+        CellStatus::Tilt,
+        CellStatus::DirectSingular,
+    ];
+
+    /// The status's name in JSON and on the page: `reachable`, `singular`,
+    /// `noSolution`, `stroke`, `branchLength`, `tilt`, `directSingular`.
+    pub fn name(self) -> &'static str {
+        match self {
+            CellStatus::Reachable => "reachable",
+            CellStatus::Singular => "singular",
+            CellStatus::NoSolution => "noSolution",
+            CellStatus::Stroke => "stroke",
+            CellStatus::BranchLength => "branchLength",
+            CellStatus::Tilt => "tilt",
+            CellStatus::DirectSingular => "directSingular",
+        }
+    }
+
+    /// What the status means, in words, for a legend or a tooltip.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            CellStatus::Reachable => "reachable and regular",
+            CellStatus::Singular => {
+                "reachable at an inverse-kinematic singularity of the mode (inverse errors unbounded)"
+            }
+            CellStatus::NoSolution => "no inverse-position solution on the branch",
+            CellStatus::Stroke => "outside the actuator stroke",
+            CellStatus::BranchLength => "outside the passive prismatic range",
+            CellStatus::Tilt => "outside the spherical-joint cone",
+            CellStatus::DirectSingular => "direct singularity (JDJM undefined)",
+        }
+    }
+
+    /// True for cells that carry metrics.
+    pub fn reachable(self) -> bool {
+        matches!(self, CellStatus::Reachable | CellStatus::Singular)
+    }
+}
+
+impl From<LimitKind> for CellStatus {
+    fn from(k: LimitKind) -> CellStatus {
+        match k {
+            LimitKind::Stroke => CellStatus::Stroke,
+            LimitKind::BranchLength => CellStatus::BranchLength,
+            LimitKind::Tilt => CellStatus::Tilt,
+        }
+    }
+}
+
+/// What to compute per cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellSpec<'a> {
+    /// Robot.
+    pub geometry: &'a Geometry,
+    /// Limits.
+    pub limits: &'a Limits,
+    /// Mode.
+    pub mode: Mode,
+    /// Branch (`None`: the mode's default branch).
+    pub branch: Option<Branch>,
+    /// Pose-rate (true) or twist (false) mode matrix.
+    pub pose_rates: bool,
+    /// Actuator error bounds δq, m.
+    pub actuator_tolerance: Vector3<f64>,
+    /// Pose error bounds per input.
+    pub pose_tolerance: Vector3<f64>,
+    /// Relative tolerance for the IKS flag.
+    pub singular_tolerance: f64,
+}
+
+/// Metrics of one cell (NaN where undefined).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellMetrics {
+    /// Status.
+    pub status: CellStatus,
+    /// det of the mode matrix.
+    pub det: f64,
+    /// Direct max error per input.
+    pub direct_max: [f64; 3],
+    /// Direct planar norm.
+    pub planar_norm: f64,
+    /// Direct error volume.
+    pub direct_volume: f64,
+    /// Inverse max actuator error.
+    pub inverse_max: [f64; 3],
+    /// Inverse error volume.
+    pub inverse_volume: f64,
+}
+
+impl CellMetrics {
+    /// A cell without values (all NaN) and with status `status`.
+    pub(crate) fn empty(status: CellStatus) -> CellMetrics {
+        CellMetrics {
+            status,
+            det: f64::NAN,
+            direct_max: [f64::NAN; 3],
+            planar_norm: f64::NAN,
+            direct_volume: f64::NAN,
+            inverse_max: [f64::NAN; 3],
+            inverse_volume: f64::NAN,
+        }
+    }
+}
+
+impl CellSpec<'_> {
+    /// The branch the cells are on: the requested one or the default.
+    pub fn branch(&self) -> Branch {
+        self.branch.unwrap_or_else(|| default_branch(self.geometry, self.mode))
+    }
+}
+
+/// Evaluates one cell at `inputs` (mode order) by the generic route.
+pub fn evaluate(spec: &CellSpec<'_>, inputs: [f64; 3]) -> CellMetrics {
+    let Ok(sol) = solve_branch(spec.geometry, spec.mode, inputs, Some(spec.branch())) else {
+        return CellMetrics::empty(CellStatus::NoSolution);
+    };
+    evaluate_config(spec, &sol.solved.config)
+}
+
+/// Evaluates one cell at a solved configuration by the generic route
+/// (JDJM from the 6×6 JFIJM, then the mode matrix).
+pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
+    let cos_tilt = c.pose.alpha.cos() * c.pose.beta.cos();
+    let min_cos_tilt = spec.limits.min_cos_tilt();
+    if let Some(kind) = first_violation(spec.limits, &c.q, &c.b, cos_tilt, min_cos_tilt) {
+        return CellMetrics::empty(kind.into());
+    }
+    let lv = LegVectors::new(spec.geometry, c);
+    match jdjm(&lv).and_then(|jd| mode_matrix(&jd, c, spec.mode, spec.pose_rates)) {
+        Some(m) => metrics(spec, &m),
+        None => CellMetrics::empty(CellStatus::DirectSingular),
+    }
+}
+
+/// Cell metrics from the mode matrix `m` (q̇ → input rates): the direct
+/// and inverse sensitivity of MODEL.md §8, by the formulas of
+/// [`sensitivity`](crate::model::sensitivity); the inverse ones only where
+/// `m` is regular by the rule of [`numeric`](crate::model::numeric).
+pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>) -> CellMetrics {
+    let dq = &spec.actuator_tolerance;
+    let det = m.determinant();
+    let mut out = CellMetrics {
+        status: CellStatus::Reachable,
+        det,
+        direct_max: box_max(m, dq).into(),
+        planar_norm: planar_norm(m, dq, spec.mode.planar_pair()),
+        direct_volume: box_volume(det, dq),
+        ..CellMetrics::empty(CellStatus::Reachable)
+    };
+    match m.try_inverse().filter(|_| !is_singular(m, spec.singular_tolerance)) {
+        Some(inv) => {
+            out.inverse_max = box_max(&inv, &spec.pose_tolerance).into();
+            out.inverse_volume = box_volume(1.0 / det, &spec.pose_tolerance);
+        }
+        None => out.status = CellStatus::Singular,
+    }
+    out
+}
+
+/// The closed-form route for a sweep's cells ([`Route::ClosedForm`], the
+/// pose-rate mode matrix, a continued branch), with what it precomputes
+/// once per sweep.
+pub(crate) struct FastCells {
+    /// The branch of every cell.
+    branch: Branch,
+    /// XYZ with h ≠ 0: the table that rejects cells beyond the fold.
+    fold: Option<FoldTable>,
+    /// [`Limits::min_cos_tilt`], once per sweep.
+    min_cos_tilt: f64,
+}
+
+impl FastCells {
+    /// The fast route for `spec`, if it serves it.
+    pub(crate) fn new(spec: &CellSpec<'_>) -> Option<FastCells> {
+        let (g, branch) = (spec.geometry, spec.branch());
+        let serves = route(g, spec.mode) == Route::ClosedForm
+            && spec.pose_rates
+            && continued_branches(g, spec.mode).contains(&branch);
+        let flat = spec.mode.is_xyz() && branch == Branch::Flat;
+        serves.then(|| FastCells {
+            branch,
+            fold: flat.then(|| FoldTable::new(g.a(), g.h())),
+            min_cos_tilt: spec.limits.min_cos_tilt(),
+        })
+    }
+
+    /// Evaluates one cell, warm-started from a neighbour's tilt; also
+    /// returns this cell's tilt for its neighbours.
+    pub(crate) fn evaluate(
+        &self,
+        spec: &CellSpec<'_>,
+        inputs: [f64; 3],
+        warm: Option<Vector2<f64>>,
+    ) -> (CellMetrics, Option<Vector2<f64>>) {
+        let g = spec.geometry;
+        let at = |v| spec.mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
+        let tilt = if spec.mode.is_zab() {
+            Some(Vector2::new(at(PoseVar::Alpha), at(PoseVar::Beta)))
+        } else {
+            let target = Vector2::new(at(PoseVar::X), at(PoseVar::Y));
+            if self.fold.as_ref().is_some_and(|f| f.surely_outside(target)) {
+                return (CellMetrics::empty(CellStatus::NoSolution), None);
+            }
+            xyz_tilt(g, target, self.branch, warm)
+        };
+        let Some(tilt) = tilt else { return (CellMetrics::empty(CellStatus::NoSolution), None) };
+        let kern = kernel(g, at(PoseVar::Z), tilt.x, tilt.y);
+        if let Some(kind) = first_violation(spec.limits, &kern.q, &kern.b, kern.cos_tilt, self.min_cos_tilt) {
+            return (CellMetrics::empty(kind.into()), Some(tilt));
+        }
+        match kern.pose_jacobian() {
+            Some(p) => (metrics(spec, &mode_rows(&p, spec.mode)), Some(tilt)),
+            None => (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)),
+        }
+    }
+}

@@ -1,0 +1,13 @@
+//! Workspace sweeps (MODEL.md §8–9, the paper's Algorithms 1 and 2): the
+//! per-cell metrics over a plane of the mode's inputs and their extremes.
+//! The limits themselves are [`limits`](super::limits).
+
+mod cell;
+mod extremes;
+mod grid;
+mod sweep;
+
+pub use cell::{evaluate, evaluate_config, metrics, CellMetrics, CellSpec, CellStatus};
+pub use extremes::Extreme;
+pub use grid::{Axis, Plane, MAX_CELLS};
+pub use sweep::{sweep, sweep_with_progress, Sweep};

@@ -1,0 +1,281 @@
+//! Sweeps over a workspace plane: every cell of the grid by the fast
+//! route where it serves, else the generic one, then the extremes.
+//!
+//! A sweep never fails as a whole: each cell gets a [`CellStatus`], and the
+//! per-cell metrics are NaN where the status says there is no value (the
+//! api maps NaN to `null`).
+
+use nalgebra::Vector2;
+
+use super::cell::{evaluate, CellSpec, CellStatus, FastCells};
+use super::extremes::Extreme;
+use super::grid::Plane;
+use crate::model::error::Error;
+
+/// A sweep: per-cell arrays (index `iv · u.count + iu`) and extremes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Sweep {
+    /// The plane.
+    pub plane: Plane,
+    /// Status per cell.
+    pub status: Vec<CellStatus>,
+    /// det of the mode matrix.
+    pub det: Vec<f64>,
+    /// Direct max error per input.
+    pub direct_max: [Vec<f64>; 3],
+    /// Direct planar norm.
+    pub planar_norm: Vec<f64>,
+    /// Direct error volume.
+    pub direct_volume: Vec<f64>,
+    /// Inverse max actuator error.
+    pub inverse_max: [Vec<f64>; 3],
+    /// Inverse error volume.
+    pub inverse_volume: Vec<f64>,
+    /// Maximax of the direct max error per input (Algorithm 1).
+    pub maximax: [Option<Extreme>; 3],
+    /// Maximax of the planar norm.
+    pub maximax_planar_norm: Option<Extreme>,
+    /// Minimax of the inverse max actuator error (Algorithm 2).
+    pub minimax: [Option<Extreme>; 3],
+}
+
+/// Sweeps `plane` cell by cell; with `refine_boundary`, the extremes also
+/// consider the workspace boundary, located by bisection between each
+/// reachable cell and its unreachable neighbours.
+///
+/// # Errors
+/// [`Error::InvalidGrid`] when the grid fails [`Plane::check`]; a cell
+/// never fails the sweep.
+pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Result<Sweep, Error> {
+    sweep_with_progress(spec, plane, refine_boundary, &mut |_| {})
+}
+
+/// [`sweep`], calling `progress` with the fraction of rows done (0 to 1)
+/// after each row of the grid.
+///
+/// # Errors
+/// As [`sweep`].
+pub fn sweep_with_progress(
+    spec: &CellSpec<'_>,
+    plane: &Plane,
+    refine_boundary: bool,
+    progress: &mut dyn FnMut(f64),
+) -> Result<Sweep, Error> {
+    sweep_by(spec, plane, refine_boundary, progress, FastCells::new(spec))
+}
+
+/// [`sweep_with_progress`] by the fast route `fast` (`None`: the generic
+/// route).
+fn sweep_by(
+    spec: &CellSpec<'_>,
+    plane: &Plane,
+    refine_boundary: bool,
+    progress: &mut dyn FnMut(f64),
+    fast: Option<FastCells>,
+) -> Result<Sweep, Error> {
+    plane.check()?;
+    let (nu, nv) = (plane.u.count, plane.v.count);
+    let n = plane.cells();
+    let nan = || vec![f64::NAN; n];
+    let mut s = Sweep {
+        plane: *plane,
+        status: vec![CellStatus::NoSolution; n],
+        det: nan(),
+        direct_max: [nan(), nan(), nan()],
+        planar_norm: nan(),
+        direct_volume: nan(),
+        inverse_max: [nan(), nan(), nan()],
+        inverse_volume: nan(),
+        maximax: [None; 3],
+        maximax_planar_norm: None,
+        minimax: [None; 3],
+    };
+    // Tilt of each cell of the previous row and of the two previous cells,
+    // to warm-start the fast XYZ inverse position: from the line through
+    // the two cells to the left when both have one (an error of second
+    // order in the grid step), else from the nearest neighbour.
+    let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
+    // Every cell's tilt, kept to warm-start the boundary bisections.
+    let mut tilts: Vec<Option<Vector2<f64>>> =
+        if refine_boundary && fast.is_some() { vec![None; n] } else { Vec::new() };
+    for iv in 0..nv {
+        let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
+        for (iu, up) in above.iter_mut().enumerate() {
+            let (u, v) = (plane.u.value(iu), plane.v.value(iv));
+            let m = if let Some(f) = &fast {
+                let warm = match (left, left2) {
+                    (Some(l), Some(l2)) => Some(2.0 * l - l2),
+                    (l, _) => l.or(*up),
+                };
+                let (m, tilt) = f.evaluate(spec, plane.inputs(u, v), warm);
+                (left, left2) = (tilt, left);
+                *up = tilt;
+                if let Some(t) = tilts.get_mut(iv * nu + iu) {
+                    *t = tilt;
+                }
+                m
+            } else {
+                evaluate(spec, plane.inputs(u, v))
+            };
+            let k = iv * nu + iu;
+            s.status[k] = m.status;
+            s.det[k] = m.det;
+            s.planar_norm[k] = m.planar_norm;
+            s.direct_volume[k] = m.direct_volume;
+            s.inverse_volume[k] = m.inverse_volume;
+            for a in 0..3 {
+                s.direct_max[a][k] = m.direct_max[a];
+                s.inverse_max[a][k] = m.inverse_max[a];
+            }
+            s.consider(&m, u, v);
+        }
+        progress((iv + 1) as f64 / nv as f64);
+    }
+    if refine_boundary {
+        s.refine_boundary(spec, fast.as_ref(), &tilts);
+    }
+    Ok(s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::workspace::{evaluate, Axis};
+    use crate::model::{Branch, Geometry, Limits, Mode, PoseVar};
+    use nalgebra::Vector3;
+
+    /// The fast path (closed forms, analytic K) and the generic path (the
+    /// 9×9 / 6×6 solves of `evaluate`) are independent routes: every cell's
+    /// status and metrics must agree.
+    #[test]
+    fn fast_path_agrees_with_the_generic_route() {
+        let limits = Limits::default();
+        for (h, mode, branch, range) in [
+            (0.0, Mode::XYZ, None, 0.07),
+            (0.0, Mode::XYZ, Some(Branch::Mirror), 0.07),
+            (0.08, Mode::XYZ, None, 0.07),
+            (0.0, Mode::ZAB, None, 0.8),
+            (0.08, Mode::new([PoseVar::Beta, PoseVar::Z, PoseVar::Alpha]).unwrap(), None, 0.8),
+        ] {
+            let g = Geometry::fum(h);
+            let spec = CellSpec {
+                geometry: &g,
+                limits: &limits,
+                mode,
+                branch,
+                pose_rates: true,
+                actuator_tolerance: Vector3::new(1e-3, 2e-3, 0.5e-3),
+                pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
+                singular_tolerance: 1e-9,
+            };
+            let fast = FastCells::new(&spec).expect("the fast route serves this spec");
+            let fixed = mode.position(PoseVar::Z).unwrap();
+            let axis = Axis { min: -range, max: range * 0.9, count: 15 };
+            let plane = Plane { fixed, value: 0.2, u: axis, v: axis };
+            let mut compared = 0;
+            for iv in 0..15 {
+                for iu in 0..15 {
+                    let x = plane.inputs(axis.value(iu), axis.value(iv));
+                    let (f, _) = fast.evaluate(&spec, x, None);
+                    let s = evaluate(&spec, x);
+                    assert_eq!(f.status, s.status, "h={h} {} at {x:?}", mode.name());
+                    if !f.status.reachable() {
+                        continue;
+                    }
+                    let close = |a: f64, b: f64| (a - b).abs() <= 1e-9 * b.abs().max(1e-3);
+                    assert!(close(f.det, s.det), "det {} vs {} at {x:?}", f.det, s.det);
+                    for k in 0..3 {
+                        assert!(close(f.direct_max[k], s.direct_max[k]), "directMax[{k}] at {x:?}");
+                        if f.status == CellStatus::Reachable {
+                            assert!(close(f.inverse_max[k], s.inverse_max[k]), "inverseMax[{k}] at {x:?}");
+                        }
+                    }
+                    assert!(close(f.planar_norm, s.planar_norm) && close(f.direct_volume, s.direct_volume));
+                    compared += 1;
+                }
+            }
+            assert!(compared >= 30, "only {compared} reachable cells compared");
+        }
+    }
+
+    /// Whole sweeps with boundary refinement: the fast path (warm-started
+    /// cells and bisections) and the generic route (every point solved on
+    /// its own) find the same extremes.
+    #[test]
+    fn refined_extremes_agree_between_the_routes() {
+        let limits = Limits::new([0.05, 0.3], [0.0, f64::INFINITY], Some(0.5)).unwrap();
+        for (h, mode, range) in [(0.0, Mode::XYZ, 0.07), (0.08, Mode::XYZ, 0.07), (0.0, Mode::ZAB, 0.6)] {
+            let g = Geometry::fum(h);
+            let spec = CellSpec {
+                geometry: &g,
+                limits: &limits,
+                mode,
+                branch: None,
+                pose_rates: true,
+                actuator_tolerance: Vector3::new(1e-3, 2e-3, 0.5e-3),
+                pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
+                singular_tolerance: 1e-9,
+            };
+            let axis = Axis { min: -range, max: range * 0.93, count: 13 };
+            let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
+            let fast = sweep_by(&spec, &plane, true, &mut |_| {}, FastCells::new(&spec)).unwrap();
+            let slow = sweep_by(&spec, &plane, true, &mut |_| {}, None).unwrap();
+            assert_eq!(fast.status, slow.status, "h = {h}, {}", mode.name());
+            assert!(fast.status.iter().any(|c| !c.reachable()), "no boundary to refine");
+            let coarse = sweep_by(&spec, &plane, false, &mut |_| {}, FastCells::new(&spec)).unwrap();
+            assert_ne!(coarse.maximax, fast.maximax, "h = {h}: the refinement found nothing beyond the grid");
+            let pairs = fast.maximax.iter().zip(&slow.maximax).chain(fast.minimax.iter().zip(&slow.minimax));
+            for (f, s) in pairs.chain([(&fast.maximax_planar_norm, &slow.maximax_planar_norm)]) {
+                let (f, s) = (f.unwrap(), s.unwrap());
+                let close = |a: f64, b: f64, tol: f64| (a - b).abs() <= tol * b.abs().max(1e-3);
+                // Values only: where the maximum ties (the Zαβ map's z
+                // error is flat along lines) the two may name other places.
+                assert!(close(f.value, s.value, 1e-8), "h = {h}: {f:?} vs {s:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn statuses_are_listed_in_code_order() {
+        for (k, s) in CellStatus::ALL.iter().enumerate() {
+            assert_eq!(*s as usize, k, "{}", s.name());
+        }
+    }
+
+    /// Near the fold of the h = 0.08 m flat branch (cusps at r ≈ 0.0645 m)
+    /// the fast path with its fold table and the generic 9×9 continuation
+    /// must agree on which cells have a solution.
+    #[test]
+    fn fast_path_agrees_with_the_generic_route_at_the_fold() {
+        let g = Geometry::fum(0.08);
+        let limits = Limits::new([-1.0, 1.0], [0.0, f64::INFINITY], None).unwrap();
+        let spec = CellSpec {
+            geometry: &g,
+            limits: &limits,
+            mode: Mode::XYZ,
+            branch: None,
+            pose_rates: true,
+            actuator_tolerance: Vector3::repeat(1e-3),
+            pose_tolerance: Vector3::repeat(1e-5),
+            singular_tolerance: 1e-9,
+        };
+        let fast = FastCells::new(&spec).unwrap();
+        let (mut inside, mut outside) = (0, 0);
+        for k in 0..72 {
+            let t = (5.0 * k as f64 + 0.37).to_radians();
+            for r in [0.030, 0.040, 0.050, 0.058, 0.062, 0.064, 0.066, 0.070, 0.080] {
+                let x = [r * t.cos(), r * t.sin(), 0.2];
+                let f = fast.evaluate(&spec, x, None).0.status;
+                let s = evaluate(&spec, x).status;
+                let reach = |c: CellStatus| c != CellStatus::NoSolution;
+                assert_eq!(reach(f), reach(s), "at r = {r}, θ = {:.2}°: fast {f:?}, generic {s:?}", t.to_degrees());
+                if reach(f) {
+                    inside += 1
+                } else {
+                    outside += 1
+                }
+            }
+        }
+        assert!(inside > 100 && outside > 100, "{inside} inside, {outside} outside");
+    }
+}
