@@ -432,7 +432,7 @@ fn flat_branch_ends_at_the_fold_for(h: f64) {
 /// the loop manifold. Found by `properties::xyz_inverse_finds_the_pose` at
 /// 10⁴ cases; fixed by closing the loop at each seed tilt first.
 #[test]
-fn xyz_multistart_misses_a_near_fold_solution() {
+fn xyz_multistart_finds_a_solution_near_a_fold() {
     let g = Geometry::new(
         0.1694753435698878,
         [-0.2545357246696585, 1.8862654625222153, 4.419339009702893],

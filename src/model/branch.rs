@@ -1,39 +1,37 @@
-//! Inverse-position branches (MODEL.md §3) and the route that computes
-//! them.
-//!
-//! A branch is one sheet of solutions of the loop equations for a mode's
-//! inputs. The named ones are defined for **every** geometry by one rule:
-//! *continuation from the flat pose (α = β = 0) along the straight path in
-//! the mode's inputs from the flat pose's inputs to the requested ones, at
-//! the requested z, keeping the sign of the determinant of the mode's 9×9
-//! loop system* (equivalently of the 2×2 tilt Jacobian ∂tip_xy/∂(α, β) for
-//! XYZ). A branch ends where that determinant would change sign (a fold:
-//! the mode's IKS locus).
-//!
-//! - Zαβ: [`Branch::Principal`].
-//! - XYZ with h ≠ 0: [`Branch::Flat`] (the flat pose is regular there).
-//! - XYZ with h = 0: the flat pose is an IKS of the mode, and two mirror
-//!   sheets (α, β) ↔ (−α, −β) meet there; [`Branch::Principal`] is the one
-//!   whose tilt, at the start of the path, has a positive dot product with
-//!   the small-angle estimate α − iβ = √(4 (x + iy)/a)
-//!   ([`small_tilt`](super::closed_form::small_tilt)); [`Branch::Mirror`]
-//!   is its mirror image, exact on every layout.
-//!
-//! On the symmetric layout the closed forms of MODEL.md §3 are a fast
-//! implementation of the same rule ([`Route::ClosedForm`]). Every other
-//! mode, and every further solution, comes from a multi-start Newton:
-//! [`Branch::Newton`] for the first when the mode has no continued branch,
-//! [`Branch::Other`] for the rest.
+//! Inverse-position branches (MODEL.md §3): a value type, with the rule
+//! that defines them on [`Branch`] (`route` decides how they are computed).
 
 use std::fmt;
 
-use super::geometry::Geometry;
-use super::mode::Mode;
-
 /// One inverse-position branch.
+///
+/// A branch is one sheet of solutions of the loop equations for a mode's
+/// inputs. The named ones are defined for **every** geometry by one rule:
+/// *continuation from the flat pose (α = β = 0) along the straight path in
+/// the mode's inputs from the flat pose's inputs to the requested ones, at
+/// the requested z, keeping the sign of the determinant of the mode's 9×9
+/// loop system* (equivalently of the 2×2 tilt Jacobian ∂tip_xy/∂(α, β) for
+/// XYZ). A branch ends where that determinant would change sign (a fold:
+/// the mode's IKS locus).
+///
+/// - Zαβ: [`Branch::Principal`].
+/// - XYZ with h ≠ 0: [`Branch::Flat`] (the flat pose is regular there).
+/// - XYZ with h = 0: the flat pose is an IKS of the mode, and two mirror
+///   sheets (α, β) ↔ (−α, −β) meet there; [`Branch::Principal`] is the one
+///   whose tilt, at the start of the path, has a positive dot product with
+///   the small-angle estimate α − iβ = √(4 (x + iy)/a)
+///   ([`small_tilt`](crate::model::small_tilt)); [`Branch::Mirror`]
+///   is its mirror image, exact on every layout.
+///
+/// On the symmetric layout the closed forms of MODEL.md §3 are a fast
+/// implementation of the same rule
+/// ([`Route::ClosedForm`](crate::model::Route::ClosedForm)). Every other
+/// mode, and every further solution, comes from a multi-start Newton:
+/// [`Branch::Newton`] for the first when the mode has no continued branch,
+/// [`Branch::Other`] for the rest.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Branch {
-    /// Zαβ, and XYZ with h = 0: continued from the flat pose (module docs).
+    /// Zαβ, and XYZ with h = 0: continued from the flat pose (above).
     Principal,
     /// XYZ with h = 0: the mirror image (−α, −β) of [`Branch::Principal`].
     Mirror,
@@ -88,46 +86,6 @@ impl fmt::Display for Branch {
     }
 }
 
-/// How the continued branches of a mode are computed.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Route {
-    /// The closed forms of MODEL.md §3 (symmetric layout, XYZ or Zαβ).
-    ClosedForm,
-    /// Newton on the 9 loop equations, continued along the path.
-    Generic,
-}
-
-/// The route for `mode` on `g`: the closed forms where they hold (the
-/// symmetric layout, and a mode whose inputs are {x, y, z} or {z, α, β} in
-/// any order), else the generic route. The one place this is decided.
-pub fn route(g: &Geometry, mode: Mode) -> Route {
-    if g.is_symmetric() && (mode.is_xyz() || mode.is_zab()) {
-        Route::ClosedForm
-    } else {
-        Route::Generic
-    }
-}
-
-/// The branches defined by continuation from the flat pose for `mode` on
-/// `g` (module docs); empty for the other modes.
-pub fn continued_branches(g: &Geometry, mode: Mode) -> &'static [Branch] {
-    if mode.is_zab() {
-        &[Branch::Principal]
-    } else if mode.is_xyz() && g.h() == 0.0 {
-        &[Branch::Principal, Branch::Mirror]
-    } else if mode.is_xyz() {
-        &[Branch::Flat]
-    } else {
-        &[]
-    }
-}
-
-/// The branch used when a request names none: the first continued branch,
-/// else [`Branch::Newton`].
-pub fn default_branch(g: &Geometry, mode: Mode) -> Branch {
-    continued_branches(g, mode).first().copied().unwrap_or(Branch::Newton)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -141,17 +99,5 @@ mod tests {
         for bad in ["", "other", "other0", "other-1", "other+1", "other01", "forward", "Principal", "flat "] {
             assert_eq!(Branch::parse(bad), None, "{bad:?}");
         }
-    }
-
-    #[test]
-    fn every_layout_has_the_same_continued_branches() {
-        let skew = Geometry::new(0.2, [0.0, 1.9, 4.4], [0.1, 2.0, 4.2], 0.05).unwrap();
-        for g in [Geometry::fum(0.0), Geometry::fum(0.08), skew] {
-            assert_eq!(default_branch(&g, Mode::ZAB), Branch::Principal);
-            let xyz = if g.h() == 0.0 { Branch::Principal } else { Branch::Flat };
-            assert_eq!(default_branch(&g, Mode::XYZ), xyz);
-        }
-        assert_eq!(route(&skew, Mode::XYZ), Route::Generic);
-        assert_eq!(route(&Geometry::fum(0.08), Mode::XYZ), Route::ClosedForm);
     }
 }

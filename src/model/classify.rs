@@ -1,7 +1,6 @@
 //! Which operational modes are feasible (MODEL.md §2, Table 1): the rank of
 //! each mode's 9×9 loop system at a generic configuration.
 
-use super::branch::{route, Route};
 use super::closed_form;
 use super::closure::{block, jacobian, Configuration};
 use super::error::Error;
@@ -10,6 +9,7 @@ use super::inverse::forward;
 use super::mode::Mode;
 use super::numeric::{rank, DEFAULT_TOLERANCE};
 use super::pose::PoseVar;
+use super::route::{route, Route};
 
 /// A mode's classification.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,7 +25,7 @@ pub struct ModeClass {
 }
 
 /// Rank of the mode's 9×9 inverse-position system at `c`, by the rule of
-/// [`numeric`](super::numeric) at its default tolerance.
+/// [`rank`](crate::model::rank) at its default tolerance.
 pub fn system_rank(g: &Geometry, mode: Mode, c: &Configuration) -> usize {
     rank(&block(&jacobian(g, c), &mode.unknown_coords()), DEFAULT_TOLERANCE)
 }
@@ -91,4 +91,27 @@ pub fn generic_configuration(g: &Geometry) -> Result<Configuration, Error> {
     }
     let s = g.a() / super::geometry::FUM_A;
     forward(g, [0.21 * s, 0.18 * s, 0.2 * s], None).map(|s| s.solved.config)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::geometry::FUM_LEG_ANGLES;
+
+    /// Table 1 of the paper: exactly the ten modes with z are feasible.
+    /// The ranks do not depend on the robot's size (the rank rule scales
+    /// rows and columns), from a 1 mm to a 100 m robot.
+    #[test]
+    fn feasibility_and_ranks_do_not_depend_on_the_robot_size() {
+        let fum = classify_all(&Geometry::fum(0.0)).unwrap();
+        assert_eq!(fum.iter().filter(|c| c.feasible).count(), 10);
+        assert!(fum.iter().all(|c| c.feasible == c.mode.position(PoseVar::Z).is_some()));
+        for a in [1e-3, 1.0, 100.0] {
+            let g = Geometry::new(a, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0).unwrap();
+            let scaled = classify_all(&g).unwrap();
+            for (s, f) in scaled.iter().zip(&fum) {
+                assert_eq!((s.feasible, s.rank), (f.feasible, f.rank), "a = {a} m, mode {}", s.mode.name());
+            }
+        }
+    }
 }

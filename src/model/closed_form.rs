@@ -8,7 +8,7 @@
 //! the plane as tip_xy(α, β) = t_xy(α, β) + h (sin β, −sin α cos β); and
 //! everything follows from one sin/cos pair per tilt angle ([`Trig`]).
 //! Valid for |α|, |β| < 90° on the symmetric layout
-//! ([`route`](super::branch::route) decides when they apply).
+//! ([`route`](super::route::route) decides when they apply).
 
 use nalgebra::{Matrix2, Vector2, Vector3};
 

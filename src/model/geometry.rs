@@ -48,7 +48,10 @@ impl Geometry {
     pub fn new(a: f64, leg_angles: [f64; 3], branch_angles: [f64; 3], h: f64) -> Result<Geometry, Error> {
         let [a_min, a_max] = BASE_RADIUS_RANGE;
         if !(a >= a_min && a <= a_max) {
-            return Err(invalid("a", format!("base radius must be > 0, a length from {a_min} m to {a_max} m; got {a}")));
+            return Err(invalid(
+                "a",
+                format!("base radius must be > 0, a length from {a_min} m to {a_max} m; got {a}"),
+            ));
         }
         check_angles("legAngles", &leg_angles)?;
         check_angles("branchAngles", &branch_angles)?;

@@ -9,7 +9,7 @@
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use super::branch::{continued_branches, default_branch, route, Branch, Route};
+use super::branch::Branch;
 use super::closed_form;
 use super::closure::{block, complement, jacobian, residual_norm, Configuration};
 use super::continuation::{follow, MAX_TILT_JUMP};
@@ -18,6 +18,7 @@ use super::fast::{xyz_tilt, RAY_START};
 use super::geometry::Geometry;
 use super::mode::Mode;
 use super::pose::{Pose, PoseVar};
+use super::route::{continued_branches, default_branch, route, Route};
 use super::solver::{solve, Solved};
 
 /// One inverse-position solution with its branch.

@@ -8,8 +8,8 @@
 //! are layered, each importing only from the ones listed before it
 //! (checked by `tests/architecture.rs`):
 //!
-//! error → pose → geometry → limits → closure → numeric → mode →
-//! closed_form → solver → continuation → branch → jacobian → fast →
+//! branch → error → pose → geometry → closure → limits → numeric → mode →
+//! closed_form → solver → continuation → route → jacobian → fast →
 //! inverse → classify → motion → singularity → sensitivity → workspace →
 //! trajectory.
 
@@ -28,13 +28,14 @@ mod mode;
 mod motion;
 mod numeric;
 mod pose;
+mod route;
 mod sensitivity;
 mod singularity;
 mod solver;
 mod trajectory;
 mod workspace;
 
-pub use branch::{continued_branches, default_branch, route, Branch, Route, BRANCH_NAMES};
+pub use branch::{Branch, BRANCH_NAMES};
 pub use classify::{classify, classify_all, generic_configuration, system_rank, ModeClass};
 pub use closed_form::{
     centre_xy as parasitic_centre_xy, configuration as closed_form_configuration, gamma as parasitic_gamma, small_tilt,
@@ -59,6 +60,7 @@ pub use motion::{
 };
 pub use numeric::{is_singular, rank, DEFAULT_TOLERANCE};
 pub use pose::{euler_rate_matrix, euler_rate_matrix_dot, rotation, rotation_from, Pose, PoseVar, RotationJet, Trig};
+pub use route::{continued_branches, default_branch, route, Route};
 pub use sensitivity::{
     box_max, box_vertices, box_volume, direct_sensitivity, inverse_sensitivity, planar_norm, vertex, DirectSensitivity,
     InverseSensitivity,

@@ -1,15 +1,9 @@
 //! Rank and singularity: the one rule psp3 uses to call a matrix
-//! rank-deficient, for every matrix it judges (the 9×9 loop systems, JMS,
-//! Jc, JFIJM, the mode matrices, the rate systems).
-//!
-//! **The rule.** Scale every row of the matrix to unit length, then every
-//! column (zero rows and columns stay zero). The rank at relative tolerance
-//! τ is the number of singular values of the scaled matrix above τ σ_max; a
-//! square matrix is singular when its rank is below its size. Scaling makes
-//! the decision independent of units and of the robot's size: rows in m/m
+//! rank-deficient ([`rank`]), for every matrix it judges (the 9×9 loop
+//! systems, JMS, Jc, JFIJM, the mode matrices, the rate systems). Scaling
+//! makes it independent of units and of the robot's size: rows in m/m
 //! beside rows in rad/m, or a robot 10⁻³ or 10³ times the FUM robot, get the
-//! same ranks. Singular values that psp3 *reports* (condition numbers,
-//! σ_min) are those of the unscaled matrix.
+//! same ranks.
 
 use nalgebra::{Const, DMatrix, DimMin, SMatrix};
 
@@ -55,8 +49,15 @@ fn count_above(sv: &[f64], tol: f64) -> usize {
     sv.iter().filter(|&&s| s > tol * max && s > 0.0).count()
 }
 
-/// The numerical rank of `m` at relative tolerance `tol` (module rule);
-/// 0 when an entry is not finite.
+/// The numerical rank of `m` at relative tolerance `tol`; 0 when an entry
+/// is not finite.
+///
+/// **The rule** (psp3's one rank rule): scale every row of the matrix to
+/// unit length, then every column (zero rows and columns stay zero); the
+/// rank is the number of singular values of the scaled matrix above
+/// τ σ_max. The decision is then independent of units and of the robot's
+/// size. Singular values that psp3 reports are those of the unscaled
+/// matrix.
 pub fn rank<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, tol: f64) -> usize {
     if !m.iter().all(|x| x.is_finite()) {
         return 0;
@@ -65,7 +66,8 @@ pub fn rank<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, tol: f64) ->
 }
 
 /// True when the square matrix `m` is singular at relative tolerance `tol`
-/// (module rule), or holds a non-finite entry.
+/// by the rule of [`rank`] (its rank is below its size), or holds a
+/// non-finite entry.
 ///
 /// Fast on regular matrices: with unit columns σ_max ≤ √N, and
 /// |det| = Π σ_i ≤ σ_min σ_max^(N−1), so σ_min/σ_max ≥ |det| / N^(N/2);

@@ -2,11 +2,11 @@
 //! §8), by the generic route (the inverse position and JDJM of an analysis)
 //! or by the closed-form route ([`FastCells`]). Both routes hand their mode
 //! matrix to the same [`metrics`], which calls the sensitivity formulas of
-//! [`sensitivity`](crate::model::sensitivity).
+//! [`box_max`](crate::model::box_max), [`planar_norm`](crate::model::planar_norm) and [`box_volume`](crate::model::box_volume).
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
-use crate::model::branch::{continued_branches, default_branch, route, Branch, Route};
+use crate::model::branch::Branch;
 use crate::model::closure::Configuration;
 use crate::model::fast::{kernel, xyz_tilt, FoldTable};
 use crate::model::geometry::Geometry;
@@ -16,6 +16,7 @@ use crate::model::limits::{first_violation, LimitKind, Limits};
 use crate::model::mode::Mode;
 use crate::model::numeric::is_singular;
 use crate::model::pose::PoseVar;
+use crate::model::route::{continued_branches, default_branch, route, Route};
 use crate::model::sensitivity::{box_max, box_volume, planar_norm};
 
 /// The state of one sweep cell. The discriminant is the JSON status code.
@@ -182,8 +183,8 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
 
 /// Cell metrics from the mode matrix `m` (q̇ → input rates): the direct
 /// and inverse sensitivity of MODEL.md §8, by the formulas of
-/// [`sensitivity`](crate::model::sensitivity); the inverse ones only where
-/// `m` is regular by the rule of [`numeric`](crate::model::numeric).
+/// [`box_max`](crate::model::box_max), [`planar_norm`](crate::model::planar_norm) and [`box_volume`](crate::model::box_volume); the inverse ones only where
+/// `m` is regular by the rule of [`is_singular`](crate::model::is_singular).
 pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>) -> CellMetrics {
     let dq = &spec.actuator_tolerance;
     let det = m.determinant();
