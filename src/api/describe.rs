@@ -1,0 +1,364 @@
+//! The `describe` task: the facts a client needs to show the api's answers
+//! (status codes, the sweep's per-cell fields and their units, limits,
+//! defaults, variable kinds, display units), read from their one home in
+//! the core and the api, so that the page re-types none of them.
+
+use serde::{Deserialize, Serialize};
+
+use super::defaults::{
+    default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_DURATION, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
+    DEFAULT_SAMPLES, DEFAULT_TURNS, MAX_GRID, MAX_SAMPLES,
+};
+use super::packed::PACKED_FIELDS;
+use crate::model::inverse::BRANCH_NAMES;
+use crate::model::workspace::{CellStatus, MAX_CELLS};
+use crate::model::{Mode, PoseVar};
+
+/// The answer to `{"task": {"describe": {}}}`. It does not depend on the
+/// request's geometry or limits.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DescribeResult {
+    /// Every sweep cell status, in code order (`statuses[k].code == k`).
+    pub statuses: Vec<StatusInfo>,
+    /// The sweep's per-cell fields in the packed order of
+    /// `run_sweep_packed` (`values` holds field `k` at `k·cells..`).
+    pub fields: Vec<FieldInfo>,
+    /// The six pose variables in pose-vector order.
+    pub variables: Vec<VariableInfo>,
+    /// SI unit, display unit and factor per kind of quantity.
+    pub units: Units,
+    /// Size bounds a request is held to.
+    pub limits: LimitsInfo,
+    /// The values a request may omit.
+    pub defaults: DefaultsInfo,
+    /// Branch names of the inverse position.
+    pub branches: BranchesInfo,
+}
+
+/// One sweep cell status.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct StatusInfo {
+    /// The code in `SweepResult::status`.
+    pub code: u8,
+    /// Its name, e.g. `noSolution`.
+    pub name: String,
+    /// What it means, in words.
+    pub meaning: String,
+    /// Whether a cell with this status carries metrics.
+    pub reachable: bool,
+}
+
+/// The unit of a per-cell field, relative to the sweep's mode.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum FieldUnit {
+    /// A plain number (det of the mode matrix, in the SI units it has).
+    None,
+    /// The unit of the mode's input `index` (m or rad).
+    Input,
+    /// The unit the two inputs of the sweep's `planarPair` share; SI when
+    /// one is a length and the other an angle.
+    PlanarPair,
+    /// The product of the units of the mode's three inputs.
+    InputProduct,
+    /// The unit of an actuator displacement q (a length).
+    Actuator,
+    /// The cube of the actuator unit.
+    ActuatorProduct,
+}
+
+/// One per-cell field of a sweep.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct FieldInfo {
+    /// Its packed name, as `HeatmapOptions::field` takes it (`directMax1`).
+    pub name: String,
+    /// The `SweepResult` key that holds it (`directMax`).
+    pub key: String,
+    /// The index within that key's array (`directMax[1]`), if it is one.
+    pub index: Option<usize>,
+    /// A short label; `input`/`actuator` fields name their variable after
+    /// it (`direct max error δα`, `inverse max error δq2`).
+    pub label: String,
+    /// The unit of its values.
+    pub unit: FieldUnit,
+    /// What it is.
+    pub meaning: String,
+}
+
+/// A pose variable.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct VariableInfo {
+    /// The JSON name (`alpha`).
+    pub name: String,
+    /// The symbol to show (`x`, `α`).
+    pub symbol: String,
+    /// `length` or `angle`, a key of [`Units`].
+    pub kind: String,
+}
+
+/// One kind of quantity: shown value = SI value × `factor`, in `shown`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct UnitInfo {
+    /// The SI unit, as JSON carries it (`m`).
+    pub si: String,
+    /// The unit the page shows (`mm`).
+    pub shown: String,
+    /// SI → shown.
+    pub factor: f64,
+}
+
+/// The display units per kind.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct Units {
+    /// x, y, z, q, b: m → mm.
+    pub length: UnitInfo,
+    /// α, β, γ: rad → degrees.
+    pub angle: UnitInfo,
+    /// Wrench forces and actuator forces, N.
+    pub force: UnitInfo,
+    /// Wrench moments, N·m.
+    pub moment: UnitInfo,
+}
+
+/// Size bounds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct LimitsInfo {
+    /// Largest number of values on one sweep axis.
+    pub max_grid: usize,
+    /// Largest number of cells of a sweep.
+    pub max_cells: usize,
+    /// Largest number of trajectory samples.
+    pub max_samples: usize,
+}
+
+/// The values a request may omit.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DefaultsInfo {
+    /// Relative rank tolerance.
+    pub rank_tolerance: f64,
+    /// δq_i, m.
+    pub actuator_tolerance: f64,
+    /// Pose error bound per input, m or rad.
+    pub pose_tolerance: f64,
+    /// Trajectory duration, s.
+    pub duration: f64,
+    /// Trajectory samples.
+    pub samples: usize,
+    /// Turns of a circle or helix.
+    pub turns: f64,
+    /// The input a sweep holds fixed when a request names none, per mode
+    /// (all 20, Table 1 order); `null` where the request must say.
+    pub sweep_fixed_index: Vec<ModeFixedIndex>,
+}
+
+/// The default fixed input of one mode's sweeps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ModeFixedIndex {
+    /// The mode's inputs.
+    pub mode: [String; 3],
+    /// The index into `mode`, or `null`.
+    pub fixed_index: Option<usize>,
+}
+
+/// Branch names.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct BranchesInfo {
+    /// The named branches.
+    pub named: Vec<String>,
+    /// Further solutions of the multi-start search are this prefix and
+    /// 1, 2, … (`other1`).
+    pub numbered_prefix: String,
+}
+
+/// The facts of a packed field name, or `None` for a name it does not know.
+fn field_info(name: &str) -> Option<FieldInfo> {
+    let key = name.trim_end_matches(|c: char| c.is_ascii_digit());
+    let index = name[key.len()..].parse::<usize>().ok();
+    let (label, unit, meaning) = match key {
+        "det" => ("det of the mode matrix", FieldUnit::None, "determinant of the 3×3 mode matrix (0 at an IKS)"),
+        "directMax" => (
+            "direct max error",
+            FieldUnit::Input,
+            "largest |error| of the input over the actuator tolerance box (Section 8)",
+        ),
+        "planarNorm" => (
+            "direct max planar norm",
+            FieldUnit::PlanarPair,
+            "largest Euclidean norm of the errors of the planar pair over the tolerance box",
+        ),
+        "directVolume" => (
+            "direct error volume",
+            FieldUnit::InputProduct,
+            "volume of the inputs' error box for the actuator tolerances",
+        ),
+        "inverseMax" => (
+            "inverse max error",
+            FieldUnit::Actuator,
+            "largest |δq| of the actuator over the pose tolerance box (null at an IKS)",
+        ),
+        "inverseVolume" => (
+            "inverse error volume",
+            FieldUnit::ActuatorProduct,
+            "volume of the actuators' error box for the pose tolerances (null at an IKS)",
+        ),
+        _ => return None,
+    };
+    Some(FieldInfo {
+        name: name.to_owned(),
+        key: key.to_owned(),
+        index,
+        label: label.to_owned(),
+        unit,
+        meaning: meaning.to_owned(),
+    })
+}
+
+fn unit(si: &str, shown: &str, factor: f64) -> UnitInfo {
+    UnitInfo { si: si.to_owned(), shown: shown.to_owned(), factor }
+}
+
+fn names(mode: Mode) -> [String; 3] {
+    mode.vars().map(|v| v.name().to_owned())
+}
+
+/// The describe result.
+pub(crate) fn describe() -> DescribeResult {
+    DescribeResult {
+        statuses: CellStatus::ALL
+            .iter()
+            .map(|&s| StatusInfo {
+                code: s as u8,
+                name: s.name().to_owned(),
+                meaning: s.meaning().to_owned(),
+                reachable: s.reachable(),
+            })
+            .collect(),
+        fields: PACKED_FIELDS.iter().filter_map(|name| field_info(name)).collect(),
+        variables: PoseVar::ALL
+            .iter()
+            .map(|&v| VariableInfo {
+                name: v.name().to_owned(),
+                // The paper writes lengths upper case (X, Y, Z) in mode
+                // names; as variables they are x, y, z.
+                symbol: if v.is_angle() { v.symbol().to_owned() } else { v.name().to_owned() },
+                kind: if v.is_angle() { "angle" } else { "length" }.to_owned(),
+            })
+            .collect(),
+        units: Units {
+            length: unit("m", "mm", 1e3),
+            angle: unit("rad", "°", 180.0 / std::f64::consts::PI),
+            force: unit("N", "N", 1.0),
+            moment: unit("N·m", "N·m", 1.0),
+        },
+        limits: LimitsInfo { max_grid: MAX_GRID, max_cells: MAX_CELLS, max_samples: MAX_SAMPLES },
+        defaults: DefaultsInfo {
+            rank_tolerance: DEFAULT_RANK_TOLERANCE,
+            actuator_tolerance: DEFAULT_ACTUATOR_TOLERANCE,
+            pose_tolerance: DEFAULT_POSE_TOLERANCE,
+            duration: DEFAULT_DURATION,
+            samples: DEFAULT_SAMPLES,
+            turns: DEFAULT_TURNS,
+            sweep_fixed_index: Mode::all()
+                .into_iter()
+                .map(|m| ModeFixedIndex { mode: names(m), fixed_index: default_fixed_index(m) })
+                .collect(),
+        },
+        branches: BranchesInfo {
+            named: BRANCH_NAMES.iter().map(|&s| s.to_owned()).collect(),
+            numbered_prefix: "other".to_owned(),
+        },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::{Request, Response};
+
+    fn described() -> DescribeResult {
+        let req: Request = serde_json::from_str(r#"{"task": {"describe": {}}}"#).unwrap();
+        match crate::api::run(&req) {
+            Ok(Response::Describe(d)) => *d,
+            other => panic!("describe answered {other:?}"),
+        }
+    }
+
+    #[test]
+    fn every_status_code_round_trips() {
+        let d = described();
+        assert_eq!(d.statuses.len(), CellStatus::ALL.len());
+        for (k, s) in d.statuses.iter().enumerate() {
+            assert_eq!(usize::from(s.code), k, "statuses are in code order");
+            let status = CellStatus::ALL[k];
+            assert_eq!((s.name.as_str(), s.meaning.as_str()), (status.name(), status.meaning()));
+        }
+        // Codes 0 and 1 carry metrics, the rest do not (MODEL §9).
+        assert_eq!(
+            d.statuses.iter().map(|s| s.reachable).collect::<Vec<_>>(),
+            [true, true, false, false, false, false, false]
+        );
+    }
+
+    #[test]
+    fn the_fields_are_the_packed_fields_in_order() {
+        let d = described();
+        let names: Vec<&str> = d.fields.iter().map(|f| f.name.as_str()).collect();
+        assert_eq!(names, PACKED_FIELDS);
+        // The key and index spell the field back.
+        for f in &d.fields {
+            assert_eq!(format!("{}{}", f.key, f.index.map(|k| k.to_string()).unwrap_or_default()), f.name);
+        }
+        let unit = |name: &str| d.fields.iter().find(|f| f.name == name).unwrap().unit;
+        assert_eq!(unit("directMax2"), FieldUnit::Input);
+        assert_eq!(unit("inverseMax0"), FieldUnit::Actuator);
+        assert_eq!(unit("det"), FieldUnit::None);
+    }
+
+    #[test]
+    fn the_field_keys_are_keys_of_the_sweep_response() {
+        let req: Request = serde_json::from_str(
+            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
+                "u": {"min": -0.1, "max": 0.1, "count": 3}, "v": {"min": -0.1, "max": 0.1, "count": 3}}}}"#,
+        )
+        .unwrap();
+        let json = serde_json::to_value(crate::api::run(&req).unwrap()).unwrap();
+        for f in described().fields {
+            let v = &json["sweep"][&f.key];
+            let cells = match f.index {
+                Some(k) => &v[k],
+                None => v,
+            };
+            assert_eq!(cells.as_array().map(Vec::len), Some(9), "sweep.{}[{:?}]", f.key, f.index);
+        }
+    }
+
+    #[test]
+    fn limits_defaults_and_units() {
+        let d = described();
+        assert_eq!(d.limits.max_grid, 1000);
+        assert_eq!(d.limits.max_cells, MAX_CELLS);
+        assert_eq!(d.defaults.actuator_tolerance, 1e-3, "the paper's δq = 1 mm");
+        // 20 modes; the fixed input is z wherever z is one.
+        assert_eq!(d.defaults.sweep_fixed_index.len(), 20);
+        for m in &d.defaults.sweep_fixed_index {
+            assert_eq!(m.fixed_index, m.mode.iter().position(|v| v == "z"), "{:?}", m.mode);
+        }
+        // 1 rad = 57.2958°, 1 m = 1000 mm.
+        assert!((d.units.angle.factor - 57.295_779_513).abs() < 1e-8);
+        assert_eq!(d.units.length.factor, 1000.0);
+        let kinds: Vec<&str> = d.variables.iter().map(|v| v.kind.as_str()).collect();
+        assert_eq!(kinds, ["length", "length", "length", "angle", "angle", "angle"]);
+        assert_eq!(d.variables[3].symbol, "α");
+        assert_eq!(d.variables[0].symbol, "x");
+    }
+}
