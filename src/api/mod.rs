@@ -2,6 +2,7 @@
 //! point [`run`]. Only this module (and the faces above it) knows serde.
 
 pub mod defaults;
+mod describe;
 mod error;
 mod finite;
 mod json_path;
@@ -11,10 +12,14 @@ mod response;
 mod run;
 mod validate;
 
+pub use defaults::{MAX_GRID, MAX_SAMPLES};
+pub use describe::{
+    BranchesInfo, DefaultsInfo, DescribeResult, FieldInfo, FieldUnit, LimitsInfo, ModeFixedIndex, StatusInfo, UnitInfo,
+    Units, VariableInfo,
+};
 pub use error::ApiError;
 pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;
 pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress};
-pub use defaults::{MAX_GRID, MAX_SAMPLES};

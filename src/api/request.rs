@@ -63,6 +63,8 @@ pub enum Task {
     Trajectory(TrajectoryTask),
     /// A grid over a workspace plane (Algorithms 1 and 2).
     Sweep(SweepTask),
+    /// What a client needs to show the answers: `{"describe": {}}`.
+    Describe {},
 }
 
 /// Which 3×3 mode matrix to use (MODEL.md §4).

@@ -23,6 +23,8 @@ pub enum Response {
     Trajectory(Box<TrajectoryResult>),
     /// Workspace sweep.
     Sweep(Box<SweepResult>),
+    /// Status codes, sweep fields, limits and defaults.
+    Describe(Box<super::describe::DescribeResult>),
 }
 
 /// The geometry and limits actually used (defaults filled in).

@@ -18,7 +18,6 @@ use crate::model::singularity::SingularityReport;
 use crate::model::workspace::{self, CellSpec, Plane};
 use crate::model::{closure, sensitivity, trajectory, Configuration, Geometry, Jacobians, Limits};
 
-
 /// Answers a request.
 ///
 /// # Errors
@@ -75,6 +74,7 @@ fn answer(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, 
         Task::Forward(t) => forward_task(&g, &limits, robot, t),
         Task::Trajectory(t) => trajectory_task(&g, &limits, robot, t),
         Task::Sweep(t) => sweep_task(&g, &limits, robot, t, progress),
+        Task::Describe {} => Ok(Response::Describe(Box::new(super::describe::describe()))),
     }
 }
 
