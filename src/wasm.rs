@@ -22,8 +22,8 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
 use crate::api::{check_packed_lengths, ApiError, PACKED_FIELDS};
 use crate::plot::{
-    self, HeatmapData, HeatmapField, HeatmapOptions, PlotBackend, PlotError, RobotData, RobotView, SeriesData,
-    SeriesOptions,
+    self, HeatmapData, HeatmapField, HeatmapOptions, PlotBackend, PlotError, PlotFrame, RobotData, RobotView,
+    SeriesData, SeriesOptions,
 };
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -45,7 +45,8 @@ export type Task =
   | { analysis: AnalysisTask }
   | { forward: { q: Vec3; initialPose?: [number, number, number, number, number, number] } }
   | { trajectory: TrajectoryTask }
-  | { sweep: SweepTask };
+  | { sweep: SweepTask }
+  | { describe: {} };
 export interface AnalysisTask {
   mode: PoseVariable[]; inputs: Vec3; branch?: string; modeMatrix?: ModeMatrixKind;
   actuatorTolerance?: Vec3; poseTolerance?: Vec3;
@@ -71,7 +72,7 @@ export interface SweepTask {
 /** See src/api/response.rs. null = undefined/unbounded there. */
 export type ApiResponse =
   | { modes: ModesResult } | { analysis: AnalysisResult } | { forward: ForwardResult }
-  | { trajectory: TrajectoryResult } | { sweep: SweepResult };
+  | { trajectory: TrajectoryResult } | { sweep: SweepResult } | { describe: DescribeResult };
 export interface RobotEcho {
   a: number; legAngles: Vec3; branchAngles: Vec3; h: number; stroke: [number, number];
   branchLength: [number, number | null]; maxTilt: number | null;
@@ -137,8 +138,7 @@ export interface SweepResult {
   robot: RobotEcho; mode: [string, string, string]; fixedIndex: number; fixedValue: number;
   axisNames: [string, string]; planarPair: [string, string]; u: AxisInput; v: AxisInput;
   uValues: number[]; vValues: number[];
-  /** 0 reachable, 1 IKS, 2 no solution, 3 stroke, 4 branch length, 5 tilt,
-   *  6 direct singularity. */
+  /** Codes of DescribeResult.statuses. */
   status: number[];
   det: Series; directMax: [Series, Series, Series]; planarNorm: Series; directVolume: Series;
   inverseMax: [Series, Series, Series]; inverseVolume: Series;
@@ -147,9 +147,27 @@ export interface SweepResult {
   reachableCount: number; singularCount: number;
 }
 /** A sweep from run_sweep_packed: the per-cell arrays of `meta` are empty;
- *  `values` holds det, directMax0..2, planarNorm, directVolume,
- *  inverseMax0..2, inverseVolume (each status.length long), NaN for null. */
+ *  `values` holds the fields of DescribeResult.fields one after another
+ *  (each status.length long), NaN for null. */
 export interface PackedSweep { meta: SweepResult; status: Uint8Array; values: Float64Array }
+export interface StatusInfo { code: number; name: string; meaning: string; reachable: boolean }
+export type FieldUnit = "none" | "input" | "planarPair" | "inputProduct" | "actuator" | "actuatorProduct";
+export interface FieldInfo {
+  name: string; key: string; index: number | null; label: string; unit: FieldUnit; meaning: string;
+}
+export interface UnitInfo { si: string; shown: string; factor: number }
+export interface DescribeResult {
+  statuses: StatusInfo[]; fields: FieldInfo[];
+  variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
+  units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
+  limits: { maxGrid: number; maxCells: number; maxSamples: number };
+  defaults: {
+    rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;
+    samples: number; turns: number;
+    sweepFixedIndex: { mode: [string, string, string]; fixedIndex: number | null }[];
+  };
+  branches: { named: string[]; numberedPrefix: string };
+}
 /** The message of every error thrown by this module, as JSON text. */
 export interface ApiError { field: string; message: string }
 
@@ -178,11 +196,7 @@ export interface HeatmapOptions {
 }
 /** Returned by draw_heatmap. Pixels are canvas backing-store pixels
  *  (event.offsetX * devicePixelRatio). Plot area: columns left..right,
- *  rows top..bottom (inclusive).
- *  u(px) = uLeft + (px - left) / (right - left) * (uRight - uLeft)
- *  v(py) = vTop + (py - top) / (bottom - top) * (vBottom - vTop)
- *  iu = round((u - u.min) / (u.max - u.min) * (u.count - 1)), likewise iv;
- *  valid when 0 <= iu < u.count and 0 <= iv < v.count; index = iv * u.count + iu.
+ *  rows top..bottom (inclusive); heatmap_cell finds the cell under a pixel.
  *  Shown value = SI value * factor, in unit. */
 export interface PlotFrame {
   left: number; right: number; top: number; bottom: number;
@@ -191,6 +205,8 @@ export interface PlotFrame {
   uFactor: number; uUnit: string; vFactor: number; vUnit: string;
   valueFactor: number; valueUnit: string; valueLabel: string;
 }
+/** A grid cell of heatmap_cell: index = iv * u.count + iu. */
+export interface HeatmapCell { iu: number; iv: number; index: number }
 export interface RobotView {
   /** rad, default 0.6 */ yaw?: number;
   /** rad, default 0.35 */ pitch?: number;
@@ -278,26 +294,6 @@ fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
 pub fn run(#[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue) -> Result<JsValue, JsError> {
     let text = json_of(&request, "request")?;
     let response = crate::run_json(&text).map_err(|e| api_error(&e))?;
-    js_sys::JSON::parse(&response).map_err(|_| error("", "response is not JSON"))
-}
-
-/// [`run`], calling `progress(fraction)` after each grid row of a sweep, so
-/// a worker can post progress while it computes. Errors thrown by
-/// `progress` are ignored.
-///
-/// # Errors
-///
-/// The [`ApiError`] JSON of `run_json`.
-#[wasm_bindgen(unchecked_return_type = "ApiResponse")]
-pub fn run_with_progress(
-    #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
-    #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
-) -> Result<JsValue, JsError> {
-    let text = json_of(&request, "request")?;
-    let mut report = |f: f64| {
-        let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
-    };
-    let response = crate::api::run_json_with_progress(&text, &mut report).map_err(|e| api_error(&e))?;
     js_sys::JSON::parse(&response).map_err(|_| error("", "response is not JSON"))
 }
 
@@ -398,9 +394,9 @@ pub fn draw_heatmap(
 /// Runs a sweep request and returns it packed for transfer without copying
 /// per cell: `{meta, status, values}`, where `meta` is the `SweepResult`
 /// with its per-cell arrays empty, `status` a `Uint8Array` of the cell
-/// statuses and `values` a `Float64Array` of the ten per-cell fields one
-/// after another (det, directMax0..2, planarNorm, directVolume,
-/// inverseMax0..2, inverseVolume), NaN where the JSON would hold `null`.
+/// statuses and `values` a `Float64Array` of the per-cell fields one
+/// after another in the order of [`PACKED_FIELDS`] (the `describe` task's
+/// `fields`), NaN where the JSON would hold `null`.
 /// A worker can post both arrays as transferables.
 ///
 /// # Errors
@@ -474,6 +470,34 @@ fn unpack(
         *into = grid.into_iter().map(|v| v.is_finite().then_some(v)).collect();
     }
     Ok(sweep)
+}
+
+/// The grid cell under pixel (`px`, `py`) of a heatmap drawn with `frame`
+/// (what [`draw_heatmap`] returned), by [`PlotFrame::cell_at`]: the same
+/// rule the raster is drawn by. `null` outside the grid.
+///
+/// # Errors
+///
+/// `{field: "frame.…", message}` when `frame` is not a `PlotFrame`.
+#[wasm_bindgen(unchecked_return_type = "HeatmapCell | null")]
+pub fn heatmap_cell(
+    #[wasm_bindgen(unchecked_param_type = "PlotFrame")] frame: JsValue,
+    px: f64,
+    py: f64,
+) -> Result<JsValue, JsError> {
+    let frame: PlotFrame = from_js(&frame, "frame")?;
+    match (frame.cell_at(px, py), frame.index_at(px, py)) {
+        (Some((iu, iv)), Some(index)) => to_js(&Cell { iu, iv, index }),
+        _ => Ok(JsValue::NULL),
+    }
+}
+
+/// A heatmap cell for JavaScript.
+#[derive(Serialize)]
+struct Cell {
+    iu: usize,
+    iv: usize,
+    index: usize,
 }
 
 /// Draws the robot of an analysis on `canvas`.

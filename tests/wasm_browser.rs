@@ -1,8 +1,9 @@
 //! The wasm draw functions on a real canvas in headless Chromium
 //! (`wasm_bindgen_test_configure!(run_in_browser)`; scripts/test.sh runs it
 //! through chromedriver): a heatmap of a real sweep, the robot and a
-//! trajectory plot leave pixels of several colours, and bad options are
-//! JSON errors that name the option.
+//! trajectory plot leave pixels of several colours, `heatmap_cell` finds
+//! the cell under a pixel, and bad options are JSON errors that name the
+//! option.
 
 #![cfg(target_arch = "wasm32")]
 
@@ -78,4 +79,28 @@ fn bad_options_name_the_option() {
     let text = js_sys::Reflect::get(&message, &"message".into()).unwrap().as_string().unwrap();
     let e: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert!(e["field"].as_str().unwrap().starts_with("options"), "{text}");
+}
+
+#[wasm_bindgen_test]
+fn heatmap_cell_finds_the_cell_under_a_pixel() {
+    // 5 × 3 grid over u = x ∈ [−0.04, 0.04] (step 0.02), v = y ∈ [−0.02, 0.02].
+    let sweep = response(
+        r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+            "u": {"min": -0.04, "max": 0.04, "count": 5}, "v": {"min": -0.02, "max": 0.02, "count": 3}}}}"#,
+    );
+    let frame = psp3::wasm::draw_heatmap(canvas(400, 300), sweep, js(r#"{"field": "det"}"#)).unwrap();
+    let get = |k: &str| js_sys::Reflect::get(&frame, &k.into()).unwrap().as_f64().unwrap();
+    // The pixel of (u, v) = (0.02, −0.02), by the frame's linear maps.
+    let px = get("left") + (0.02 - get("uLeft")) / (get("uRight") - get("uLeft")) * (get("right") - get("left"));
+    let py = get("top") + (-0.02 - get("vTop")) / (get("vBottom") - get("vTop")) * (get("bottom") - get("top"));
+    let cell = psp3::wasm::heatmap_cell(frame.clone(), px, py).unwrap();
+    let at = |k: &str| js_sys::Reflect::get(&cell, &k.into()).unwrap().as_f64().unwrap();
+    // iu = (0.02 + 0.04) / 0.02 = 3, iv = 0, index = 0 · 5 + 3.
+    assert_eq!((at("iu"), at("iv"), at("index")), (3.0, 0.0, 3.0));
+    // Far outside the plot area: no cell.
+    assert!(psp3::wasm::heatmap_cell(frame.clone(), -50.0, -50.0).unwrap().is_null());
+    // Not a frame: an error naming it.
+    let err = psp3::wasm::heatmap_cell(js(r#"{"left": "x"}"#), 0.0, 0.0).unwrap_err();
+    let text = js_sys::Reflect::get(&JsValue::from(err), &"message".into()).unwrap().as_string().unwrap();
+    assert!(text.contains("frame"), "{text}");
 }

@@ -1,7 +1,8 @@
 //! The published values of MODEL.md §10 and a workspace sweep, through the
 //! api as compiled for the target: under Node for wasm32
 //! (`wasm-bindgen-test-runner`), and as a plain test natively, so both
-//! builds are held to the same paper numbers.
+//! builds are held to the same paper numbers; and the limits `describe`
+//! states are the ones the api holds requests to.
 
 use serde_json::{json, Value};
 use wasm_bindgen_test::wasm_bindgen_test;
@@ -60,4 +61,22 @@ fn xyz_sweep_maximax_and_minimax() {
     assert_eq!(s["status"].as_array().unwrap().len(), 41 * 41);
     // The centre is the IKS of XYZ for h = 0.
     assert_eq!(s["status"][20 * 41 + 20], 1);
+}
+
+#[wasm_bindgen_test(unsupported = test)]
+fn describe_states_the_limits_the_api_holds_requests_to() {
+    let d = run(json!({"task": {"describe": {}}}));
+    let max = d["describe"]["limits"]["maxGrid"].as_u64().unwrap();
+    let sweep = |count: u64| {
+        json!({"task": {"sweep": {"mode": ["z", "alpha", "beta"], "fixedValue": 0.2,
+            "u": {"min": -0.1, "max": 0.1, "count": count}, "v": {"min": -0.1, "max": 0.1, "count": 2}}}})
+        .to_string()
+    };
+    // maxGrid values on an axis are accepted, one more is refused at u.count.
+    assert!(psp3::run_json(&sweep(max)).is_ok());
+    let e = psp3::run_json(&sweep(max + 1)).unwrap_err();
+    assert_eq!(e.field, "task.sweep.u.count", "{}", e.message);
+    // The status names are the ones a sweep's codes stand for: code 1 is
+    // the IKS at the centre of an XYZ sweep (h = 0), see above.
+    assert_eq!(d["describe"]["statuses"][1]["name"], "singular");
 }

@@ -1,15 +1,14 @@
-//! Module worker for long requests (workspace sweeps): loads its own copy of
-//! the wasm module and answers {id, request} with {id, progress} once it
-//! starts and {id, progress: {fraction}} after each grid row of a sweep (from
-//! the core), then {id, response} — for a sweep {id, packed: {meta, status,
-//! values}} with the typed arrays transferred — or {id, error: {field, message}}. The page
-//! cancels a sweep by terminating this worker and starting a fresh one.
+//! Module worker for workspace sweeps: loads its own copy of the wasm
+//! module and answers {id, request} with {id, progress} once it starts and
+//! {id, progress: {fraction}} after each grid row (from the core), then
+//! {id, packed: {meta, status, values}} with the typed arrays transferred,
+//! or {id, error: {field, message}}. The page cancels a sweep by
+//! terminating this worker and starting a fresh one.
 
-import init, { run_with_progress, run_sweep_packed } from './pkg/psp3.js';
+import init, { run_sweep_packed } from './pkg/psp3.js';
 import { describe } from './errors.js';
 
 const ready = init();
-
 
 self.onmessage = async (event) => {
   const { id, request } = event.data ?? {};
@@ -29,13 +28,9 @@ self.onmessage = async (event) => {
         self.postMessage({ id, progress: { fraction } });
       }
     };
-    if (request && request.task && request.task.sweep) {
-      // Sweeps come back packed: two typed arrays, handed over without a copy.
-      const packed = run_sweep_packed(request, progress);
-      self.postMessage({ id, packed }, [packed.status.buffer, packed.values.buffer]);
-    } else {
-      self.postMessage({ id, response: run_with_progress(request, progress) });
-    }
+    // Two typed arrays, handed over without a copy.
+    const packed = run_sweep_packed(request, progress);
+    self.postMessage({ id, packed }, [packed.status.buffer, packed.values.buffer]);
   } catch (err) {
     self.postMessage({ id, error: describe(err) });
   }
