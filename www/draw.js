@@ -1,5 +1,6 @@
-//! The one place that calls the wasm drawing exports (draw_heatmap,
-//! draw_robot, draw_series). If their names or options change, fix them here.
+//! The one place that calls the wasm drawing exports (draw_heatmap_packed,
+//! heatmap_cell, draw_robot, draw_series). If their names or options
+//! change, fix them here.
 //! Drawing runs on the main thread: plotters lays out text through the
 //! window's canvas, which a worker does not have.
 
@@ -61,64 +62,29 @@ export function fitCanvas(canvas) {
   return dpr;
 }
 
-/** Plain object from whatever the wasm side returned (object or Map). */
-function plain(value) {
-  if (value instanceof Map) return Object.fromEntries(value);
-  return value ?? {};
-}
-
-const finite = (x) => typeof x === 'number' && Number.isFinite(x);
-
 /**
- * The heatmap's PlotFrame (see PlotFrame in pkg/psp3.d.ts): the plot area
- * in canvas backing-store pixels (left..right, top..bottom) and the axis
- * values at its edges (uLeft, uRight, vTop, vBottom), plus display units.
- * Falls back to "the whole canvas spans [u.min, u.max] × [v.max, v.min]".
- */
-function normalizeFrame(raw, canvas, sweep) {
-  const f = { ...plain(raw) };
-  if (![f.left, f.right, f.top, f.bottom].every(finite)) {
-    Object.assign(f, { left: 0, top: 0, right: canvas.width, bottom: canvas.height, guessed: true });
-  }
-  if (![f.uLeft, f.uRight, f.vTop, f.vBottom].every(finite)) {
-    Object.assign(f, { uLeft: sweep.u.min, uRight: sweep.u.max, vTop: sweep.v.max, vBottom: sweep.v.min });
-  }
-  return f;
-}
-
-/**
- * Draw a heatmap of one sweep field. `field`: det | directMax0..2 |
- * planarNorm | directVolume | inverseMax0..2 | inverseVolume; `extreme`:
- * mark the maximax/minimax cell; `current`: [u, v] in SI or null;
- * `logScale`: log10 colours. Returns the PlotFrame for mouse mapping.
+ * Draw a heatmap of one sweep field (a packed name of describe's
+ * `fields`); `extreme`: mark the maximax/minimax cell; `current`: [u, v]
+ * in SI or null; `logScale`: log10 colours (the core ignores it for det).
+ * `sweep` is what the worker answered (its `packed` arrays are drawn).
+ * Returns the core's PlotFrame (see pkg/psp3.d.ts).
  */
 export function heatmap(canvas, sweep, { field, extreme = true, current = null, logScale = false }) {
   const pixelRatio = fitCanvas(canvas);
   const options = { field, marks: { extreme, current }, logScale, pixelRatio };
-  // A sweep from the worker arrives packed (typed arrays): draw from those.
-  const frame = sweep.packed
-    ? exported('draw_heatmap_packed')(canvas, sweep.packed, options)
-    : exported('draw_heatmap')(canvas, sweep, options);
-  return normalizeFrame(frame, canvas, sweep);
+  return exported('draw_heatmap_packed')(canvas, sweep.packed, options);
 }
 
 /**
- * The grid cell under a mouse event on the heatmap canvas, or null when
- * the pointer is outside the grid: pixel → axis value by the frame, value →
- * nearest grid index (the PlotFrame recipe).
+ * The grid cell `{iu, iv, index}` under a mouse event on the heatmap
+ * canvas, or null outside the grid, by the core's hit test
+ * (PlotFrame::cell_at, the rule the raster is drawn by).
  */
-export function cellAt(frame, sweep, canvas, event) {
+export function cellAt(frame, canvas, event) {
   const rect = canvas.getBoundingClientRect();
   const px = ((event.clientX - rect.left) * canvas.width) / rect.width;
   const py = ((event.clientY - rect.top) * canvas.height) / rect.height;
-  if (px < frame.left || px > frame.right || py < frame.top || py > frame.bottom) return null;
-  const u = frame.uLeft + ((px - frame.left) / (frame.right - frame.left)) * (frame.uRight - frame.uLeft);
-  const v = frame.vTop + ((py - frame.top) / (frame.bottom - frame.top)) * (frame.vBottom - frame.vTop);
-  const index = (value, axis) => (axis.max === axis.min ? 0 : Math.round(((value - axis.min) / (axis.max - axis.min)) * (axis.count - 1)));
-  const iu = index(u, sweep.u);
-  const iv = index(v, sweep.v);
-  if (iu < 0 || iu >= sweep.u.count || iv < 0 || iv >= sweep.v.count) return null;
-  return { iu, iv, index: iv * sweep.u.count + iu };
+  return exported('heatmap_cell')(frame, px, py);
 }
 
 /** Draw the robot at an analysis result; yaw and pitch in rad; errorScale null = auto. */

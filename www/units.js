@@ -1,40 +1,54 @@
 //! Units for presentation: the page shows mm and degrees, the core speaks
-//! SI (m, rad). Every conversion between the two lives here, and nothing
-//! here computes anything about the robot.
+//! SI (m, rad). Every conversion between the two in the page lives here,
+//! with the factors, labels and variable kinds the core's `describe` task
+//! gives (`configure` at boot); nothing here computes anything about the
+//! robot, and nothing here re-types a factor.
 
-/** Pose variable names as the core spells them, in Table 1 order. */
-export const VARIABLES = ['x', 'y', 'z', 'alpha', 'beta', 'gamma'];
+let units = null; // describe.units: kind → {si, shown, factor}
+let variables = []; // describe.variables: {name, symbol, kind}
 
-const SYMBOL = { x: 'x', y: 'y', z: 'z', alpha: 'α', beta: 'β', gamma: 'γ' };
+/** Take the units and variables of the core's describe result. */
+export function configure(describe) {
+  units = describe.units;
+  variables = describe.variables;
+}
+
+function table() {
+  if (!units) throw new Error('units.js: configure(describe) was not called');
+  return units;
+}
+
+/** Pose variable names as the core spells them, in pose-vector order. */
+export function variableNames() {
+  return variables.map((v) => v.name);
+}
+
+const variable = (name) => variables.find((v) => v.name === name);
 
 /** Display symbol of a pose variable (`alpha` → `α`). */
 export function symbol(name) {
-  return Object.hasOwn(SYMBOL, name) ? SYMBOL[name] : String(name);
+  return variable(name)?.symbol ?? String(name);
 }
 
-/** `length` for x, y, z; `angle` for α, β, γ. */
+/** `length` or `angle` for a pose variable; `none` for anything else. */
 export function kindOf(name) {
-  return name === 'x' || name === 'y' || name === 'z' ? 'length' : 'angle';
+  return variable(name)?.kind ?? 'none';
 }
 
-const DEG = 180 / Math.PI;
+const NONE = { unit: '', si: '', factor: 1 };
 
-/** Display unit and factor (display = factor × SI) per kind. */
-export const UNITS = {
-  length: { unit: 'mm', factor: 1000 },
-  angle: { unit: '°', factor: DEG },
-  force: { unit: 'N', factor: 1 },
-  moment: { unit: 'N·m', factor: 1 },
-  none: { unit: '', factor: 1 },
-};
-
-/** Unit kind of a pose variable, or of an actuator (`q`) or branch (`b`). */
+/**
+ * Display unit `{unit, si, factor}` (display = factor × SI) of a kind
+ * (`length`, `angle`, `force`, `moment`, `none`) or a pose variable name.
+ */
 export function unitOf(nameOrKind) {
-  if (Object.hasOwn(UNITS, nameOrKind)) return UNITS[nameOrKind];
-  return UNITS[kindOf(nameOrKind)];
+  const t = table();
+  const kind = Object.hasOwn(t, nameOrKind) ? nameOrKind : kindOf(nameOrKind);
+  const u = t[kind];
+  return u ? { unit: u.shown, si: u.si, factor: u.factor } : NONE;
 }
 
-/** SI → display for a kind (`length`, `angle`, …) or a variable name. */
+/** SI → display for a kind or a variable name. */
 export function toDisplay(nameOrKind, si) {
   if (si === null || si === undefined) return si;
   return si * unitOf(nameOrKind).factor;
@@ -46,17 +60,61 @@ export function fromDisplay(nameOrKind, shown) {
   return shown / unitOf(nameOrKind).factor;
 }
 
-/** Unit label of a product of variables, e.g. `mm·°²` for (z, α, β). */
-export function productUnit(names) {
-  const count = { mm: 0, '°': 0 };
-  for (const n of names) count[unitOf(n).unit] += 1;
-  const part = (u, k) => (k === 0 ? '' : k === 1 ? u : `${u}${k === 2 ? '²' : '³'}`);
-  return [part('mm', count.mm), part('°', count['°'])].filter(Boolean).join('·') || '1';
+/** The product of units, e.g. `mm·°²` for (z, α, β); labels `shown` or `si`. */
+function product(names, label = 'unit') {
+  const count = new Map();
+  let factor = 1;
+  for (const n of names) {
+    const u = unitOf(n);
+    factor *= u.factor;
+    if (u[label]) count.set(u[label], (count.get(u[label]) ?? 0) + 1);
+  }
+  const power = (k) => (k === 1 ? '' : k === 2 ? '²' : k === 3 ? '³' : `^${k}`);
+  const text = [...count].map(([u, k]) => `${u}${power(k)}`).join('·') || '1';
+  return { unit: label === 'unit' ? text : '', si: label === 'si' ? text : '', factor };
 }
 
-/** Display factor of a product of variables (the product of the factors). */
-export function productFactor(names) {
-  return names.reduce((f, n) => f * unitOf(n).factor, 1);
+/** Display unit of a product of variables or kinds. */
+export function productOf(names) {
+  return { ...product(names, 'unit'), si: product(names, 'si').si };
+}
+
+/** Display unit of a ratio a / b of two kinds (`angle`, `length` → °/mm). */
+export function ratioOf(a, b) {
+  const ua = unitOf(a);
+  const ub = unitOf(b);
+  return { unit: `${ua.unit}/${ub.unit}`, si: `${ua.si}/${ub.si}`, factor: ua.factor / ub.factor };
+}
+
+/**
+ * The unit of the norm of a planar pair (the core's `planarPair`): the
+ * pair's common unit, or SI when one is a length and the other an angle.
+ */
+export function pairUnit(pair) {
+  const [k0, k1] = pair.map(kindOf);
+  if (k0 === k1) return unitOf(k0);
+  return { unit: 'SI (mixed m, rad)', si: 'm, rad', factor: 1 };
+}
+
+/**
+ * The unit of a sweep field (a describe `fields` entry) for a sweep of
+ * `mode` with planar pair `pair`, by the field's unit kind.
+ */
+export function fieldUnit(field, mode, pair) {
+  switch (field.unit) {
+    case 'input':
+      return unitOf(mode[field.index]);
+    case 'planarPair':
+      return pairUnit(pair);
+    case 'inputProduct':
+      return productOf(mode);
+    case 'actuator':
+      return unitOf('length');
+    case 'actuatorProduct':
+      return productOf(['length', 'length', 'length']);
+    default:
+      return NONE;
+  }
 }
 
 /**
@@ -76,4 +134,10 @@ export function fmt(x, { digits = 6, zero = 1e-12 } = {}) {
 /** SI value shown in display units, as text (`0.2`, `length` → `200`). */
 export function show(nameOrKind, si, opts) {
   return fmt(toDisplay(nameOrKind, si), opts);
+}
+
+/** SI value shown in a unit `{factor}` (from productOf, ratioOf, a PlotFrame…). */
+export function showIn(unit, si, opts) {
+  if (si === null || si === undefined) return fmt(si, opts);
+  return fmt(si * unit.factor, opts);
 }

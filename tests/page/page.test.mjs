@@ -198,6 +198,63 @@ test('heatmap: the sweep runs in the worker and draws several colours', async ()
   assert.match(await page.textContent('#map-hover'), /=/);
 });
 
+/** The core's describe facts, asked for in the page's own wasm module. */
+const facts = (page) => page.evaluate(async () => (await import('./pkg/psp3.js')).run({ task: { describe: {} } }).describe);
+
+test('the page takes statuses, fields and limits from the core (describe)', async () => {
+  const { page } = main;
+  const d = await facts(page);
+  // The status legend is the core's, code by code.
+  const legend = await page.$$eval('#map-statuses dd', (dd) => dd.map((x) => [Number(x.dataset.code), x.textContent]));
+  assert.deepEqual(legend, d.statuses.map((s) => [s.code, s.meaning]));
+  // The field list is the core's packed order.
+  assert.deepEqual(await page.$$eval('#map-field option', (o) => o.map((x) => x.value)), d.fields.map((f) => f.name));
+  // The grid limit is the core's.
+  assert.equal(await page.getAttribute('#map-u-count', 'max'), String(d.limits.maxGrid));
+});
+
+test('hovering the map reads the value the core has for the cell under the mouse', async () => {
+  const { page } = main;
+  await page.selectOption('#map-field', 'directMax1');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await canvasBox(page, '#map-canvas');
+  // The grid point (α, β) = (−12°, 16°) of the 61-point grid over ±40°.
+  const [u, v] = [(-12 * Math.PI) / 180, (16 * Math.PI) / 180];
+  const target = await page.$eval('#map-canvas', (c, [u, v]) => {
+    const f = JSON.parse(c.dataset.frame);
+    const r = c.getBoundingClientRect();
+    const px = f.left + ((u - f.uLeft) / (f.uRight - f.uLeft)) * (f.right - f.left);
+    const py = f.top + ((v - f.vTop) / (f.vBottom - f.vTop)) * (f.bottom - f.top);
+    return { x: r.x + (px * r.width) / c.width, y: r.y + (py * r.height) / c.height };
+  }, [u, v]);
+  await page.mouse.move(target.x, target.y);
+  assert.match(await page.textContent('#map-hover'), /α = -12 °, β = 16 °/);
+  // The same sweep straight from the core's JSON API: the value of cell
+  // (iu, iv) = (21, 42) and its status meaning.
+  const hash = await page.evaluate(() => location.hash);
+  const expected = await page.evaluate(async ([hash, iu, iv]) => {
+    const part = (k) => JSON.parse(decodeURIComponent(hash.match(new RegExp(`${k}=([^&]*)`))[1]));
+    const st = part('state');
+    const m = part('map');
+    const a = st.task.analysis;
+    const core = await import('./pkg/psp3.js');
+    const sweep = core.run({ geometry: st.geometry, limits: st.limits, task: { sweep: {
+      mode: a.mode, fixedIndex: m.fixedIndex, fixedValue: a.inputs[m.fixedIndex], u: m.u, v: m.v,
+      modeMatrix: a.modeMatrix, actuatorTolerance: a.actuatorTolerance, poseTolerance: a.poseTolerance,
+    } } }).sweep;
+    const d = core.run({ task: { describe: {} } }).describe;
+    const i = iv * sweep.u.count + iu;
+    return { value: sweep.directMax[1][i], meaning: d.statuses[sweep.status[i]].meaning };
+  }, [hash, 21, 42]);
+  assert.equal(await page.textContent('#map-hover-status'), `(${expected.meaning})`);
+  // Shown in the colour bar's unit (the plot's PlotFrame): compare in SI.
+  const frame = await page.evaluate(() => JSON.parse(document.querySelector('#map-canvas').dataset.frame));
+  const shown = Number((await page.textContent('#map-hover-value')).split(' ')[0]);
+  assert.ok(expected.value > 0, `δβ at the cell is ${expected.value}`);
+  const si = shown / frame.valueFactor;
+  assert.ok(Math.abs(si - expected.value) <= 1e-5 * expected.value, `hover shows ${si}, the core ${expected.value} rad`);
+});
+
 test('a running sweep can be cancelled, and the map exports', async () => {
   const { page } = main;
   // The largest grid (1000 × 1000): long enough to be caught running.
@@ -235,10 +292,20 @@ test('3D view and trajectory plots are drawn', async () => {
 test('actuator tolerance drives the direct sensitivity', async () => {
   const { page } = main;
   const before = await Promise.all([0, 1, 2].map((k) => num(page, `#direct-max-${k}`)));
+  const beforePlanar = await num(page, '#direct-planar');
+  const beforeVolume = await num(page, '#direct-volume');
+  assert.equal(await page.inputValue('#tol-q-0'), '1', 'the core\'s default δq = 1 mm is shown');
   await page.fill('#tol-q-0', '2');
   await page.waitForFunction((old) => document.querySelector('#direct-max-1')?.textContent.trim() !== old, String(before[1]), { timeout: TIMEOUT });
   const now = await Promise.all([0, 1, 2].map((k) => num(page, `#direct-max-${k}`)));
   now.forEach((v, k) => assert.notEqual(v, before[k], `direct max error ${k} did not change`));
+  // δx = J δq is linear in δq: doubling the tolerance (1 → 2 mm on every
+  // leg) doubles every direct max error and the planar norm, and the box
+  // volume grows by 2³, to the 6 significant digits shown.
+  const near = (got, want, what) => assert.ok(Math.abs(got - want) <= 1e-5 * Math.abs(want), `${what}: ${got}, want ${want}`);
+  now.forEach((v, k) => near(v, 2 * before[k], `direct max error ${k} at 2 mm`));
+  near(await num(page, '#direct-planar'), 2 * beforePlanar, 'planar norm at 2 mm');
+  near(await num(page, '#direct-volume'), 8 * beforeVolume, 'error-box volume at 2 mm');
   // The link now carries the new tolerance: 2 mm = 0.002 m for all legs
   // (written 250 ms after the last change).
   await page.waitForFunction(() => location.hash.includes(encodeURIComponent('[0.002,0.002,0.002]')), null, { timeout: TIMEOUT });

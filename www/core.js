@@ -1,0 +1,144 @@
+//! Core calls: loads the wasm module, runs requests on the main thread
+//! (`call`), holds the core's `describe` facts (`facts`), and runs sweeps
+//! in the module worker (`sweeper`). The only module besides draw.js and
+//! worker.js that touches the wasm exports.
+
+import init, * as wasm from './pkg/psp3.js';
+import { CoreError, describe } from './errors.js';
+
+/** Load the wasm module. */
+export function load() {
+  return init();
+}
+
+/** Run one request through the core and return the `kind` part of the answer. */
+export function call(request, kind) {
+  let response;
+  try {
+    response = wasm.run(request);
+  } catch (err) {
+    throw new CoreError(describe(err));
+  }
+  if (!response || typeof response !== 'object' || !(kind in response)) {
+    throw new CoreError({ field: '', message: `the core answered without a “${kind}” result` });
+  }
+  return response[kind];
+}
+
+/** The core's answer to `request` as JSON text (for downloads). */
+export function callJson(request) {
+  return wasm.run_json(JSON.stringify(request));
+}
+
+let described = null;
+
+/** Ask the core for its describe facts (status codes, fields, limits, defaults, units). */
+export function loadFacts() {
+  described = call({ task: { describe: {} } }, 'describe');
+  return described;
+}
+
+/** The core's describe result (after loadFacts). */
+export function facts() {
+  if (!described) throw new Error('core.js: loadFacts() was not called');
+  return described;
+}
+
+/** The describe entry of a sweep field by its packed name. */
+export function fieldInfo(name) {
+  return facts().fields.find((f) => f.name === name) ?? null;
+}
+
+/** The meaning of a cell status code, from describe. */
+export function statusMeaning(code) {
+  return facts().statuses.find((s) => s.code === code)?.meaning ?? `unknown status ${code}`;
+}
+
+/** The index a sweep of `mode` holds fixed by default (describe), or null. */
+export function defaultFixedIndex(mode) {
+  const key = mode.join(',');
+  return facts().defaults.sweepFixedIndex.find((m) => m.mode.join(',') === key)?.fixedIndex ?? null;
+}
+
+/**
+ * A packed sweep (run_sweep_packed) as a SweepResult-shaped object whose
+ * per-cell fields are views into the one Float64Array (NaN = no value),
+ * laid out as describe's `fields` say; `cells[name]` is the view of a
+ * field by its packed name, `packed` keeps the arrays for drawing.
+ */
+function sweepView(packed) {
+  const n = packed.status.length;
+  const out = { ...packed.meta, status: packed.status, cells: {}, packed };
+  for (const f of facts().fields) if (f.index !== null) out[f.key] = [];
+  facts().fields.forEach((f, k) => {
+    const view = packed.values.subarray(k * n, (k + 1) * n);
+    out.cells[f.name] = view;
+    if (f.index === null) out[f.key] = view;
+    else out[f.key][f.index] = view;
+  });
+  return out;
+}
+
+/** The sweep worker: one request at a time; cancel = terminate. */
+class SweepRunner {
+  constructor() {
+    this.worker = null;
+    this.nextId = 1;
+    this.pending = null; // {id, resolve, reject, onProgress}
+  }
+
+  spawn() {
+    this.worker = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this.worker.onmessage = (e) => this.receive(e.data);
+    this.worker.onerror = (e) => {
+      e.preventDefault();
+      const p = this.pending;
+      this.pending = null;
+      this.worker?.terminate();
+      this.worker = null;
+      p?.reject(new CoreError({ field: '', message: `the sweep worker failed: ${e.message || 'could not start (is www/pkg built?)'}` }));
+    };
+  }
+
+  receive(msg) {
+    const p = this.pending;
+    if (!p || !msg || msg.id !== p.id) return;
+    if (msg.progress) p.onProgress?.(msg.progress);
+    else if (msg.error) {
+      this.pending = null;
+      p.reject(new CoreError(msg.error));
+    } else if ('packed' in msg) {
+      this.pending = null;
+      p.resolve(sweepView(msg.packed));
+    }
+  }
+
+  /** Run a sweep request; resolves to the sweep (see sweepView). */
+  run(request, onProgress) {
+    this.cancel();
+    if (!this.worker) this.spawn();
+    const id = this.nextId++;
+    return new Promise((resolve, reject) => {
+      this.pending = { id, resolve, reject, onProgress };
+      this.worker.postMessage({ id, request });
+    });
+  }
+
+  get busy() {
+    return this.pending !== null;
+  }
+
+  cancel() {
+    if (!this.pending) return;
+    const p = this.pending;
+    this.pending = null;
+    this.worker?.terminate();
+    this.worker = null;
+    const err = new Error('cancelled');
+    err.cancelled = true;
+    p.reject(err);
+  }
+}
+
+/** The page's one sweep worker. */
+export const sweeper = new SweepRunner();

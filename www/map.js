@@ -1,0 +1,321 @@
+//! The workspace map: its controls, the sweep request built from the
+//! current form, the sweep in the worker, the heatmap, the hover read-out
+//! and click (through the core's hit test), the extremes, the status
+//! legend and the exports. Fields, statuses and limits come from the
+//! core's describe facts.
+
+import * as draw from './draw.js';
+import { h, fill, byId as $, table, download } from './dom.js';
+import { CoreError, describe } from './errors.js';
+import { facts, fieldInfo, statusMeaning, defaultFixedIndex, sweeper } from './core.js';
+import { readForm, readBase, setField, currentMode } from './form.js';
+import { reportError } from './marks.js';
+import { state } from './state.js';
+import * as U from './units.js';
+
+/** The label of a sweep field for `mode`, naming its variable. */
+function fieldLabel(f, mode) {
+  if (f.unit === 'input') return `${f.label} δ${U.symbol(mode[f.index])}`;
+  if (f.unit === 'actuator') return `${f.label} δq${f.index + 1}`;
+  return f.label;
+}
+
+/** The map's field list (from describe), labelled for `mode`. */
+export function labelFields(mode) {
+  const sel = $('map-field');
+  const current = sel.value;
+  fill(sel, facts().fields.map((f) => h('option', { value: f.name, text: fieldLabel(f, mode), title: f.meaning })));
+  if (current) sel.value = current;
+}
+
+/** The status legend, the grid limits and the rank tolerance's default, from describe. */
+export function setupLimitsAndLegend() {
+  const d = facts();
+  for (const axis of ['u', 'v']) $(`map-${axis}-count`).max = String(d.limits.maxGrid);
+  $('rank-tol').placeholder = String(d.defaults.rankTolerance);
+  fill($('map-statuses'), d.statuses.flatMap((s) => [
+    h('dt', { text: `${s.code} ${s.name}` }),
+    h('dd', { text: s.meaning, dataset: { code: String(s.code) } }),
+  ]));
+}
+
+/** Indices of the two swept inputs: the ones that are not fixed. */
+function sweptIndices() {
+  const fixed = Number($('map-fixed').value) || 0;
+  return [0, 1, 2].filter((i) => i !== fixed);
+}
+
+/** Default extents for a swept variable, in display units (the page's choice). */
+function defaultExtent(name) {
+  if (name === 'z') return [50, 350];
+  return U.kindOf(name) === 'length' ? [-150, 150] : [-40, 40];
+}
+
+/** Set the map's fixed-input select and axis fields for `mode`. */
+export function setupMapAxes(mode, { fixed = defaultFixedIndex(mode) ?? 0, keepCounts = true } = {}) {
+  const sel = $('map-fixed');
+  fill(sel, mode.map((v, i) => h('option', { value: String(i), text: U.symbol(v) })));
+  sel.value = String(fixed);
+  const [iu, iv] = sweptIndices();
+  ['u', 'v'].forEach((axis, k) => {
+    const name = mode[k === 0 ? iu : iv];
+    const [lo, hi] = defaultExtent(name);
+    fill($(`map-${axis}-name`), U.symbol(name), ' ', h('small', { text: U.unitOf(name).unit }));
+    $(`map-${axis}-min`).value = String(lo);
+    $(`map-${axis}-max`).value = String(hi);
+    if (!keepCounts || !$(`map-${axis}-count`).value) $(`map-${axis}-count`).value = '61';
+  });
+}
+
+/** The sweep request of the current form and map controls (SI), or null. */
+export function readSweepRequest(r) {
+  const base = readBase();
+  if (!base) return null;
+  const a = base.task.analysis;
+  const mode = a.mode;
+  const fixedIndex = Number($('map-fixed').value) || 0;
+  const [iu, iv] = sweptIndices();
+  const axis = (name, k) => ({
+    min: r.need(`map-${name}-min`, mode[k]),
+    max: r.need(`map-${name}-max`, mode[k]),
+    count: r.int(`map-${name}-count`),
+  });
+  const task = {
+    mode,
+    fixedIndex,
+    fixedValue: a.inputs[fixedIndex],
+    u: axis('u', iu),
+    v: axis('v', iv),
+    modeMatrix: a.modeMatrix,
+    actuatorTolerance: a.actuatorTolerance,
+    poseTolerance: a.poseTolerance,
+  };
+  if (a.branch) task.branch = a.branch;
+  return { geometry: base.geometry, limits: base.limits, task: { sweep: task } };
+}
+
+let sweepTimer = 0;
+
+/** Start a sweep if its request differs from the last one; else redraw. */
+export function maybeSweep({ now = false } = {}) {
+  clearTimeout(sweepTimer);
+  // While the form's analysis fails, the analysis marks the fields.
+  if (!state.formOk) return;
+  const req = readForm('sweep', readSweepRequest, $('map-status'), 'Some map fields need a number.');
+  if (!req) return;
+  const key = JSON.stringify(req);
+  if (key === state.sweepKey && !now) {
+    if (!sweeper.busy) drawMap();
+    return;
+  }
+  // Typing debounce only for sweeps slow enough to matter: a map that
+  // computes in a blink follows every keystroke.
+  const delay = state.lastSweepMs != null && state.lastSweepMs < 150 ? 0 : 400;
+  if (now || delay === 0) startSweep(req, key);
+  else sweepTimer = setTimeout(() => startSweep(req, key), delay);
+}
+
+let sweepRuns = 0;
+
+function startSweep(req, key) {
+  const maps = $('maps');
+  const status = $('map-status');
+  const { u, v } = req.task.sweep;
+  state.sweepKey = key;
+  // Which start this is: a cancelled earlier start (even of the same
+  // request) must not touch the page any more.
+  const run = ++sweepRuns;
+  maps.dataset.state = 'running';
+  $('map-progress').hidden = false;
+  $('map-cancel').disabled = false;
+  status.classList.remove('error');
+  status.textContent = `computing ${u.count} × ${v.count} cells…`;
+  const t0 = performance.now();
+  sweeper
+    .run(req, (progress) => {
+      const bar = $('map-progress');
+      if (typeof progress.fraction === 'number') {
+        bar.max = 1;
+        bar.value = progress.fraction;
+        status.textContent = `computing ${u.count} × ${v.count} cells in the worker… ${Math.round(100 * progress.fraction)} %`;
+      } else {
+        bar.removeAttribute('value');
+        status.textContent = `computing ${u.count} × ${v.count} cells in the worker…`;
+      }
+    })
+    .then((s) => {
+      if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
+      state.sweep = s;
+      const ms = Math.round(performance.now() - t0);
+      state.lastSweepMs = ms;
+      status.textContent = `${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms`;
+      drawMap();
+      maps.dataset.state = 'drawn';
+    })
+    .catch((err) => {
+      if (err && err.cancelled) {
+        if (run === sweepRuns) {
+          status.textContent = 'cancelled';
+          state.sweepKey = '';
+          maps.dataset.state = state.sweep ? 'drawn' : 'idle';
+        }
+        return;
+      }
+      state.sweepKey = '';
+      maps.dataset.state = 'error';
+      reportError(err, 'sweep', status);
+    })
+    .finally(() => {
+      if (!sweeper.busy) {
+        $('map-progress').hidden = true;
+        $('map-cancel').disabled = true;
+      }
+    });
+}
+
+/** A per-cell value, or null where the sweep has none (NaN). */
+const cellValue = (x) => (typeof x === 'number' && Number.isFinite(x) ? x : null);
+
+/** Draw the last sweep's map of the selected field. */
+export function drawMap() {
+  const s = state.sweep;
+  if (!s) return;
+  const a = state.analysis;
+  let current = null;
+  if (a && a.mode.join(',') === s.mode.join(',') && a.inputs[s.fixedIndex] === s.fixedValue) {
+    const idx = [0, 1, 2].filter((i) => i !== s.fixedIndex);
+    current = [a.inputs[idx[0]], a.inputs[idx[1]]];
+  }
+  try {
+    state.sweepFrame = draw.heatmap($('map-canvas'), s, {
+      field: $('map-field').value,
+      extreme: $('map-extreme').checked,
+      current,
+      logScale: $('map-log').checked,
+    });
+    // For tests and tools: where the plot area is (canvas pixels, axis values).
+    const f = state.sweepFrame;
+    $('map-canvas').dataset.frame = JSON.stringify({ left: f.left, right: f.right, top: f.top, bottom: f.bottom, uLeft: f.uLeft, uRight: f.uRight, vTop: f.vTop, vBottom: f.vBottom, valueFactor: f.valueFactor });
+    $('map-png').disabled = false;
+    $('map-csv').disabled = false;
+  } catch (err) {
+    $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
+    $('map-status').classList.add('error');
+  }
+  renderExtremes(s);
+}
+
+function renderExtremes(s) {
+  const [nu, nv] = s.axisNames;
+  const at = (e) => (e ? `at ${U.symbol(nu)} = ${U.show(nu, e.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, e.v)} ${U.unitOf(nv).unit}` : '');
+  const rows = [];
+  s.maximax.forEach((e, k) => rows.push([`maximax δ${U.symbol(s.mode[k])}`, e ? `${U.show(s.mode[k], e.value)} ${U.unitOf(s.mode[k]).unit}` : '—', at(e)]));
+  const pu = U.pairUnit(s.planarPair);
+  const pn = s.maximaxPlanarNorm;
+  rows.push(['maximax planar norm', pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', at(pn)]);
+  s.minimax.forEach((e, i) => rows.push([`minimax δq${i + 1}`, e ? `${U.show('length', e.value)} ${U.unitOf('length').unit}` : '—', at(e)]));
+  fill($('map-extremes'), table({
+    rows: rows.map(([a, b, c]) => [{ text: a, th: true }, { text: '', node: h('span', {}, h('span', { class: 'value', text: b }), c ? h('small', { class: 'where', text: c }) : null) }]),
+    className: 'kv extremes',
+    caption: `Over the map (${U.symbol(s.mode[s.fixedIndex])} = ${U.show(s.mode[s.fixedIndex], s.fixedValue)} ${U.unitOf(s.mode[s.fixedIndex]).unit})`,
+  }));
+}
+
+/** The cell under a mouse event, by the core's hit test; null outside. */
+function hit(event) {
+  if (!state.sweep || !state.sweepFrame) return null;
+  return draw.cellAt(state.sweepFrame, $('map-canvas'), event);
+}
+
+/** Show the value under the mouse, in the units the map's colour bar uses. */
+export function mapHover(event) {
+  const s = state.sweep;
+  const frame = state.sweepFrame;
+  const out = $('map-hover');
+  if (!s || !frame) return;
+  const c = hit(event);
+  if (!c) {
+    out.textContent = 'Hover over the map to read a value; click to move the robot there.';
+    return;
+  }
+  const [nu, nv] = s.axisNames;
+  const field = $('map-field').value;
+  const value = cellValue(s.cells[field][c.index]);
+  const label = $('map-field').selectedOptions[0]?.textContent ?? field;
+  const code = s.status[c.index];
+  fill(out,
+    `${U.symbol(nu)} = ${U.show(nu, s.uValues[c.iu])} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, s.vValues[c.iv])} ${U.unitOf(nv).unit}`,
+    h('br'),
+    h('strong', { text: `${label}: ` }),
+    h('span', { id: 'map-hover-value', text: value == null ? '—' : `${U.showIn({ factor: frame.valueFactor }, value)} ${frame.valueUnit}` }),
+    ' ',
+    h('span', { class: 'hint', id: 'map-hover-status', dataset: { code: String(code) }, text: `(${statusMeaning(code)})` }));
+}
+
+/** Move the form's inputs to the clicked cell and run `analyse`. */
+export function mapClick(event, analyse) {
+  const s = state.sweep;
+  const c = hit(event);
+  if (!c) return;
+  const idx = [0, 1, 2].filter((i) => i !== s.fixedIndex);
+  if (currentMode().join(',') !== s.mode.join(',')) return;
+  setField(`input-${idx[0]}`, s.mode[idx[0]], s.uValues[c.iu]);
+  setField(`input-${idx[1]}`, s.mode[idx[1]], s.vValues[c.iv]);
+  setField(`input-${s.fixedIndex}`, s.mode[s.fixedIndex], s.fixedValue);
+  analyse();
+}
+
+/** The CSV column of a field: its key, variable and SI unit. */
+function csvHead(f, s) {
+  const which = f.unit === 'input' ? ` ${s.mode[f.index]}` : f.unit === 'actuator' ? ` q${f.index + 1}` : '';
+  const si = U.fieldUnit(f, s.mode, s.planarPair).si;
+  return `${f.key}${which}${si ? ` (${si})` : ''}`;
+}
+
+/** Download the whole sweep as CSV, in SI units. */
+export function exportCsv() {
+  const s = state.sweep;
+  if (!s) return;
+  const [nu, nv] = s.axisNames;
+  const fields = facts().fields;
+  const head = [`${nu} (${U.unitOf(nu).si})`, `${nv} (${U.unitOf(nv).si})`, 'status', ...fields.map((f) => csvHead(f, s))];
+  const legend = facts().statuses.map((st) => `${st.code} ${st.name}: ${st.meaning}`).join('; ');
+  const lines = [`# psp3 sweep: ${s.mode.join(' ')}, ${s.mode[s.fixedIndex]} = ${s.fixedValue}; status: ${legend}`, head.join(',')];
+  const cols = fields.map((f) => s.cells[f.name]);
+  for (let iv = 0; iv < s.v.count; iv++) {
+    for (let iu = 0; iu < s.u.count; iu++) {
+      const i = iv * s.u.count + iu;
+      lines.push([s.uValues[iu], s.vValues[iv], s.status[i], ...cols.map((c) => cellValue(c[i]) ?? '')].join(','));
+    }
+  }
+  download(`psp3-sweep-${s.mode.join('')}-${$('map-field').value}.csv`, new Blob([`${lines.join('\n')}\n`], { type: 'text/csv' }));
+}
+
+/** Download the map as PNG. */
+export function exportPng() {
+  $('map-canvas').toBlob((blob) => blob && download(`psp3-map-${$('map-field').value}.png`, blob), 'image/png');
+}
+
+/** The map part of a link: field, fixed input and axes, or null. */
+export function mapLinkPart(r) {
+  const sweep = readSweepRequest(r);
+  if (!sweep || r.problems.length) return null;
+  const { fixedIndex, u, v } = sweep.task.sweep;
+  return { field: $('map-field').value, fixedIndex, u, v };
+}
+
+/** Apply a link's map part to the map controls (the core validates the values). */
+export function applyMapLink(map, mode) {
+  if (!map) return;
+  if (fieldInfo(map.field)) $('map-field').value = map.field;
+  if ([0, 1, 2].includes(map.fixedIndex)) setupMapAxes(mode, { fixed: map.fixedIndex });
+  const [iu, iv] = sweptIndices();
+  const isNum = (x) => typeof x === 'number' && Number.isFinite(x);
+  for (const [axis, k] of [['u', iu], ['v', iv]]) {
+    const a = map[axis];
+    if (!a || typeof a !== 'object') continue;
+    if (isNum(a.min)) setField(`map-${axis}-min`, mode[k], a.min);
+    if (isNum(a.max)) setField(`map-${axis}-max`, mode[k], a.max);
+    if (Number.isInteger(a.count) && a.count <= facts().limits.maxGrid) $(`map-${axis}-count`).value = String(a.count);
+  }
+}

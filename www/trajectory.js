@@ -1,0 +1,129 @@
+//! The trajectory panel: a line, circle or helix in the space of the
+//! mode's inputs, built into a request from the current form, solved by
+//! the core on the main thread and plotted through draw.js.
+
+import * as draw from './draw.js';
+import { h, fill, byId as $ } from './dom.js';
+import { describe } from './errors.js';
+import { call, defaultFixedIndex } from './core.js';
+import { readForm, readBase, setField, currentMode } from './form.js';
+import { reportError } from './marks.js';
+import { state } from './state.js';
+import * as U from './units.js';
+
+let trajTimer = 0;
+
+function trajectoryAxes() {
+  const [a, b] = $('traj-axes').value.split(',').map(Number);
+  return [a, b];
+}
+
+/** Show the fields of the selected path kind. */
+export function syncTrajectoryKind() {
+  const kind = $('traj-kind').value;
+  for (const el of document.querySelectorAll('#trajectory [data-kinds]')) {
+    el.hidden = !el.dataset.kinds.split(' ').includes(kind);
+  }
+  syncTrajectoryUnits();
+}
+
+/** Label radius and pitch with the units of the chosen axes. */
+export function syncTrajectoryUnits() {
+  const mode = currentMode();
+  const [a0, a1] = trajectoryAxes();
+  const third = [0, 1, 2].find((i) => i !== a0 && i !== a1);
+  fill($('traj-radius-unit'), h('small', { text: U.unitOf(mode[a0]).unit }));
+  fill($('traj-pitch-unit'), h('small', { text: `${U.unitOf(mode[third]).unit}/turn` }));
+}
+
+/** Trajectory defaults around the current inputs (the page's choice, display units). */
+export function setupTrajectory(mode, inputs) {
+  const pairs = [[0, 1], [0, 2], [1, 2]];
+  fill($('traj-axes'), pairs.map(([a, b]) => h('option', { value: `${a},${b}`, text: `${U.symbol(mode[a])}, ${U.symbol(mode[b])}` })));
+  const fixed = defaultFixedIndex(mode) ?? 2;
+  const axes = pairs.find((p) => !p.includes(fixed));
+  $('traj-axes').value = axes.join(',');
+  const radius = U.kindOf(mode[axes[0]]) === 'length' ? 20 : 10;
+  const third = [0, 1, 2].find((i) => !axes.includes(i));
+  for (let i = 0; i < 3; i++) {
+    setField(`traj-center-${i}`, mode[i], inputs[i]);
+    setField(`traj-start-${i}`, mode[i], inputs[i]);
+    $(`traj-end-${i}`).value = String(Number((U.toDisplay(mode[i], inputs[i]) + (axes.includes(i) ? radius : 0)).toPrecision(12)));
+  }
+  $('traj-radius').value = String(radius);
+  $('traj-turns').value = '1';
+  $('traj-pitch').value = U.kindOf(mode[third]) === 'length' ? '20' : '5';
+  if (!$('traj-duration').value) $('traj-duration').value = '2';
+  if (!$('traj-samples').value) $('traj-samples').value = '101';
+  syncTrajectoryKind();
+}
+
+/** The trajectory request of the current form (SI), or null. */
+function readTrajectoryRequest(r) {
+  const base = readBase();
+  if (!base) return null;
+  const mode = base.task.analysis.mode;
+  const kind = $('traj-kind').value;
+  const triple = (prefix) => [0, 1, 2].map((i) => r.need(`${prefix}-${i}`, mode[i]));
+  let path;
+  if (kind === 'line') {
+    path = { line: { start: triple('traj-start'), end: triple('traj-end') } };
+  } else {
+    const axes = trajectoryAxes();
+    const third = [0, 1, 2].find((i) => !axes.includes(i));
+    const p = { center: triple('traj-center'), radius: r.need('traj-radius', mode[axes[0]]), axes, turns: r.need('traj-turns') };
+    if (kind === 'helix') p.pitch = r.need('traj-pitch', mode[third]);
+    path = { [kind]: p };
+  }
+  const task = { mode, path, duration: r.need('traj-duration'), samples: r.int('traj-samples'), timing: $('traj-timing').value };
+  if (base.task.analysis.branch) task.branch = base.task.analysis.branch;
+  return { geometry: base.geometry, limits: base.limits, task: { trajectory: task } };
+}
+
+/** Run the trajectory (debounced unless `now`). */
+export function maybeTrajectory({ now = false } = {}) {
+  clearTimeout(trajTimer);
+  const run = () => runTrajectory(now);
+  if (now) run();
+  else trajTimer = setTimeout(run, 300);
+}
+
+function runTrajectory(force) {
+  // While the form's analysis fails, the analysis marks the fields.
+  if (!state.formOk) return;
+  const status = $('traj-status');
+  const req = readForm('trajectory', readTrajectoryRequest, status, 'Some trajectory fields need a number.');
+  if (!req) return;
+  const key = JSON.stringify(req);
+  if (key === state.trajectoryKey && !force) {
+    drawTrajectory();
+    return;
+  }
+  try {
+    state.trajectory = call(req, 'trajectory');
+    state.trajectoryKey = key;
+  } catch (err) {
+    state.trajectoryKey = '';
+    $('trajectory').dataset.state = 'error';
+    reportError(err, 'trajectory', status);
+    return;
+  }
+  const t = state.trajectory;
+  const failed = t.failures.filter((f) => f != null).length;
+  const outside = t.inWorkspace.filter((x) => !x).length;
+  const firstFailure = t.failures.find((f) => f != null);
+  status.textContent = `${t.times.length} samples; ${failed} unsolved, ${outside} outside the limits${firstFailure ? ` (first: ${firstFailure})` : ''}`;
+  drawTrajectory();
+  $('trajectory').dataset.state = 'drawn';
+}
+
+/** Plot the selected quantity of the last trajectory. */
+export function drawTrajectory() {
+  if (!state.trajectory) return;
+  try {
+    draw.series($('traj-canvas'), state.trajectory, { quantity: $('traj-quantity').value });
+  } catch (err) {
+    $('traj-status').textContent = `could not draw the trajectory: ${describe(err).message}`;
+    $('traj-status').classList.add('error');
+  }
+}
