@@ -99,6 +99,9 @@ let sweepTimer = 0;
 /** Start a sweep if its request differs from the last one; else redraw. */
 export function maybeSweep({ now = false } = {}) {
   clearTimeout(sweepTimer);
+  const maps = $('maps');
+  // A debounced start that is not coming any more.
+  if (maps.dataset.state === 'pending') maps.dataset.state = state.sweep ? 'drawn' : 'idle';
   // While the form's analysis fails, the analysis marks the fields.
   if (!state.formOk) return;
   const req = readForm('sweep', readSweepRequest, $('map-status'), 'Some map fields need a number.');
@@ -112,7 +115,11 @@ export function maybeSweep({ now = false } = {}) {
   // computes in a blink follows every keystroke.
   const delay = state.lastSweepMs != null && state.lastSweepMs < 150 ? 0 : 400;
   if (now || delay === 0) startSweep(req, key);
-  else sweepTimer = setTimeout(() => startSweep(req, key), delay);
+  else {
+    // "drawn" means the map of the current request: not while it waits.
+    maps.dataset.state = 'pending';
+    sweepTimer = setTimeout(() => startSweep(req, key), delay);
+  }
 }
 
 let sweepRuns = 0;
