@@ -2,6 +2,7 @@
 //! point [`run`]. Only this module (and the faces above it) knows serde.
 
 pub mod defaults;
+mod describe;
 mod error;
 mod finite;
 mod json_path;
@@ -12,6 +13,10 @@ mod run;
 mod validate;
 
 pub use defaults::{MAX_GRID, MAX_SAMPLES};
+pub use describe::{
+    BranchesInfo, DefaultsInfo, DescribeResult, FieldInfo, FieldUnit, LimitsInfo, ModeFixedIndex, StatusInfo, UnitInfo,
+    Units, VariableInfo,
+};
 pub use error::ApiError;
 pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};

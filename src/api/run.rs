@@ -71,6 +71,7 @@ fn answer(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, 
         Task::Forward(t) => forward_task(&g, &limits, robot, t),
         Task::Trajectory(t) => trajectory_task(&g, &limits, robot, t),
         Task::Sweep(t) => sweep_task(&g, &limits, robot, t, progress),
+        Task::Describe {} => Ok(Response::Describe(Box::new(super::describe::describe()))),
     }
 }
 

@@ -5,7 +5,9 @@ use nalgebra::Vector3;
 use super::defaults::MAX_GRID;
 use super::error::ApiError;
 use super::request::{AxisInput, GeometryInput, LimitsInput};
-use crate::model::{classify_all, Axis, Branch, Geometry, Limits, Mode, PoseVar, BRANCH_NAMES, FUM_A, FUM_LEG_ANGLES};
+use crate::model::{
+    classify_all, Axis, Branch, Geometry, Limits, Mode, PoseVar, BRANCH_NAMES, FUM_A, FUM_LEG_ANGLES, OTHER_PREFIX,
+};
 
 /// The geometry, FUM defaults filled in.
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
@@ -104,7 +106,10 @@ pub(crate) fn branch(field: &str, name: Option<&str>) -> Result<Option<Branch>, 
         Branch::parse(n).ok_or_else(|| {
             ApiError::new(
                 field,
-                format!("unknown branch `{n}`; branches are {} (N = 1, 2, …)", BRANCH_NAMES.join(", ")),
+                format!(
+                    "unknown branch `{n}`; branches are {} or {OTHER_PREFIX}N (N = 1, 2, …)",
+                    BRANCH_NAMES.join(", ")
+                ),
             )
         })
     })

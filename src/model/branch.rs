@@ -45,9 +45,12 @@ pub enum Branch {
     Forward,
 }
 
-/// The names a request may give, `otherN` standing for `other1`,
-/// `other2`, ….
-pub const BRANCH_NAMES: [&str; 5] = ["principal", "mirror", "flat", "newton", "otherN"];
+/// The named branches a request may give; besides them, [`OTHER_PREFIX`]
+/// followed by N ≥ 1 (`other1`, `other2`, …).
+pub const BRANCH_NAMES: [&str; 4] = ["principal", "mirror", "flat", "newton"];
+
+/// The prefix of the numbered branches `other1`, `other2`, ….
+pub const OTHER_PREFIX: &str = "other";
 
 impl Branch {
     /// The branch a request names: `principal`, `mirror`, `flat`, `newton`
@@ -59,7 +62,7 @@ impl Branch {
             "flat" => Some(Branch::Flat),
             "newton" => Some(Branch::Newton),
             _ => {
-                let k = name.strip_prefix("other")?;
+                let k = name.strip_prefix(OTHER_PREFIX)?;
                 // Digits only, no sign or leading zero: one spelling per branch.
                 let canonical = !k.is_empty() && k.bytes().all(|b| b.is_ascii_digit()) && !k.starts_with('0');
                 k.parse::<usize>().ok().filter(|_| canonical).map(Branch::Other)
@@ -74,7 +77,7 @@ impl Branch {
             Branch::Mirror => "mirror".into(),
             Branch::Flat => "flat".into(),
             Branch::Newton => "newton".into(),
-            Branch::Other(k) => format!("other{k}"),
+            Branch::Other(k) => format!("{OTHER_PREFIX}{k}"),
             Branch::Forward => "forward".into(),
         }
     }

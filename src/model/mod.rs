@@ -35,7 +35,7 @@ mod solver;
 mod trajectory;
 mod workspace;
 
-pub use branch::{Branch, BRANCH_NAMES};
+pub use branch::{Branch, BRANCH_NAMES, OTHER_PREFIX};
 pub use classify::{classify, classify_all, generic_configuration, system_rank, ModeClass};
 pub use closed_form::{
     centre_xy as parasitic_centre_xy, configuration as closed_form_configuration, gamma as parasitic_gamma, small_tilt,
