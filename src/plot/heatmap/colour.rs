@@ -1,0 +1,173 @@
+//! Heatmap colours: the category colours per cell status, the colour ramps
+//! and the scale that maps a shown value to a colour.
+
+/// Colour of cells with status 2..=5 (no solution or a limit violated) and
+/// any status this plot does not know.
+pub const UNREACHABLE_RGB: [u8; 3] = [150, 150, 150];
+/// Colour of cells with status 1 (IKS of the mode) and of the det = 0
+/// contour.
+pub const SINGULAR_RGB: [u8; 3] = [0, 0, 0];
+/// Colour of cells with status 6 (direct singularity: JDJM undefined).
+pub const DIRECT_SINGULAR_RGB: [u8; 3] = [190, 0, 190];
+/// Colour of status-0 cells where the field is `null`.
+pub const NO_VALUE_RGB: [u8; 3] = [96, 96, 96];
+/// Fill of the maximax/minimax marker (a circle with a white ring).
+pub const EXTREME_RGB: [u8; 3] = [255, 40, 40];
+/// Fill of the current-pose marker (a square with a black border).
+pub const POSE_RGB: [u8; 3] = [255, 255, 255];
+
+/// The colour of a cell: by its status, and for a status-0 cell by its
+/// value (shown units) on `scale`.
+pub(super) fn cell_colour(status: u8, value: Option<f64>, scale: Option<&ColourScale>) -> [u8; 3] {
+    match status {
+        0 => match (value.filter(|x| x.is_finite()), scale) {
+            (Some(x), Some(scale)) => scale.colour(x),
+            _ => NO_VALUE_RGB,
+        },
+        1 => SINGULAR_RGB,
+        6 => DIRECT_SINGULAR_RGB,
+        _ => UNREACHABLE_RGB,
+    }
+}
+
+/// Whether a cell status is one of the unreachable ones (2..=5, or a
+/// status this plot does not know).
+pub(super) fn unreachable(status: u8) -> bool {
+    !matches!(status, 0 | 1 | 6)
+}
+
+const VIRIDIS: [[u8; 3]; 9] = [
+    [68, 1, 84],
+    [71, 44, 122],
+    [59, 81, 139],
+    [44, 113, 142],
+    [33, 144, 141],
+    [39, 173, 129],
+    [92, 200, 99],
+    [170, 220, 50],
+    [253, 231, 37],
+];
+
+/// Blue (negative) – white (zero) – red (positive), ColorBrewer RdBu.
+const DIVERGING: [[u8; 3]; 5] = [[33, 102, 172], [103, 169, 207], [247, 247, 247], [239, 138, 98], [178, 24, 43]];
+
+/// Piecewise-linear colour ramp at `t` in 0..=1 (clamped; NaN → 0).
+fn ramp(stops: &[[u8; 3]], t: f64) -> [u8; 3] {
+    let t = if t.is_nan() { 0.0 } else { t.clamp(0.0, 1.0) };
+    let x = t * (stops.len() - 1) as f64;
+    let i = (x.floor() as usize).min(stops.len() - 2);
+    let f = x - i as f64;
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    let (a, b) = (stops[i], stops[i + 1]);
+    [mix(a[0], b[0]), mix(a[1], b[1]), mix(a[2], b[2])]
+}
+
+/// Value (shown units) → colour.
+#[derive(Debug, Clone, Copy)]
+pub(super) enum ColourScale {
+    /// Symmetric about zero: −m..m.
+    Diverging { m: f64 },
+    /// lo..hi.
+    Linear { lo: f64, hi: f64 },
+    /// log10 range lo..hi.
+    Log { lo: f64, hi: f64 },
+}
+
+impl ColourScale {
+    /// Fits a scale to the values; `None` if there is no finite value.
+    pub(super) fn fit(values: impl Iterator<Item = f64>, diverging: bool, log: bool) -> Option<Self> {
+        let values: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+        if values.is_empty() {
+            return None;
+        }
+        if diverging {
+            let m = values.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+            return Some(ColourScale::Diverging { m: if m > 0.0 { m } else { 1.0 } });
+        }
+        if log {
+            let pos = values.iter().copied().filter(|x| *x > 0.0);
+            let lo = pos.clone().fold(f64::INFINITY, f64::min);
+            let hi = pos.fold(f64::NEG_INFINITY, f64::max);
+            if lo.is_finite() && hi.is_finite() {
+                let (lo, hi) = (lo.log10(), hi.log10());
+                let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) };
+                return Some(ColourScale::Log { lo, hi });
+            }
+        }
+        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let (lo, hi) = if hi > lo {
+            (lo, hi)
+        } else {
+            let pad = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
+            (lo - pad, hi + pad)
+        };
+        Some(ColourScale::Linear { lo, hi })
+    }
+
+    /// The colour-bar axis range (log10 of the value for a log scale).
+    pub(super) fn axis(&self) -> (f64, f64) {
+        match *self {
+            ColourScale::Diverging { m } => (-m, m),
+            ColourScale::Linear { lo, hi } | ColourScale::Log { lo, hi } => (lo, hi),
+        }
+    }
+
+    /// Colour at a colour-bar axis value.
+    pub(super) fn colour_at_axis(&self, y: f64) -> [u8; 3] {
+        let (lo, hi) = self.axis();
+        let t = (y - lo) / (hi - lo);
+        match self {
+            ColourScale::Diverging { .. } => ramp(&DIVERGING, t),
+            _ => ramp(&VIRIDIS, t),
+        }
+    }
+
+    /// Colour of a shown value.
+    pub(super) fn colour(&self, x: f64) -> [u8; 3] {
+        match self {
+            ColourScale::Log { lo, .. } => {
+                let y = if x > 0.0 { x.log10() } else { *lo };
+                self.colour_at_axis(y)
+            }
+            _ => self.colour_at_axis(x),
+        }
+    }
+
+    pub(super) fn is_log(&self) -> bool {
+        matches!(self, ColourScale::Log { .. })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ramp_hits_its_stops() {
+        assert_eq!(ramp(&VIRIDIS, 0.0), VIRIDIS[0]);
+        assert_eq!(ramp(&VIRIDIS, 1.0), VIRIDIS[8]);
+        assert_eq!(ramp(&DIVERGING, 0.5), [247, 247, 247]);
+        assert_eq!(ramp(&VIRIDIS, f64::NAN), VIRIDIS[0]);
+    }
+
+    #[test]
+    fn sentinel_colours_are_not_on_the_ramps() {
+        for k in 0..=1000 {
+            let t = f64::from(k) / 1000.0;
+            for c in [ramp(&VIRIDIS, t), ramp(&DIVERGING, t)] {
+                for s in [UNREACHABLE_RGB, SINGULAR_RGB, NO_VALUE_RGB, DIRECT_SINGULAR_RGB] {
+                    assert_ne!(c, s, "t = {t}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn zero_range_scale_is_padded() {
+        let s = ColourScale::fit([2.0, 2.0].into_iter(), false, false);
+        let Some(ColourScale::Linear { lo, hi }) = s else { panic!("{s:?}") };
+        assert!(lo < 2.0 && hi > 2.0);
+        assert!(ColourScale::fit(std::iter::empty(), false, false).is_none());
+    }
+}

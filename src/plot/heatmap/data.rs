@@ -1,0 +1,151 @@
+//! What a heatmap reads of a sweep ([`HeatmapData`]) and how a field's grid
+//! is found in it and checked.
+
+use serde::Deserialize;
+
+use super::super::PlotError;
+use super::HeatmapField;
+use crate::api::{AxisInput, Extreme, SweepResult};
+
+/// What [`draw_heatmap`](super::draw_heatmap) reads of a sweep: the grid,
+/// the per-cell fields and the extremes, named and laid out as in
+/// [`SweepResult`] (cell (iu, iv) at index `iv · u.count + iu`). A heatmap
+/// reads only the grid it shows, `det` (the IKS contour) and `status`; the
+/// other grids may be left empty.
+///
+/// It deserialises from a `SweepResult`'s JSON, whose other fields are
+/// ignored, so the page hands over a response as it came and the wasm
+/// module holds no deserialiser for the whole response; natively, convert
+/// with `From<SweepResult>` or `From<&SweepResult>`.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct HeatmapData {
+    /// Mode variables.
+    pub mode: [String; 3],
+    /// Index of the fixed input.
+    pub fixed_index: usize,
+    /// Its value (SI).
+    pub fixed_value: f64,
+    /// Names of u and v.
+    pub axis_names: [String; 2],
+    /// The u axis.
+    pub u: AxisInput,
+    /// The v axis.
+    pub v: AxisInput,
+    /// Status per cell, as [`SweepResult::status`].
+    pub status: Vec<u8>,
+    /// det of the mode matrix per cell.
+    pub det: Vec<Option<f64>>,
+    /// Direct max error per input, 3 grids.
+    pub direct_max: [Vec<Option<f64>>; 3],
+    /// Direct max planar norm.
+    pub planar_norm: Vec<Option<f64>>,
+    /// Direct error volume.
+    pub direct_volume: Vec<Option<f64>>,
+    /// Inverse max actuator error, 3 grids.
+    pub inverse_max: [Vec<Option<f64>>; 3],
+    /// Inverse error volume.
+    pub inverse_volume: Vec<Option<f64>>,
+    /// Maximax of `directMax` per input.
+    pub maximax: [Option<Extreme>; 3],
+    /// Maximax of the planar norm.
+    pub maximax_planar_norm: Option<Extreme>,
+    /// Minimax of `inverseMax` per actuator.
+    pub minimax: [Option<Extreme>; 3],
+}
+
+impl From<SweepResult> for HeatmapData {
+    fn from(s: SweepResult) -> Self {
+        HeatmapData {
+            mode: s.mode,
+            fixed_index: s.fixed_index,
+            fixed_value: s.fixed_value,
+            axis_names: s.axis_names,
+            u: s.u,
+            v: s.v,
+            status: s.status,
+            det: s.det,
+            direct_max: s.direct_max,
+            planar_norm: s.planar_norm,
+            direct_volume: s.direct_volume,
+            inverse_max: s.inverse_max,
+            inverse_volume: s.inverse_volume,
+            maximax: s.maximax,
+            maximax_planar_norm: s.maximax_planar_norm,
+            minimax: s.minimax,
+        }
+    }
+}
+
+impl From<&SweepResult> for HeatmapData {
+    fn from(s: &SweepResult) -> Self {
+        s.clone().into()
+    }
+}
+
+impl HeatmapData {
+    /// The per-cell grid of `field`, to fill it (e.g. from packed arrays);
+    /// `None` for a `directMax`/`inverseMax` index above 2.
+    pub fn grid_mut(&mut self, field: HeatmapField) -> Option<&mut Vec<Option<f64>>> {
+        Some(match field {
+            HeatmapField::Det => &mut self.det,
+            HeatmapField::DirectMax(k) => self.direct_max.get_mut(k)?,
+            HeatmapField::PlanarNorm => &mut self.planar_norm,
+            HeatmapField::DirectVolume => &mut self.direct_volume,
+            HeatmapField::InverseMax(k) => self.inverse_max.get_mut(k)?,
+            HeatmapField::InverseVolume => &mut self.inverse_volume,
+        })
+    }
+
+    /// The per-cell grid of `field`.
+    ///
+    /// # Errors
+    ///
+    /// [`PlotError::InvalidOption`] for a `directMax`/`inverseMax` index
+    /// above 2.
+    pub(super) fn grid(&self, field: HeatmapField) -> Result<&[Option<f64>], PlotError> {
+        let bad = |name: &str, k: usize| PlotError::InvalidOption(format!("{name} index {k} is not 0, 1 or 2"));
+        Ok(match field {
+            HeatmapField::Det => &self.det,
+            HeatmapField::DirectMax(k) => self.direct_max.get(k).ok_or_else(|| bad("directMax", k))?,
+            HeatmapField::PlanarNorm => &self.planar_norm,
+            HeatmapField::DirectVolume => &self.direct_volume,
+            HeatmapField::InverseMax(k) => self.inverse_max.get(k).ok_or_else(|| bad("inverseMax", k))?,
+            HeatmapField::InverseVolume => &self.inverse_volume,
+        })
+    }
+
+    /// Checks that `status`, `det` and `grid` have u.count × v.count cells;
+    /// returns that count.
+    ///
+    /// # Errors
+    ///
+    /// [`PlotError::Data`] naming the array whose length is wrong.
+    pub(super) fn cell_count(&self, grid: &[Option<f64>]) -> Result<usize, PlotError> {
+        let n = self.u.count.checked_mul(self.v.count).ok_or_else(|| PlotError::Data("grid size overflows".into()))?;
+        let check = |name: &str, len: usize| {
+            if len == n {
+                Ok(())
+            } else {
+                Err(PlotError::Data(format!(
+                    "{name} has {len} cells, expected {} × {} = {n}",
+                    self.u.count, self.v.count
+                )))
+            }
+        };
+        check("status", self.status.len())?;
+        check("det", self.det.len())?;
+        check("the field", grid.len())?;
+        Ok(n)
+    }
+}
+
+/// The value of `field` at cell (`iu`, `iv`) in SI units, if the cell
+/// exists and the value is a finite number.
+pub fn field_value(sweep: &HeatmapData, field: HeatmapField, iu: usize, iv: usize) -> Option<f64> {
+    if iu >= sweep.u.count || iv >= sweep.v.count {
+        return None;
+    }
+    let grid = sweep.grid(field).ok()?;
+    grid.get(iv * sweep.u.count + iu).copied().flatten().filter(|x| x.is_finite())
+}

@@ -1,0 +1,186 @@
+//! Which sweep grid a heatmap shows ([`HeatmapField`], its JSON names) and
+//! how each is labelled, converted to shown units and coloured.
+
+use serde::{Deserialize, Serialize};
+
+use super::super::units::{self, kind_of, symbol, Kind, Unit};
+use super::super::PlotError;
+use super::HeatmapData;
+use crate::api::{Extreme, PACKED_FIELDS};
+
+/// Which sweep grid a heatmap shows. In JSON one of the names of
+/// [`PACKED_FIELDS`]: `"det"`, `"directMax0"`..`"directMax2"`,
+/// `"planarNorm"`, `"directVolume"`, `"inverseMax0"`..`"inverseMax2"`,
+/// `"inverseVolume"`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum HeatmapField {
+    /// det of the mode matrix (diverging colours, zero = IKS locus).
+    Det,
+    /// `directMax[k]`: max |error| of input k (mm or deg).
+    DirectMax(usize),
+    /// `planarNorm`: max norm of the planar pair's errors (the inputs other
+    /// than z: (δx, δy) for XYZ, (δα, δβ) for Zαβ).
+    PlanarNorm,
+    /// `directVolume` (mm³, or mm·deg² etc. for modes with angles).
+    DirectVolume,
+    /// `inverseMax[k]`: max |δq_k| in µm.
+    InverseMax(usize),
+    /// `inverseVolume` in µm³.
+    InverseVolume,
+}
+
+impl HeatmapField {
+    /// Every field with a JSON name, in the order of [`PACKED_FIELDS`].
+    pub const ALL: [HeatmapField; 10] = [
+        HeatmapField::Det,
+        HeatmapField::DirectMax(0),
+        HeatmapField::DirectMax(1),
+        HeatmapField::DirectMax(2),
+        HeatmapField::PlanarNorm,
+        HeatmapField::DirectVolume,
+        HeatmapField::InverseMax(0),
+        HeatmapField::InverseMax(1),
+        HeatmapField::InverseMax(2),
+        HeatmapField::InverseVolume,
+    ];
+
+    /// The JSON name, e.g. `directMax1` (for an index above 2, which has
+    /// no JSON name, the same pattern, for messages).
+    pub fn name(&self) -> String {
+        match self {
+            HeatmapField::Det => "det".into(),
+            HeatmapField::DirectMax(k) => format!("directMax{k}"),
+            HeatmapField::PlanarNorm => "planarNorm".into(),
+            HeatmapField::DirectVolume => "directVolume".into(),
+            HeatmapField::InverseMax(k) => format!("inverseMax{k}"),
+            HeatmapField::InverseVolume => "inverseVolume".into(),
+        }
+    }
+
+    /// The field called `name`, exactly one of [`PACKED_FIELDS`].
+    pub fn from_name(name: &str) -> Option<Self> {
+        PACKED_FIELDS.iter().position(|n| *n == name).map(|i| HeatmapField::ALL[i])
+    }
+}
+
+impl Serialize for HeatmapField {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(&self.name())
+    }
+}
+
+impl<'de> Deserialize<'de> for HeatmapField {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Name;
+        impl serde::de::Visitor<'_> for Name {
+            type Value = HeatmapField;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(f, "a heatmap field name: {}", PACKED_FIELDS.join(", "))
+            }
+
+            fn visit_str<E: serde::de::Error>(self, name: &str) -> Result<HeatmapField, E> {
+                HeatmapField::from_name(name).ok_or_else(|| E::unknown_variant(name, &PACKED_FIELDS))
+            }
+        }
+        deserializer.deserialize_str(Name)
+    }
+}
+
+/// How a field is labelled, converted and coloured.
+pub(super) struct FieldInfo<'a> {
+    /// The field's per-cell grid (SI).
+    pub(super) grid: &'a [Option<f64>],
+    /// Short name for the colour bar, e.g. `max |δx|`.
+    pub(super) quantity: String,
+    /// Longer name for the title.
+    pub(super) title: String,
+    /// The shown unit of its values.
+    pub(super) unit: Unit,
+    /// Diverging colours about zero (det) rather than a sequential ramp.
+    pub(super) diverging: bool,
+    /// The sweep's maximax/minimax of this field and which it is.
+    pub(super) extreme: Option<(Extreme, &'static str)>,
+}
+
+/// What [`FieldInfo`] says about `field` of `sweep`.
+///
+/// # Errors
+///
+/// [`PlotError::InvalidOption`] for a `directMax`/`inverseMax` index above
+/// 2.
+pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<FieldInfo<'_>, PlotError> {
+    let grid = sweep.grid(field)?;
+    let kinds: Vec<Kind> = sweep.mode.iter().map(|v| kind_of(v)).collect();
+    let sym = |k: usize| symbol(&sweep.mode[k]).to_owned();
+    let info = |quantity: String, title: String, unit: Unit| FieldInfo {
+        grid,
+        quantity,
+        title,
+        unit,
+        diverging: false,
+        extreme: None,
+    };
+    Ok(match field {
+        HeatmapField::Det => {
+            let n = kinds.iter().filter(|k| **k == Kind::Angle).count();
+            let unit = if n == 0 {
+                Unit::raw("")
+            } else {
+                let p = units::power(n);
+                Unit::raw(&format!("rad{p}/m{p}"))
+            };
+            FieldInfo { diverging: true, ..info("det".into(), "det of the mode matrix".into(), unit) }
+        }
+        HeatmapField::DirectMax(k) => FieldInfo {
+            extreme: sweep.maximax[k].map(|e| (e, "maximax")),
+            ..info(format!("max |δ{}|", sym(k)), format!("Direct sensitivity: max |δ{}|", sym(k)), Unit::of(kinds[k]))
+        },
+        HeatmapField::PlanarNorm => {
+            // The planar pair: the two inputs other than z (the first two
+            // if z is not an input).
+            let pair: Vec<usize> = match sweep.mode.iter().position(|m| m == "z") {
+                Some(iz) => (0..3).filter(|&k| k != iz).collect(),
+                None => vec![0, 1],
+            };
+            let (a, b) = (pair[0], pair[1]);
+            let unit = if kinds[a] == kinds[b] { Unit::of(kinds[a]) } else { Unit::raw("m, rad") };
+            FieldInfo {
+                extreme: sweep.maximax_planar_norm.map(|e| (e, "maximax")),
+                ..info(format!("max |(δ{}, δ{})|", sym(a), sym(b)), "Direct sensitivity: planar norm".into(), unit)
+            }
+        }
+        HeatmapField::DirectVolume => {
+            info("volume".into(), "Direct sensitivity: error volume".into(), Unit::product_of(&kinds))
+        }
+        HeatmapField::InverseMax(k) => FieldInfo {
+            extreme: sweep.minimax[k].map(|e| (e, "minimax")),
+            ..info(format!("max |δq{}|", k + 1), format!("Inverse sensitivity: max |δq{}|", k + 1), Unit::um())
+        },
+        HeatmapField::InverseVolume => {
+            info("volume".into(), "Inverse sensitivity: error volume".into(), Unit::um().pow(3))
+        }
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn names_are_the_packed_fields_and_nothing_else() {
+        for (field, name) in HeatmapField::ALL.iter().zip(PACKED_FIELDS) {
+            assert_eq!(field.name(), name);
+            assert_eq!(HeatmapField::from_name(name), Some(*field));
+            let json = serde_json::to_string(field).unwrap();
+            assert_eq!(serde_json::from_str::<HeatmapField>(&json).unwrap(), *field);
+        }
+        for other in ["directMax3", "directMax+1", "directMax01", "inverseMax", "Det", "volume", ""] {
+            assert_eq!(HeatmapField::from_name(other), None, "{other:?}");
+        }
+        // The tagged form {"directMax": k} is not a spelling any more.
+        assert!(serde_json::from_str::<HeatmapField>(r#"{"directMax": 1}"#).is_err());
+        let e = serde_json::from_str::<HeatmapField>(r#""volume""#).unwrap_err().to_string();
+        assert!(e.contains("volume") && e.contains("inverseVolume"), "{e}");
+    }
+}

@@ -1,0 +1,53 @@
+//! Options of a heatmap ([`HeatmapOptions`], [`Marks`]) and their JSON.
+
+use serde::{Deserialize, Serialize};
+
+use super::HeatmapField;
+
+/// What to draw over the cells.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields, default)]
+pub struct Marks {
+    /// The field's maximax (`directMax[k]`, `planarNorm`) or minimax
+    /// (`inverseMax[k]`) point from the sweep, if it has one (default true).
+    pub extreme: bool,
+    /// The current pose as `[u, v]` in SI units (m, rad), or none.
+    pub pose: Option<[f64; 2]>,
+    /// The det = 0 contour of the mode matrix (default true).
+    pub contour: bool,
+}
+
+impl Default for Marks {
+    fn default() -> Self {
+        Marks { extreme: true, pose: None, contour: true }
+    }
+}
+
+/// Options of [`draw_heatmap`](super::draw_heatmap). In JSON:
+/// `{"field": ..., "marks": {...}, "logScale": false, "pixelRatio": 1}`;
+/// all but `field` optional.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct HeatmapOptions {
+    /// The grid to show.
+    pub field: HeatmapField,
+    /// Markers and contour.
+    #[serde(default)]
+    pub marks: Marks,
+    /// Colour by log10 of the value (ignored for `det`; values ≤ 0 get the
+    /// lowest colour). Default false.
+    #[serde(default)]
+    pub log_scale: bool,
+    /// Device pixels per CSS pixel: fonts, lines and markers scale by it,
+    /// so a canvas whose backing store is `devicePixelRatio` × its CSS size
+    /// looks the same as at ratio 1, only sharper. Default 1.
+    #[serde(default = "super::super::one")]
+    pub pixel_ratio: f64,
+}
+
+impl HeatmapOptions {
+    /// `field` with the default marks, linear colours, pixel ratio 1.
+    pub fn new(field: HeatmapField) -> Self {
+        HeatmapOptions { field, marks: Marks::default(), log_scale: false, pixel_ratio: 1.0 }
+    }
+}
