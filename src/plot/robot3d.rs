@@ -154,7 +154,8 @@ fn norm(a: P3) -> f64 {
 /// Robot point (m, {B}) → chart point (mm): plotters' y axis is up, so
 /// chart (x, y, z) = robot (X, Z, Y).
 fn chart_point(p: P3) -> (f64, f64, f64) {
-    (p[0] * 1e3, p[2] * 1e3, p[1] * 1e3)
+    let mm = Unit::mm();
+    (mm.show(p[0]), mm.show(p[2]), mm.show(p[1]))
 }
 
 /// The 12 edges of a parallelepiped given by its 8 vertices in any order:
@@ -266,7 +267,8 @@ pub fn draw_robot<DB: DrawingBackend>(
     let (lo, hi): (Vec<f64>, Vec<f64>) = (lo.collect(), hi.collect());
     let half = (0..3).map(|k| (hi[k] - lo[k]) / 2.0).fold(0.0, f64::max).max(1e-3) * 1.08;
     let mid = |k: usize| (lo[k] + hi[k]) / 2.0;
-    let range = |k: usize| (mid(k) - half) * 1e3..(mid(k) + half) * 1e3;
+    let mm = Unit::mm();
+    let range = |k: usize| mm.show(mid(k) - half)..mm.show(mid(k) + half);
 
     let chosen = data.chosen.as_ref();
     let inputs: Vec<String> = data
@@ -294,7 +296,7 @@ pub fn draw_robot<DB: DrawingBackend>(
     let mut legend: Vec<(Swatch, String)> =
         vec![(Swatch::Line(base_style), "base".into()), (Swatch::Line(rod_style), "rods (stroke)".into())];
     for i in 0..3 {
-        let q = chosen.map_or_else(String::new, |(_, q)| format!(" = {} mm", units::tick(q[i] * 1e3)));
+        let q = chosen.map_or_else(String::new, |(_, q)| format!(" = {} {}", units::tick(mm.show(q[i])), mm.label));
         legend.push((Swatch::Line(leg_style(i)), format!("q{}{q}", i + 1)));
     }
     legend.push((Swatch::Line(star_style), "moving star".into()));
@@ -357,9 +359,9 @@ pub fn draw_robot<DB: DrawingBackend>(
     let axis_font = s.font(13.0);
     let (xr, yr, zr) = (range(0), range(2), range(1));
     chart.draw_series([
-        Text::new("X [mm]", (xr.end, yr.start, zr.start), axis_font.clone()),
-        Text::new("Y [mm]", (xr.start, yr.start, zr.end), axis_font.clone()),
-        Text::new("Z [mm]", (xr.start, yr.end, zr.start), axis_font),
+        Text::new(format!("X{}", mm.bracket()), (xr.end, yr.start, zr.start), axis_font.clone()),
+        Text::new(format!("Y{}", mm.bracket()), (xr.start, yr.start, zr.end), axis_font.clone()),
+        Text::new(format!("Z{}", mm.bracket()), (xr.start, yr.end, zr.start), axis_font),
     ])?;
     draw_legend(&legend_area, &legend, legend_x, s)?;
 

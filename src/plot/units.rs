@@ -1,9 +1,17 @@
-//! Presentation units: SI values (m, rad) → what a plot shows (mm, deg, µm).
+//! Display units of the drawn plots: SI values (m, rad) → what a plot
+//! shows (mm, deg, µm) and how it labels them.
 //!
-//! This is the only conversion the plots do; every value a caller passes
-//! in or gets back (e.g. [`PlotFrame`](super::PlotFrame)) stays SI.
+//! The single home of display units in Rust: the unit facts (1 m = 1e3 mm
+//! = 1e6 µm, 1 rad = 180/π deg) are written here once, in [`Unit::mm`],
+//! [`Unit::um`] and [`Unit::deg`], and every plot converts through a
+//! [`Unit`]. Which variables are lengths and which angles, and their
+//! symbols, come from the core's [`PoseVar`]. Every value a caller passes
+//! in or gets back (e.g. [`PlotFrame`](super::PlotFrame), which carries the
+//! factors it used) stays SI; the page's own conversions are `www/units.js`.
 
 use std::f64::consts::PI;
+
+use crate::model::PoseVar;
 
 /// What a pose or input variable measures.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -16,12 +24,13 @@ pub(crate) enum Kind {
     Other,
 }
 
-/// The kind of the variable called `name` (the api's names).
+/// The kind of the variable called `name` (a [`PoseVar`] name; anything
+/// else is [`Kind::Other`]).
 pub(crate) fn kind_of(name: &str) -> Kind {
-    match name {
-        "x" | "y" | "z" => Kind::Length,
-        "alpha" | "beta" | "gamma" => Kind::Angle,
-        _ => Kind::Other,
+    match PoseVar::from_name(name) {
+        Some(v) if v.is_angle() => Kind::Angle,
+        Some(_) => Kind::Length,
+        None => Kind::Other,
     }
 }
 
@@ -68,6 +77,21 @@ impl Unit {
         }
     }
 
+    /// This unit to the power `n` (`mm³` from `mm`; plain for `n` = 0).
+    pub(crate) fn pow(&self, n: usize) -> Self {
+        let label = if n == 0 || self.label.is_empty() { String::new() } else { format!("{}{}", self.label, power(n)) };
+        Unit { factor: self.factor.powi(n as i32), label }
+    }
+
+    /// The unit of a product of one variable of each of `kinds`: lengths
+    /// first, then angles, other kinds plain (`mm·deg²` for z, α, β).
+    pub(crate) fn product_of(kinds: &[Kind]) -> Self {
+        let count = |kind: Kind| kinds.iter().filter(|k| **k == kind).count();
+        let parts = [Kind::Length, Kind::Angle].map(|kind| Unit::of(kind).pow(count(kind)));
+        let labels: Vec<&str> = parts.iter().map(|u| u.label.as_str()).filter(|l| !l.is_empty()).collect();
+        Unit { factor: parts.iter().map(|u| u.factor).product(), label: labels.join("·") }
+    }
+
     /// The same unit per second / per second squared (`order` 1 or 2).
     pub(crate) fn per_time(mut self, order: u32) -> Self {
         let suffix = match order {
@@ -98,25 +122,19 @@ impl Unit {
     }
 }
 
-/// The symbol of a variable: `x`, `y`, `z`, `α`, `β`, `γ`.
+/// The symbol of a variable in a plot's labels: `x`, `y`, `z` (lower case,
+/// as in `δx`), `α`, `β`, `γ`; any other name as it is.
 pub(crate) fn symbol(name: &str) -> &str {
-    match name {
-        "alpha" => "α",
-        "beta" => "β",
-        "gamma" => "γ",
-        other => other,
+    match PoseVar::from_name(name) {
+        Some(v) if v.is_angle() => v.symbol(),
+        _ => name,
     }
 }
 
-/// The paper's short mode name: lengths upper case, angles Greek
+/// The paper's short mode name, its variables' [`PoseVar::symbol`]s
 /// (`["z", "alpha", "beta"]` → `Zαβ`).
 pub(crate) fn mode_name(mode: &[String]) -> String {
-    mode.iter()
-        .map(|v| match kind_of(v) {
-            Kind::Length => v.to_ascii_uppercase(),
-            _ => symbol(v).to_owned(),
-        })
-        .collect()
+    mode.iter().map(|v| PoseVar::from_name(v).map_or(v.as_str(), |p| p.symbol())).collect()
 }
 
 /// Superscript for small powers (`²`, `³`); empty for 1.
@@ -181,5 +199,24 @@ mod tests {
         assert!((Unit::of(kind_of("alpha")).show(PI) - 180.0).abs() < 1e-12);
         assert_eq!(Unit::mm().per_time(2).label, "mm/s²");
         assert_eq!(mode_name(&["z".into(), "alpha".into(), "beta".into()]), "Zαβ");
+        assert_eq!(mode_name(&["x".into(), "y".into(), "z".into()]), "XYZ");
+        assert_eq!((symbol("x"), symbol("gamma"), symbol("q1")), ("x", "γ", "q1"));
+        assert_eq!(kind_of("q1"), Kind::Other);
+    }
+
+    #[test]
+    fn powers_and_products() {
+        // Hand-derived: 1 m³ = 1e18 µm³; a (z, α, β) box of 1 m·rad² is
+        // 1e3 · (180/π)² mm·deg².
+        let um3 = Unit::um().pow(3);
+        assert_eq!(um3.label, "µm³");
+        assert!((um3.factor / 1e18 - 1.0).abs() < 1e-15);
+        let zab = Unit::product_of(&[Kind::Length, Kind::Angle, Kind::Angle]);
+        assert_eq!(zab.label, "mm·deg²");
+        assert!((zab.factor / (1e3 * (180.0 / PI) * (180.0 / PI)) - 1.0).abs() < 1e-15);
+        let xyz = Unit::product_of(&[Kind::Length; 3]);
+        assert_eq!((xyz.label.as_str(), xyz.factor), ("mm³", 1e9));
+        assert_eq!(Unit::product_of(&[Kind::Other]), Unit::raw(""));
+        assert_eq!(Unit::deg().pow(0), Unit::raw(""));
     }
 }
