@@ -374,16 +374,19 @@ fn bad_inputs_are_errors() {
 #[test]
 fn options_parse_from_json() {
     let o: HeatmapOptions =
-        serde_json::from_str(r#"{"field": {"directMax": 1}, "marks": {"pose": [0.01, 0.02]}, "pixelRatio": 2}"#)
-            .unwrap();
+        serde_json::from_str(r#"{"field": "directMax1", "marks": {"pose": [0.01, 0.02]}, "pixelRatio": 2}"#).unwrap();
     assert_eq!(o.field, HeatmapField::DirectMax(1));
     assert!(o.marks.extreme && o.marks.contour);
     assert_eq!(o.marks.pose, Some([0.01, 0.02]));
     assert_eq!(o.pixel_ratio, 2.0);
-    let o: HeatmapOptions = serde_json::from_str(r#"{"field": "inverseMax2", "marks": {"current": [1, 2]}}"#).unwrap();
+    let o: HeatmapOptions = serde_json::from_str(r#"{"field": "inverseMax2", "marks": {"pose": [1, 2]}}"#).unwrap();
     assert_eq!(o.field, HeatmapField::InverseMax(2));
     assert_eq!(o.marks.pose, Some([1.0, 2.0]));
     assert_eq!(serde_json::to_string(&o.field).unwrap(), r#""inverseMax2""#);
+    // One spelling each: the tagged field and the `current` alias are gone.
+    assert!(serde_json::from_str::<HeatmapOptions>(r#"{"field": {"directMax": 1}}"#).is_err());
+    assert!(serde_json::from_str::<HeatmapOptions>(r#"{"field": "det", "marks": {"current": [1, 2]}}"#).is_err());
+    assert!(serde_json::from_str::<HeatmapOptions>(r#"{"field": "directMax3"}"#).is_err());
     assert!(serde_json::from_str::<HeatmapOptions>(r#"{"field": "directMax"}"#).is_err());
     assert!(serde_json::from_str::<HeatmapOptions>(r#"{"field": "volume"}"#).is_err());
     let o: HeatmapOptions = serde_json::from_str(r#"{"field": "det"}"#).unwrap();
@@ -688,10 +691,9 @@ fn real_xyz_sweep_marks_every_unreachable_cell() {
             }
         }
         if let HeatmapField::DirectMax(k) = field {
-            if let Some(e) = sweep.maximax[k] {
-                let (px, py) = frame.pixel_of(e.u, e.v);
-                assert_eq!(pixel(&buf, px.round() as i32, py.round() as i32), EXTREME_RGB);
-            }
+            let e = sweep.maximax[k].expect("a sweep with reachable cells has a maximax");
+            let (px, py) = frame.pixel_of(e.u, e.v);
+            assert_eq!(pixel(&buf, px.round() as i32, py.round() as i32), EXTREME_RGB);
         }
     }
 }
@@ -719,9 +721,19 @@ fn real_analysis_and_trajectory_render() {
         assert!(red > 20, "{mode:?}: error box drawn");
         let (s, r) = svg(|root| draw_robot(root, &a, &RobotView::default()));
         r.unwrap();
-        let q1 = result.solutions[result.chosen].q[0] * 1e3;
-        assert!(s.contains("q1 = "), "{mode:?}");
-        assert!(q1.is_finite());
+        // The legend shows q1 of the chosen solution in mm, at four
+        // significant digits (0.05 mm for 100..1000 mm).
+        let q1 = result.solutions[result.chosen].q[0];
+        let label = s.split("q1 = ").nth(1).and_then(|t| t.split(" mm").next()).expect("a q1 label in mm");
+        let shown: f64 = label.parse().unwrap_or_else(|_| panic!("{mode:?}: q1 label {label:?}"));
+        assert!((shown - q1 * 1e3).abs() <= 0.05, "{mode:?}: label {shown} mm, q1 = {q1} m");
+        // q1 is where spherical joint 1 sits on its vertical rail: an
+        // independent route to the same number, from the drawn points.
+        let p = &result.points;
+        let rail = p.spherical[0][2] - p.base[0][2];
+        assert!((rail - q1).abs() < 1e-9, "{mode:?}: rail {rail} m, q1 {q1} m");
+        let [lo, hi] = result.robot.stroke;
+        assert!((lo..=hi).contains(&q1), "{mode:?}: q1 = {q1} m outside the stroke");
     }
     let task = serde_json::json!({"trajectory": {"mode": ["z", "alpha", "beta"],
         "path": {"line": {"start": [0.25, 0.0, 0.0], "end": [0.27, 0.1, -0.1]}}, "samples": 21}});
