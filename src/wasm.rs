@@ -157,16 +157,14 @@ export interface ApiError { field: string; message: string }
 export type HeatmapField =
   | "det" | "planarNorm" | "directVolume" | "inverseVolume"
   | "directMax0" | "directMax1" | "directMax2"
-  | "inverseMax0" | "inverseMax1" | "inverseMax2"
-  | { directMax: 0 | 1 | 2 } | { inverseMax: 0 | 1 | 2 };
+  | "inverseMax0" | "inverseMax1" | "inverseMax2";
 export interface HeatmapOptions {
   field: HeatmapField;
   marks?: {
     /** maximax (directMax, planarNorm) / minimax (inverseMax) marker; default true. */
     extreme?: boolean;
-    /** Current pose [u, v] in SI units; default none. Alias: current. */
+    /** Current pose [u, v] in SI units; default none. */
     pose?: [number, number] | null;
-    current?: [number, number] | null;
     /** det = 0 contour; default true. */
     contour?: boolean;
   };
@@ -181,9 +179,11 @@ export interface HeatmapOptions {
  *  rows top..bottom (inclusive).
  *  u(px) = uLeft + (px - left) / (right - left) * (uRight - uLeft)
  *  v(py) = vTop + (py - top) / (bottom - top) * (vBottom - vTop)
- *  iu = round((u - u.min) / (u.max - u.min) * (u.count - 1)), likewise iv;
- *  valid when 0 <= iu < u.count and 0 <= iv < v.count; index = iv * u.count + iu.
- *  Shown value = SI value * factor, in unit. */
+ *  The cell under (px, py) is the one whose centre is nearest to pixel
+ *  (floor(px), floor(py)); a pixel on a border belongs to the cell right
+ *  of it / below it (PlotFrame::cell_at in src/plot/heatmap/frame.rs is
+ *  the rule). index = iv * u.count + iu. Shown value = SI value * factor,
+ *  in unit. */
 export interface PlotFrame {
   left: number; right: number; top: number; bottom: number;
   uLeft: number; uRight: number; vTop: number; vBottom: number;

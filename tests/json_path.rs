@@ -219,7 +219,7 @@ proptest! {
                 mutated(s).prop_map(|v| (0, v)),
                 mutated(a).prop_map(|v| (1, v)),
                 mutated(t).prop_map(|v| (2, v)),
-                mutated(json!({"field": {"directMax": 1}, "marks": {"pose": [0.1, 0.2]}, "pixelRatio": 2}))
+                mutated(json!({"field": "directMax1", "marks": {"pose": [0.1, 0.2]}, "pixelRatio": 2}))
                     .prop_map(|v| (3, v)),
                 mutated(json!({"yaw": 1, "pitch": 0.3, "errorScale": null, "inset": true})).prop_map(|v| (4, v)),
                 mutated(json!({"quantity": "qDot", "pixelRatio": 1})).prop_map(|v| (5, v)),

@@ -94,7 +94,7 @@ function normalizeFrame(raw, canvas, sweep) {
  */
 export function heatmap(canvas, sweep, { field, extreme = true, current = null, logScale = false }) {
   const pixelRatio = fitCanvas(canvas);
-  const options = { field, marks: { extreme, current }, logScale, pixelRatio };
+  const options = { field, marks: { extreme, pose: current }, logScale, pixelRatio };
   // A sweep from the worker arrives packed (typed arrays): draw from those.
   const frame = sweep.packed
     ? exported('draw_heatmap_packed')(canvas, sweep.packed, options)
