@@ -175,16 +175,14 @@ export interface ApiError { field: string; message: string }
 export type HeatmapField =
   | "det" | "planarNorm" | "directVolume" | "inverseVolume"
   | "directMax0" | "directMax1" | "directMax2"
-  | "inverseMax0" | "inverseMax1" | "inverseMax2"
-  | { directMax: 0 | 1 | 2 } | { inverseMax: 0 | 1 | 2 };
+  | "inverseMax0" | "inverseMax1" | "inverseMax2";
 export interface HeatmapOptions {
   field: HeatmapField;
   marks?: {
     /** maximax (directMax, planarNorm) / minimax (inverseMax) marker; default true. */
     extreme?: boolean;
-    /** Current pose [u, v] in SI units; default none. Alias: current. */
+    /** Current pose [u, v] in SI units; default none. */
     pose?: [number, number] | null;
-    current?: [number, number] | null;
     /** det = 0 contour; default true. */
     contour?: boolean;
   };
@@ -196,7 +194,10 @@ export interface HeatmapOptions {
 }
 /** Returned by draw_heatmap. Pixels are canvas backing-store pixels
  *  (event.offsetX * devicePixelRatio). Plot area: columns left..right,
- *  rows top..bottom (inclusive); heatmap_cell finds the cell under a pixel.
+  *  rows top..bottom (inclusive); heatmap_cell finds the cell under a pixel:
+ *  the one whose centre is nearest to pixel (floor(px), floor(py)), a pixel
+ *  on a border belonging to the cell right of it / below it
+ *  (PlotFrame::cell_at in src/plot/heatmap/frame.rs is the rule).
  *  Shown value = SI value * factor, in unit. */
 export interface PlotFrame {
   left: number; right: number; top: number; bottom: number;

@@ -71,7 +71,7 @@ export function fitCanvas(canvas) {
  */
 export function heatmap(canvas, sweep, { field, extreme = true, current = null, logScale = false }) {
   const pixelRatio = fitCanvas(canvas);
-  const options = { field, marks: { extreme, current }, logScale, pixelRatio };
+  const options = { field, marks: { extreme, pose: current }, logScale, pixelRatio };
   return exported('draw_heatmap_packed')(canvas, sweep.packed, options);
 }
 

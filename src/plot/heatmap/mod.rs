@@ -1,0 +1,284 @@
+//! Heatmap of one sweep grid over the (u, v) plane, with the det = 0 locus,
+//! unreachable cells, the maximax/minimax point and the current pose.
+//!
+//! The cells are one raster blit (one pixel buffer the size of the plot
+//! area), not one rectangle per cell. The returned [`PlotFrame`] maps pixels
+//! to (u, v) and grid cells, so the page can hover and click.
+//!
+//! This file lays the plot out and draws it; the parts each have a module:
+//! `data` (what is read of a sweep), `field` (which grid, its names and
+//! labels), `options`, `frame` (pixels ↔ cells), `colour`, `contour`.
+
+use plotters::backend::RGBPixel;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+mod colour;
+mod contour;
+mod data;
+mod field;
+mod frame;
+mod options;
+
+pub use colour::{DIRECT_SINGULAR_RGB, EXTREME_RGB, NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB};
+pub use data::{field_value, HeatmapData};
+pub use field::HeatmapField;
+pub use frame::PlotFrame;
+pub use options::{HeatmapOptions, Marks};
+
+use super::units::{self, kind_of, symbol, Unit};
+use super::{
+    centred_note, draw_extreme_marker, draw_legend, draw_pose_marker, legend_height, rgb, PlotError, Scale, Swatch,
+};
+use colour::{cell_colour, unreachable, ColourScale};
+use contour::det_contour;
+use field::{describe, FieldInfo};
+use frame::edges;
+
+/// Width of the y label area in CSS pixels.
+const LEFT_LABELS: f64 = 70.0;
+/// Width of the colour bar and its labels in CSS pixels.
+const BAR_WIDTH: f64 = 120.0;
+
+/// Blits an RGB image (`w × h`, computed per pixel) at the top-left of
+/// `area`.
+fn blit<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    (w, h): (usize, usize),
+    pixel: impl Fn(usize, usize) -> Option<[u8; 3]>,
+) -> Result<(), PlotError> {
+    if w == 0 || h == 0 {
+        return Ok(());
+    }
+    let mut buf = vec![255_u8; w * h * 3];
+    for j in 0..h {
+        for i in 0..w {
+            if let Some(c) = pixel(i, j) {
+                let o = 3 * (j * w + i);
+                buf[o..o + 3].copy_from_slice(&c);
+            }
+        }
+    }
+    let image = BitMapElement::<_, RGBPixel>::with_owned_buffer((0, 0), (w as u32, h as u32), buf)
+        .ok_or_else(|| PlotError::Backend("raster buffer too small".into()))?;
+    area.draw(&image)?;
+    Ok(())
+}
+
+/// Draws a heatmap of `options.field` over the sweep's (u, v) grid and
+/// returns where the cells are.
+///
+/// Fills `area` white (after checking the data), then lays out: title on top; the cells (u to the right, v up, axes in mm or
+/// deg after `sweep.axisNames`); a colour bar on the right whose label
+/// names the quantity and its unit (mm or deg for direct errors after the
+/// input's kind, µm and µm³ for inverse errors, `rad^n/m^n` for det); a
+/// legend row at the bottom for the categories that occur. Cell colours:
+/// status 2..=5 [`UNREACHABLE_RGB`], status 1 [`SINGULAR_RGB`], status 6
+/// [`DIRECT_SINGULAR_RGB`], a `null` value in a status-0 cell
+/// [`NO_VALUE_RGB`], else the colour scale
+/// (blue–white–red about 0 for det, viridis otherwise). The det = 0
+/// contour is drawn in [`SINGULAR_RGB`] whatever the field.
+///
+/// # Errors
+///
+/// [`PlotError::InvalidOption`] for a `directMax`/`inverseMax` index above
+/// 2; [`PlotError::Data`] if a grid's length is not u.count × v.count or an
+/// axis range is not finite; [`PlotError::Backend`] if drawing fails.
+pub fn draw_heatmap<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    sweep: &HeatmapData,
+    options: &HeatmapOptions,
+) -> Result<PlotFrame, PlotError> {
+    let s = Scale::new(options.pixel_ratio);
+    let info = describe(sweep, options.field)?;
+    let n = sweep.cell_count(info.grid)?;
+    let (u_kind, v_kind) = (kind_of(&sweep.axis_names[0]), kind_of(&sweep.axis_names[1]));
+    let (uu, vu) = (Unit::of(u_kind), Unit::of(v_kind));
+    let (u_left, u_right) = edges(&sweep.u, u_kind)?;
+    let (v_bottom, v_top) = edges(&sweep.v, v_kind)?;
+
+    let reachable = |i: usize| sweep.status[i] <= 1;
+    let scale = ColourScale::fit(
+        (0..n).filter(|&i| reachable(i)).filter_map(|i| info.grid[i].map(|x| info.unit.show(x))),
+        info.diverging,
+        options.log_scale,
+    );
+
+    let segments = if options.marks.contour { det_contour(sweep) } else { Vec::new() };
+    let unit_suffix = if info.unit.label.is_empty() { String::new() } else { format!(" {}", info.unit.label) };
+    let mut legend: Vec<(Swatch, String)> = Vec::new();
+    if sweep.status.iter().any(|&st| unreachable(st)) {
+        legend.push((Swatch::Square(UNREACHABLE_RGB), "unreachable".into()));
+    }
+    if !segments.is_empty() || sweep.status.contains(&1) {
+        legend.push((Swatch::Square(SINGULAR_RGB), "IKS (det = 0)".into()));
+    }
+    if sweep.status.contains(&6) {
+        legend.push((Swatch::Square(DIRECT_SINGULAR_RGB), "direct singularity".into()));
+    }
+    if (0..n).any(|i| sweep.status[i] == 0 && info.grid[i].filter(|x| x.is_finite()).is_none()) {
+        legend.push((Swatch::Square(NO_VALUE_RGB), "no value".into()));
+    }
+    let extreme = info.extreme.filter(|_| options.marks.extreme);
+    if let Some((e, name)) = extreme {
+        let value = units::tick(info.unit.show(e.value));
+        legend.push((Swatch::Extreme, format!("{name} {value}{unit_suffix}")));
+    }
+    if options.marks.pose.is_some() {
+        legend.push((Swatch::Pose, "pose".into()));
+    }
+
+    area.fill(&WHITE)?;
+    let (w, h) = area.dim_in_pixel();
+    let legend_x = s.ipx(LEFT_LABELS + 8.0);
+    let legend_h = legend_height(area, &legend, legend_x, s)?;
+    let (upper, legend_area) = area.split_vertically(h.saturating_sub(legend_h));
+    let (chart_area, bar_area) = upper.split_horizontally(w.saturating_sub(s.px(BAR_WIDTH)));
+
+    let fixed_name = sweep.mode.get(sweep.fixed_index).map(String::as_str).unwrap_or("?");
+    let fixed_unit = Unit::of(kind_of(fixed_name));
+    let title = format!(
+        "{} ({}, {} = {}{})",
+        info.title,
+        units::mode_name(&sweep.mode),
+        symbol(fixed_name),
+        units::tick(fixed_unit.show(sweep.fixed_value)),
+        if fixed_unit.label.is_empty() { String::new() } else { format!(" {}", fixed_unit.label) },
+    );
+    let mut chart = ChartBuilder::on(&chart_area)
+        .caption(title, s.font(16.0))
+        .margin(s.px(8.0))
+        .x_label_area_size(s.px(46.0))
+        .y_label_area_size(s.px(LEFT_LABELS))
+        .build_cartesian_2d(uu.show(u_left)..uu.show(u_right), vu.show(v_bottom)..vu.show(v_top))?;
+
+    let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let frame = PlotFrame {
+        left: xr.start,
+        right: xr.end - 1,
+        top: yr.start,
+        bottom: yr.end - 1,
+        u_left,
+        u_right,
+        v_top,
+        v_bottom,
+        u: sweep.u,
+        v: sweep.v,
+        u_name: sweep.axis_names[0].clone(),
+        v_name: sweep.axis_names[1].clone(),
+        u_factor: uu.factor,
+        u_unit: uu.label.clone(),
+        v_factor: vu.factor,
+        v_unit: vu.label.clone(),
+        value_factor: info.unit.factor,
+        value_unit: info.unit.label.clone(),
+        value_label: info.quantity.clone(),
+    };
+
+    // Cells: one blit.
+    let colours: Vec<[u8; 3]> =
+        (0..n).map(|i| cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), scale.as_ref())).collect();
+    let pw = usize::try_from(frame.right - frame.left + 1).unwrap_or(0);
+    let ph = usize::try_from(frame.bottom - frame.top + 1).unwrap_or(0);
+    let cols: Vec<Option<usize>> = (0..pw).map(|i| frame.column_cell(f64::from(frame.left + i as i32))).collect();
+    let rows: Vec<Option<usize>> = (0..ph).map(|j| frame.row_cell(f64::from(frame.top + j as i32))).collect();
+    let plot = chart.plotting_area().strip_coord_spec();
+    if n > 0 {
+        blit(&plot, (pw, ph), |i, j| Some(colours[rows[j]? * sweep.u.count + cols[i]?]))?;
+    } else {
+        centred_note(&plot, "empty grid", s)?;
+    }
+
+    let show = |(u, v): (f64, f64)| (uu.show(u), vu.show(v));
+    let style = rgb(SINGULAR_RGB).stroke_width(s.px(2.0));
+    chart.draw_series(segments.iter().map(|[a, b]| PathElement::new(vec![show(*a), show(*b)], style)))?;
+
+    let inside = |u: f64, v: f64| {
+        let (px, py) = frame.pixel_of(u, v);
+        let (px, py) = (px.round(), py.round());
+        frame.contains(px, py).then(|| (px as i32 - frame.left, py as i32 - frame.top))
+    };
+    if let Some((e, _)) = extreme {
+        if let Some(p) = inside(e.u, e.v) {
+            draw_extreme_marker(&plot, p, s)?;
+        }
+    }
+    if let Some([u, v]) = options.marks.pose {
+        match inside(u, v) {
+            Some(p) => draw_pose_marker(&plot, p, s)?,
+            None => {
+                if let Some(last) = legend.last_mut() {
+                    last.1 = "pose (outside)".into();
+                }
+            }
+        }
+    }
+
+    let u_desc = format!("{}{}", symbol(&sweep.axis_names[0]), uu.bracket());
+    let v_desc = format!("{}{}", symbol(&sweep.axis_names[1]), vu.bracket());
+    let fmt = |x: &f64| units::tick(*x);
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(u_desc)
+        .y_desc(v_desc)
+        .x_labels(7)
+        .y_labels(7)
+        .x_label_formatter(&fmt)
+        .y_label_formatter(&fmt)
+        .label_style(s.font(12.0))
+        .axis_desc_style(s.font(13.0))
+        .draw()?;
+
+    draw_colour_bar(&bar_area, &frame, scale.as_ref(), &info, s)?;
+    draw_legend(&legend_area, &legend, legend_x, s)?;
+    Ok(frame)
+}
+
+fn draw_colour_bar<DB: DrawingBackend>(
+    bar_area: &DrawingArea<DB, Shift>,
+    frame: &PlotFrame,
+    scale: Option<&ColourScale>,
+    info: &FieldInfo<'_>,
+    s: Scale,
+) -> Result<(), PlotError> {
+    let Some(scale) = scale else {
+        return centred_note(bar_area, "no data", s);
+    };
+    let (bx, by) = bar_area.get_pixel_range();
+    let top = u32::try_from(frame.top - by.start).unwrap_or(0);
+    let bottom = u32::try_from(by.end - 1 - frame.bottom).unwrap_or(0);
+    let (lo, hi) = scale.axis();
+    let mut bar = ChartBuilder::on(bar_area)
+        .margin_top(top)
+        .margin_bottom(bottom)
+        .margin_left(s.px(8.0))
+        .margin_right(s.px(2.0))
+        .set_label_area_size(LabelAreaPosition::Right, s.px(84.0).min(bx.len() as u32 / 2 + 1))
+        .build_cartesian_2d(0.0..1.0, lo..hi)?;
+    let (pr, yr) = bar.plotting_area().get_pixel_range();
+    let (w, h) = (pr.len(), yr.len());
+    blit(&bar.plotting_area().strip_coord_spec(), (w, h), |_, j| {
+        let t = if h > 1 { j as f64 / (h - 1) as f64 } else { 0.0 };
+        Some(scale.colour_at_axis(hi + t * (lo - hi)))
+    })?;
+    let label = format!("{}{}{}", if scale.is_log() { "log scale: " } else { "" }, info.quantity, info.unit.bracket());
+    let log = scale.is_log();
+    let fmt = move |y: &f64| {
+        if log {
+            units::tick(10_f64.powf(*y))
+        } else {
+            units::tick(*y)
+        }
+    };
+    bar.configure_mesh()
+        .disable_mesh()
+        .disable_x_axis()
+        .y_labels(6)
+        .y_label_formatter(&fmt)
+        .y_desc(label)
+        .label_style(s.font(12.0))
+        .axis_desc_style(s.font(13.0))
+        .draw()?;
+    Ok(())
+}
