@@ -15,6 +15,14 @@ pub enum Error {
         /// What is wrong and what is allowed.
         reason: String,
     },
+    /// A sweep grid is out of its domain.
+    #[error("{axis}: {reason}")]
+    InvalidGrid {
+        /// The axis, `u` or `v`.
+        axis: &'static str,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
     /// Newton's method stopped before the loop closed.
     #[error("not converged after {iterations} iterations: loop residual {residual:.3e} m")]
     NotConverged {

@@ -13,6 +13,7 @@
 
 use nalgebra::{Matrix2, Matrix3, Vector2, Vector3};
 
+use super::branch::Branch;
 use super::closed_form::small_tilt;
 use super::geometry::Geometry;
 
@@ -134,12 +135,17 @@ pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> 
 /// lies in the half-plane of √(x + iy). h ≠ 0: `flat`, continuous with the
 /// flat pose, where det ∂tip/∂(α, β) keeps the sign h² it has at the centre.
 /// `warm` is a nearby solution on the same branch (a neighbouring cell).
-pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<Vector2<f64>>) -> Option<Vector2<f64>> {
+pub fn xyz_tilt(
+    g: &Geometry,
+    target: Vector2<f64>,
+    branch: Branch,
+    warm: Option<Vector2<f64>>,
+) -> Option<Vector2<f64>> {
     let (a, h) = (g.a(), g.h());
     if h == 0.0 {
         let sign = match branch {
-            "principal" => 1.0,
-            "mirror" => -1.0,
+            Branch::Principal => 1.0,
+            Branch::Mirror => -1.0,
             _ => return None,
         };
         if target == Vector2::zeros() {
@@ -155,7 +161,7 @@ pub fn xyz_tilt(g: &Geometry, target: Vector2<f64>, branch: &str, warm: Option<V
         let along = x.x * seed.x + x.y * seed.y;
         return Some(if along >= 0.0 { x * sign } else { -x * sign });
     }
-    if branch != "flat" {
+    if branch != Branch::Flat {
         return None;
     }
     if let Some(w) = warm {

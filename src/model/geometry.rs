@@ -156,15 +156,25 @@ fn check_angles(field: &'static str, angles: &[f64; 3]) -> Result<(), Error> {
 /// Workspace limits (MODEL.md §9). Build with [`Limits::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {
-    /// Actuator stroke [q_min, q_max], m.
-    pub stroke: [f64; 2],
-    /// Passive prismatic range [b_min, b_max], m (b_max may be +∞).
-    pub branch_length: [f64; 2],
-    /// Largest angle between z_B and the MS normal, rad (+∞: none).
-    pub max_tilt: f64,
+    stroke: [f64; 2],
+    branch_length: [f64; 2],
+    max_tilt: f64,
 }
 
 impl Limits {
+    /// Actuator stroke [q_min, q_max], m.
+    pub fn stroke(&self) -> [f64; 2] {
+        self.stroke
+    }
+    /// Passive prismatic range [b_min, b_max], m (b_max may be +∞).
+    pub fn branch_length(&self) -> [f64; 2] {
+        self.branch_length
+    }
+    /// Largest angle between z_B and the MS normal, rad (+∞: none).
+    pub fn max_tilt(&self) -> f64 {
+        self.max_tilt
+    }
+
     /// Limits with stroke `[q_min, q_max]`, branch range `[b_min, b_max]`
     /// (`b_max` = +∞ allowed) and tilt cone (`None`: no limit).
     ///

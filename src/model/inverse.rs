@@ -9,6 +9,7 @@
 
 use nalgebra::{Matrix3, Vector3};
 
+use super::branch::Branch;
 use super::closed_form;
 use super::closure::{block, jacobian, residual_norm, Configuration};
 use super::error::Error;
@@ -20,33 +21,24 @@ use super::solver::{solve, Solved};
 /// One inverse-position solution with its branch name.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Solution {
-    /// `principal`, `mirror`, `flat`, `newton`, `otherN`, `forward`.
-    pub branch: String,
+    /// Which branch.
+    pub branch: Branch,
     /// The configuration and its residual.
     pub solved: Solved,
 }
 
-/// The named branches; further solutions of the multi-start are `other1`,
-/// `other2`, ….
-pub const BRANCH_NAMES: [&str; 4] = ["principal", "mirror", "flat", "newton"];
-
-/// True for a name [`solve_all`] can give a solution.
-pub fn is_branch_name(name: &str) -> bool {
-    BRANCH_NAMES.contains(&name) || name.strip_prefix("other").is_some_and(|n| n.parse::<usize>().is_ok_and(|k| k > 0))
-}
-
 /// Name of the branch used when the caller names none.
-pub fn default_branch(g: &Geometry, mode: Mode) -> &'static str {
+pub fn default_branch(g: &Geometry, mode: Mode) -> Branch {
     if g.is_symmetric() && mode.is_zab() {
-        "principal"
+        Branch::Principal
     } else if g.is_symmetric() && mode.is_xyz() {
         if g.h() == 0.0 {
-            "principal"
+            Branch::Principal
         } else {
-            "flat"
+            Branch::Flat
         }
     } else {
-        "newton"
+        Branch::Newton
     }
 }
 
@@ -67,10 +59,10 @@ pub fn solve_all(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solut
         match solve(g, &seed, &mode.unknown_coords()) {
             Ok(s) if principal_region(&s.config) => {
                 if !found.iter().any(|f| same(&f.solved.config, &s.config)) {
-                    let name = if found.is_empty() && default_branch(g, mode) == "newton" {
-                        "newton".to_string()
+                    let name = if found.is_empty() && default_branch(g, mode) == Branch::Newton {
+                        Branch::Newton
                     } else {
-                        format!("other{}", found.iter().filter(|f| f.branch.starts_with("other")).count() + 1)
+                        Branch::Other(found.iter().filter(|f| matches!(f.branch, Branch::Other(_))).count() + 1)
                     };
                     found.push(Solution { branch: name, solved: s });
                 }
@@ -81,7 +73,7 @@ pub fn solve_all(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solut
     }
     if found.is_empty() {
         return Err(Error::NoSolution {
-            branch: default_branch(g, mode).into(),
+            branch: default_branch(g, mode).name(),
             reason: match last_err {
                 Some(e) => format!("no start converged ({e})"),
                 None => "no start converged".into(),
@@ -97,20 +89,20 @@ pub fn solve_all(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solut
 /// # Errors
 /// [`Error::NoSolution`] when the branch does not exist at these inputs,
 /// [`Error::UnknownBranch`] when no solution has that name.
-pub fn solve_branch(g: &Geometry, mode: Mode, inputs: [f64; 3], branch: Option<&str>) -> Result<Solution, Error> {
+pub fn solve_branch(g: &Geometry, mode: Mode, inputs: [f64; 3], branch: Option<Branch>) -> Result<Solution, Error> {
     let want = branch.unwrap_or_else(|| default_branch(g, mode));
     let has_primary = g.is_symmetric() && (mode.is_xyz() || mode.is_zab());
-    if has_primary && matches!(want, "principal" | "mirror" | "flat") {
+    if has_primary && matches!(want, Branch::Principal | Branch::Mirror | Branch::Flat) {
         let sols = primary(g, mode, inputs)?;
-        let names: Vec<String> = sols.iter().map(|s| s.branch.clone()).collect();
+        let names: Vec<String> = sols.iter().map(|s| s.branch.name()).collect();
         return sols
             .into_iter()
             .find(|s| s.branch == want)
-            .ok_or(Error::UnknownBranch { name: want.into(), available: names });
+            .ok_or(Error::UnknownBranch { name: want.name(), available: names });
     }
     let all = solve_all(g, mode, inputs)?;
-    let names: Vec<String> = all.iter().map(|s| s.branch.clone()).collect();
-    all.into_iter().find(|s| s.branch == want).ok_or(Error::UnknownBranch { name: want.into(), available: names })
+    let names: Vec<String> = all.iter().map(|s| s.branch.name()).collect();
+    all.into_iter().find(|s| s.branch == want).ok_or(Error::UnknownBranch { name: want.name(), available: names })
 }
 
 /// Newton for `mode` at `inputs` from a nearby configuration (warm start
@@ -140,7 +132,7 @@ pub fn forward(g: &Geometry, q: [f64; 3], start: Option<Pose>) -> Result<Solutio
     };
     if let Ok(s) = solve(g, &seed, &unknowns) {
         if principal_region(&s.config) {
-            return Ok(Solution { branch: "forward".into(), solved: s });
+            return Ok(Solution { branch: Branch::Forward, solved: s });
         }
     }
     // Continuation from equal actuators at the mean.
@@ -153,7 +145,7 @@ pub fn forward(g: &Geometry, q: [f64; 3], start: Option<Pose>) -> Result<Solutio
         c.q = Vector3::repeat(mean) + (q - Vector3::repeat(mean)) * s;
         current = solve(g, &c, &unknowns)?;
     }
-    Ok(Solution { branch: "forward".into(), solved: current })
+    Ok(Solution { branch: Branch::Forward, solved: current })
 }
 
 /// Small-angle start for the forward kinematics:
@@ -190,16 +182,13 @@ fn primary(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solution>, 
         let (z, alpha, beta) = (get(PoseVar::Z), get(PoseVar::Alpha), get(PoseVar::Beta));
         if alpha.abs() >= std::f64::consts::FRAC_PI_2 || beta.abs() >= std::f64::consts::FRAC_PI_2 {
             return Err(Error::NoSolution {
-                branch: "principal".into(),
+                branch: Branch::Principal.name(),
                 reason: "|α| and |β| must be below 90°".into(),
             });
         }
         let c = closed_form::configuration(g, z, alpha, beta);
         let residual = residual_norm(g, &c);
-        return Ok(vec![Solution {
-            branch: "principal".into(),
-            solved: Solved { config: c, residual, iterations: 0 },
-        }]);
+        return Ok(vec![Solution { branch: Branch::Principal, solved: Solved { config: c, residual, iterations: 0 } }]);
     }
     if mode.is_xyz() {
         let target = Vector3::new(get(PoseVar::X), get(PoseVar::Y), get(PoseVar::Z));
@@ -215,20 +204,20 @@ fn xyz_branches(g: &Geometry, target: Vector3<f64>) -> Result<Vec<Solution>, Err
         if r == 0.0 {
             let c = closed_form::configuration(g, target.z, 0.0, 0.0);
             let s = Solved { config: c, residual: residual_norm(g, &c), iterations: 0 };
-            return Ok(vec![Solution { branch: "principal".into(), solved: s }]);
+            return Ok(vec![Solution { branch: Branch::Principal, solved: s }]);
         }
         // α − iβ ≈ √(4 (x + iy)/a) at a small fraction of the ray.
         let s0 = 1.0 / 16.0;
         let (alpha, beta) = closed_form::small_tilt(g.a(), s0 * target.x, s0 * target.y);
         let start = closed_form::configuration(g, target.z, alpha, beta);
-        let p = continue_ray(g, target, start, s0, "principal")?;
+        let p = continue_ray(g, target, start, s0, Branch::Principal)?;
         let (alpha, beta) = (p.solved.config.pose.alpha, p.solved.config.pose.beta);
         let m = closed_form::configuration(g, target.z, -alpha, -beta);
         let mirror = Solved { config: m, residual: residual_norm(g, &m), iterations: 0 };
-        return Ok(vec![p, Solution { branch: "mirror".into(), solved: mirror }]);
+        return Ok(vec![p, Solution { branch: Branch::Mirror, solved: mirror }]);
     }
     let start = closed_form::configuration(g, target.z, 0.0, 0.0);
-    Ok(vec![continue_ray(g, target, start, 0.0, "flat")?])
+    Ok(vec![continue_ray(g, target, start, 0.0, Branch::Flat)?])
 }
 
 /// Follows the XYZ solution from the tip at `s0 · target_xy` (config
@@ -239,7 +228,7 @@ fn continue_ray(
     target: Vector3<f64>,
     start: Configuration,
     s0: f64,
-    branch: &str,
+    branch: Branch,
 ) -> Result<Solution, Error> {
     let unknowns = Mode::XYZ.unknown_coords();
     let at = |s: f64| Vector3::new(target.x * s, target.y * s, target.z);
@@ -270,7 +259,7 @@ fn continue_ray(
             None if ds > 1e-4 => ds *= 0.5,
             None => {
                 return Err(Error::NoSolution {
-                    branch: branch.into(),
+                    branch: branch.name(),
                     reason: format!(
                         "the branch ends at {:.1} % of the way from the centre (a fold: the mode's IKS locus)",
                         100.0 * s
@@ -279,7 +268,7 @@ fn continue_ray(
             }
         }
     }
-    Ok(Solution { branch: branch.into(), solved: Solved { iterations, ..last } })
+    Ok(Solution { branch, solved: Solved { iterations, ..last } })
 }
 
 fn det_sign(g: &Geometry, c: &Configuration, unknowns: &[usize; 9]) -> f64 {

@@ -3,6 +3,7 @@
 
 use std::f64::consts::PI;
 
+use super::branch::Branch;
 use super::closure::{Configuration, Coords};
 use super::error::Error;
 use super::geometry::Geometry;
@@ -167,7 +168,7 @@ pub struct TrajectoryPoint {
 /// Solves the inverse position, velocity and acceleration along the path;
 /// each sample starts from the previous solution, so the branch chosen at
 /// the first sample is followed continuously.
-pub fn solve(g: &Geometry, mode: Mode, samples: &[PathSample], branch: Option<&str>) -> Vec<TrajectoryPoint> {
+pub fn solve(g: &Geometry, mode: Mode, samples: &[PathSample], branch: Option<Branch>) -> Vec<TrajectoryPoint> {
     let known = mode.known_coords();
     let mut prev: Option<Configuration> = None;
     samples

@@ -7,6 +7,7 @@
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
+use super::branch::Branch;
 use super::closure::Configuration;
 use super::error::Error;
 use super::fast;
@@ -63,19 +64,19 @@ pub fn violations(limits: &Limits, c: &Configuration) -> Vec<Violation> {
     let mut out = Vec::new();
     let outside = |v: f64, r: [f64; 2]| !(v >= r[0] && v <= r[1]);
     for i in 0..3 {
-        if outside(c.q[i], limits.stroke) {
-            out.push(Violation { kind: LimitKind::Stroke, leg: i, value: c.q[i], range: limits.stroke });
+        if outside(c.q[i], limits.stroke()) {
+            out.push(Violation { kind: LimitKind::Stroke, leg: i, value: c.q[i], range: limits.stroke() });
         }
     }
     for i in 0..3 {
-        if outside(c.b[i], limits.branch_length) {
-            out.push(Violation { kind: LimitKind::BranchLength, leg: i, value: c.b[i], range: limits.branch_length });
+        if outside(c.b[i], limits.branch_length()) {
+            out.push(Violation { kind: LimitKind::BranchLength, leg: i, value: c.b[i], range: limits.branch_length() });
         }
     }
     let t = tilt(c);
-    if t > limits.max_tilt {
+    if t > limits.max_tilt() {
         for leg in 0..3 {
-            out.push(Violation { kind: LimitKind::Tilt, leg, value: t, range: [0.0, limits.max_tilt] });
+            out.push(Violation { kind: LimitKind::Tilt, leg, value: t, range: [0.0, limits.max_tilt()] });
         }
     }
     out
@@ -93,9 +94,9 @@ pub fn first_violation(
     min_cos_tilt: f64,
 ) -> Option<LimitKind> {
     let inside = |v: f64, r: [f64; 2]| v >= r[0] && v <= r[1];
-    if !q.iter().all(|&v| inside(v, limits.stroke)) {
+    if !q.iter().all(|&v| inside(v, limits.stroke())) {
         Some(LimitKind::Stroke)
-    } else if !b.iter().all(|&v| inside(v, limits.branch_length)) {
+    } else if !b.iter().all(|&v| inside(v, limits.branch_length())) {
         Some(LimitKind::BranchLength)
     } else if cos_tilt < min_cos_tilt {
         Some(LimitKind::Tilt)
@@ -154,7 +155,9 @@ impl CellStatus {
     pub fn meaning(self) -> &'static str {
         match self {
             CellStatus::Reachable => "reachable and regular",
-            CellStatus::Singular => "reachable at an inverse-kinematic singularity of the mode (inverse errors unbounded)",
+            CellStatus::Singular => {
+                "reachable at an inverse-kinematic singularity of the mode (inverse errors unbounded)"
+            }
             CellStatus::NoSolution => "no inverse-position solution on the branch",
             CellStatus::Stroke => "outside the actuator stroke",
             CellStatus::BranchLength => "outside the passive prismatic range",
@@ -179,7 +182,7 @@ pub struct CellSpec<'a> {
     /// Mode.
     pub mode: Mode,
     /// Branch (`None`: default).
-    pub branch: Option<&'a str>,
+    pub branch: Option<Branch>,
     /// Pose-rate (true) or twist (false) mode matrix.
     pub pose_rates: bool,
     /// Actuator error bounds δq, m.
@@ -293,12 +296,16 @@ pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>) -> CellMetrics {
 /// pose-rate mode matrix, XYZ or Zαβ, and a branch that path knows.
 fn fast_path(spec: &CellSpec<'_>) -> bool {
     let g = spec.geometry;
-    let branch_ok = |names: &[&str]| spec.branch.is_none_or(|b| names.contains(&b));
+    let branch_ok = |names: &[Branch]| spec.branch.is_none_or(|b| names.contains(&b));
     g.is_symmetric()
         && spec.pose_rates
-        && ((spec.mode.is_zab() && branch_ok(&["principal"]))
+        && ((spec.mode.is_zab() && branch_ok(&[Branch::Principal]))
             || (spec.mode.is_xyz()
-                && if g.h() == 0.0 { branch_ok(&["principal", "mirror"]) } else { branch_ok(&["flat"]) }))
+                && if g.h() == 0.0 {
+                    branch_ok(&[Branch::Principal, Branch::Mirror])
+                } else {
+                    branch_ok(&[Branch::Flat])
+                }))
 }
 
 /// What the fast path precomputes per sweep: for XYZ with h ≠ 0 on the
@@ -312,7 +319,7 @@ struct FastContext {
 impl FastContext {
     fn new(spec: &CellSpec<'_>) -> FastContext {
         let g = spec.geometry;
-        let flat = spec.mode.is_xyz() && g.h() != 0.0 && spec.branch.is_none_or(|b| b == "flat");
+        let flat = spec.mode.is_xyz() && g.h() != 0.0 && spec.branch.is_none_or(|b| b == Branch::Flat);
         FastContext { fold: flat.then(|| fast::FoldTable::new(g.a(), g.h())), min_cos_tilt: spec.limits.min_cos_tilt() }
     }
 }
@@ -335,7 +342,7 @@ fn evaluate_fast(
         if ctx.fold.as_ref().is_some_and(|f| f.surely_outside(target)) {
             return (CellMetrics::empty(CellStatus::NoSolution), None);
         }
-        let default = if g.h() == 0.0 { "principal" } else { "flat" };
+        let default = if g.h() == 0.0 { Branch::Principal } else { Branch::Flat };
         fast::xyz_tilt(g, target, spec.branch.unwrap_or(default), warm)
     };
     let Some(tilt) = tilt else { return (CellMetrics::empty(CellStatus::NoSolution), None) };
@@ -461,7 +468,7 @@ pub const MAX_CELLS: usize = 1_000_000;
 /// reachable cell and its unreachable neighbours.
 ///
 /// # Errors
-/// [`Error::InvalidGeometry`] (field `u`/`v`) when an axis has fewer than 2
+/// [`Error::InvalidGrid`] (axis `u`/`v`) when an axis has fewer than 2
 /// values or the grid exceeds [`MAX_CELLS`]; a cell never fails the sweep.
 pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Result<Sweep, Error> {
     sweep_with_progress(spec, plane, refine_boundary, &mut |_| {})
@@ -492,16 +499,16 @@ fn sweep_by(
 ) -> Result<Sweep, Error> {
     for (name, a) in [("u", plane.u), ("v", plane.v)] {
         if a.count < 2 {
-            return Err(Error::InvalidGeometry {
-                field: name,
+            return Err(Error::InvalidGrid {
+                axis: name,
                 reason: format!("need at least 2 grid values, got {}", a.count),
             });
         }
     }
     let (nu, nv) = (plane.u.count, plane.v.count);
     if nu.saturating_mul(nv) > MAX_CELLS {
-        return Err(Error::InvalidGeometry {
-            field: "u",
+        return Err(Error::InvalidGrid {
+            axis: "u",
             reason: format!("{nu} × {nv} cells exceed the limit of {MAX_CELLS}"),
         });
     }
@@ -653,7 +660,7 @@ mod tests {
         let limits = Limits::default();
         for (h, mode, branch, range) in [
             (0.0, Mode::XYZ, None, 0.07),
-            (0.0, Mode::XYZ, Some("mirror"), 0.07),
+            (0.0, Mode::XYZ, Some(Branch::Mirror), 0.07),
             (0.08, Mode::XYZ, None, 0.07),
             (0.0, Mode::ZAB, None, 0.8),
             (0.08, Mode::new([PoseVar::Beta, PoseVar::Z, PoseVar::Alpha]).unwrap(), None, 0.8),
