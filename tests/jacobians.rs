@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 use psp3::model::closure::residual_norm;
 use psp3::model::inverse::{forward, solve_all, solve_branch, solve_near};
 use psp3::model::jacobian::{actuator_forces, mode_matrix};
-use psp3::model::{Configuration, Geometry, Jacobians, Mode, Pose};
+use psp3::model::{Branch, Configuration, Geometry, Jacobians, Mode, Pose};
 
 type Matrix6x3 = SMatrix<f64, 6, 3>;
 
@@ -64,12 +64,12 @@ fn cases() -> Vec<Case> {
         Case {
             name: "FUM h=0 XYZ principal",
             g: fum0,
-            c: solve_branch(&fum0, Mode::XYZ, [0.012, -0.018, 0.2], Some("principal")).unwrap().solved.config,
+            c: solve_branch(&fum0, Mode::XYZ, [0.012, -0.018, 0.2], Some(Branch::Principal)).unwrap().solved.config,
         },
         Case {
             name: "FUM h=0.08 XYZ flat (Eq. 47 pose)",
             g: fum8,
-            c: solve_branch(&fum8, Mode::XYZ, [0.0214, 0.0370, 0.2], Some("flat")).unwrap().solved.config,
+            c: solve_branch(&fum8, Mode::XYZ, [0.0214, 0.0370, 0.2], Some(Branch::Flat)).unwrap().solved.config,
         },
         Case {
             name: "FUM h=0.08 Zαβ tilted",
@@ -139,7 +139,7 @@ fn mode_inputs(c: &Configuration, mode: Mode) -> [f64; 3] {
 
 /// ∂q/∂(inputs) by central differences of the inverse position: the named
 /// branch on the symmetric layout, warm-started Newton elsewhere.
-fn fd_inverse(g: &Geometry, c: &Configuration, mode: Mode, branch: Option<&str>) -> Matrix3<f64> {
+fn fd_inverse(g: &Geometry, c: &Configuration, mode: Mode, branch: Option<Branch>) -> Matrix3<f64> {
     let x0 = mode_inputs(c, mode);
     let solve = |x: [f64; 3]| -> Vector3<f64> {
         let s = match branch {
@@ -243,13 +243,13 @@ fn pose_rate_mode_matrix_is_the_derivative_of_the_inputs_wrt_q() {
 
 #[test]
 fn inverse_mode_matrix_is_the_derivative_of_q_wrt_the_inputs() {
-    let branch = |case: &Case, mode: Mode| -> Option<&'static str> {
+    let branch = |case: &Case, mode: Mode| -> Option<Branch> {
         if !case.g.is_symmetric() {
             None
         } else if mode.is_xyz() && case.g.h() != 0.0 {
-            Some("flat")
+            Some(Branch::Flat)
         } else {
-            Some("principal")
+            Some(Branch::Principal)
         }
     };
     for case in cases() {

@@ -12,7 +12,7 @@ use psp3::model::closure::residual_norm;
 use psp3::model::inverse::{forward, solve_all, solve_branch};
 use psp3::model::mode::classify_all;
 use psp3::model::solver;
-use psp3::model::{Configuration, Error, Geometry, Mode, PoseVar};
+use psp3::model::{Branch, Configuration, Error, Geometry, Mode, PoseVar};
 
 fn deg(x: f64) -> f64 {
     x.to_radians()
@@ -66,9 +66,12 @@ fn forward_of_inverse_is_the_identity() {
     let g0 = Geometry::fum(0.0);
     for x in [[0.01, 0.02, 0.2], [-0.03, 0.015, 0.25], [0.04, -0.035, 0.15], [0.0, 0.0, 0.2]] {
         let sols = solve_all(&g0, Mode::XYZ, x).unwrap();
-        let names: Vec<&str> = sols.iter().map(|s| s.branch.as_str()).collect();
+        let names: Vec<String> = sols.iter().map(|s| s.branch.name()).collect();
         if x[0] != 0.0 {
-            assert!(names.contains(&"principal") && names.contains(&"mirror"), "{x:?}: {names:?}");
+            assert!(
+                names.contains(&"principal".to_string()) && names.contains(&"mirror".to_string()),
+                "{x:?}: {names:?}"
+            );
         }
         for s in &sols {
             assert_inputs(&s.solved.config, Mode::XYZ, x, 1e-12, "XYZ h=0");
@@ -77,7 +80,7 @@ fn forward_of_inverse_is_the_identity() {
     }
     let g8 = Geometry::fum(0.08);
     for x in [[0.0214, 0.0370, 0.2], [-0.02, 0.01, 0.18], [0.02, -0.015, 0.22], [0.0, 0.0, 0.2]] {
-        let c = solve_branch(&g8, Mode::XYZ, x, Some("flat")).unwrap().solved.config;
+        let c = solve_branch(&g8, Mode::XYZ, x, Some(Branch::Flat)).unwrap().solved.config;
         assert_inputs(&c, Mode::XYZ, x, 1e-12, "XYZ h=0.08 flat");
         round_trip(&g8, &c, &format!("XYZ h=0.08 flat {x:?}"));
     }
@@ -97,8 +100,8 @@ fn forward_of_inverse_is_the_identity() {
 fn xyz_branches_are_mirror_images_when_h_is_zero() {
     let g = Geometry::fum(0.0);
     for x in [[0.01, 0.02, 0.2], [-0.03, 0.015, 0.25], [0.04, -0.035, 0.15]] {
-        let p = solve_branch(&g, Mode::XYZ, x, Some("principal")).unwrap().solved.config;
-        let m = solve_branch(&g, Mode::XYZ, x, Some("mirror")).unwrap().solved.config;
+        let p = solve_branch(&g, Mode::XYZ, x, Some(Branch::Principal)).unwrap().solved.config;
+        let m = solve_branch(&g, Mode::XYZ, x, Some(Branch::Mirror)).unwrap().solved.config;
         assert!(p.pose.alpha.abs() > 1e-3, "the two branches must be distinct");
         assert!((p.pose.alpha + m.pose.alpha).abs() < 1e-12);
         assert!((p.pose.beta + m.pose.beta).abs() < 1e-12);
@@ -251,7 +254,7 @@ fn rotating_the_pose_by_120_degrees_permutes_the_actuators() {
         // XYZ: rotate the tip. For h = 0 the principal/mirror labels may
         // swap under the rotation, so look among all solutions.
         let x0 = if h == 0.0 { [0.02, -0.01, 0.2] } else { [0.0214, 0.037, 0.2] };
-        let branch = if h == 0.0 { "principal" } else { "flat" };
+        let branch = if h == 0.0 { Branch::Principal } else { Branch::Flat };
         let c = solve_branch(&g, Mode::XYZ, x0, Some(branch)).unwrap().solved.config;
         let p2 = q120 * c.pose.position;
         let sols = solve_all(&g, Mode::XYZ, [p2.x, p2.y, p2.z]).unwrap();
@@ -261,7 +264,7 @@ fn rotating_the_pose_by_120_degrees_permutes_the_actuators() {
         assert!((hit.solved.config.pose.rotation() - r2).amax() < 1e-10);
         assert!((hit.solved.config.b - perm(c.b)).amax() < 1e-10);
         if h != 0.0 {
-            assert_eq!(hit.branch, "flat", "the flat branch maps to itself");
+            assert_eq!(hit.branch, Branch::Flat, "the flat branch maps to itself");
         }
     }
 }
@@ -289,8 +292,8 @@ fn negating_h_mirrors_the_tilt_and_the_actuators() {
         // nearest point is beyond 0.03 m, see flat_branch_ends_at_the_fold),
         // and so is the Eq. 47 point in the cusp direction 60°.
         for x in [[0.02, 0.0, 0.2], [-0.01, 0.015, 0.22], [0.0, -0.02, 0.18], [0.0214, 0.037, 0.2]] {
-            let cp = solve_branch(&gp, Mode::XYZ, x, Some("flat")).unwrap().solved.config;
-            let cm = solve_branch(&gm, Mode::XYZ, x, Some("flat")).unwrap().solved.config;
+            let cp = solve_branch(&gp, Mode::XYZ, x, Some(Branch::Flat)).unwrap().solved.config;
+            let cm = solve_branch(&gm, Mode::XYZ, x, Some(Branch::Flat)).unwrap().solved.config;
             assert!(cp.pose.alpha.abs() + cp.pose.beta.abs() > 1e-3);
             assert!((cp.pose.alpha + cm.pose.alpha).abs() < 1e-12 && (cp.pose.beta + cm.pose.beta).abs() < 1e-12);
             assert!((cp.pose.gamma - cm.pose.gamma).abs() < 1e-12);
@@ -400,7 +403,7 @@ fn flat_branch_ends_at_the_fold_for(h: f64) {
     let at = |r: f64, th: f64| [r * deg(th).cos(), r * deg(th).sin(), 0.2];
     for th in [60.0, 180.0, 300.0] {
         for r in [0.05, 0.063] {
-            let c = solve_branch(&g, Mode::XYZ, at(r, th), Some("flat"))
+            let c = solve_branch(&g, Mode::XYZ, at(r, th), Some(Branch::Flat))
                 .unwrap_or_else(|e| panic!("r={r} θ={th}: {e}"))
                 .solved
                 .config;
@@ -408,7 +411,7 @@ fn flat_branch_ends_at_the_fold_for(h: f64) {
             assert!(residual_norm(&g, &c) < 1e-12);
         }
         for r in [0.066, 0.07] {
-            match solve_branch(&g, Mode::XYZ, at(r, th), Some("flat")) {
+            match solve_branch(&g, Mode::XYZ, at(r, th), Some(Branch::Flat)) {
                 Err(Error::NoSolution { branch, .. }) => assert_eq!(branch, "flat"),
                 other => panic!("r={r} θ={th}: expected NoSolution, got {other:?}"),
             }
@@ -417,14 +420,14 @@ fn flat_branch_ends_at_the_fold_for(h: f64) {
     for k in 0..12 {
         let th = 30.0 * k as f64;
         assert!(
-            matches!(solve_branch(&g, Mode::XYZ, at(0.07, th), Some("flat")), Err(Error::NoSolution { .. })),
+            matches!(solve_branch(&g, Mode::XYZ, at(0.07, th), Some(Branch::Flat)), Err(Error::NoSolution { .. })),
             "θ={th}: 0.07 m is beyond every cusp"
         );
     }
     // Approaching a cusp along its ray the XYZ mode determinant tends to 0
     // with one sign (no fold crossed before).
     let det = |r: f64| {
-        let c = solve_branch(&g, Mode::XYZ, at(r, 60.0), Some("flat")).unwrap().solved.config;
+        let c = solve_branch(&g, Mode::XYZ, at(r, 60.0), Some(Branch::Flat)).unwrap().solved.config;
         let j = psp3::model::Jacobians::new(&g, &c);
         psp3::model::jacobian::mode_matrix(&j.jdjm.unwrap(), &c, Mode::XYZ, true).unwrap().determinant()
     };
@@ -456,8 +459,6 @@ fn xyz_multistart_misses_a_near_fold_solution() {
         "the configuration (α, β) = ({}, {}) is a valid XYZ solution but is not among {:?}",
         c.pose.alpha,
         c.pose.beta,
-        sols.iter()
-            .map(|s| (s.branch.clone(), s.solved.config.pose.alpha, s.solved.config.pose.beta))
-            .collect::<Vec<_>>()
+        sols.iter().map(|s| (s.branch, s.solved.config.pose.alpha, s.solved.config.pose.beta)).collect::<Vec<_>>()
     );
 }

@@ -12,7 +12,7 @@ use psp3::model::motion::{
     twist_from_rates,
 };
 use psp3::model::trajectory::{sample, solve, Path, PathSample, Timing};
-use psp3::model::{Configuration, Geometry, Jacobians, Mode};
+use psp3::model::{Branch, Configuration, Geometry, Jacobians, Mode};
 
 /// Duration (s) and sample count: Δt = 1e-4 s. With Newton stopping at a
 /// residual of 1e-13 m the rounding error of a position difference is
@@ -36,7 +36,7 @@ struct Case {
     g: Geometry,
     mode: Mode,
     path: Path,
-    branch: Option<&'static str>,
+    branch: Option<Branch>,
 }
 
 fn cases() -> Vec<Case> {
@@ -47,7 +47,7 @@ fn cases() -> Vec<Case> {
             mode: Mode::XYZ,
             // Radius 0.02 m: inside the fold (nearest point ≈ 0.03 m).
             path: Path::Circle { center: [0.0, 0.0, 0.2], radius: 0.02, axes: [0, 1], turns: 1.0, pitch: 0.0 },
-            branch: Some("flat"),
+            branch: Some(Branch::Flat),
         },
         Case {
             name: "XYZ helix, h = 0 principal",
@@ -55,7 +55,7 @@ fn cases() -> Vec<Case> {
             mode: Mode::XYZ,
             // Stays ≥ 0.01 m from the IKS at the centre (tilts up to ~40°).
             path: Path::Circle { center: [0.005, 0.0, 0.18], radius: 0.015, axes: [0, 1], turns: 1.0, pitch: 0.04 },
-            branch: Some("principal"),
+            branch: Some(Branch::Principal),
         },
         Case {
             name: "Zαβ helix, h = 0.08",

@@ -222,7 +222,7 @@ proptest! {
             "the Zαβ configuration is not among the {} XYZ solutions {:?}",
             sols.len(),
             sols.iter()
-                .map(|s| (s.branch.clone(), s.solved.config.pose.alpha, s.solved.config.pose.beta))
+                .map(|s| (s.branch, s.solved.config.pose.alpha, s.solved.config.pose.beta))
                 .collect::<Vec<_>>()
         );
     }
