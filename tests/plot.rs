@@ -7,8 +7,8 @@ use std::collections::HashSet;
 use plotters::prelude::*;
 use psp3::api::{
     AnalysisResult, AxisInput, ConfigurationOut, DirectSensitivityOut, Extreme, InverseSensitivityOut, JacobiansOut,
-    ModeMatrixKind, ModeMatrixOut, PoseOut, RobotEcho, RobotPointsOut, SensitivityOut, SingularityOut, SweepResult,
-    TrajectoryResult,
+    ModeMatrixKind, ModeMatrixOut, PoseOut, RobotEcho, RobotPointsOut, SensitivityOut, SingularityOut, SweepMeta,
+    SweepResult, TrajectoryResult,
 };
 use psp3::{
     draw_heatmap, draw_robot, draw_series, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotBackend,
@@ -71,16 +71,23 @@ fn sweep_result() -> SweepResult {
     }
     let n = status.len();
     SweepResult {
-        robot: robot(),
-        mode: ["x".into(), "y".into(), "z".into()],
-        fixed_index: 2,
-        fixed_value: 0.25,
-        axis_names: ["x".into(), "y".into()],
-        planar_pair: ["x".into(), "y".into()],
-        u_values: (0..u.count).map(|k| u.min + (u.max - u.min) * k as f64 / (u.count - 1) as f64).collect(),
-        v_values: (0..v.count).map(|k| v.min + (v.max - v.min) * k as f64 / (v.count - 1) as f64).collect(),
-        u,
-        v,
+        meta: SweepMeta {
+            robot: robot(),
+            mode: ["x".into(), "y".into(), "z".into()],
+            fixed_index: 2,
+            fixed_value: 0.25,
+            axis_names: ["x".into(), "y".into()],
+            planar_pair: ["x".into(), "y".into()],
+            u_values: (0..u.count).map(|k| u.min + (u.max - u.min) * k as f64 / (u.count - 1) as f64).collect(),
+            v_values: (0..v.count).map(|k| v.min + (v.max - v.min) * k as f64 / (v.count - 1) as f64).collect(),
+            u,
+            v,
+            maximax: [Some(Extreme { value: 3e-3, u: -0.02, v: 0.015 }), None, None],
+            maximax_planar_norm: None,
+            minimax: [None, None, None],
+            reachable_count: n - 1,
+            singular_count: 4,
+        },
         status,
         det,
         direct_max: [dmax.clone(), dmax.clone(), dmax.clone()],
@@ -88,11 +95,6 @@ fn sweep_result() -> SweepResult {
         direct_volume: dmax.iter().map(|d| d.map(|x| x * x * x)).collect(),
         inverse_max: [imax.clone(), imax.clone(), imax.clone()],
         inverse_volume: vec![None; n],
-        maximax: [Some(Extreme { value: 3e-3, u: -0.02, v: 0.015 }), None, None],
-        maximax_planar_norm: None,
-        minimax: [None, None, None],
-        reachable_count: n - 1,
-        singular_count: 4,
     }
 }
 
@@ -662,7 +664,7 @@ fn real_xyz_sweep_marks_every_unreachable_cell() {
     // square holds reachable and unreachable cells.
     let result = real_sweep(["x", "y", "z"], 0.25, 0.04, 21);
     let n = result.status.len();
-    assert!(result.reachable_count > 0 && result.reachable_count < n);
+    assert!(result.meta.reachable_count > 0 && result.meta.reachable_count < n);
     let sweep = HeatmapData::from(result);
     for field in [HeatmapField::Det, HeatmapField::DirectMax(0), HeatmapField::InverseMax(1)] {
         let (buf, frame) =

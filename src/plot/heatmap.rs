@@ -23,7 +23,7 @@ use crate::api::{AxisInput, Extreme, SweepResult};
 /// left empty.
 ///
 /// It deserialises from a `SweepResult`'s JSON, whose other fields are
-/// ignored, so the page hands over a response as it came and the wasm
+/// ignored, or from a `SweepMeta`'s (grids empty), so the page hands over a response as it came and the wasm
 /// module holds no deserialiser for the whole response; natively, convert
 /// with `From<SweepResult>` or `From<&SweepResult>`.
 #[derive(Debug, Clone, PartialEq, Deserialize)]
@@ -42,18 +42,25 @@ pub struct HeatmapData {
     /// The v axis.
     pub v: AxisInput,
     /// Status per cell, as [`SweepResult::status`].
+    #[serde(default)]
     pub status: Vec<u8>,
     /// det of the mode matrix per cell.
+    #[serde(default)]
     pub det: Vec<Option<f64>>,
     /// Direct max error per input, 3 grids.
+    #[serde(default)]
     pub direct_max: [Vec<Option<f64>>; 3],
     /// Direct max planar norm.
+    #[serde(default)]
     pub planar_norm: Vec<Option<f64>>,
     /// Direct error volume.
+    #[serde(default)]
     pub direct_volume: Vec<Option<f64>>,
     /// Inverse max actuator error, 3 grids.
+    #[serde(default)]
     pub inverse_max: [Vec<Option<f64>>; 3],
     /// Inverse error volume.
+    #[serde(default)]
     pub inverse_volume: Vec<Option<f64>>,
     /// Maximax of `directMax` per input.
     pub maximax: [Option<Extreme>; 3],
@@ -65,13 +72,14 @@ pub struct HeatmapData {
 
 impl From<SweepResult> for HeatmapData {
     fn from(s: SweepResult) -> Self {
+        let m = s.meta;
         HeatmapData {
-            mode: s.mode,
-            fixed_index: s.fixed_index,
-            fixed_value: s.fixed_value,
-            axis_names: s.axis_names,
-            u: s.u,
-            v: s.v,
+            mode: m.mode,
+            fixed_index: m.fixed_index,
+            fixed_value: m.fixed_value,
+            axis_names: m.axis_names,
+            u: m.u,
+            v: m.v,
             status: s.status,
             det: s.det,
             direct_max: s.direct_max,
@@ -79,9 +87,9 @@ impl From<SweepResult> for HeatmapData {
             direct_volume: s.direct_volume,
             inverse_max: s.inverse_max,
             inverse_volume: s.inverse_volume,
-            maximax: s.maximax,
-            maximax_planar_norm: s.maximax_planar_norm,
-            minimax: s.minimax,
+            maximax: m.maximax,
+            maximax_planar_norm: m.maximax_planar_norm,
+            minimax: m.minimax,
         }
     }
 }
