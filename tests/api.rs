@@ -177,6 +177,42 @@ fn malformed_requests_name_the_field() {
             "task.trajectory.samples",
             "2 to",
         ),
+        // Physical ranges: 1e300 is finite but no tolerance (it made the
+        // volume ∞, refused as an internal error, before the bound).
+        (
+            r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2,0,0], "actuatorTolerance": [1e300, 1e300, 1e300]}}}"#,
+            "task.analysis.actuatorTolerance[0]",
+            "≤ 1",
+        ),
+        (
+            r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0, 0, 2000]}}}"#,
+            "task.analysis.inputs[2]",
+            "±1000 m",
+        ),
+        // A circle of α, β of radius 100° leaves ±90° at the first sample:
+        // the error is on the path, the sample named in the message.
+        (
+            r#"{"task": {"trajectory": {"mode": ["z","alpha","beta"], "path": {"circle": {"center": [0.2,0,0], "radius": 1.75, "axes": [1, 2]}}}}}"#,
+            "task.trajectory.path",
+            "sample 0 (t = 0 s): alpha = 1.75 rad is beyond ±90°",
+        ),
+        // The branch is parsed once, before solving, with the names allowed.
+        (
+            r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2,0,0], "branch": "forward"}}}"#,
+            "task.analysis.branch",
+            "principal, mirror, flat, newton, other1",
+        ),
+        // The ±90° check of the inputs holds the sweep's axes and fixed value.
+        (
+            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2, "u": {"min": -0.5, "max": 0.5, "count": 3}, "v": {"min": -1.6, "max": 0.5, "count": 3}}}}"#,
+            "task.sweep.v.min",
+            "beta = -1.6 rad is beyond ±90°",
+        ),
+        (
+            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedIndex": 1, "fixedValue": 2.0, "u": {"min": 0.1, "max": 0.3, "count": 3}, "v": {"min": -0.5, "max": 0.5, "count": 3}}}}"#,
+            "task.sweep.fixedValue",
+            "alpha = 2 rad is beyond ±90°",
+        ),
     ];
     for (req, field, words) in cases {
         let e = error_of(req);

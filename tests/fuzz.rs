@@ -1,9 +1,21 @@
 //! A proptest-based fuzzer of the api entry point: arbitrary bytes and
 //! arbitrary structured requests must never panic, and every answer is
-//! either a response (which the api guarantees holds no NaN or ∞) or an
-//! error naming a field. The regression corpus `tests/data/fuzz/*.json`
-//! holds the interesting cases found so far, each with the field its error
-//! must name (or `null` when it must succeed).
+//! either a response or an error of the request, never an internal one.
+//!
+//! The rule ([`check`]): an answer passes when it is
+//! - a response (a JSON object), or
+//! - for text that does not deserialise into a `Request`, the error at the
+//!   JSON path `api::from_json` names (`request` for the root), or
+//! - for a request that deserialises, an error whose message does not say
+//!   "this is a bug" (the finite guard's: a NaN or ∞ reached the response)
+//!   and whose field is a JSON path into the request below `geometry`,
+//!   `limits` or `task.<kind>` (never the bare `task` of an internal
+//!   error), every step of it but the last present in the request (the
+//!   last may name a missing field that another one requires).
+//!
+//! A panic fails the property too. The regression corpus
+//! `tests/data/fuzz/*.json` holds the interesting cases found so far, each
+//! with the field its error must name (or `null` when it must succeed).
 //!
 //! The budget is `PSP3_FUZZ_CASES` per property (default 2 000, a few
 //! seconds); the long run is `PSP3_FUZZ_CASES=500000 cargo test --release
@@ -16,16 +28,73 @@ fn cases() -> u32 {
     std::env::var("PSP3_FUZZ_CASES").ok().and_then(|s| s.parse().ok()).unwrap_or(2000)
 }
 
+/// Holds the answer to `text` to the rule of the module docs.
 fn check(text: &str) {
-    match psp3::run_json(text) {
+    let parsed = psp3::api::from_json::<psp3::api::Request>(text);
+    let e = match psp3::run_json(text) {
         Ok(out) => {
             let v: Value = serde_json::from_str(&out).expect("responses are JSON");
-            assert!(v.is_object());
+            assert!(v.is_object() && parsed.is_ok(), "{text}: {out}");
+            return;
         }
-        Err(e) => {
-            assert!(!e.field.is_empty() && !e.message.is_empty(), "{text}: empty error {e:?}");
+        Err(e) => e,
+    };
+    assert!(!e.field.is_empty() && !e.message.is_empty(), "{text}: empty error {e:?}");
+    match parsed {
+        Err(p) => {
+            let want = if p.path.is_empty() { "request".to_string() } else { p.path };
+            assert_eq!(e.field, want, "{text}: a malformed request's error names another field");
+        }
+        Ok(_) => {
+            assert!(!e.message.contains("this is a bug"), "{text}: internal error {e:?}");
+            let request: Value = serde_json::from_str(text).expect("a request is JSON");
+            assert!(names_a_field(&request, &e.field), "{text}: error on no field of the request: {e:?}");
         }
     }
+}
+
+/// Whether `path` (`a.b[2].c`) is a field below `geometry`, `limits` or
+/// `task.<kind>` whose every step but the last is present in `request`.
+fn names_a_field(request: &Value, path: &str) -> bool {
+    let mut steps = Vec::new();
+    for part in path.split('.') {
+        let (key, mut rest) = part.split_once('[').map_or((part, ""), |(k, r)| (k, r));
+        if key.is_empty() || !key.chars().all(|c| c.is_ascii_alphanumeric()) {
+            return false;
+        }
+        steps.push(Step::Key(key));
+        while !rest.is_empty() {
+            let Some((k, r)) = rest.split_once(']') else { return false };
+            let Ok(k) = k.parse() else { return false };
+            steps.push(Step::Index(k));
+            rest = r.strip_prefix('[').unwrap_or(r);
+            if !r.is_empty() && !r.starts_with('[') {
+                return false;
+            }
+        }
+    }
+    let depth_ok = match steps.first() {
+        Some(Step::Key("geometry" | "limits")) => true,
+        Some(Step::Key("task")) => steps.len() >= 3,
+        _ => false,
+    };
+    let mut at = request;
+    for step in &steps[..steps.len().saturating_sub(1)] {
+        let next = match step {
+            Step::Key(k) => at.get(k),
+            Step::Index(i) => at.get(i),
+        };
+        match next {
+            Some(v) => at = v,
+            None => return false,
+        }
+    }
+    depth_ok
+}
+
+enum Step<'a> {
+    Key(&'a str),
+    Index(usize),
 }
 
 /// Numbers a user might type, the nasty ones included.
@@ -42,6 +111,9 @@ fn number() -> impl Strategy<Value = Value> {
         Just(json!(std::f64::consts::FRAC_PI_2)),
         Just(json!(std::f64::consts::PI)),
         Just(json!(1000000)),
+        Just(json!(1e300)),
+        Just(json!(-1e-7)),
+        Just(json!(1001)),
         Just(json!("0.2")),
         Just(Value::Null),
         Just(json!(true)),
@@ -98,23 +170,55 @@ fn object(fields: Vec<(&'static str, Option<Value>)>) -> Value {
     Value::Object(fields.into_iter().filter_map(|(k, v)| v.map(|v| (k.to_string(), v))).collect())
 }
 
+fn branch() -> impl Strategy<Value = Value> {
+    prop_oneof![
+        Just(json!("principal")),
+        Just(json!("mirror")),
+        Just(json!("flat")),
+        Just(json!("newton")),
+        Just(json!("other7")),
+        Just(json!("forward")),
+        Just(json!("<img>")),
+    ]
+}
+
 fn task() -> impl Strategy<Value = Value> {
-    let analysis = (mode(), vec_of(3), optional(vec_of(3)), optional(vec_of(3)), optional(vec_of(6)), optional(vec_of(3)), optional(vec_of(3)), optional(prop_oneof![Just(json!("principal")), Just(json!("mirror")), Just(json!("flat")), Just(json!("other7")), Just(json!("<img>"))]))
-        .prop_map(|(m, x, dq, dx, w, r, a, b)| {
-            json!({"analysis": object(vec![("mode", Some(m)), ("inputs", Some(x)), ("actuatorTolerance", dq), ("poseTolerance", dx), ("wrench", w), ("inputRates", r), ("inputAccelerations", a), ("branch", b)])})
+    let matrix = prop_oneof![Just(json!("poseRates")), Just(json!("twist")), Just(json!("bogus"))];
+    let analysis = (
+        (mode(), vec_of(3), optional(vec_of(3)), optional(vec_of(3)), optional(vec_of(6))),
+        (optional(vec_of(3)), optional(vec_of(3)), optional(branch()), optional(number()), optional(matrix.clone())),
+    )
+        .prop_map(|((m, x, dq, dx, w), (r, a, b, tol, kind))| {
+            json!({"analysis": object(vec![("mode", Some(m)), ("inputs", Some(x)), ("actuatorTolerance", dq), ("poseTolerance", dx), ("wrench", w), ("inputRates", r), ("inputAccelerations", a), ("branch", b), ("rankTolerance", tol), ("modeMatrix", kind)])})
         });
-    let forward = vec_of(3).prop_map(|q| json!({"forward": {"q": q}}));
-    let sweep = (mode(), number(), axis(), axis(), optional((0u64..4).prop_map(Value::from)))
-        .prop_map(|(m, f, u, v, k)| json!({"sweep": object(vec![("mode", Some(m)), ("fixedValue", Some(f)), ("u", Some(u)), ("v", Some(v)), ("fixedIndex", k)])}));
+    let forward = (vec_of(3), optional(vec_of(6)))
+        .prop_map(|(q, p)| json!({"forward": object(vec![("q", Some(q)), ("initialPose", p)])}));
+    let sweep = (
+        (mode(), number(), axis(), axis(), optional((0u64..4).prop_map(Value::from))),
+        (optional(branch()), optional(vec_of(3)), optional(vec_of(3)), optional(matrix), optional(any::<bool>().prop_map(Value::from))),
+    )
+        .prop_map(|((m, f, u, v, k), (b, dq, dx, kind, refine))| {
+            json!({"sweep": object(vec![("mode", Some(m)), ("fixedValue", Some(f)), ("u", Some(u)), ("v", Some(v)), ("fixedIndex", k), ("branch", b), ("actuatorTolerance", dq), ("poseTolerance", dx), ("modeMatrix", kind), ("refineBoundary", refine)])})
+        });
+    let axes = prop_oneof![
+        Just(json!([0, 1])),
+        Just(json!([1, 2])),
+        Just(json!([2, 0])),
+        Just(json!([1, 1])),
+        Just(json!([0, 3]))
+    ];
     let path = prop_oneof![
         (vec_of(3), vec_of(3)).prop_map(|(a, b)| json!({"line": {"start": a, "end": b}})),
-        (vec_of(3), number()).prop_map(|(c, r)| json!({"circle": {"center": c, "radius": r}})),
-        (vec_of(3), number(), number()).prop_map(|(c, r, p)| json!({"helix": {"center": c, "radius": r, "pitch": p}})),
+        (vec_of(3), number(), optional(axes.clone()), optional(number()))
+            .prop_map(|(c, r, a, n)| json!({"circle": object(vec![("center", Some(c)), ("radius", Some(r)), ("axes", a), ("turns", n)])})),
+        (vec_of(3), number(), number(), optional(axes), optional(number()))
+            .prop_map(|(c, r, p, a, n)| json!({"helix": object(vec![("center", Some(c)), ("radius", Some(r)), ("pitch", Some(p)), ("axes", a), ("turns", n)])})),
         (prop::collection::vec(number(), 0..5), prop::collection::vec(vec_of(3), 0..5))
             .prop_map(|(t, x)| json!({"samples": {"times": t, "inputs": x}})),
     ];
-    let trajectory = (mode(), path, optional(number()), optional(count()))
-        .prop_map(|(m, p, d, n)| json!({"trajectory": object(vec![("mode", Some(m)), ("path", Some(p)), ("duration", d), ("samples", n)])}));
+    let timing = prop_oneof![Just(json!("uniform")), Just(json!("cycloidal"))];
+    let trajectory = (mode(), path, optional(number()), optional(count()), optional(timing), optional(branch()))
+        .prop_map(|(m, p, d, n, law, b)| json!({"trajectory": object(vec![("mode", Some(m)), ("path", Some(p)), ("duration", d), ("samples", n), ("timing", law), ("branch", b)])}));
     prop_oneof![Just(json!({"modes": {}})), analysis, forward, sweep, trajectory, Just(json!({"bogus": {}}))]
 }
 

@@ -22,6 +22,27 @@ pub const MAX_SAMPLES: usize = 100_001;
 /// Largest number of values on one sweep axis.
 pub const MAX_GRID: usize = 1000;
 
+// Physical ranges. Far beyond any 3-PSP robot, they keep every product the
+// api forms of them (volumes, rates squared, forces) finite, so a response
+// never holds ∞ or NaN from an absurd but finite input.
+
+/// Largest |length| a request may give, m: length inputs, path centres,
+/// radii and pitches, sweep axes, actuator coordinates, initial poses.
+pub const MAX_LENGTH: f64 = 1e3;
+/// Largest error bound in `actuatorTolerance` and `poseTolerance`, m or rad.
+pub const MAX_TOLERANCE: f64 = 1.0;
+/// Largest |input rate| in `inputRates`, m/s or rad/s.
+pub const MAX_RATE: f64 = 1e3;
+/// Largest |input acceleration| in `inputAccelerations`, m/s² or rad/s².
+pub const MAX_ACCELERATION: f64 = 1e6;
+/// Largest |wrench component|, N or N·m.
+pub const MAX_WRENCH: f64 = 1e9;
+/// Range of a trajectory's duration, of its sample times' magnitudes, and
+/// (lower end) of the step between two given samples, s.
+pub const TIME_RANGE: [f64; 2] = [1e-6, 1e6];
+/// Most turns of a circle or helix.
+pub const MAX_TURNS: f64 = 1e3;
+
 /// The input a sweep holds fixed when a request names none: z, the height
 /// of the workspace plane; `None` when z is not an input (the request must
 /// then say).

@@ -28,18 +28,31 @@ impl ApiError {
         serde_json::json!({ "error": self }).to_string()
     }
 
-    /// A core error, attributed to `field` (or to the geometry field it names).
+    /// A core error on the request part at `field`: a parameter error
+    /// names its parameter below `field` (`geometry.a`, `limits.stroke`),
+    /// a grid error its axis (`task.sweep.u`); any other error is on
+    /// `field` itself.
     pub(crate) fn from_core(field: &str, e: Error) -> ApiError {
         match e {
-            Error::InvalidGeometry { field: f, reason } => {
-                let path = match f {
-                    "stroke" | "branchLength" | "maxTilt" => format!("limits.{f}"),
-                    "u" | "v" => format!("{field}.{f}"),
-                    _ => format!("geometry.{f}"),
-                };
-                ApiError::new(path, reason)
-            }
+            Error::InvalidGeometry { field: name, reason } => ApiError::new(format!("{field}.{name}"), reason),
+            Error::InvalidGrid { axis, reason } => ApiError::new(format!("{field}.{axis}"), reason),
             other => ApiError::new(field, other.to_string()),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn core_errors_map_by_variant() {
+        let grid = Error::InvalidGrid { axis: "v", reason: "too many cells".into() };
+        assert_eq!(ApiError::from_core("task.sweep", grid), ApiError::new("task.sweep.v", "too many cells"));
+        let param = Error::InvalidGeometry { field: "stroke", reason: "q_min < q_max".into() };
+        assert_eq!(ApiError::from_core("limits", param).field, "limits.stroke");
+        let other = Error::NotConverged { iterations: 60, residual: 1e-3 };
+        let e = ApiError::from_core("task.forward.q", other.clone());
+        assert_eq!((e.field.as_str(), e.message), ("task.forward.q", other.to_string()));
     }
 }

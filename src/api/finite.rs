@@ -18,12 +18,14 @@ struct Checker {
 
 /// One step of the path to a number, formatted only when a non-finite one
 /// is found (the guard walks every number of every response).
-#[derive(Clone, Copy)]
 enum Segment {
-    /// `[k]`: a sequence element or map value.
+    /// `[k]`: a sequence element, or a map value whose key is no string.
     Index(usize),
     /// `.name`: a struct field.
     Field(&'static str),
+    /// `.name`: a map value under a string key (a `#[serde(flatten)]`
+    /// struct's field).
+    Key(String),
     /// `name`: the variant of an externally tagged enum.
     Variant(&'static str),
 }
@@ -33,6 +35,7 @@ impl std::fmt::Display for Segment {
         match self {
             Segment::Index(k) => write!(f, "[{k}]"),
             Segment::Field(name) => write!(f, ".{name}"),
+            Segment::Key(name) => write!(f, ".{name}"),
             Segment::Variant(name) => f.write_str(name),
         }
     }
@@ -74,6 +77,8 @@ impl Checker {
 struct Compound<'a> {
     c: &'a mut Checker,
     index: usize,
+    /// The key of the map value to come, when it is a string.
+    key: Option<String>,
 }
 
 macro_rules! ok_scalars {
@@ -129,22 +134,22 @@ impl<'a> ser::Serializer for &'a mut Checker {
         self.nested(Segment::Variant(variant), v)
     }
     fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0 })
+        Ok(Compound { c: self, index: 0, key: None })
     }
     fn serialize_tuple(self, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0 })
+        Ok(Compound { c: self, index: 0, key: None })
     }
     fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0 })
+        Ok(Compound { c: self, index: 0, key: None })
     }
     fn serialize_tuple_variant(self, _: &'static str, _: u32, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0 })
+        Ok(Compound { c: self, index: 0, key: None })
     }
     fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0 })
+        Ok(Compound { c: self, index: 0, key: None })
     }
     fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0 })
+        Ok(Compound { c: self, index: 0, key: None })
     }
     fn serialize_struct_variant(
         self,
@@ -153,7 +158,7 @@ impl<'a> ser::Serializer for &'a mut Checker {
         _: &'static str,
         _: usize,
     ) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0 })
+        Ok(Compound { c: self, index: 0, key: None })
     }
 }
 
@@ -192,11 +197,18 @@ seq_like!(
 impl ser::SerializeMap for Compound<'_> {
     type Ok = ();
     type Error = Stop;
-    fn serialize_key<T: Serialize + ?Sized>(&mut self, _: &T) -> Result<(), Stop> {
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, key: &T) -> Result<(), Stop> {
+        self.key = match serde_json::to_value(key) {
+            Ok(serde_json::Value::String(k)) => Some(k),
+            _ => None,
+        };
         Ok(())
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
-        self.element(v)
+        match self.key.take() {
+            Some(k) => self.c.nested(Segment::Key(k), v),
+            None => self.element(v),
+        }
     }
     fn end(self) -> Result<(), Stop> {
         Ok(())
@@ -236,5 +248,19 @@ mod tests {
         let w = Inner { ok: 1.0, bad: vec![Some(2.0), None] };
         assert_eq!(first_non_finite(&w), None);
         assert_eq!(first_non_finite(&[f64::INFINITY]).as_deref(), Some("[0]"));
+    }
+
+    #[test]
+    fn names_the_fields_of_a_flattened_struct() {
+        #[derive(serde::Serialize)]
+        struct Outer {
+            #[serde(flatten)]
+            inner: Inner,
+            after: f64,
+        }
+        let v = Outer { inner: Inner { ok: f64::NAN, bad: Vec::new() }, after: 0.0 };
+        assert_eq!(first_non_finite(&v).as_deref(), Some(".ok"));
+        let w = Outer { inner: Inner { ok: 0.0, bad: Vec::new() }, after: f64::NEG_INFINITY };
+        assert_eq!(first_non_finite(&w).as_deref(), Some(".after"));
     }
 }

@@ -9,12 +9,13 @@ mod packed;
 mod request;
 mod response;
 mod run;
+mod task;
 mod validate;
 
+pub use defaults::{MAX_GRID, MAX_SAMPLES};
 pub use error::ApiError;
 pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;
 pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress};
-pub use defaults::{MAX_GRID, MAX_SAMPLES};

@@ -1,11 +1,11 @@
 //! A sweep in flat arrays, for handing to JavaScript as typed arrays
-//! without a per-cell JSON round trip: the [`SweepResult`] with its per-cell
-//! arrays emptied (the "meta"), the statuses as bytes, and the ten per-cell
-//! fields as one `f64` array in which NaN stands for `null`.
+//! without a per-cell JSON round trip: the sweep's [`SweepMeta`], the
+//! statuses as bytes, and the ten per-cell fields as one `f64` array in
+//! which NaN stands for `null`.
 
 use super::error::ApiError;
-use super::response::SweepResult;
-use crate::model::workspace::Sweep;
+use super::response::{SweepMeta, SweepResult};
+use crate::model::Sweep;
 
 /// The per-cell fields of [`SweepResult`] in the packed order, each
 /// `cells` long: det, directMax[0..3], planarNorm, directVolume,
@@ -26,8 +26,8 @@ pub const PACKED_FIELDS: [&str; 10] = [
 /// A sweep split into its small part and two flat arrays.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PackedSweep {
-    /// The sweep with `status` and every per-cell array empty.
-    pub meta: SweepResult,
+    /// The grid, the extremes and the counts.
+    pub meta: SweepMeta,
     /// Status per cell (as `SweepResult::status`).
     pub status: Vec<u8>,
     /// [`PACKED_FIELDS`] one after the other, NaN for `null`.
@@ -41,9 +41,9 @@ fn fields_mut(s: &mut SweepResult) -> [&mut Vec<Option<f64>>; 10] {
 }
 
 impl PackedSweep {
-    /// Packs the core's sweep `s` under `meta` (its [`SweepResult`] with
-    /// the per-cell arrays empty); non-finite values become NaN (`null`).
-    pub(crate) fn from_core(meta: SweepResult, s: &Sweep) -> PackedSweep {
+    /// Packs the core's sweep `s` under its `meta`; non-finite values
+    /// become NaN (`null`).
+    pub(crate) fn from_core(meta: SweepMeta, s: &Sweep) -> PackedSweep {
         let [d0, d1, d2] = &s.direct_max;
         let [i0, i1, i2] = &s.inverse_max;
         let fields = [&s.det, d0, d1, d2, &s.planar_norm, &s.direct_volume, i0, i1, i2, &s.inverse_volume];
@@ -61,7 +61,7 @@ impl PackedSweep {
         for field in fields_mut(&mut sweep) {
             values.extend(std::mem::take(field).into_iter().map(|v| v.unwrap_or(f64::NAN)));
         }
-        PackedSweep { meta: sweep, status, values }
+        PackedSweep { meta: sweep.meta, status, values }
     }
 
     /// Unpacks into a [`SweepResult`]; non-finite values become `null`.
@@ -70,13 +70,22 @@ impl PackedSweep {
     /// When the lengths do not match the grid of `meta` (`field` names the
     /// array at fault).
     pub fn unpack(self) -> Result<SweepResult, ApiError> {
-        let PackedSweep { mut meta, status, values } = self;
+        let PackedSweep { meta, status, values } = self;
         let cells = check_lengths(meta.u.count, meta.v.count, status.len(), values.len())?;
-        meta.status = status;
-        for (k, field) in fields_mut(&mut meta).into_iter().enumerate() {
+        let mut sweep = SweepResult {
+            meta,
+            status,
+            det: Vec::new(),
+            direct_max: Default::default(),
+            planar_norm: Vec::new(),
+            direct_volume: Vec::new(),
+            inverse_max: Default::default(),
+            inverse_volume: Vec::new(),
+        };
+        for (k, field) in fields_mut(&mut sweep).into_iter().enumerate() {
             *field = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
         }
-        Ok(meta)
+        Ok(sweep)
     }
 }
 
@@ -120,7 +129,7 @@ mod tests {
         assert!(s.status.contains(&0) && s.status.contains(&1) && s.status.iter().any(|&c| c >= 2));
         let packed = PackedSweep::pack((*s).clone());
         assert_eq!(packed.values.len(), 10 * 63);
-        assert!(packed.meta.det.is_empty() && packed.meta.status.is_empty());
+        assert_eq!(packed.meta, s.meta);
         // The direct route from the core packs the same arrays.
         let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
         assert_eq!(direct.meta, packed.meta);

@@ -401,11 +401,13 @@ pub struct Extreme {
     pub v: f64,
 }
 
-/// A workspace sweep as a compact grid. Cell (iu, iv) is at index
-/// `iv * u.count + iu`; u = u.min + iu·(u.max − u.min)/(u.count − 1).
+/// The small part of a sweep: the grid, the extremes and the counts,
+/// everything but the per-cell arrays. A [`SweepResult`] is this plus the
+/// per-cell arrays; a [`PackedSweep`](super::PackedSweep) is this plus the
+/// same arrays packed flat.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct SweepResult {
+pub struct SweepMeta {
     /// The robot.
     pub robot: RobotEcho,
     /// Mode variables.
@@ -426,6 +428,27 @@ pub struct SweepResult {
     pub u_values: Vec<f64>,
     /// The v grid values, `v.count` of them.
     pub v_values: Vec<f64>,
+    /// Maximax of `directMax` per input.
+    pub maximax: [Option<Extreme>; 3],
+    /// Maximax of the planar norm.
+    pub maximax_planar_norm: Option<Extreme>,
+    /// Minimax of `inverseMax` per actuator.
+    pub minimax: [Option<Extreme>; 3],
+    /// Cells with status 0 or 1.
+    pub reachable_count: usize,
+    /// Cells with status 1.
+    pub singular_count: usize,
+}
+
+/// A workspace sweep as a compact grid: its [`SweepMeta`] (flattened into
+/// the same JSON object) and one array per per-cell field. Cell (iu, iv)
+/// is at index `iv * u.count + iu`; u = u.min + iu·(u.max − u.min)/(u.count − 1).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SweepResult {
+    /// The grid, the extremes and the counts.
+    #[serde(flatten)]
+    pub meta: SweepMeta,
     /// Per cell: 0 reachable, 1 reachable at a mode singularity (IKS),
     /// 2 no inverse solution, 3 stroke, 4 branch length, 5 tilt limit,
     /// 6 direct singularity (JDJM undefined).
@@ -443,14 +466,4 @@ pub struct SweepResult {
     pub inverse_max: [Vec<Option<f64>>; 3],
     /// Inverse error volume.
     pub inverse_volume: Vec<Option<f64>>,
-    /// Maximax of `directMax` per input.
-    pub maximax: [Option<Extreme>; 3],
-    /// Maximax of the planar norm.
-    pub maximax_planar_norm: Option<Extreme>,
-    /// Minimax of `inverseMax` per actuator.
-    pub minimax: [Option<Extreme>; 3],
-    /// Cells with status 0 or 1.
-    pub reachable_count: usize,
-    /// Cells with status 1.
-    pub singular_count: usize,
 }

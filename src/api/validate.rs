@@ -1,14 +1,15 @@
-//! Validation: request DTOs → core types, every failure naming its field.
+//! Validation: request DTOs → core types, every failure naming its field
+//! (a JSON path) and the allowed range. The task modules build their
+//! validated task types from these checks; no check is written twice.
+
+use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::Vector3;
 
-use super::defaults::MAX_GRID;
+use super::defaults::{MAX_GRID, MAX_LENGTH, MAX_TOLERANCE};
 use super::error::ApiError;
 use super::request::{AxisInput, GeometryInput, LimitsInput};
-use crate::model::geometry::{FUM_A, FUM_LEG_ANGLES};
-use crate::model::mode::classify_all;
-use crate::model::{Geometry, Limits, Mode, PoseVar};
-
+use crate::model::{classify_all, Axis, Branch, Geometry, Limits, Mode, ModeClass, PoseVar, FUM_A, FUM_LEG_ANGLES};
 
 /// The geometry, FUM defaults filled in.
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
@@ -20,13 +21,18 @@ pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
 /// The limits, defaults filled in.
 pub(crate) fn limits(l: &LimitsInput) -> Result<Limits, ApiError> {
     let d = Limits::default();
-    let branch = l.branch_length.map(|(lo, hi)| [lo, hi.unwrap_or(f64::INFINITY)]).unwrap_or(d.branch_length);
-    Limits::new(l.stroke.unwrap_or(d.stroke), branch, l.max_tilt).map_err(|e| ApiError::from_core("limits", e))
+    let branch = l.branch_length.map(|(lo, hi)| [lo, hi.unwrap_or(f64::INFINITY)]).unwrap_or(d.branch_length());
+    Limits::new(l.stroke.unwrap_or(d.stroke()), branch, l.max_tilt).map_err(|e| ApiError::from_core("limits", e))
+}
+
+/// The classification of all 20 modes of `g`.
+pub(crate) fn mode_classes(g: &Geometry) -> Result<Vec<ModeClass>, ApiError> {
+    classify_all(g).map_err(|e| ApiError::new("geometry", format!("cannot classify the modes of this geometry: {e}")))
 }
 
 /// A feasible mode from its variable names.
 pub(crate) fn mode(field: &str, names: &[String], g: &Geometry) -> Result<Mode, ApiError> {
-    let allowed = "allowed names: x, y, z, alpha, beta, gamma";
+    let allowed = format!("allowed names: {}", PoseVar::ALL.map(PoseVar::name).join(", "));
     if names.len() != 3 {
         return Err(ApiError::new(
             field,
@@ -40,9 +46,7 @@ pub(crate) fn mode(field: &str, names: &[String], g: &Geometry) -> Result<Mode, 
         })?;
     }
     let m = Mode::new(vars).map_err(|e| ApiError::new(field, e.to_string()))?;
-    let classes = classify_all(g)
-        .map_err(|e| ApiError::new("geometry", format!("cannot classify the modes of this geometry: {e}")))?;
-    match classes.into_iter().find(|c| c.mode.vars().iter().all(|v| vars.contains(v))) {
+    match mode_classes(g)?.into_iter().find(|c| c.mode.vars().iter().all(|v| vars.contains(v))) {
         Some(c) if c.feasible => Ok(m),
         Some(c) => Err(ApiError::new(
             field,
@@ -52,51 +56,135 @@ pub(crate) fn mode(field: &str, names: &[String], g: &Geometry) -> Result<Mode, 
     }
 }
 
-/// Checks that every entry is finite.
-pub(crate) fn finite<const N: usize>(field: &str, v: &[f64; N], unit: &str) -> Result<(), ApiError> {
-    match v.iter().position(|x| !x.is_finite()) {
-        Some(k) => {
-            Err(ApiError::new(format!("{field}[{k}]"), format!("must be a finite number ({unit}), got {}", v[k])))
+/// An inverse-position branch by name (`None`: the mode's default).
+pub(crate) fn branch(field: &str, name: Option<&str>) -> Result<Option<Branch>, ApiError> {
+    let Some(name) = name else { return Ok(None) };
+    match Branch::parse(name) {
+        Some(Branch::Forward) | None => {
+            let named = [Branch::Principal, Branch::Mirror, Branch::Flat, Branch::Newton].map(|b| b.name());
+            Err(ApiError::new(
+                field,
+                format!(
+                    "unknown branch `{name}`; inverse-position branches are {}, other1, other2, …",
+                    named.join(", ")
+                ),
+            ))
         }
-        None => Ok(()),
+        b => Ok(b),
     }
 }
 
-/// Mode inputs: finite, angles within ±90°.
-pub(crate) fn inputs(field: &str, mode: Mode, x: &[f64; 3]) -> Result<(), ApiError> {
-    finite(field, x, "m or rad")?;
-    for (k, v) in mode.vars().iter().enumerate() {
-        if v.is_angle() && x[k].abs() >= std::f64::consts::FRAC_PI_2 {
+/// One value of pose variable `var`: finite; a length within ±
+/// [`MAX_LENGTH`], an angle within ±90° (the moving star cannot tilt or
+/// turn that far).
+pub(crate) fn pose_value(field: &str, var: PoseVar, x: f64) -> Result<f64, ApiError> {
+    let name = var.name();
+    if var.is_angle() {
+        if !(x.abs() < FRAC_PI_2) {
+            return Err(ApiError::new(
+                field,
+                format!("{name} = {x} rad is beyond ±90° (±π/2 rad); the moving star cannot tilt that far"),
+            ));
+        }
+    } else if !(x.abs() <= MAX_LENGTH) {
+        return Err(ApiError::new(field, format!("{name} = {x} m is beyond ±{MAX_LENGTH} m")));
+    }
+    Ok(x)
+}
+
+/// The values of a mode's inputs, each checked by [`pose_value`].
+pub(crate) fn inputs(field: &str, mode: Mode, x: &[f64; 3]) -> Result<[f64; 3], ApiError> {
+    for (k, &v) in mode.vars().iter().enumerate() {
+        pose_value(&format!("{field}[{k}]"), v, x[k])?;
+    }
+    Ok(*x)
+}
+
+/// One number within [-max, max] (`unit` for the message).
+pub(crate) fn bounded(field: &str, x: f64, max: f64, unit: &str) -> Result<f64, ApiError> {
+    if x.abs() <= max {
+        Ok(x)
+    } else {
+        Err(ApiError::new(field, format!("must be a number within ±{max} {unit}, got {x}")))
+    }
+}
+
+/// Every entry within [-max, max], checked by [`bounded`].
+pub(crate) fn bounded_all<const N: usize>(
+    field: &str,
+    v: &[f64; N],
+    max: f64,
+    unit: &str,
+) -> Result<[f64; N], ApiError> {
+    for (k, &x) in v.iter().enumerate() {
+        bounded(&format!("{field}[{k}]"), x, max, unit)?;
+    }
+    Ok(*v)
+}
+
+/// One number in (0, max] (`unit` for the message).
+pub(crate) fn positive(field: &str, x: f64, max: f64, unit: &str) -> Result<f64, ApiError> {
+    if x > 0.0 && x <= max {
+        Ok(x)
+    } else {
+        Err(ApiError::new(field, format!("must be > 0 and ≤ {max} {unit}, got {x}")))
+    }
+}
+
+/// One number in [min, max] (`unit` for the message).
+pub(crate) fn within(field: &str, x: f64, [min, max]: [f64; 2], unit: &str) -> Result<f64, ApiError> {
+    if (min..=max).contains(&x) {
+        Ok(x)
+    } else {
+        Err(ApiError::new(field, format!("must be from {min} to {max} {unit}, got {x}")))
+    }
+}
+
+/// Error bounds, each in (0, [`MAX_TOLERANCE`]], defaulting to `default`.
+pub(crate) fn tolerance(field: &str, v: Option<[f64; 3]>, default: f64) -> Result<Vector3<f64>, ApiError> {
+    let t = v.unwrap_or([default; 3]);
+    for (k, &x) in t.iter().enumerate() {
+        if !(x > 0.0 && x <= MAX_TOLERANCE) {
             return Err(ApiError::new(
                 format!("{field}[{k}]"),
-                format!("{} = {} rad is beyond ±90° (±π/2 rad); the moving star cannot tilt that far", v.name(), x[k]),
+                format!("a tolerance must be > 0 and ≤ {MAX_TOLERANCE} (m or rad), got {x}"),
             ));
         }
     }
-    Ok(())
+    Ok(Vector3::from(t))
 }
 
-/// Positive finite tolerances, defaulting to `default`.
-pub(crate) fn tolerance(field: &str, v: Option<[f64; 3]>, default: f64) -> Result<Vector3<f64>, ApiError> {
-    let t = v.unwrap_or([default; 3]);
-    match t.iter().position(|x| !(x.is_finite() && *x > 0.0)) {
-        Some(k) => {
-            Err(ApiError::new(format!("{field}[{k}]"), format!("a tolerance must be finite and > 0, got {}", t[k])))
-        }
-        None => Ok(Vector3::from(t)),
+/// A relative singular-value tolerance in (0, 1), defaulting to `default`.
+pub(crate) fn rank_tolerance(field: &str, v: Option<f64>, default: f64) -> Result<f64, ApiError> {
+    match v {
+        None => Ok(default),
+        Some(x) if x > 0.0 && x < 1.0 => Ok(x),
+        Some(x) => Err(ApiError::new(field, format!("need a relative tolerance in (0, 1), got {x}"))),
     }
 }
 
-/// A sweep axis.
-pub(crate) fn axis(field: &str, a: &AxisInput) -> Result<crate::model::workspace::Axis, ApiError> {
-    if !(a.min.is_finite() && a.max.is_finite()) || a.min >= a.max {
-        return Err(ApiError::new(field, format!("need finite min < max, got [{}, {}]", a.min, a.max)));
+/// A sweep axis over pose variable `var`: `min` and `max` checked by
+/// [`pose_value`], `min < max`, 2 to [`MAX_GRID`] values.
+pub(crate) fn axis(field: &str, var: PoseVar, a: &AxisInput) -> Result<Axis, ApiError> {
+    if !(a.min < a.max) {
+        return Err(ApiError::new(field, format!("need min < max, got [{}, {}]", a.min, a.max)));
     }
+    pose_value(&format!("{field}.min"), var, a.min)?;
+    pose_value(&format!("{field}.max"), var, a.max)?;
     if !(2..=MAX_GRID).contains(&a.count) {
         return Err(ApiError::new(
             format!("{field}.count"),
             format!("need 2 to {MAX_GRID} grid values, got {}", a.count),
         ));
     }
-    Ok(crate::model::workspace::Axis { min: a.min, max: a.max, count: a.count })
+    Ok(Axis { min: a.min, max: a.max, count: a.count })
+}
+
+/// An index into the three mode inputs.
+pub(crate) fn input_index(field: &str, k: usize) -> Result<usize, ApiError> {
+    if k < 3 {
+        Ok(k)
+    } else {
+        Err(ApiError::new(field, format!("need an input index 0..=2, got {k}")))
+    }
 }

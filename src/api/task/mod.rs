@@ -1,0 +1,78 @@
+//! One module per task: each validates its request part into a task type
+//! that holds core types only, runs the core, and builds its response.
+//! This file holds the response pieces several tasks share.
+
+pub(crate) mod analysis;
+pub(crate) mod forward;
+pub(crate) mod modes;
+pub(crate) mod sweep;
+pub(crate) mod trajectory;
+
+use nalgebra::{SMatrix, Vector3};
+
+use super::response::{ConfigurationOut, PoseOut, RobotEcho, Violation};
+use crate::model::{residual_norm, violations, Geometry, Limits, Mode, Solution};
+
+/// The geometry and limits actually used.
+pub(crate) fn echo(g: &Geometry, l: &Limits) -> RobotEcho {
+    let [b_min, b_max] = l.branch_length();
+    RobotEcho {
+        a: g.a(),
+        leg_angles: g.leg_angles(),
+        branch_angles: g.branch_angles(),
+        h: g.h(),
+        stroke: l.stroke(),
+        branch_length: (b_min, finite(b_max)),
+        max_tilt: finite(l.max_tilt()),
+    }
+}
+
+/// A matrix as an array of rows.
+pub(crate) fn rows<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> Vec<Vec<f64>> {
+    (0..R).map(|r| (0..C).map(|c| m[(r, c)]).collect()).collect()
+}
+
+pub(crate) fn arr3(v: &Vector3<f64>) -> [f64; 3] {
+    [v.x, v.y, v.z]
+}
+
+/// `Some(x)` when finite: a response holds `null`, never NaN or infinity.
+pub(crate) fn finite(x: f64) -> Option<f64> {
+    x.is_finite().then_some(x)
+}
+
+/// The names of the mode's input variables.
+pub(crate) fn mode_names(mode: Mode) -> [String; 3] {
+    mode.vars().map(|v| v.name().to_string())
+}
+
+/// The names of the two inputs of the planar norm.
+pub(crate) fn planar_pair(mode: Mode) -> [String; 2] {
+    mode.planar_pair().map(|k| mode.vars()[k].name().to_string())
+}
+
+/// A solution with its loop residual and the limits it violates.
+pub(crate) fn configuration_out(g: &Geometry, l: &Limits, s: &Solution) -> ConfigurationOut {
+    let c = &s.solved.config;
+    let violations: Vec<Violation> = violations(l, c)
+        .into_iter()
+        .map(|v| Violation {
+            limit: v.kind.name().into(),
+            leg: v.leg + 1,
+            value: v.value,
+            min: finite(v.range[0]),
+            max: finite(v.range[1]),
+        })
+        .collect();
+    let p = c.pose.to_array();
+    ConfigurationOut {
+        branch: s.branch.name(),
+        pose: PoseOut { x: p[0], y: p[1], z: p[2], alpha: p[3], beta: p[4], gamma: p[5] },
+        q: arr3(&c.q),
+        b: arr3(&c.b),
+        residual: residual_norm(g, c),
+        iterations: s.solved.iterations,
+        in_workspace: violations.is_empty(),
+        violations,
+    }
+}
