@@ -19,7 +19,8 @@
 //!
 //! The budget is `PSP3_FUZZ_CASES` per property (default 2 000, a few
 //! seconds); the long run is `PSP3_FUZZ_CASES=500000 cargo test --release
-//! --test fuzz` (two properties: 10⁶ inputs), recorded in BENCHMARKS.md.
+//! --test fuzz` (three properties: 1.5·10⁶ inputs), recorded in
+//! BENCHMARKS.md.
 
 use proptest::prelude::*;
 use serde_json::{json, Value};
@@ -222,6 +223,79 @@ fn task() -> impl Strategy<Value = Value> {
     prop_oneof![Just(json!({"modes": {}})), analysis, forward, sweep, trajectory, Just(json!({"bogus": {}}))]
 }
 
+/// Requests that succeed, every optional number given: the templates of
+/// [`sane_requests_with_a_hostile_number`].
+const SANE: [&str; 8] = [
+    r#"{"geometry": {"a": 0.181, "legAngles": [0, 2.0944, 4.1888], "branchAngles": [0.1, 2.1, 4.2], "h": 0.01},
+        "limits": {"stroke": [0.0, 0.4], "branchLength": [0.0, 0.5], "maxTilt": 1.2},
+        "task": {"analysis": {"mode": ["z", "alpha", "beta"], "inputs": [0.2, 0.1, -0.05],
+            "actuatorTolerance": [0.001, 0.002, 0.001], "poseTolerance": [1e-5, 2e-5, 1e-5],
+            "wrench": [1, 2, 3, 0.1, 0.2, 0.3], "inputRates": [0.01, 0.1, 0.2],
+            "inputAccelerations": [0.02, 0.1, -0.3], "rankTolerance": 1e-9}}}"#,
+    r#"{"geometry": {"h": 0.08}, "task": {"analysis": {"mode": ["x", "y", "z"], "inputs": [0.01, 0.02, 0.2],
+            "actuatorTolerance": [0.001, 0.001, 0.001], "poseTolerance": [1e-5, 1e-5, 1e-5],
+            "inputRates": [0.01, 0.02, 0.03], "inputAccelerations": [0.1, 0.2, 0.3], "wrench": [0, 0, 3, 0, 0, 0]}}}"#,
+    r#"{"task": {"forward": {"q": [0.25, 0.2, 0.22], "initialPose": [0.0, 0.0, 0.2, 0.05, -0.05, 0.0]}}}"#,
+    r#"{"task": {"sweep": {"mode": ["x", "y", "z"], "fixedIndex": 2, "fixedValue": 0.2,
+            "u": {"min": -0.05, "max": 0.05, "count": 4}, "v": {"min": -0.04, "max": 0.05, "count": 3},
+            "actuatorTolerance": [0.001, 0.001, 0.001], "poseTolerance": [1e-5, 1e-5, 1e-5]}}}"#,
+    r#"{"geometry": {"a": 0.2, "h": -0.05}, "task": {"sweep": {"mode": ["z", "alpha", "beta"], "fixedValue": 0.2,
+            "u": {"min": -0.3, "max": 0.3, "count": 3}, "v": {"min": -0.3, "max": 0.2, "count": 4},
+            "actuatorTolerance": [0.001, 0.003, 0.001], "poseTolerance": [1e-5, 1e-4, 1e-5]}}}"#,
+    r#"{"task": {"trajectory": {"mode": ["z", "alpha", "beta"], "duration": 2.0, "samples": 5,
+            "path": {"helix": {"center": [0.2, 0.0, 0.0], "radius": 0.1, "axes": [1, 2], "pitch": 0.01, "turns": 1.5}}}}}"#,
+    r#"{"task": {"trajectory": {"mode": ["x", "y", "z"], "duration": 1.0, "samples": 5, "timing": "cycloidal",
+            "path": {"circle": {"center": [0.0, 0.0, 0.2], "radius": 0.02, "axes": [0, 1], "turns": 2}}}}}"#,
+    r#"{"task": {"trajectory": {"mode": ["z", "alpha", "beta"],
+            "path": {"samples": {"times": [0, 0.1, 0.25, 0.4], "inputs": [[0.2, 0, 0], [0.21, 0.1, 0], [0.22, 0.1, 0.1], [0.2, 0, 0]]}}}}}"#,
+];
+
+/// The numbers of `v` but the sizes and indices (`count`, the number
+/// `samples`, `fixedIndex`, `axes`: held to their ranges by the other
+/// properties, and slow at their largest), as pointers to them.
+fn number_leaves(v: &mut Value) -> Vec<&mut Value> {
+    match v {
+        Value::Number(_) => vec![v],
+        Value::Array(a) => a.iter_mut().flat_map(number_leaves).collect(),
+        Value::Object(m) => m
+            .iter_mut()
+            .filter(|(k, x)| x.is_object() || !matches!(k.as_str(), "count" | "samples" | "fixedIndex" | "axes"))
+            .flat_map(|(_, x)| number_leaves(x))
+            .collect(),
+        _ => Vec::new(),
+    }
+}
+
+/// What replaces one number of a sane request: a huge, tiny or special
+/// value, or the number scaled by 10^k.
+#[derive(Debug, Clone)]
+enum Hostile {
+    Value(f64),
+    Scaled(i32),
+}
+
+fn hostile() -> impl Strategy<Value = Hostile> {
+    prop_oneof![
+        prop_oneof![
+            Just(1e300),
+            Just(-1e300),
+            Just(f64::MAX),
+            Just(-f64::MAX),
+            Just(5e-324),
+            Just(-5e-324),
+            Just(1e-300),
+            Just(0.0),
+            Just(-0.0),
+            Just(1e20),
+            Just(-1e20),
+            Just(std::f64::consts::FRAC_PI_2),
+            Just(-std::f64::consts::PI),
+        ]
+        .prop_map(Hostile::Value),
+        (-330i32..310).prop_map(Hostile::Scaled),
+    ]
+}
+
 fn request() -> impl Strategy<Value = Value> {
     let geometry = (optional(number()), optional(vec_of(3)), optional(vec_of(3)), optional(number()))
         .prop_map(|(a, l, b, h)| object(vec![("a", a), ("legAngles", l), ("branchAngles", b), ("h", h)]));
@@ -242,6 +316,27 @@ proptest! {
     #[test]
     fn arbitrary_requests_never_panic(req in request()) {
         check(&req.to_string());
+    }
+
+    /// Bounds: every finite number a request may hold, in a request that
+    /// is otherwise sane, gives a response or a validation error.
+    #[test]
+    fn sane_requests_with_a_hostile_number(template in 0..SANE.len(), leaf in any::<prop::sample::Index>(), h in hostile()) {
+        let mut req: Value = serde_json::from_str(SANE[template]).unwrap();
+        let mut leaves = number_leaves(&mut req);
+        let x = leaf.get_mut(&mut leaves);
+        **x = json!(match h {
+            Hostile::Value(v) => v,
+            Hostile::Scaled(k) => x.as_f64().unwrap() * 10f64.powi(k),
+        });
+        check(&req.to_string());
+    }
+}
+
+#[test]
+fn sane_templates_succeed() {
+    for text in SANE {
+        psp3::run_json(text).unwrap_or_else(|e| panic!("{text}: {e}"));
     }
 }
 

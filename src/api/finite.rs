@@ -26,7 +26,7 @@ enum Segment {
     /// `.name`: a map value under a string key (a `#[serde(flatten)]`
     /// struct's field).
     Key(String),
-    /// `name`: the variant of an externally tagged enum.
+    /// `.name`: the variant of an externally tagged enum (its JSON key).
     Variant(&'static str),
 }
 
@@ -36,7 +36,7 @@ impl std::fmt::Display for Segment {
             Segment::Index(k) => write!(f, "[{k}]"),
             Segment::Field(name) => write!(f, ".{name}"),
             Segment::Key(name) => write!(f, ".{name}"),
-            Segment::Variant(name) => f.write_str(name),
+            Segment::Variant(name) => write!(f, ".{name}"),
         }
     }
 }

@@ -80,16 +80,18 @@ pub(crate) fn branch(field: &str, name: Option<&str>) -> Result<Option<Branch>, 
 pub(crate) fn pose_value(field: &str, var: PoseVar, x: f64) -> Result<f64, ApiError> {
     let name = var.name();
     if var.is_angle() {
-        if !(x.abs() < FRAC_PI_2) {
-            return Err(ApiError::new(
-                field,
-                format!("{name} = {x} rad is beyond ±90° (±π/2 rad); the moving star cannot tilt that far"),
-            ));
+        if x.abs() < FRAC_PI_2 {
+            return Ok(x);
         }
-    } else if !(x.abs() <= MAX_LENGTH) {
-        return Err(ApiError::new(field, format!("{name} = {x} m is beyond ±{MAX_LENGTH} m")));
+        Err(ApiError::new(
+            field,
+            format!("{name} = {x} rad is beyond ±90° (±π/2 rad); the moving star cannot tilt that far"),
+        ))
+    } else if x.abs() <= MAX_LENGTH {
+        Ok(x)
+    } else {
+        Err(ApiError::new(field, format!("{name} = {x} m is beyond ±{MAX_LENGTH} m")))
     }
-    Ok(x)
 }
 
 /// The values of a mode's inputs, each checked by [`pose_value`].
@@ -166,7 +168,8 @@ pub(crate) fn rank_tolerance(field: &str, v: Option<f64>, default: f64) -> Resul
 /// A sweep axis over pose variable `var`: `min` and `max` checked by
 /// [`pose_value`], `min < max`, 2 to [`MAX_GRID`] values.
 pub(crate) fn axis(field: &str, var: PoseVar, a: &AxisInput) -> Result<Axis, ApiError> {
-    if !(a.min < a.max) {
+    let ordered = a.min < a.max;
+    if !ordered {
         return Err(ApiError::new(field, format!("need min < max, got [{}, {}]", a.min, a.max)));
     }
     pose_value(&format!("{field}.min"), var, a.min)?;

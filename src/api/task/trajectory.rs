@@ -154,7 +154,8 @@ fn path(p: &PathInput, mode: Mode) -> Result<Path, ApiError> {
                 validate::bounded(&format!("{f}.times[{k}]"), t, TIME_RANGE[1], "s")?;
             }
             for (k, w) in times.windows(2).enumerate() {
-                if !(w[1] - w[0] >= TIME_RANGE[0]) {
+                let increasing = w[1] - w[0] >= TIME_RANGE[0];
+                if !increasing {
                     return Err(ApiError::new(
                         format!("{f}.times[{}]", k + 1),
                         format!("times must increase by at least {} s from one sample to the next", TIME_RANGE[0]),
