@@ -10,6 +10,7 @@ mod packed;
 mod request;
 mod response;
 mod run;
+mod task;
 mod validate;
 
 pub use defaults::{MAX_GRID, MAX_SAMPLES};
