@@ -253,11 +253,9 @@ const SANE: [&str; 8] = [
 /// The numbers of `v` but the sizes and indices (`count`, the number
 /// `samples`, `fixedIndex`, `axes`: held to their ranges by the other
 /// properties, and slow at their largest), as pointers to them.
-///
-/// TODO(lead, issue 9): `geometry` is left out until `Geometry::new`
-/// bounds `a` and `h` — `{"geometry": {"a": 1.7976931348623157e308, "h":
-/// -0.05}, "task": {"modes": {}}}` hangs in the SVD of the mode
-/// classification today. Drop `"geometry"` below with those bounds.
+/// The geometry's numbers are included: `Geometry::new` bounds `a` to
+/// [1 mm, 100 m] and |h| < 10 a (`data/fuzz/huge-base-radius.json` is the
+/// case that hung before).
 fn number_leaves(v: &mut Value) -> Vec<&mut Value> {
     match v {
         Value::Number(_) => vec![v],
@@ -265,7 +263,6 @@ fn number_leaves(v: &mut Value) -> Vec<&mut Value> {
         Value::Object(m) => m
             .iter_mut()
             .filter(|(k, x)| x.is_object() || !matches!(k.as_str(), "count" | "samples" | "fixedIndex" | "axes"))
-            .filter(|(k, _)| k.as_str() != "geometry")
             .flat_map(|(_, x)| number_leaves(x))
             .collect(),
         _ => Vec::new(),
