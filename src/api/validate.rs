@@ -6,7 +6,7 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::Vector3;
 
-use super::defaults::{MAX_GRID, MAX_LENGTH, MAX_TOLERANCE};
+use super::defaults::{DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, MAX_GRID, MAX_LENGTH, MAX_TOLERANCE};
 use super::error::ApiError;
 use super::request::{AxisInput, GeometryInput, LimitsInput};
 use crate::model::{classify_all, Axis, Branch, Geometry, Limits, Mode, ModeClass, PoseVar, FUM_A, FUM_LEG_ANGLES};
@@ -154,6 +154,18 @@ pub(crate) fn tolerance(field: &str, v: Option<[f64; 3]>, default: f64) -> Resul
         }
     }
     Ok(Vector3::from(t))
+}
+
+/// The actuator error bounds δq of task `task` (`task.analysis` …), at
+/// `{task}.actuatorTolerance`, the paper's 1 mm when omitted.
+pub(crate) fn actuator_tolerance(task: &str, v: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
+    tolerance(&format!("{task}.actuatorTolerance"), v, DEFAULT_ACTUATOR_TOLERANCE)
+}
+
+/// The pose error bounds per input of task `task`, at
+/// `{task}.poseTolerance`, the paper's 1e-5 when omitted.
+pub(crate) fn pose_tolerance(task: &str, v: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
+    tolerance(&format!("{task}.poseTolerance"), v, DEFAULT_POSE_TOLERANCE)
 }
 
 /// A relative singular-value tolerance in (0, 1), defaulting to `default`.

@@ -4,9 +4,7 @@
 
 use nalgebra::{Matrix3, Vector3, Vector6};
 
-use super::super::defaults::{
-    DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE, MAX_ACCELERATION, MAX_RATE, MAX_WRENCH,
-};
+use super::super::defaults::{DEFAULT_RANK_TOLERANCE, MAX_ACCELERATION, MAX_RATE, MAX_WRENCH};
 use super::super::error::ApiError;
 use super::super::request::{AnalysisTask, ModeMatrixKind};
 use super::super::response::*;
@@ -53,16 +51,8 @@ impl Analysis {
             inputs: validate::inputs(&format!("{F}.inputs"), mode, &t.inputs)?,
             branch: validate::branch(&format!("{F}.branch"), t.branch.as_deref())?,
             pose_rates: t.mode_matrix.unwrap_or_default() == ModeMatrixKind::PoseRates,
-            actuator_tolerance: validate::tolerance(
-                &format!("{F}.actuatorTolerance"),
-                t.actuator_tolerance,
-                DEFAULT_ACTUATOR_TOLERANCE,
-            )?,
-            pose_tolerance: validate::tolerance(
-                &format!("{F}.poseTolerance"),
-                t.pose_tolerance,
-                DEFAULT_POSE_TOLERANCE,
-            )?,
+            actuator_tolerance: validate::actuator_tolerance(F, t.actuator_tolerance)?,
+            pose_tolerance: validate::pose_tolerance(F, t.pose_tolerance)?,
             rank_tolerance: validate::rank_tolerance(
                 &format!("{F}.rankTolerance"),
                 t.rank_tolerance,

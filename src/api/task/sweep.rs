@@ -3,9 +3,7 @@
 
 use nalgebra::Vector3;
 
-use super::super::defaults::{
-    default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
-};
+use super::super::defaults::{default_fixed_index, DEFAULT_RANK_TOLERANCE};
 use super::super::error::ApiError;
 use super::super::packed::PackedSweep;
 use super::super::request::{ModeMatrixKind, SweepTask};
@@ -54,16 +52,8 @@ impl Sweep {
             plane: Plane { fixed, value, u, v },
             branch: validate::branch(&format!("{F}.branch"), t.branch.as_deref())?,
             pose_rates: t.mode_matrix.unwrap_or_default() == ModeMatrixKind::PoseRates,
-            actuator_tolerance: validate::tolerance(
-                &format!("{F}.actuatorTolerance"),
-                t.actuator_tolerance,
-                DEFAULT_ACTUATOR_TOLERANCE,
-            )?,
-            pose_tolerance: validate::tolerance(
-                &format!("{F}.poseTolerance"),
-                t.pose_tolerance,
-                DEFAULT_POSE_TOLERANCE,
-            )?,
+            actuator_tolerance: validate::actuator_tolerance(F, t.actuator_tolerance)?,
+            pose_tolerance: validate::pose_tolerance(F, t.pose_tolerance)?,
             refine_boundary: t.refine_boundary.unwrap_or(true),
         })
     }
