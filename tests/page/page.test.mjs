@@ -107,6 +107,18 @@ after(async () => {
 });
 
 /** A new page that records console errors, page errors and dialogs. */
+/** The viewport point of the map's grid value (u, v), from the PlotFrame
+ *  the wasm returned (canvas pixels ↔ axis values). */
+function mapPoint(page, u, v) {
+  return page.$eval('#map-canvas', (c, [u, v]) => {
+    const f = JSON.parse(c.dataset.frame);
+    const r = c.getBoundingClientRect();
+    const px = f.left + ((u - f.uLeft) / (f.uRight - f.uLeft)) * (f.right - f.left);
+    const py = f.top + ((v - f.vTop) / (f.vBottom - f.vTop)) * (f.bottom - f.top);
+    return { x: r.x + (px * r.width) / c.width, y: r.y + (py * r.height) / c.height };
+  }, [u, v]);
+}
+
 async function open(url) {
   const page = await browser.newPage();
   const log = { errors: [], dialogs: [] };
@@ -220,13 +232,7 @@ test('hovering the map reads the value the core has for the cell under the mouse
   await canvasBox(page, '#map-canvas');
   // The grid point (α, β) = (−12°, 16°) of the 61-point grid over ±40°.
   const [u, v] = [(-12 * Math.PI) / 180, (16 * Math.PI) / 180];
-  const target = await page.$eval('#map-canvas', (c, [u, v]) => {
-    const f = JSON.parse(c.dataset.frame);
-    const r = c.getBoundingClientRect();
-    const px = f.left + ((u - f.uLeft) / (f.uRight - f.uLeft)) * (f.right - f.left);
-    const py = f.top + ((v - f.vTop) / (f.vBottom - f.vTop)) * (f.bottom - f.top);
-    return { x: r.x + (px * r.width) / c.width, y: r.y + (py * r.height) / c.height };
-  }, [u, v]);
+  const target = await mapPoint(page, u, v);
   await page.mouse.move(target.x, target.y);
   assert.match(await page.textContent('#map-hover'), /α = -12 °, β = 16 °/);
   // The same sweep straight from the core's JSON API: the value of cell
@@ -351,13 +357,7 @@ test('clicking the heatmap moves the robot to that cell', async () => {
   await canvasBox(page, '#map-canvas');
   // The viewport point of the grid value (u, v) = (α, β) = (20°, −8°), grid points of the 61-point grid over ±40°, from
   // the PlotFrame the wasm returned (canvas pixels ↔ axis values).
-  const target = await page.$eval('#map-canvas', (c, [u, v]) => {
-    const f = JSON.parse(c.dataset.frame);
-    const r = c.getBoundingClientRect();
-    const px = f.left + ((u - f.uLeft) / (f.uRight - f.uLeft)) * (f.right - f.left);
-    const py = f.top + ((v - f.vTop) / (f.vBottom - f.vTop)) * (f.bottom - f.top);
-    return { x: r.x + (px * r.width) / c.width, y: r.y + (py * r.height) / c.height };
-  }, [(20 * Math.PI) / 180, (-8 * Math.PI) / 180]);
+  const target = await mapPoint(page, (20 * Math.PI) / 180, (-8 * Math.PI) / 180);
   await page.mouse.move(target.x, target.y);
   assert.match(await page.textContent('#map-hover'), /α = 20 °, β = -8 °/);
   await page.mouse.click(target.x, target.y);
