@@ -36,6 +36,8 @@ impl ApiError {
         match e {
             Error::InvalidGeometry { field: name, reason } => ApiError::new(format!("{field}.{name}"), reason),
             Error::InvalidGrid { axis, reason } => ApiError::new(format!("{field}.{axis}"), reason),
+            Error::InvalidSpec { component: "any", reason } => ApiError::new(field, reason),
+            Error::InvalidSpec { component, reason } => ApiError::new(format!("{field}.{component}"), reason),
             other => ApiError::new(field, other.to_string()),
         }
     }
@@ -51,6 +53,10 @@ mod tests {
         assert_eq!(ApiError::from_core("task.sweep", grid), ApiError::new("task.sweep.v", "too many cells"));
         let param = Error::InvalidGeometry { field: "stroke", reason: "q_min < q_max".into() };
         assert_eq!(ApiError::from_core("limits", param).field, "limits.stroke");
+        let spec = Error::InvalidSpec { component: "beta", reason: "must be positive".into() };
+        assert_eq!(ApiError::from_core("task.sweep.poseSpec", spec).field, "task.sweep.poseSpec.beta");
+        let none = Error::InvalidSpec { component: "any", reason: "constrain one".into() };
+        assert_eq!(ApiError::from_core("task.sweep.poseSpec", none).field, "task.sweep.poseSpec");
         let other = Error::NotConverged { iterations: 60, residual: 1e-3 };
         let e = ApiError::from_core("task.forward.q", other.clone());
         assert_eq!((e.field.as_str(), e.message), ("task.forward.q", other.to_string()));

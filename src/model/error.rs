@@ -57,6 +57,14 @@ pub enum Error {
         /// Why.
         reason: String,
     },
+    /// A pose spec is not usable (nothing constrained, a bad half-width).
+    #[error("{component}: {reason}")]
+    InvalidSpec {
+        /// The pose component at fault (`x` … `gamma`), or `any`.
+        component: &'static str,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
     /// A matrix needed for the answer is singular.
     #[error("{what} is singular here (|det| = {det:.3e}, relative tolerance {tolerance:.1e})")]
     Singular {

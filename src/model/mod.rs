@@ -10,8 +10,8 @@
 //!
 //! branch → error → pose → geometry → closure → limits → numeric → mode →
 //! closed_form → solver → continuation → route → jacobian → fast →
-//! inverse → classify → motion → singularity → sensitivity → workspace →
-//! trajectory.
+//! inverse → classify → motion → singularity → sensitivity → tolerance →
+//! workspace → trajectory.
 
 mod branch;
 mod classify;
@@ -32,6 +32,7 @@ mod route;
 mod sensitivity;
 mod singularity;
 mod solver;
+mod tolerance;
 mod trajectory;
 mod workspace;
 
@@ -67,6 +68,7 @@ pub use sensitivity::{
 };
 pub use singularity::{SingularityReport, NEAR_FACTOR};
 pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
+pub use tolerance::{inscribed, zonotope_extent, Inscribed, PoseSpec};
 pub use trajectory::{sample_path, solve_path, InputPath, PathSample, TimeLaw, TrajectoryPoint};
 pub use workspace::{
     evaluate, evaluate_config, metrics, sweep, sweep_with_progress, Axis, CellMetrics, CellSpec, CellStatus, Extreme,

@@ -1,0 +1,174 @@
+//! Guaranteed (inscribed) actuator tolerances (MODEL.md §11): the largest
+//! actuator error box whose first-order image stays inside a pose spec.
+//!
+//! The image of the box |δq_j| ≤ e_j under the 6×3 ∂pose/∂q is a zonotope
+//! whose extent along pose component k is Σ_j |J_kj| e_j, so the box
+//! guarantees the spec (half-widths t_k on the components k ∈ K) to first
+//! order iff that sum is at most t_k for every k ∈ K. With e = s·w the
+//! largest scale is s* = min_k t_k / Σ_j |J_kj| w_j.
+//!
+//! The paper's inverse index (Algorithm 2, [`inverse_sensitivity`]) is the
+//! bounding box of J⁻¹(pose box) instead: it holds actuator errors whose
+//! image leaves the pose box, so it is no guarantee.
+//!
+//! [`inverse_sensitivity`]: super::sensitivity::inverse_sensitivity
+
+use nalgebra::Vector3;
+
+use super::error::Error;
+use super::jacobian::Matrix6x3;
+use super::pose::PoseVar;
+
+/// Half-widths t_k on any non-empty subset of the six pose components
+/// (x, y, z in m; α, β, γ in rad, the Euler angles of [`Pose`]).
+///
+/// [`Pose`]: super::pose::Pose
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PoseSpec {
+    half_widths: [Option<f64>; 6],
+}
+
+impl PoseSpec {
+    /// The spec with `half_widths[k]` on component k (pose-vector order;
+    /// `None`: not constrained).
+    ///
+    /// # Errors
+    /// [`Error::InvalidSpec`] when no component is constrained, or a
+    /// half-width is not finite and positive.
+    pub fn new(half_widths: [Option<f64>; 6]) -> Result<PoseSpec, Error> {
+        for (v, t) in PoseVar::ALL.iter().zip(half_widths) {
+            if let Some(t) = t {
+                if !(t.is_finite() && t > 0.0) {
+                    return Err(Error::InvalidSpec {
+                        component: v.name(),
+                        reason: format!("a half-width must be finite and positive, got {t}"),
+                    });
+                }
+            }
+        }
+        if half_widths.iter().all(Option::is_none) {
+            return Err(Error::InvalidSpec {
+                component: "any",
+                reason: "constrain at least one pose component".into(),
+            });
+        }
+        Ok(PoseSpec { half_widths })
+    }
+
+    /// The half-width on `v`, if constrained.
+    pub fn get(&self, v: PoseVar) -> Option<f64> {
+        self.half_widths[v.index()]
+    }
+
+    /// The constrained components and their half-widths, in pose order.
+    pub fn constrained(&self) -> impl Iterator<Item = (PoseVar, f64)> + '_ {
+        PoseVar::ALL.into_iter().filter_map(|v| self.get(v).map(|t| (v, t)))
+    }
+}
+
+/// The guaranteed actuator tolerance at one pose.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inscribed {
+    /// s*: the box s*·w guarantees the spec to first order. `+∞` when no
+    /// constrained component moves with the actuators (to first order).
+    pub scale: f64,
+    /// The component whose bound s* reaches (`None` when s* is infinite).
+    pub binding: Option<PoseVar>,
+    /// Per pose component, the linear extent Σ_j |J_kj| w_j per unit scale
+    /// (m or rad per unit of s), constrained or not.
+    pub per_scale: [f64; 6],
+}
+
+impl Inscribed {
+    /// The guaranteed box s*·w (`None` when s* is infinite).
+    pub fn box_for(&self, weights: &Vector3<f64>) -> Option<Vector3<f64>> {
+        self.scale.is_finite().then(|| weights * self.scale)
+    }
+
+    /// The first-order extent of component `v` over the box s·w.
+    pub fn extent(&self, v: PoseVar, s: f64) -> f64 {
+        self.per_scale[v.index()] * s
+    }
+}
+
+/// The extent per unit scale of every pose component over the box
+/// |δq_j| ≤ w_j: Σ_j |J_kj| w_j (the zonotope's half-width along k).
+pub fn zonotope_extent(p: &Matrix6x3, weights: &Vector3<f64>) -> [f64; 6] {
+    (p.abs() * weights).into()
+}
+
+/// s* = min over the constrained k of t_k / Σ_j |J_kj| w_j, with its
+/// binding component, for the 6×3 ∂pose/∂q `p` (Euler-rate rows for the
+/// angles, [`pose_jacobian`](super::jacobian::pose_jacobian)) and
+/// actuator weights `weights` (> 0, relative sizes of the actuator box).
+/// Ties go to the first component in pose order.
+pub fn inscribed(p: &Matrix6x3, spec: &PoseSpec, weights: &Vector3<f64>) -> Inscribed {
+    let per_scale = zonotope_extent(p, weights);
+    let mut out = Inscribed { scale: f64::INFINITY, binding: None, per_scale };
+    for (v, t) in spec.constrained() {
+        let s = t / per_scale[v.index()];
+        if s < out.scale {
+            out.scale = s;
+            out.binding = Some(v);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(t: [Option<f64>; 6]) -> PoseSpec {
+        PoseSpec::new(t).unwrap()
+    }
+
+    #[test]
+    fn diagonal_by_hand() {
+        // δx = 2 δq1, δy = 0.5 δq2, δz = δq3 (the other rows zero); spec
+        // t = (1, 1, 3) on x, y, z, weights 1: s* = min(1/2, 1/0.5, 3/1) =
+        // 0.5, bound by x.
+        let mut p = Matrix6x3::zeros();
+        p[(0, 0)] = 2.0;
+        p[(1, 1)] = -0.5;
+        p[(2, 2)] = 1.0;
+        let s = inscribed(&p, &spec([Some(1.0), Some(1.0), Some(3.0), None, None, None]), &Vector3::repeat(1.0));
+        assert_eq!(s.scale, 0.5);
+        assert_eq!(s.binding, Some(PoseVar::X));
+        // Weights (1, 10, 1): y's extent is 5 per unit scale: s* = 1/5, y.
+        let s =
+            inscribed(&p, &spec([Some(1.0), Some(1.0), Some(3.0), None, None, None]), &Vector3::new(1.0, 10.0, 1.0));
+        assert!((s.scale - 0.2).abs() < 1e-15);
+        assert_eq!(s.binding, Some(PoseVar::Y));
+        assert_eq!(s.box_for(&Vector3::new(1.0, 10.0, 1.0)), Some(Vector3::new(0.2, 2.0, 0.2)));
+    }
+
+    #[test]
+    fn two_coupled_by_hand() {
+        // δx = δq1 − 2 δq2, δz = 3 δq1 + δq2 + δq3: extents 3 and 5 per unit
+        // of the weights (1, 1, 1); spec x: 6, z: 5 → s* = min(2, 1) = 1 at z.
+        // Only x constrained: s* = 2. The paper's index for the same pair
+        // would invert a 3×3; here the unconstrained rows do not matter.
+        let mut p = Matrix6x3::zeros();
+        p.set_row(0, &nalgebra::RowVector3::new(1.0, -2.0, 0.0));
+        p.set_row(2, &nalgebra::RowVector3::new(3.0, 1.0, 1.0));
+        let w = Vector3::repeat(1.0);
+        let s = inscribed(&p, &spec([Some(6.0), None, Some(5.0), None, None, None]), &w);
+        assert_eq!((s.scale, s.binding), (1.0, Some(PoseVar::Z)));
+        assert_eq!(s.extent(PoseVar::X, s.scale), 3.0);
+        let s = inscribed(&p, &spec([Some(6.0), None, None, None, None, None]), &w);
+        assert_eq!((s.scale, s.binding), (2.0, Some(PoseVar::X)));
+        // A constrained row that does not move: unbounded, no binding.
+        let s = inscribed(&p, &spec([None, Some(1.0), None, None, None, None]), &w);
+        assert_eq!((s.scale, s.binding), (f64::INFINITY, None));
+        assert_eq!(s.box_for(&w), None);
+    }
+
+    #[test]
+    fn bad_specs_name_the_component() {
+        assert!(matches!(PoseSpec::new([None; 6]), Err(Error::InvalidSpec { component: "any", .. })));
+        let e = PoseSpec::new([None, None, None, Some(0.0), None, None]).unwrap_err();
+        assert!(matches!(e, Error::InvalidSpec { component: "alpha", .. }), "{e}");
+        assert!(PoseSpec::new([Some(f64::NAN), None, None, None, None, None]).is_err());
+    }
+}
