@@ -2,7 +2,8 @@
 //! z = 0.2 m with the full per-cell work (inverse position, mode matrix,
 //! direct and inverse sensitivity), plus one full single-pose analysis
 //! through the JSON api. Run with `cargo bench --bench sweep`; results are
-//! recorded in BENCHMARKS.md, never asserted.
+//! recorded in BENCHMARKS.md, never asserted. `cargo bench --bench sweep --
+//! "(c)"` runs only the lines whose name contains `(c)` (for a profiler).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -20,7 +21,15 @@ fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// The first argument that is not a flag: run only the lines whose name
+/// contains it.
+fn only() -> Option<String> {
+    std::env::args().skip(1).find(|a| !a.starts_with("--"))
+}
+
 fn main() {
+    let only = only();
+    let wanted = |name: &str| only.as_ref().is_none_or(|f| name.contains(f.as_str()));
     let n = 201;
     let limits = Limits::default();
     let cases = [
@@ -30,7 +39,7 @@ fn main() {
         ("(c') Zαβ, h = 0.08 m, α, β ∈ [−30°, 30°]", 0.08, Mode::ZAB, 30f64.to_radians()),
     ];
     println!("sweep of {n}×{n} = {} cells, z = 0.2 m, best of 5 runs, one thread", n * n);
-    for (name, h, mode, r) in cases {
+    for (name, h, mode, r) in cases.into_iter().filter(|c| wanted(c.0)) {
         let g = Geometry::fum(h);
         let spec = CellSpec {
             geometry: &g,
@@ -49,11 +58,13 @@ fn main() {
             println!("{name:<46} refineBoundary={refine:<5}  {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         }
     }
-    let t = best_of(5, || psp3::model::internals::FoldTable::new(0.181, 0.08));
-    println!("fold table of (c), built once per XYZ sweep with h ≠ 0    {:8.2} ms", t * 1e3);
+    if wanted("fold table of (c)") {
+        let t = best_of(5, || psp3::model::internals::FoldTable::new(0.181, 0.08));
+        println!("fold table of (c), built once per XYZ sweep with h ≠ 0    {:8.2} ms", t * 1e3);
+    }
     // The same sweeps through run_json (JSON in and out), as the wasm
     // benchmark (scripts/bench-wasm.mjs) runs them: the wasm/native ratio.
-    for (name, req) in json_sweeps() {
+    for (name, req) in json_sweeps().into_iter().filter(|c| wanted(c.0)) {
         let t = best_of(5, || psp3::run_json(&req).unwrap());
         println!("{name:<46} via run_json          {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         // What the page's worker does: parse, sweep, pack into flat arrays.
@@ -63,13 +74,21 @@ fn main() {
         });
         println!("{name:<46} packed                {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
     }
-    let req = r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.0128, 0.0221, 0.2],
-        "wrench": [1,2,3,0.1,0.2,0.3], "inputRates": [0.01,0,0], "inputAccelerations": [0,0.02,0]}}}"#;
-    let t = best_of(20, || psp3::run_json(req).unwrap());
-    println!("(d) one full XYZ analysis through run_json          {:8.3} ms", t * 1e3);
-    let req = r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2, -0.3, 0.5]}}}"#;
-    let t = best_of(20, || psp3::run_json(req).unwrap());
-    println!("(d') one full Zαβ analysis through run_json         {:8.3} ms", t * 1e3);
+    let analyses = [
+        (
+            "(d) one full XYZ analysis through run_json",
+            r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.0128, 0.0221, 0.2],
+        "wrench": [1,2,3,0.1,0.2,0.3], "inputRates": [0.01,0,0], "inputAccelerations": [0,0.02,0]}}}"#,
+        ),
+        (
+            "(d') one full Zαβ analysis through run_json",
+            r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2, -0.3, 0.5]}}}"#,
+        ),
+    ];
+    for (name, req) in analyses.into_iter().filter(|c| wanted(c.0)) {
+        let t = best_of(20, || psp3::run_json(req).unwrap());
+        println!("{name:<52} {:8.3} ms", t * 1e3);
+    }
 }
 
 /// The sweep requests of scripts/bench-cases.mjs (keep in step).

@@ -141,10 +141,14 @@ pub struct FoldTable {
 
 /// Directions of a [`FoldTable`]: a 0.5° step.
 const FOLD_DIRECTIONS: usize = 720;
-/// Relative margin over the larger of the two bracketing radii. Near a cusp
-/// the fold radius falls off linearly with the angle; at a 0.5° step that
-/// loses well under 1 % (0.2 % for the FUM robot at h = 0.08 m).
-const FOLD_MARGIN: f64 = 1.03;
+/// Relative margin over the larger of the two bracketing radii. It covers
+/// the table's two errors: near a cusp the fold radius falls off linearly
+/// with the angle, which at a 0.5° step loses 0.2 % for the FUM robot at
+/// h = 0.08 m, and each radius is found to the continuation's resolution
+/// (0.1 mm of the 1 m ray, 0.16 % of the cusp radius). Each cell in the
+/// margin costs a ray continuation that fails, so it is kept small (3 %
+/// made the h = 0.08 m sweep 20 % slower).
+const FOLD_MARGIN: f64 = 1.01;
 
 impl FoldTable {
     /// The table for base radius `a` and tool length `h ≠ 0`.

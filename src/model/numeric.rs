@@ -79,11 +79,48 @@ where
     if !m.iter().all(|x| x.is_finite()) {
         return true;
     }
+    let bound = tol * (N as f64).sqrt().powi(N as i32);
+    if equilibrated_det_squared(m).is_some_and(|d2| d2 > bound * bound) {
+        return false;
+    }
     let s = equilibrated(m);
-    if s.determinant().abs() > tol * (N as f64).powf(N as f64 / 2.0) {
+    if s.determinant().abs() > bound {
         return false;
     }
     count_above(&singular_values(&s), tol) < N
+}
+
+/// det² of [`equilibrated`]`(m)` without forming it (a sweep's per-cell
+/// path): with row norms r_i and the row-scaled matrix's column norms c_j,
+/// c_j² = Σ_i m_ij² / r_i² and det = det m / (Π r_i Π c_j); no root, one
+/// reciprocal per row and one division. `None` when a sum of squares is
+/// not a normal number (a zero, tiny or huge row or column), where only
+/// the guarded scaling of [`unit`] is exact enough.
+fn equilibrated_det_squared<const N: usize>(m: &SMatrix<f64, N, N>) -> Option<f64>
+where
+    Const<N>: DimMin<Const<N>, Output = Const<N>>,
+{
+    let mut inv_r2 = [0.0; N];
+    for (r, inv) in inv_r2.iter_mut().enumerate() {
+        let n2 = m.row(r).norm_squared();
+        if !n2.is_normal() {
+            return None;
+        }
+        *inv = 1.0 / n2;
+    }
+    let mut scale = inv_r2.iter().product::<f64>();
+    let mut cols = 1.0;
+    for c in 0..N {
+        let c2: f64 = (0..N).map(|r| m[(r, c)] * m[(r, c)] * inv_r2[r]).sum();
+        if !c2.is_normal() {
+            return None;
+        }
+        cols *= c2;
+    }
+    scale /= cols;
+    let det = m.determinant();
+    let d2 = det * det * scale;
+    d2.is_finite().then_some(d2)
 }
 
 #[cfg(test)]
@@ -119,6 +156,16 @@ mod tests {
             }
             assert_eq!(is_singular(&m, DEFAULT_TOLERANCE), singular);
         }
+    }
+
+    #[test]
+    fn the_plain_scaling_agrees_with_the_guarded_one() {
+        let m = Matrix3::new(1.0, 0.3, -0.2, 3e-4, 1e-3, 0.1, 7.0, 0.3, -2.0);
+        let (plain, guarded) = (equilibrated_det_squared(&m).unwrap(), equilibrated(&m).determinant().powi(2));
+        assert!((plain - guarded).abs() < 1e-14 * guarded, "{plain} vs {guarded}");
+        // Entries whose squares underflow: only the guarded scaling.
+        assert!(equilibrated_det_squared(&(m * 1e-170)).is_none());
+        assert!(!is_singular(&(m * 1e-170), DEFAULT_TOLERANCE));
     }
 
     #[test]
