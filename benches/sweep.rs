@@ -9,7 +9,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use nalgebra::Vector3;
-use psp3::model::{sweep, Axis, CellSpec, Geometry, Limits, Mode, Plane};
+use psp3::model::{sweep, Axis, CellSpec, Geometry, Guarantee, Limits, Mode, Plane, PoseSpec, PoseVar, Refinement};
 
 fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
     (0..runs)
@@ -50,12 +50,30 @@ fn main() {
             actuator_tolerance: Vector3::repeat(1e-3),
             pose_tolerance: Vector3::repeat(1e-5),
             singular_tolerance: 1e-9,
+            guarantee: None,
         };
         let axis = Axis { min: -r, max: r, count: n };
-        let plane = Plane { fixed: mode.position(psp3::model::PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
-        for refine in [false, true] {
-            let t = best_of(5, || sweep(&spec, &plane, refine).unwrap());
-            println!("{name:<46} refineBoundary={refine:<5}  {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
+        let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
+        // The guaranteed tolerance of issue 10: ±10 µm on x, y, z (XYZ) or
+        // on z, α, β (Zαβ, 10 µrad), equal weights.
+        let spec_of = |vars: [PoseVar; 3]| {
+            let mut t = [None; 6];
+            for v in vars {
+                t[v.index()] = Some(1e-5);
+            }
+            Guarantee { spec: PoseSpec::new(t).unwrap(), weights: Vector3::repeat(1.0) }
+        };
+        let guaranteed = CellSpec { guarantee: Some(spec_of(mode.vars())), ..spec };
+        let runs = [
+            ("plain", &spec, Refinement { boundary: false, extremes: false }),
+            ("boundary", &spec, Refinement { boundary: true, extremes: false }),
+            ("+guaranteed", &guaranteed, Refinement { boundary: false, extremes: false }),
+            ("+guaranteed boundary", &guaranteed, Refinement { boundary: true, extremes: false }),
+            ("+guaranteed boundary extremes", &guaranteed, Refinement { boundary: true, extremes: true }),
+        ];
+        for (what, spec, refine) in runs {
+            let t = best_of(5, || sweep(spec, &plane, refine).unwrap());
+            println!("{name:<46} {what:<30} {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         }
     }
     if wanted("fold table of (c)") {

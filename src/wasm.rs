@@ -66,7 +66,12 @@ export interface AxisInput { min: number; max: number; count: number }
 export interface SweepTask {
   mode: PoseVariable[]; fixedIndex?: number; fixedValue: number; u: AxisInput; v: AxisInput;
   branch?: string; modeMatrix?: ModeMatrixKind; actuatorTolerance?: Vec3;
-  poseTolerance?: Vec3; refineBoundary?: boolean;
+  poseTolerance?: Vec3; refineBoundary?: boolean; refineExtremes?: boolean;
+  poseSpec?: PoseSpec; weights?: Vec3; requireReachable?: boolean;
+}
+/** Half-widths on any non-empty subset of the pose components, m or rad. */
+export interface PoseSpec {
+  x?: number; y?: number; z?: number; alpha?: number; beta?: number; gamma?: number;
 }
 
 /** See src/api/response.rs. null = undefined/unbounded there. */
@@ -132,7 +137,18 @@ export interface TrajectoryResult {
   poseRates: [Series, Series, Series, Series, Series, Series];
   poseAccelerations: [Series, Series, Series, Series, Series, Series];
 }
-export interface Extreme { value: number; u: number; v: number }
+export interface Refined { value: number; u: number; v: number; evaluations: number }
+export interface Extreme { value: number; u: number; v: number; refined?: Refined }
+export interface Coverage {
+  /** byStatus[code]: cells with that status (DescribeResult.statuses). */
+  cells: number; reachable: number; fraction: number; byStatus: number[];
+}
+export interface Guarantee {
+  min: Extreme | null; binding: PoseVariable | null;
+  poseSpec: [number | null, number | null, number | null, number | null, number | null, number | null];
+  weights: Vec3; actuatorTolerance: Vec3 | null; requireReachable: boolean; regionOk: boolean;
+  failure: string | null;
+}
 /** Cell (iu, iv) is at index iv * u.count + iu. */
 export interface SweepResult {
   robot: RobotEcho; mode: [string, string, string]; fixedIndex: number; fixedValue: number;
@@ -142,9 +158,11 @@ export interface SweepResult {
   status: number[];
   det: Series; directMax: [Series, Series, Series]; planarNorm: Series; directVolume: Series;
   inverseMax: [Series, Series, Series]; inverseVolume: Series;
+  /** s* per cell, present with a poseSpec. */
+  guaranteed?: Series;
   maximax: [Extreme | null, Extreme | null, Extreme | null]; maximaxPlanarNorm: Extreme | null;
   minimax: [Extreme | null, Extreme | null, Extreme | null];
-  reachableCount: number; singularCount: number;
+  reachableCount: number; singularCount: number; coverage: Coverage; guarantee: Guarantee | null;
 }
 /** A sweep from run_sweep_packed: the per-cell arrays of `meta` are empty;
  *  `values` holds the fields of DescribeResult.fields one after another

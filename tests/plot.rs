@@ -82,11 +82,18 @@ fn sweep_result() -> SweepResult {
             v_values: (0..v.count).map(|k| v.min + (v.max - v.min) * k as f64 / (v.count - 1) as f64).collect(),
             u,
             v,
-            maximax: [Some(Extreme { value: 3e-3, u: -0.02, v: 0.015 }), None, None],
+            maximax: [Some(Extreme { value: 3e-3, u: -0.02, v: 0.015, refined: None }), None, None],
             maximax_planar_norm: None,
             minimax: [None, None, None],
             reachable_count: n - 1,
             singular_count: 4,
+            coverage: psp3::api::CoverageOut {
+                cells: n,
+                reachable: status.iter().filter(|&&s| s <= 1).count(),
+                fraction: status.iter().filter(|&&s| s <= 1).count() as f64 / n as f64,
+                by_status: (0..7).map(|c| status.iter().filter(|&&s| s == c).count()).collect(),
+            },
+            guarantee: None,
         },
         status,
         det,
@@ -95,6 +102,7 @@ fn sweep_result() -> SweepResult {
         direct_volume: dmax.iter().map(|d| d.map(|x| x * x * x)).collect(),
         inverse_max: [imax.clone(), imax.clone(), imax.clone()],
         inverse_volume: vec![None; n],
+        guaranteed: Vec::new(),
     }
 }
 

@@ -11,6 +11,11 @@ pub const DEFAULT_RANK_TOLERANCE: f64 = 1e-9;
 pub const DEFAULT_ACTUATOR_TOLERANCE: f64 = 1e-3;
 /// The paper's pose error bound per input, m or rad (Section 8).
 pub const DEFAULT_POSE_TOLERANCE: f64 = 1e-5;
+/// Actuator weight w_j of a guaranteed box s·w when a request gives none
+/// (equal weights: s* is then the required accuracy of every actuator, m).
+pub const DEFAULT_WEIGHT: f64 = 1.0;
+/// Largest ratio of the largest actuator weight to the smallest.
+pub const MAX_WEIGHT_RATIO: f64 = 1e6;
 /// Trajectory duration when a request gives none, s.
 pub const DEFAULT_DURATION: f64 = 1.0;
 /// Trajectory samples when a request gives none.

@@ -210,6 +210,12 @@ fn field_info(name: &str) -> Option<FieldInfo> {
             FieldUnit::ActuatorProduct,
             "volume of the actuators' error box for the pose tolerances (null at an IKS)",
         ),
+        "guaranteed" => (
+            "guaranteed actuator tolerance s*",
+            FieldUnit::Actuator,
+            "scale s* of the largest actuator box s·w whose first-order pose errors stay within the pose spec \
+             (MODEL §11; null without a poseSpec, where unreachable or unbounded)",
+        ),
         _ => return None,
     };
     Some(FieldInfo {
@@ -326,7 +332,7 @@ mod tests {
     #[test]
     fn the_field_keys_are_keys_of_the_sweep_response() {
         let req: Request = serde_json::from_str(
-            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
+            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2, "poseSpec": {"z": 1e-5},
                 "u": {"min": -0.1, "max": 0.1, "count": 3}, "v": {"min": -0.1, "max": 0.1, "count": 3}}}}"#,
         )
         .unwrap();

@@ -1,6 +1,6 @@
 //! A sweep in flat arrays, for handing to JavaScript as typed arrays
 //! without a per-cell JSON round trip: the sweep's [`SweepMeta`], the
-//! statuses as bytes, and the ten per-cell fields as one `f64` array in
+//! statuses as bytes, and the eleven per-cell fields as one `f64` array in
 //! which NaN stands for `null`.
 
 use super::error::ApiError;
@@ -9,8 +9,9 @@ use crate::model::Sweep;
 
 /// The per-cell fields of [`SweepResult`] in the packed order, each
 /// `cells` long: det, directMax[0..3], planarNorm, directVolume,
-/// inverseMax[0..3], inverseVolume.
-pub const PACKED_FIELDS: [&str; 10] = [
+/// inverseMax[0..3], inverseVolume, guaranteed (all NaN without a pose
+/// spec).
+pub const PACKED_FIELDS: [&str; 11] = [
     "det",
     "directMax0",
     "directMax1",
@@ -21,6 +22,7 @@ pub const PACKED_FIELDS: [&str; 10] = [
     "inverseMax1",
     "inverseMax2",
     "inverseVolume",
+    "guaranteed",
 ];
 
 /// A sweep split into its small part and two flat arrays.
@@ -34,10 +36,22 @@ pub struct PackedSweep {
     pub values: Vec<f64>,
 }
 
-fn fields_mut(s: &mut SweepResult) -> [&mut Vec<Option<f64>>; 10] {
+fn fields_mut(s: &mut SweepResult) -> [&mut Vec<Option<f64>>; 11] {
     let [d0, d1, d2] = &mut s.direct_max;
     let [i0, i1, i2] = &mut s.inverse_max;
-    [&mut s.det, d0, d1, d2, &mut s.planar_norm, &mut s.direct_volume, i0, i1, i2, &mut s.inverse_volume]
+    [
+        &mut s.det,
+        d0,
+        d1,
+        d2,
+        &mut s.planar_norm,
+        &mut s.direct_volume,
+        i0,
+        i1,
+        i2,
+        &mut s.inverse_volume,
+        &mut s.guaranteed,
+    ]
 }
 
 impl PackedSweep {
@@ -47,9 +61,15 @@ impl PackedSweep {
         let [d0, d1, d2] = &s.direct_max;
         let [i0, i1, i2] = &s.inverse_max;
         let fields = [&s.det, d0, d1, d2, &s.planar_norm, &s.direct_volume, i0, i1, i2, &s.inverse_volume];
-        let mut values = Vec::with_capacity(10 * s.status.len());
+        let cells = s.status.len();
+        let mut values = Vec::with_capacity(PACKED_FIELDS.len() * cells);
         for field in fields {
             values.extend(field.iter().map(|&v| if v.is_finite() { v } else { f64::NAN }));
+        }
+        // Without a guarantee the core keeps no s* grid.
+        match s.guaranteed.len() {
+            0 => values.resize(values.len() + cells, f64::NAN),
+            _ => values.extend(s.guaranteed.iter().map(|&v| if v.is_finite() { v } else { f64::NAN })),
         }
         PackedSweep { meta, status: s.status.iter().map(|&c| c as u8).collect(), values }
     }
@@ -57,9 +77,12 @@ impl PackedSweep {
     /// Packs a sweep.
     pub fn pack(mut sweep: SweepResult) -> PackedSweep {
         let status = std::mem::take(&mut sweep.status);
-        let mut values = Vec::with_capacity(10 * status.len());
+        let mut values = Vec::with_capacity(PACKED_FIELDS.len() * status.len());
         for field in fields_mut(&mut sweep) {
+            let start = values.len();
             values.extend(std::mem::take(field).into_iter().map(|v| v.unwrap_or(f64::NAN)));
+            // An absent grid (`guaranteed` without a pose spec) packs as NaN.
+            values.resize(start + status.len(), f64::NAN);
         }
         PackedSweep { meta: sweep.meta, status, values }
     }
@@ -81,9 +104,14 @@ impl PackedSweep {
             direct_volume: Vec::new(),
             inverse_max: Default::default(),
             inverse_volume: Vec::new(),
+            guaranteed: Vec::new(),
         };
         for (k, field) in fields_mut(&mut sweep).into_iter().enumerate() {
             *field = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
+        }
+        // Without a pose spec the s* grid is absent, as in `SweepResult`.
+        if sweep.meta.guarantee.is_none() {
+            sweep.guaranteed.clear();
         }
         Ok(sweep)
     }
@@ -113,30 +141,33 @@ mod tests {
 
     #[test]
     fn pack_then_unpack_is_the_identity() {
-        let req = crate::api::Request {
-            geometry: Default::default(),
-            limits: Default::default(),
-            task: Task::Sweep(
-                serde_json::from_str(
-                    r#"{"mode": ["x","y","z"], "fixedValue": 0.2,
-                        "u": {"min": -0.07, "max": 0.07, "count": 9}, "v": {"min": -0.07, "max": 0.07, "count": 7}}"#,
-                )
-                .unwrap(),
-            ),
-        };
-        let Ok(Response::Sweep(s)) = crate::run(&req) else { panic!("sweep failed") };
-        // The grid has reachable, IKS and unreachable cells, so nulls too.
-        assert!(s.status.contains(&0) && s.status.contains(&1) && s.status.iter().any(|&c| c >= 2));
-        let packed = PackedSweep::pack((*s).clone());
-        assert_eq!(packed.values.len(), 10 * 63);
-        assert_eq!(packed.meta, s.meta);
-        // The direct route from the core packs the same arrays.
-        let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
-        assert_eq!(direct.meta, packed.meta);
-        assert_eq!(direct.status, packed.status);
-        let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
-        assert!(direct.values.iter().zip(&packed.values).all(|(&a, &b)| same(a, b)));
-        assert_eq!(packed.unpack().unwrap(), *s);
+        // Without and with a pose spec (the `guaranteed` grid absent, then
+        // present).
+        for spec in ["", r#", "poseSpec": {"x": 1e-5, "z": 2e-5}"#] {
+            let task = format!(
+                r#"{{"mode": ["x","y","z"], "fixedValue": 0.2{spec},
+                    "u": {{"min": -0.07, "max": 0.07, "count": 9}}, "v": {{"min": -0.07, "max": 0.07, "count": 7}}}}"#
+            );
+            let req = crate::api::Request {
+                geometry: Default::default(),
+                limits: Default::default(),
+                task: Task::Sweep(serde_json::from_str(&task).unwrap()),
+            };
+            let Ok(Response::Sweep(s)) = crate::run(&req) else { panic!("sweep failed") };
+            // The grid has reachable, IKS and unreachable cells, so nulls too.
+            assert!(s.status.contains(&0) && s.status.contains(&1) && s.status.iter().any(|&c| c >= 2));
+            assert_eq!(s.guaranteed.is_empty(), spec.is_empty());
+            let packed = PackedSweep::pack((*s).clone());
+            assert_eq!(packed.values.len(), PACKED_FIELDS.len() * 63);
+            assert_eq!(packed.meta, s.meta);
+            // The direct route from the core packs the same arrays.
+            let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
+            assert_eq!(direct.meta, packed.meta);
+            assert_eq!(direct.status, packed.status);
+            let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+            assert!(direct.values.iter().zip(&packed.values).all(|(&a, &b)| same(a, b)));
+            assert_eq!(packed.unpack().unwrap(), *s);
+        }
     }
 
     #[test]

@@ -230,4 +230,42 @@ pub struct SweepTask {
     pub pose_tolerance: Option<[f64; 3]>,
     /// Refine the extremes at the workspace boundary (default true).
     pub refine_boundary: Option<bool>,
+    /// Refine each extreme on the continuous plane, between the grid's
+    /// cells (default true).
+    pub refine_extremes: Option<bool>,
+    /// The pose spec of the guaranteed actuator tolerance (MODEL.md §11):
+    /// adds the per-cell field `guaranteed` and its minimum.
+    pub pose_spec: Option<PoseSpecInput>,
+    /// Actuator weights w of the guaranteed box s·w (default equal).
+    pub weights: Option<[f64; 3]>,
+    /// With a pose spec: an unreachable cell inside the region fails the
+    /// spec ("the region is not all reachable") instead of being left out
+    /// (default false).
+    pub require_reachable: Option<bool>,
+}
+
+/// A pose spec: half-widths on any non-empty subset of the six pose
+/// components of the tool tip, m (x, y, z) or rad (alpha, beta, gamma).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct PoseSpecInput {
+    /// Half-width on x, m.
+    pub x: Option<f64>,
+    /// Half-width on y, m.
+    pub y: Option<f64>,
+    /// Half-width on z, m.
+    pub z: Option<f64>,
+    /// Half-width on α, rad.
+    pub alpha: Option<f64>,
+    /// Half-width on β, rad.
+    pub beta: Option<f64>,
+    /// Half-width on γ, rad.
+    pub gamma: Option<f64>,
+}
+
+impl PoseSpecInput {
+    /// The half-widths in pose order (x, y, z, α, β, γ).
+    pub fn half_widths(&self) -> [Option<f64>; 6] {
+        [self.x, self.y, self.z, self.alpha, self.beta, self.gamma]
+    }
 }

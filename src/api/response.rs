@@ -401,6 +401,67 @@ pub struct Extreme {
     pub u: f64,
     /// v there.
     pub v: f64,
+    /// The same extreme refined on the continuous plane, between the
+    /// grid's cells (with `refineExtremes`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refined: Option<RefinedOut>,
+}
+
+/// An extreme refined on the continuous plane (pattern search from the
+/// grid's or the boundary's extreme; never worse than it).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct RefinedOut {
+    /// The refined value.
+    pub value: f64,
+    /// u there.
+    pub u: f64,
+    /// v there.
+    pub v: f64,
+    /// Points the search evaluated.
+    pub evaluations: usize,
+}
+
+/// The guaranteed actuator tolerance over a sweep's region (MODEL.md §11):
+/// the minimum over the reachable cells of s*, the scale of the largest
+/// actuator box s·w whose first-order pose errors stay within the spec.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct GuaranteedOut {
+    /// The minimum of s* and where it is (with `refined`, between cells);
+    /// `null` when no reachable cell bounds it.
+    pub min: Option<Extreme>,
+    /// The pose component that binds there (`x` … `gamma`).
+    pub binding: Option<String>,
+    /// The pose spec's half-widths in pose order (x, y, z, α, β, γ), m or
+    /// rad, `null` where not constrained.
+    pub pose_spec: [Option<f64>; 6],
+    /// The actuator weights w.
+    pub weights: [f64; 3],
+    /// The guaranteed actuator box s*·w at the (refined) minimum, m.
+    pub actuator_tolerance: Option<[f64; 3]>,
+    /// Whether an unreachable cell fails the spec (`requireReachable`).
+    pub require_reachable: bool,
+    /// False when `requireReachable` and some cell of the region is not
+    /// reachable: then `failure` says why.
+    pub region_ok: bool,
+    /// Why the region fails the spec, if it does.
+    pub failure: Option<String>,
+}
+
+/// How much of a sweep's region is reachable, and why the rest is not.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct CoverageOut {
+    /// Cells in the region.
+    pub cells: usize,
+    /// Reachable cells (status `reachable` or `singular`).
+    pub reachable: usize,
+    /// `reachable / cells`.
+    pub fraction: f64,
+    /// Cells per status, indexed by status code (the `describe` task's
+    /// `statuses`), zero counts included.
+    pub by_status: Vec<usize>,
 }
 
 /// The small part of a sweep: the grid, the extremes and the counts,
@@ -440,6 +501,11 @@ pub struct SweepMeta {
     pub reachable_count: usize,
     /// Cells with status 1.
     pub singular_count: usize,
+    /// Which fraction of the region is reachable, and why the rest is not.
+    pub coverage: CoverageOut,
+    /// The guaranteed actuator tolerance over the region, with a
+    /// `poseSpec` (the per-cell s* is the field `guaranteed`).
+    pub guarantee: Option<GuaranteedOut>,
 }
 
 /// A workspace sweep as a compact grid: its [`SweepMeta`] (flattened into
@@ -468,4 +534,9 @@ pub struct SweepResult {
     pub inverse_max: [Vec<Option<f64>>; 3],
     /// Inverse error volume.
     pub inverse_volume: Vec<Option<f64>>,
+    /// The guaranteed tolerance's scale s* per cell, m for unit weights
+    /// (`null` where unreachable or unbounded); absent without a
+    /// `poseSpec`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub guaranteed: Vec<Option<f64>>,
 }

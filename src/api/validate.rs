@@ -6,10 +6,15 @@ use std::f64::consts::FRAC_PI_2;
 
 use nalgebra::Vector3;
 
-use super::defaults::{DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, MAX_GRID, MAX_LENGTH, MAX_TOLERANCE};
+use super::defaults::{
+    DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, MAX_GRID, MAX_LENGTH, MAX_TOLERANCE,
+    MAX_WEIGHT_RATIO,
+};
 use super::error::ApiError;
-use super::request::{AxisInput, GeometryInput, LimitsInput};
-use crate::model::{classify_all, Axis, Branch, Geometry, Limits, Mode, ModeClass, PoseVar, FUM_A, FUM_LEG_ANGLES};
+use super::request::{AxisInput, GeometryInput, LimitsInput, PoseSpecInput};
+use crate::model::{
+    classify_all, Axis, Branch, Geometry, Guarantee, Limits, Mode, ModeClass, PoseSpec, PoseVar, FUM_A, FUM_LEG_ANGLES,
+};
 
 /// The geometry, FUM defaults filled in.
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
@@ -201,5 +206,59 @@ pub(crate) fn input_index(field: &str, k: usize) -> Result<usize, ApiError> {
         Ok(k)
     } else {
         Err(ApiError::new(field, format!("need an input index 0..=2, got {k}")))
+    }
+}
+
+/// The pose spec at `{task}.poseSpec`: half-widths in (0, [`MAX_TOLERANCE`]]
+/// m or rad, at least one.
+pub(crate) fn pose_spec(task: &str, p: &PoseSpecInput) -> Result<PoseSpec, ApiError> {
+    let field = format!("{task}.poseSpec");
+    for (v, t) in PoseVar::ALL.iter().zip(p.half_widths()) {
+        if let Some(t) = t {
+            if !(t > 0.0 && t <= MAX_TOLERANCE) {
+                return Err(ApiError::new(
+                    format!("{field}.{}", v.name()),
+                    format!("a half-width must be > 0 and ≤ {MAX_TOLERANCE} (m or rad), got {t}"),
+                ));
+            }
+        }
+    }
+    PoseSpec::new(p.half_widths()).map_err(|e| ApiError::from_core(&field, e))
+}
+
+/// The actuator weights at `{task}.weights`: finite, > 0, the largest at
+/// most [`MAX_WEIGHT_RATIO`] times the smallest; [`DEFAULT_WEIGHT`] each
+/// when omitted.
+pub(crate) fn weights(task: &str, w: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
+    let w = w.unwrap_or([DEFAULT_WEIGHT; 3]);
+    for (k, &x) in w.iter().enumerate() {
+        if !(x.is_finite() && x > 0.0) {
+            return Err(ApiError::new(
+                format!("{task}.weights[{k}]"),
+                format!("a weight must be finite and > 0, got {x}"),
+            ));
+        }
+    }
+    let (lo, hi) = (w.iter().copied().fold(f64::INFINITY, f64::min), w.iter().copied().fold(0.0, f64::max));
+    if hi > MAX_WEIGHT_RATIO * lo {
+        return Err(ApiError::new(
+            format!("{task}.weights"),
+            format!("the largest weight may be at most {MAX_WEIGHT_RATIO} times the smallest, got {w:?}"),
+        ));
+    }
+    Ok(Vector3::from(w))
+}
+
+/// The guarantee of `{task}` from its pose spec and weights (`None`
+/// without a pose spec; weights without one are an error).
+pub(crate) fn guarantee(
+    task: &str,
+    spec: Option<&PoseSpecInput>,
+    w: Option<[f64; 3]>,
+) -> Result<Option<Guarantee>, ApiError> {
+    match spec {
+        Some(p) => Ok(Some(Guarantee { spec: pose_spec(task, p)?, weights: weights(task, w)? })),
+        None if w.is_some() => Err(ApiError::new(format!("{task}.weights"), "weights need a poseSpec")),
+        None => Ok(None),
     }
 }

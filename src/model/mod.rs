@@ -68,11 +68,11 @@ pub use sensitivity::{
 };
 pub use singularity::{SingularityReport, NEAR_FACTOR};
 pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
-pub use tolerance::{inscribed, zonotope_extent, Inscribed, PoseSpec};
+pub use tolerance::{inscribed, zonotope_extent, Guarantee, Inscribed, PoseSpec};
 pub use trajectory::{sample_path, solve_path, InputPath, PathSample, TimeLaw, TrajectoryPoint};
 pub use workspace::{
     evaluate, evaluate_config, metrics, sweep, sweep_with_progress, Axis, CellMetrics, CellSpec, CellStatus, Extreme,
-    Plane, Sweep, MAX_CELLS,
+    Objective, Plane, Refined, Refinement, Sweep, MAX_CELLS,
 };
 
 /// The closed-form route's building blocks, for benchmarks and tests that

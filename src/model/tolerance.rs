@@ -66,6 +66,23 @@ impl PoseSpec {
     }
 }
 
+/// What a guaranteed tolerance is asked for: the pose spec and the actuator
+/// weights w (finite, > 0: the relative sizes of the actuator box s·w).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Guarantee {
+    /// The pose spec.
+    pub spec: PoseSpec,
+    /// Actuator weights w.
+    pub weights: Vector3<f64>,
+}
+
+impl Guarantee {
+    /// [`inscribed`] for this spec and these weights at the 6×3 ∂pose/∂q `p`.
+    pub fn at(&self, p: &Matrix6x3) -> Inscribed {
+        inscribed(p, &self.spec, &self.weights)
+    }
+}
+
 /// The guaranteed actuator tolerance at one pose.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inscribed {

@@ -7,10 +7,13 @@ use super::super::defaults::{default_fixed_index, DEFAULT_RANK_TOLERANCE};
 use super::super::error::ApiError;
 use super::super::packed::PackedSweep;
 use super::super::request::{ModeMatrixKind, SweepTask};
-use super::super::response::{Extreme, SweepMeta, SweepResult};
+use super::super::response::{CoverageOut, Extreme, GuaranteedOut, RefinedOut, SweepMeta, SweepResult};
 use super::super::validate;
 use super::{echo, finite, mode_names, planar_pair};
-use crate::model::{self, sweep_with_progress, Branch, CellSpec, CellStatus, Geometry, Limits, Mode, Plane};
+use crate::model::{
+    self, sweep_with_progress, Branch, CellSpec, CellStatus, Geometry, Guarantee, Limits, Mode, Objective, Plane,
+    PoseVar, Refinement,
+};
 
 const F: &str = "task.sweep";
 
@@ -24,7 +27,9 @@ pub(crate) struct Sweep {
     pose_rates: bool,
     actuator_tolerance: Vector3<f64>,
     pose_tolerance: Vector3<f64>,
-    refine_boundary: bool,
+    refine: Refinement,
+    guarantee: Option<Guarantee>,
+    require_reachable: bool,
 }
 
 impl Sweep {
@@ -54,7 +59,12 @@ impl Sweep {
             pose_rates: t.mode_matrix.unwrap_or_default() == ModeMatrixKind::PoseRates,
             actuator_tolerance: validate::actuator_tolerance(F, t.actuator_tolerance)?,
             pose_tolerance: validate::pose_tolerance(F, t.pose_tolerance)?,
-            refine_boundary: t.refine_boundary.unwrap_or(true),
+            refine: Refinement {
+                boundary: t.refine_boundary.unwrap_or(true),
+                extremes: t.refine_extremes.unwrap_or(true),
+            },
+            guarantee: validate::guarantee(F, t.pose_spec.as_ref(), t.weights)?,
+            require_reachable: t.require_reachable.unwrap_or(false),
         })
     }
 
@@ -77,13 +87,27 @@ impl Sweep {
             actuator_tolerance: self.actuator_tolerance,
             pose_tolerance: self.pose_tolerance,
             singular_tolerance: DEFAULT_RANK_TOLERANCE,
+            guarantee: self.guarantee,
         };
-        let s = sweep_with_progress(&spec, &self.plane, self.refine_boundary, progress)
-            .map_err(|e| ApiError::from_core(F, e))?;
-        let ext = |e: &Option<model::Extreme>| e.map(|e| Extreme { value: e.value, u: e.u, v: e.v });
+        let s =
+            sweep_with_progress(&spec, &self.plane, self.refine, progress).map_err(|e| ApiError::from_core(F, e))?;
+        let ext = |o: Objective| {
+            s.extreme(o).map(|e| Extreme {
+                value: e.value,
+                u: e.u,
+                v: e.v,
+                refined: s.refined(o).map(|r| RefinedOut {
+                    value: r.extreme.value,
+                    u: r.extreme.u,
+                    v: r.extreme.v,
+                    evaluations: r.evaluations,
+                }),
+            })
+        };
         let (u, v) = (self.plane.u, self.plane.v);
         let vars = self.mode.vars();
         let [iu, iv] = self.plane.swept();
+        let coverage = coverage(&s.status);
         let meta = SweepMeta {
             robot: echo(g, l),
             mode: mode_names(self.mode),
@@ -95,13 +119,44 @@ impl Sweep {
             v: axis_out(v),
             u_values: (0..u.count).map(|k| u.value(k)).collect(),
             v_values: (0..v.count).map(|k| v.value(k)).collect(),
-            maximax: s.maximax.each_ref().map(ext),
-            maximax_planar_norm: ext(&s.maximax_planar_norm),
-            minimax: s.minimax.each_ref().map(ext),
-            reachable_count: s.status.iter().filter(|c| c.reachable()).count(),
-            singular_count: s.status.iter().filter(|&&c| c == CellStatus::Singular).count(),
+            maximax: [0, 1, 2].map(|k| ext(Objective::DirectMax(k))),
+            maximax_planar_norm: ext(Objective::PlanarNorm),
+            minimax: [0, 1, 2].map(|k| ext(Objective::InverseMax(k))),
+            reachable_count: coverage.reachable,
+            singular_count: coverage.by_status[CellStatus::Singular as usize],
+            guarantee: self.guarantee.map(|g| self.guaranteed(&g, &s, ext(Objective::Guaranteed), &coverage)),
+            coverage,
         };
         Ok((meta, s))
+    }
+
+    /// The guaranteed tolerance over the region: the minimum of s* (refined
+    /// when asked), its binding component and box, and whether the region
+    /// meets `requireReachable`.
+    fn guaranteed(&self, g: &Guarantee, s: &model::Sweep, min: Option<Extreme>, c: &CoverageOut) -> GuaranteedOut {
+        let refined = s.refined(Objective::Guaranteed);
+        let binding = refined.and_then(|r| r.binding).or(s.guaranteed_binding);
+        let scale = min.map(|e| e.refined.map_or(e.value, |r| r.value));
+        let unreachable = c.cells - c.reachable;
+        let failure = (self.require_reachable && unreachable > 0).then(|| {
+            let why: Vec<String> = CellStatus::ALL
+                .iter()
+                .zip(&c.by_status)
+                .filter(|(s, &n)| n > 0 && !s.reachable())
+                .map(|(s, n)| format!("{n} {}", s.name()))
+                .collect();
+            format!("the region is not all reachable: {unreachable} of {} cells are not ({})", c.cells, why.join(", "))
+        });
+        GuaranteedOut {
+            min,
+            binding: binding.map(|b: PoseVar| b.name().into()),
+            pose_spec: PoseVar::ALL.map(|v| g.spec.get(v)),
+            weights: g.weights.into(),
+            actuator_tolerance: scale.map(|s| (g.weights * s).into()),
+            require_reachable: self.require_reachable,
+            region_ok: failure.is_none(),
+            failure,
+        }
     }
 
     /// The sweep with `null` for every undefined cell value.
@@ -120,6 +175,7 @@ impl Sweep {
             direct_volume: opt(&s.direct_volume),
             inverse_max: s.inverse_max.each_ref().map(opt),
             inverse_volume: opt(&s.inverse_volume),
+            guaranteed: opt(&s.guaranteed),
         })
     }
 
@@ -143,4 +199,15 @@ impl Sweep {
 /// The axis as the response echoes it.
 fn axis_out(a: model::Axis) -> super::super::request::AxisInput {
     super::super::request::AxisInput { min: a.min, max: a.max, count: a.count }
+}
+
+/// Cells per status over the region, every status listed.
+fn coverage(status: &[CellStatus]) -> CoverageOut {
+    let mut by_status = vec![0; CellStatus::ALL.len()];
+    for &c in status {
+        by_status[c as usize] += 1;
+    }
+    let reachable = status.iter().filter(|c| c.reachable()).count();
+    let cells = status.len();
+    CoverageOut { cells, reachable, fraction: reachable as f64 / cells.max(1) as f64, by_status }
 }

@@ -11,13 +11,14 @@ use crate::model::closure::Configuration;
 use crate::model::fast::{kernel, xyz_tilt, FoldTable};
 use crate::model::geometry::Geometry;
 use crate::model::inverse::solve_branch;
-use crate::model::jacobian::{jdjm, mode_matrix, mode_rows, LegVectors};
+use crate::model::jacobian::{jdjm, mode_matrix, mode_rows, pose_jacobian, LegVectors, Matrix6x3};
 use crate::model::limits::{first_violation, LimitKind, Limits};
 use crate::model::mode::Mode;
 use crate::model::numeric::is_singular;
 use crate::model::pose::PoseVar;
 use crate::model::route::{continued_branches, default_branch, route, Route};
 use crate::model::sensitivity::{box_max, box_volume, planar_norm};
+use crate::model::tolerance::Guarantee;
 
 /// The state of one sweep cell. The discriminant is the JSON status code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -115,6 +116,9 @@ pub struct CellSpec<'a> {
     pub pose_tolerance: Vector3<f64>,
     /// Relative tolerance for the IKS flag.
     pub singular_tolerance: f64,
+    /// The pose spec and actuator weights of the guaranteed tolerance
+    /// (MODEL.md §11), if one is asked for.
+    pub guarantee: Option<Guarantee>,
 }
 
 /// Metrics of one cell (NaN where undefined).
@@ -134,6 +138,13 @@ pub struct CellMetrics {
     pub inverse_max: [f64; 3],
     /// Inverse error volume.
     pub inverse_volume: f64,
+    /// The guaranteed tolerance's scale s* ([`Inscribed::scale`]; `+∞`
+    /// when no constrained component moves; NaN without a guarantee).
+    ///
+    /// [`Inscribed::scale`]: crate::model::Inscribed::scale
+    pub guaranteed: f64,
+    /// The pose component that binds s*.
+    pub binding: Option<PoseVar>,
 }
 
 impl CellMetrics {
@@ -147,6 +158,8 @@ impl CellMetrics {
             direct_volume: f64::NAN,
             inverse_max: [f64::NAN; 3],
             inverse_volume: f64::NAN,
+            guaranteed: f64::NAN,
+            binding: None,
         }
     }
 }
@@ -175,8 +188,10 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
         return CellMetrics::empty(kind.into());
     }
     let lv = LegVectors::new(spec.geometry, c);
-    match jdjm(&lv).and_then(|jd| mode_matrix(&jd, c, spec.mode, spec.pose_rates)) {
-        Some(m) => metrics(spec, &m),
+    let Some(jd) = jdjm(&lv) else { return CellMetrics::empty(CellStatus::DirectSingular) };
+    let pose = spec.guarantee.and_then(|_| pose_jacobian(&jd, c));
+    match mode_matrix(&jd, c, spec.mode, spec.pose_rates) {
+        Some(m) => metrics(spec, &m, pose.as_ref()),
         None => CellMetrics::empty(CellStatus::DirectSingular),
     }
 }
@@ -185,7 +200,9 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
 /// and inverse sensitivity of MODEL.md §8, by the formulas of
 /// [`box_max`](crate::model::box_max), [`planar_norm`](crate::model::planar_norm) and [`box_volume`](crate::model::box_volume); the inverse ones only where
 /// `m` is regular by the rule of [`is_singular`](crate::model::is_singular).
-pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>) -> CellMetrics {
+/// With a guarantee in `spec` and the 6×3 ∂pose/∂q `pose`, also the
+/// guaranteed tolerance ([`Guarantee::at`](crate::model::Guarantee::at)).
+pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>, pose: Option<&Matrix6x3>) -> CellMetrics {
     let dq = &spec.actuator_tolerance;
     let det = m.determinant();
     let mut out = CellMetrics {
@@ -202,6 +219,10 @@ pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>) -> CellMetrics {
             out.inverse_volume = box_volume(1.0 / det, &spec.pose_tolerance);
         }
         None => out.status = CellStatus::Singular,
+    }
+    if let (Some(g), Some(p)) = (&spec.guarantee, pose) {
+        let s = g.at(p);
+        (out.guaranteed, out.binding) = (s.scale, s.binding);
     }
     out
 }
@@ -258,7 +279,7 @@ impl FastCells {
             return (CellMetrics::empty(kind.into()), Some(tilt));
         }
         match kern.pose_jacobian() {
-            Some(p) => (metrics(spec, &mode_rows(&p, spec.mode)), Some(tilt)),
+            Some(p) => (metrics(spec, &mode_rows(&p, spec.mode), Some(&p)), Some(tilt)),
             None => (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)),
         }
     }

@@ -1,7 +1,8 @@
-//! The extremes of a sweep (the paper's Algorithms 1 and 2): the maximax
-//! of the direct errors and the minimax of the inverse ones, each with
-//! where it occurs, over the grid and, refined, along the workspace
-//! boundary between the grid's cells.
+//! The extremes of a sweep (the paper's Algorithms 1 and 2, and the
+//! guaranteed tolerance of MODEL.md §11): the maximax of the direct errors,
+//! the minimax of the inverse ones and the minimum of s*, each with where
+//! it occurs, over the grid and, refined, along the workspace boundary
+//! between the grid's cells.
 
 use nalgebra::Vector2;
 
@@ -20,24 +21,99 @@ pub struct Extreme {
     pub v: f64,
 }
 
+/// What an extreme of a sweep is of, and whether it is a maximum.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Objective {
+    /// The maximax of `directMax[k]` (Algorithm 1).
+    DirectMax(usize),
+    /// The maximax of the planar norm.
+    PlanarNorm,
+    /// The minimax of `inverseMax[k]` (Algorithm 2: the paper's index).
+    InverseMax(usize),
+    /// The minimum of the guaranteed tolerance's scale s* (MODEL.md §11).
+    Guaranteed,
+}
+
+impl Objective {
+    /// Every objective, in the order of [`Sweep::refined`].
+    pub const ALL: [Objective; 8] = [
+        Objective::DirectMax(0),
+        Objective::DirectMax(1),
+        Objective::DirectMax(2),
+        Objective::PlanarNorm,
+        Objective::InverseMax(0),
+        Objective::InverseMax(1),
+        Objective::InverseMax(2),
+        Objective::Guaranteed,
+    ];
+
+    /// Position in [`Objective::ALL`].
+    pub fn index(self) -> usize {
+        match self {
+            Objective::DirectMax(k) => k,
+            Objective::PlanarNorm => 3,
+            Objective::InverseMax(k) => 4 + k,
+            Objective::Guaranteed => 7,
+        }
+    }
+
+    /// The cell's value of this objective (NaN or ∞ where it has none).
+    pub fn value(self, m: &CellMetrics) -> f64 {
+        match self {
+            Objective::DirectMax(k) => m.direct_max[k],
+            Objective::PlanarNorm => m.planar_norm,
+            Objective::InverseMax(k) => m.inverse_max[k],
+            Objective::Guaranteed => m.guaranteed,
+        }
+    }
+
+    /// True for the maxima (Algorithm 1), false for the minima.
+    pub fn maximises(self) -> bool {
+        matches!(self, Objective::DirectMax(_) | Objective::PlanarNorm)
+    }
+
+    /// True when the finite value `x` improves on `than` (any finite value
+    /// improves on none).
+    pub(crate) fn better(self, x: f64, than: Option<f64>) -> bool {
+        x.is_finite() && than.is_none_or(|t| if self.maximises() { x > t } else { x < t })
+    }
+}
+
 impl Sweep {
+    /// The grid (and, refined at the boundary, the boundary's) extreme of
+    /// `o`.
+    pub fn extreme(&self, o: Objective) -> Option<Extreme> {
+        match o {
+            Objective::DirectMax(k) => self.maximax[k],
+            Objective::PlanarNorm => self.maximax_planar_norm,
+            Objective::InverseMax(k) => self.minimax[k],
+            Objective::Guaranteed => self.guaranteed_min,
+        }
+    }
+
+    fn extreme_mut(&mut self, o: Objective) -> &mut Option<Extreme> {
+        match o {
+            Objective::DirectMax(k) => &mut self.maximax[k],
+            Objective::PlanarNorm => &mut self.maximax_planar_norm,
+            Objective::InverseMax(k) => &mut self.minimax[k],
+            Objective::Guaranteed => &mut self.guaranteed_min,
+        }
+    }
+
     /// Takes the cell metrics `m` at (u, v) into the extremes.
     pub(crate) fn consider(&mut self, m: &CellMetrics, u: f64, v: f64) {
         if !m.status.reachable() {
             return;
         }
-        let bigger = |e: &Option<Extreme>, x: f64| x.is_finite() && e.is_none_or(|e| x > e.value);
-        let smaller = |e: &Option<Extreme>, x: f64| x.is_finite() && e.is_none_or(|e| x < e.value);
-        for a in 0..3 {
-            if bigger(&self.maximax[a], m.direct_max[a]) {
-                self.maximax[a] = Some(Extreme { value: m.direct_max[a], u, v });
+        for o in Objective::ALL {
+            let x = o.value(m);
+            let slot = self.extreme_mut(o);
+            if o.better(x, slot.map(|e| e.value)) {
+                *slot = Some(Extreme { value: x, u, v });
+                if o == Objective::Guaranteed {
+                    self.guaranteed_binding = m.binding;
+                }
             }
-            if smaller(&self.minimax[a], m.inverse_max[a]) {
-                self.minimax[a] = Some(Extreme { value: m.inverse_max[a], u, v });
-            }
-        }
-        if bigger(&self.maximax_planar_norm, m.planar_norm) {
-            self.maximax_planar_norm = Some(Extreme { value: m.planar_norm, u, v });
         }
     }
 

@@ -5,9 +5,11 @@
 mod cell;
 mod extremes;
 mod grid;
+mod refine;
 mod sweep;
 
 pub use cell::{evaluate, evaluate_config, metrics, CellMetrics, CellSpec, CellStatus};
-pub use extremes::Extreme;
+pub use extremes::{Extreme, Objective};
 pub use grid::{Axis, Plane, MAX_CELLS};
-pub use sweep::{sweep, sweep_with_progress, Sweep};
+pub use refine::Refined;
+pub use sweep::{sweep, sweep_with_progress, Refinement, Sweep};

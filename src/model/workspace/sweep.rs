@@ -8,9 +8,23 @@
 use nalgebra::Vector2;
 
 use super::cell::{evaluate, CellSpec, CellStatus, FastCells};
-use super::extremes::Extreme;
+use super::extremes::{Extreme, Objective};
 use super::grid::Plane;
+use super::refine::{refine as refine_extreme, Refined};
 use crate::model::error::Error;
+use crate::model::pose::PoseVar;
+
+/// What a sweep refines beyond its grid.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Refinement {
+    /// The extremes also consider the workspace boundary, located by
+    /// bisection between each reachable cell and its unreachable
+    /// neighbours.
+    pub boundary: bool,
+    /// Each extreme is then refined on the continuous plane
+    /// ([`Sweep::refined`]).
+    pub extremes: bool,
+}
 
 /// A sweep: per-cell arrays (index `iv · u.count + iu`) and extremes.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,17 +51,32 @@ pub struct Sweep {
     pub maximax_planar_norm: Option<Extreme>,
     /// Minimax of the inverse max actuator error (Algorithm 2).
     pub minimax: [Option<Extreme>; 3],
+    /// The guaranteed tolerance's scale s* per cell (NaN without a
+    /// guarantee or a value, `+∞` where unbounded).
+    pub guaranteed: Vec<f64>,
+    /// The minimum of s* over the reachable cells.
+    pub guaranteed_min: Option<Extreme>,
+    /// The component that binds at [`Sweep::guaranteed_min`].
+    pub guaranteed_binding: Option<PoseVar>,
+    /// Each extreme refined on the continuous plane, indexed by
+    /// [`Objective::index`] (`None` without refinement or an extreme).
+    pub refined: [Option<Refined>; 8],
 }
 
-/// Sweeps `plane` cell by cell; with `refine_boundary`, the extremes also
-/// consider the workspace boundary, located by bisection between each
-/// reachable cell and its unreachable neighbours.
+impl Sweep {
+    /// The refined extreme of `o`, if refined.
+    pub fn refined(&self, o: Objective) -> Option<Refined> {
+        self.refined[o.index()]
+    }
+}
+
+/// Sweeps `plane` cell by cell, then refines as `refine` asks.
 ///
 /// # Errors
 /// [`Error::InvalidGrid`] when the grid fails [`Plane::check`]; a cell
 /// never fails the sweep.
-pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Result<Sweep, Error> {
-    sweep_with_progress(spec, plane, refine_boundary, &mut |_| {})
+pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine: Refinement) -> Result<Sweep, Error> {
+    sweep_with_progress(spec, plane, refine, &mut |_| {})
 }
 
 /// [`sweep`], calling `progress` with the fraction of rows done (0 to 1)
@@ -58,10 +87,10 @@ pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine_boundary: bool) -> Resul
 pub fn sweep_with_progress(
     spec: &CellSpec<'_>,
     plane: &Plane,
-    refine_boundary: bool,
+    refine: Refinement,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Sweep, Error> {
-    sweep_by(spec, plane, refine_boundary, progress, FastCells::new(spec))
+    sweep_by(spec, plane, refine, progress, FastCells::new(spec))
 }
 
 /// [`sweep_with_progress`] by the fast route `fast` (`None`: the generic
@@ -69,7 +98,7 @@ pub fn sweep_with_progress(
 fn sweep_by(
     spec: &CellSpec<'_>,
     plane: &Plane,
-    refine_boundary: bool,
+    refine: Refinement,
     progress: &mut dyn FnMut(f64),
     fast: Option<FastCells>,
 ) -> Result<Sweep, Error> {
@@ -89,6 +118,10 @@ fn sweep_by(
         maximax: [None; 3],
         maximax_planar_norm: None,
         minimax: [None; 3],
+        guaranteed: if spec.guarantee.is_some() { nan() } else { Vec::new() },
+        guaranteed_min: None,
+        guaranteed_binding: None,
+        refined: [None; 8],
     };
     // Tilt of each cell of the previous row and of the two previous cells,
     // to warm-start the fast XYZ inverse position: from the line through
@@ -97,7 +130,7 @@ fn sweep_by(
     let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
     // Every cell's tilt, kept to warm-start the boundary bisections.
     let mut tilts: Vec<Option<Vector2<f64>>> =
-        if refine_boundary && fast.is_some() { vec![None; n] } else { Vec::new() };
+        if (refine.boundary || refine.extremes) && fast.is_some() { vec![None; n] } else { Vec::new() };
     for iv in 0..nv {
         let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
         for (iu, up) in above.iter_mut().enumerate() {
@@ -127,14 +160,37 @@ fn sweep_by(
                 s.direct_max[a][k] = m.direct_max[a];
                 s.inverse_max[a][k] = m.inverse_max[a];
             }
+            if let Some(g) = s.guaranteed.get_mut(k) {
+                *g = m.guaranteed;
+            }
             s.consider(&m, u, v);
         }
         progress((iv + 1) as f64 / nv as f64);
     }
-    if refine_boundary {
+    if refine.boundary {
         s.refine_boundary(spec, fast.as_ref(), &tilts);
     }
+    if refine.extremes {
+        for o in Objective::ALL {
+            let Some(start) = s.extreme(o) else { continue };
+            let warm = nearest_cell(plane, start.u, start.v).and_then(|k| tilts.get(k).copied().flatten());
+            let mut r = refine_extreme(spec, fast.as_ref(), plane, o, start, warm);
+            if o == Objective::Guaranteed && r.binding.is_none() {
+                r.binding = s.guaranteed_binding;
+            }
+            s.refined[o.index()] = Some(r);
+        }
+    }
     Ok(s)
+}
+
+/// The index of the grid cell nearest (u, v).
+fn nearest_cell(plane: &Plane, u: f64, v: f64) -> Option<usize> {
+    let at = |a: &super::grid::Axis, x: f64| {
+        let t = (x - a.min) / (a.max - a.min) * (a.count - 1) as f64;
+        t.is_finite().then(|| (t.round().max(0.0) as usize).min(a.count - 1))
+    };
+    Some(at(&plane.v, v)? * plane.u.count + at(&plane.u, u)?)
 }
 
 #[cfg(test)]
@@ -143,6 +199,8 @@ mod tests {
     use crate::model::workspace::{evaluate, Axis};
     use crate::model::{Branch, Geometry, Limits, Mode, PoseVar};
     use nalgebra::Vector3;
+
+    const BOUNDARY: Refinement = Refinement { boundary: true, extremes: false };
 
     /// The fast path (closed forms, analytic K) and the generic path (the
     /// 9×9 / 6×6 solves of `evaluate`) are independent routes: every cell's
@@ -167,6 +225,7 @@ mod tests {
                 actuator_tolerance: Vector3::new(1e-3, 2e-3, 0.5e-3),
                 pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
                 singular_tolerance: 1e-9,
+                guarantee: None,
             };
             let fast = FastCells::new(&spec).expect("the fast route serves this spec");
             let fixed = mode.position(PoseVar::Z).unwrap();
@@ -215,14 +274,15 @@ mod tests {
                 actuator_tolerance: Vector3::new(1e-3, 2e-3, 0.5e-3),
                 pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
                 singular_tolerance: 1e-9,
+                guarantee: None,
             };
             let axis = Axis { min: -range, max: range * 0.93, count: 13 };
             let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
-            let fast = sweep_by(&spec, &plane, true, &mut |_| {}, FastCells::new(&spec)).unwrap();
-            let slow = sweep_by(&spec, &plane, true, &mut |_| {}, None).unwrap();
+            let fast = sweep_by(&spec, &plane, BOUNDARY, &mut |_| {}, FastCells::new(&spec)).unwrap();
+            let slow = sweep_by(&spec, &plane, BOUNDARY, &mut |_| {}, None).unwrap();
             assert_eq!(fast.status, slow.status, "h = {h}, {}", mode.name());
             assert!(fast.status.iter().any(|c| !c.reachable()), "no boundary to refine");
-            let coarse = sweep_by(&spec, &plane, false, &mut |_| {}, FastCells::new(&spec)).unwrap();
+            let coarse = sweep_by(&spec, &plane, Refinement::default(), &mut |_| {}, FastCells::new(&spec)).unwrap();
             assert_ne!(coarse.maximax, fast.maximax, "h = {h}: the refinement found nothing beyond the grid");
             let pairs = fast.maximax.iter().zip(&slow.maximax).chain(fast.minimax.iter().zip(&slow.minimax));
             for (f, s) in pairs.chain([(&fast.maximax_planar_norm, &slow.maximax_planar_norm)]) {
@@ -258,6 +318,7 @@ mod tests {
             actuator_tolerance: Vector3::repeat(1e-3),
             pose_tolerance: Vector3::repeat(1e-5),
             singular_tolerance: 1e-9,
+            guarantee: None,
         };
         let fast = FastCells::new(&spec).unwrap();
         let (mut inside, mut outside) = (0, 0);

@@ -5,7 +5,7 @@ use serde::Deserialize;
 
 use super::super::PlotError;
 use super::HeatmapField;
-use crate::api::{AxisInput, Extreme, SweepResult};
+use crate::api::{AxisInput, Extreme, GuaranteedOut, SweepResult};
 
 /// What [`draw_heatmap`](super::draw_heatmap) reads of a sweep: the grid,
 /// the per-cell fields and the extremes, named and laid out as in
@@ -53,12 +53,19 @@ pub struct HeatmapData {
     /// Inverse error volume.
     #[serde(default)]
     pub inverse_volume: Vec<Option<f64>>,
+    /// The guaranteed tolerance's scale s* (with a pose spec).
+    #[serde(default)]
+    pub guaranteed: Vec<Option<f64>>,
     /// Maximax of `directMax` per input.
     pub maximax: [Option<Extreme>; 3],
     /// Maximax of the planar norm.
     pub maximax_planar_norm: Option<Extreme>,
     /// Minimax of `inverseMax` per actuator.
     pub minimax: [Option<Extreme>; 3],
+    /// The guaranteed tolerance over the region (its minimum), with a pose
+    /// spec.
+    #[serde(default)]
+    pub guarantee: Option<GuaranteedOut>,
 }
 
 impl From<SweepResult> for HeatmapData {
@@ -78,9 +85,11 @@ impl From<SweepResult> for HeatmapData {
             direct_volume: s.direct_volume,
             inverse_max: s.inverse_max,
             inverse_volume: s.inverse_volume,
+            guaranteed: s.guaranteed,
             maximax: m.maximax,
             maximax_planar_norm: m.maximax_planar_norm,
             minimax: m.minimax,
+            guarantee: m.guarantee,
         }
     }
 }
@@ -102,6 +111,7 @@ impl HeatmapData {
             HeatmapField::DirectVolume => &mut self.direct_volume,
             HeatmapField::InverseMax(k) => self.inverse_max.get_mut(k)?,
             HeatmapField::InverseVolume => &mut self.inverse_volume,
+            HeatmapField::Guaranteed => &mut self.guaranteed,
         })
     }
 
@@ -120,6 +130,7 @@ impl HeatmapData {
             HeatmapField::DirectVolume => &self.direct_volume,
             HeatmapField::InverseMax(k) => self.inverse_max.get(k).ok_or_else(|| bad("inverseMax", k))?,
             HeatmapField::InverseVolume => &self.inverse_volume,
+            HeatmapField::Guaranteed => &self.guaranteed,
         })
     }
 

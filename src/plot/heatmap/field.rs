@@ -11,7 +11,7 @@ use crate::api::{Extreme, PACKED_FIELDS};
 /// Which sweep grid a heatmap shows. In JSON one of the names of
 /// [`PACKED_FIELDS`]: `"det"`, `"directMax0"`..`"directMax2"`,
 /// `"planarNorm"`, `"directVolume"`, `"inverseMax0"`..`"inverseMax2"`,
-/// `"inverseVolume"`.
+/// `"inverseVolume"`, `"guaranteed"`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum HeatmapField {
     /// det of the mode matrix (diverging colours, zero = IKS locus).
@@ -27,11 +27,14 @@ pub enum HeatmapField {
     InverseMax(usize),
     /// `inverseVolume` in µm³.
     InverseVolume,
+    /// `guaranteed`: the guaranteed actuator tolerance's scale s* in µm
+    /// (the accuracy every actuator needs, for unit weights).
+    Guaranteed,
 }
 
 impl HeatmapField {
     /// Every field with a JSON name, in the order of [`PACKED_FIELDS`].
-    pub const ALL: [HeatmapField; 10] = [
+    pub const ALL: [HeatmapField; 11] = [
         HeatmapField::Det,
         HeatmapField::DirectMax(0),
         HeatmapField::DirectMax(1),
@@ -42,6 +45,7 @@ impl HeatmapField {
         HeatmapField::InverseMax(1),
         HeatmapField::InverseMax(2),
         HeatmapField::InverseVolume,
+        HeatmapField::Guaranteed,
     ];
 
     /// The JSON name, e.g. `directMax1` (for an index above 2, which has
@@ -54,6 +58,7 @@ impl HeatmapField {
             HeatmapField::DirectVolume => "directVolume".into(),
             HeatmapField::InverseMax(k) => format!("inverseMax{k}"),
             HeatmapField::InverseVolume => "inverseVolume".into(),
+            HeatmapField::Guaranteed => "guaranteed".into(),
         }
     }
 
@@ -160,6 +165,10 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
         HeatmapField::InverseVolume => {
             info("volume".into(), "Inverse sensitivity: error volume".into(), Unit::um().pow(3))
         }
+        HeatmapField::Guaranteed => FieldInfo {
+            extreme: sweep.guarantee.as_ref().and_then(|g| g.min).map(|e| (e, "minimum")),
+            ..info("s*".into(), "Guaranteed actuator tolerance s* (first order)".into(), Unit::um())
+        },
     })
 }
 
