@@ -193,3 +193,52 @@ fn refined_extremes_agree_across_grids_and_never_lose_to_the_grid() {
         }
     }
 }
+
+#[test]
+fn the_api_sweep_reports_coverage_the_guarantee_and_field_errors() {
+    let ask = |extra: &str| {
+        psp3::run_json(&format!(
+            r#"{{"geometry": {{"h": 0.08}}, "task": {{"sweep": {{"mode": ["x","y","z"], "fixedValue": 0.2,
+                "u": {{"min": -0.07, "max": 0.07, "count": 15}}, "v": {{"min": -0.07, "max": 0.07, "count": 15}}{extra}}}}}}}"#
+        ))
+    };
+    let ok: serde_json::Value =
+        serde_json::from_str(&ask(r#", "poseSpec": {"x": 1e-5, "y": 1e-5, "z": 1e-5}"#).unwrap()).unwrap();
+    let s = &ok["sweep"];
+    let c = &s["coverage"];
+    let counts: Vec<u64> = c["byStatus"].as_array().unwrap().iter().map(|n| n.as_u64().unwrap()).collect();
+    assert_eq!(counts.iter().sum::<u64>(), 225);
+    assert_eq!(c["reachable"].as_u64(), Some(counts[0] + counts[1]));
+    assert!(counts[CellStatus::NoSolution as usize] > 0, "the fold leaves cells without a solution");
+    let g = &s["guarantee"];
+    assert_eq!(g["regionOk"], true);
+    // z binds everywhere for XYZ on the FUM robot: its row of ∂pose/∂q is
+    // (1/3)(1, 1, 1) + … with Σ|·| = 1, larger than the x and y rows', so
+    // s* = 10 µm (the map's minimax, the paper's index, is 31.6 µm: 3×).
+    assert_eq!(g["binding"], "z");
+    let min = g["min"]["refined"]["value"].as_f64().unwrap();
+    assert!((min - 1e-5).abs() < 1e-9, "{min}");
+    let paper = s["minimax"][0]["refined"]["value"].as_f64().unwrap();
+    assert!(paper > 3.0 * min, "paper's index {paper}");
+    // The same region with requireReachable: the spec fails, and says why.
+    let strict: serde_json::Value = serde_json::from_str(
+        &ask(r#", "poseSpec": {"z": 1e-5}, "requireReachable": true, "refineExtremes": false"#).unwrap(),
+    )
+    .unwrap();
+    let g = &strict["sweep"]["guarantee"];
+    assert_eq!(g["regionOk"], false);
+    let why = g["failure"].as_str().unwrap();
+    assert!(why.contains("not all reachable") && why.contains("noSolution"), "{why}");
+    assert!(strict["sweep"]["maximax"][0].get("refined").is_none());
+    // Bad specs name their field.
+    for (extra, field) in [
+        (r#", "poseSpec": {}"#, "task.sweep.poseSpec"),
+        (r#", "poseSpec": {"beta": -1e-5}"#, "task.sweep.poseSpec.beta"),
+        (r#", "poseSpec": {"z": 1e-5, "zeta": 1}"#, "task.sweep.poseSpec"),
+        (r#", "poseSpec": {"z": 1e-5}, "weights": [1, 0, 1]"#, "task.sweep.weights[1]"),
+        (r#", "weights": [1, 1, 1]"#, "task.sweep.weights"),
+    ] {
+        let e = ask(extra).unwrap_err();
+        assert!(e.field.starts_with(field), "{extra}: {} ({})", e.field, e.message);
+    }
+}
