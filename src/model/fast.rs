@@ -216,6 +216,7 @@ impl Kernel {
     /// (ẋ, ẏ, ż, α̇, β̇, γ̇): K⁻¹ = ∂(z, α, β)/∂q, with x, y through the tip
     /// Jacobian and γ through ∂γ/∂(α, β). `None` where K is singular (a
     /// direct singularity).
+    #[inline]
     pub fn pose_jacobian(&self) -> Option<Matrix6x3> {
         let k_inv = self.k.try_inverse()?;
         let tilt = k_inv.fixed_rows::<2>(1);

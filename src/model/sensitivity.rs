@@ -63,6 +63,7 @@ pub fn box_max(m: &Matrix3<f64>, tol: &Vector3<f64>) -> Vector3<f64> {
 /// errors m·δ over the box |δ_j| ≤ tol_j (MODEL.md §8). The box is
 /// symmetric (vertex 7 − k = −vertex k), so four vertices suffice; squares
 /// are compared and one root taken.
+#[inline]
 pub fn planar_norm(m: &Matrix3<f64>, tol: &Vector3<f64>, pair: [usize; 2]) -> f64 {
     let [a, b] = pair;
     (0..4)
