@@ -276,6 +276,39 @@ pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
     out
 }
 
+/// Newton steps of [`forward_near`] before it gives up.
+const FORWARD_STEPS: usize = 12;
+
+/// Forward kinematics on the symmetric layout from a nearby solution: the
+/// (z, α, β) (tool-tip height, tilt) whose [`kernel`] actuators are `q`,
+/// by Newton on q(z, α, β) = `q` with K = ∂q/∂(z, α, β), from `near` (the
+/// (z, α, β) of a solved configuration close by). It stops when every
+/// |q_i(z, α, β) − q_i| is below the 9×9 solver's [`RESIDUAL_TOLERANCE`]
+/// (× max(a, 1), as there). `None` unless it converges within 12 steps and
+/// stays within |α|, |β| < 89.5°: the caller then falls back on the 9×9
+/// solve. The warm-started 3×3 counterpart of that solve (the 9 loop
+/// equations with the actuators known), for callers that solve thousands
+/// of nearby actuator positions (Monte-Carlo).
+///
+/// [`RESIDUAL_TOLERANCE`]: super::solver::RESIDUAL_TOLERANCE
+pub fn forward_near(g: &Geometry, q: &Vector3<f64>, near: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let tol = super::solver::RESIDUAL_TOLERANCE * g.a().max(1.0);
+    let limit = 89.5f64.to_radians();
+    let mut x = *near;
+    for _ in 0..FORWARD_STEPS {
+        let k = kernel(g, x.x, x.y, x.z);
+        let r = k.q - q;
+        if r.amax() < tol {
+            return Some(x);
+        }
+        x -= k.k.lu().solve(&r)?;
+        if !(x.y.abs() < limit && x.z.abs() < limit && x.x.is_finite()) {
+            return None;
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -11,7 +11,7 @@
 //! branch → error → pose → geometry → closure → limits → numeric → mode →
 //! closed_form → solver → continuation → route → jacobian → fast →
 //! inverse → classify → motion → singularity → sensitivity → tolerance →
-//! workspace → trajectory.
+//! exact → workspace → trajectory.
 
 mod branch;
 mod classify;
@@ -19,6 +19,7 @@ mod closed_form;
 mod closure;
 mod continuation;
 mod error;
+mod exact;
 mod fast;
 mod geometry;
 mod inverse;
@@ -47,6 +48,10 @@ pub use closure::{
     residual as loop_residual, residual_norm, ClosureJacobian, Configuration, Coord, Coords,
 };
 pub use error::Error;
+pub use exact::{
+    exact_worst, linear_map, monte_carlo, ComponentStats, Distribution, ExactWorst, Histogram, MonteCarlo,
+    MonteCarloOptions, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE,
+};
 pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES};
 pub use inverse::{flat_pose, forward, solve_all, solve_branch, solve_near, Solution};
 pub use jacobian::{
@@ -80,5 +85,5 @@ pub use workspace::{
 /// with the fast path.
 #[doc(hidden)]
 pub mod internals {
-    pub use super::fast::{kernel, solve_tilt, xyz_tilt, FoldTable, Kernel, STEP_TOLERANCE};
+    pub use super::fast::{forward_near, kernel, solve_tilt, xyz_tilt, FoldTable, Kernel, STEP_TOLERANCE};
 }
