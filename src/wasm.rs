@@ -46,6 +46,7 @@ export type Task =
   | { forward: { q: Vec3; initialPose?: [number, number, number, number, number, number] } }
   | { trajectory: TrajectoryTask }
   | { sweep: SweepTask }
+  | { specification: SpecificationTask }
   | { describe: {} };
 export interface AnalysisTask {
   mode: PoseVariable[]; inputs: Vec3; branch?: string; modeMatrix?: ModeMatrixKind;
@@ -68,11 +69,23 @@ export interface SweepTask {
   branch?: string; modeMatrix?: ModeMatrixKind; actuatorTolerance?: Vec3;
   poseTolerance?: Vec3; refineBoundary?: boolean;
 }
+/** Half-widths, m or rad; omitted or null: not constrained. */
+export interface PoseSpec {
+  x?: number | null; y?: number | null; z?: number | null;
+  alpha?: number | null; beta?: number | null; gamma?: number | null;
+}
+export type Distribution = "uniform" | "normal";
+export interface SpecificationTask {
+  mode: PoseVariable[]; inputs: Vec3; branch?: string; poseSpec: PoseSpec; weights?: Vec3;
+  actuatorTolerance?: Vec3; exact?: boolean;
+  monteCarlo?: { samples?: number; seed?: number; distribution?: Distribution; bins?: number };
+}
 
 /** See src/api/response.rs. null = undefined/unbounded there. */
 export type ApiResponse =
   | { modes: ModesResult } | { analysis: AnalysisResult } | { forward: ForwardResult }
-  | { trajectory: TrajectoryResult } | { sweep: SweepResult } | { describe: DescribeResult };
+  | { trajectory: TrajectoryResult } | { sweep: SweepResult } | { describe: DescribeResult }
+  | { specification: SpecificationResult };
 export interface RobotEcho {
   a: number; legAngles: Vec3; branchAngles: Vec3; h: number; stroke: [number, number];
   branchLength: [number, number | null]; maxTilt: number | null;
@@ -146,6 +159,29 @@ export interface SweepResult {
   minimax: [Extreme | null, Extreme | null, Extreme | null];
   reachableCount: number; singularCount: number;
 }
+type Vec6N = [number | null, number | null, number | null, number | null, number | null, number | null];
+export interface SpecificationResult {
+  robot: RobotEcho; mode: [string, string, string]; inputs: Vec3; branch: string; pose: Vec6;
+  poseJacobian: Matrix; weights: Vec3;
+  poseSpec: { x: number | null; y: number | null; z: number | null;
+              alpha: number | null; beta: number | null; gamma: number | null };
+  guaranteed: {
+    scale: number | null; actuatorTolerance: Vec3 | null; binding: PoseVariable | null;
+    components: { name: PoseVariable; spec: number | null; perScale: number; linear: number | null;
+                  margin: number | null }[];
+  };
+  paperIndex: { poseTolerance: Vec3; maxActuatorError: Vec3 | null; ratio: Vec3 | null; note: string } | null;
+  checked: { actuatorTolerance: Vec3; source: "guaranteed" | "given" } | null;
+  uncheckedReason: string | null;
+  exact: { worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean;
+           failedSolves: number } | null;
+  monteCarlo: {
+    samples: number; seed: number; distribution: Distribution; sigma: Vec3 | null; failedSolves: number;
+    components: { name: PoseVariable; mean: number | null; std: number | null; q95: number | null;
+                  q99: number | null; q999: number | null; outside: number | null;
+                  histogram: { min: number; max: number; counts: number[] } }[];
+  } | null;
+}
 /** A sweep from run_sweep_packed: the per-cell arrays of `meta` are empty;
  *  `values` holds the fields of DescribeResult.fields one after another
  *  (each status.length long), NaN for null. */
@@ -167,6 +203,16 @@ export interface DescribeResult {
     sweepFixedIndex: { mode: [string, string, string]; fixedIndex: number | null }[];
   };
   branches: { named: string[]; numberedPrefix: string };
+  specification: {
+    components: PoseVariable[]; units: { length: UnitInfo; angle: UnitInfo };
+    distributions: { name: Distribution; meaning: string }[]; normalSigmasPerTolerance: number;
+    quantiles: number[];
+    defaults: { weight: number; exact: boolean; samples: number; seed: number; distribution: Distribution;
+                bins: number };
+    limits: { maxTolerance: number; weightRange: [number, number]; maxSamples: number; maxSeed: number;
+              maxBins: number };
+    paperIndexNote: string;
+  };
 }
 /** The message of every error thrown by this module, as JSON text. */
 export interface ApiError { field: string; message: string }

@@ -2,7 +2,7 @@
 //! may omit and every size bound it is held to. The page reads them through
 //! the `describe` task; nothing else re-types them.
 
-use crate::model::{Mode, PoseVar};
+use crate::model::{Distribution, Mode, PoseVar};
 
 /// Relative tolerance for ranks and singularity flags when a request gives
 /// none.
@@ -21,6 +21,34 @@ pub const DEFAULT_TURNS: f64 = 1.0;
 pub const MAX_SAMPLES: usize = 100_001;
 /// Largest number of values on one sweep axis.
 pub const MAX_GRID: usize = 1000;
+/// A specification's actuator weight when a request gives none.
+pub const DEFAULT_WEIGHT: f64 = 1.0;
+/// Range of a specification's actuator weights (relative sizes).
+pub const WEIGHT_RANGE: [f64; 2] = [1e-6, 1e6];
+/// Whether a specification runs the exact check when a request does not say.
+pub const DEFAULT_EXACT: bool = true;
+/// `exact.holds` allows the exact worst case to exceed a half-width by
+/// this fraction of it: far below any physical meaning, above the
+/// accuracy of the solves (a loop residual of 10⁻¹³ m), so that a
+/// component linear in δq does not fail its own guaranteed bound by
+/// rounding.
+pub const HOLDS_RELATIVE_SLACK: f64 = 1e-6;
+/// The Monte-Carlo distribution when a request names none.
+pub const DEFAULT_DISTRIBUTION: Distribution = Distribution::Uniform;
+/// Monte-Carlo samples when a request gives none.
+pub const DEFAULT_MONTE_CARLO_SAMPLES: usize = 10_000;
+/// Largest number of Monte-Carlo samples (each is one exact solve).
+pub const MAX_MONTE_CARLO_SAMPLES: usize = 1_000_000;
+/// Monte-Carlo seed when a request gives none.
+pub const DEFAULT_SEED: u64 = 1;
+/// Largest seed: 2⁵³ − 1, the largest integer a JavaScript number holds
+/// exactly, so that the page echoes every seed it sends.
+pub const MAX_SEED: u64 = (1 << 53) - 1;
+/// Monte-Carlo histogram bins when a request gives none (odd: a bin
+/// centred on zero).
+pub const DEFAULT_BINS: usize = 41;
+/// Largest number of histogram bins.
+pub const MAX_BINS: usize = 1000;
 
 // Physical ranges. Far beyond any 3-PSP robot, they keep every product the
 // api forms of them (volumes, rates squared, forces) finite, so a response

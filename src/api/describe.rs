@@ -9,9 +9,14 @@ use super::defaults::{
     default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_DURATION, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
     DEFAULT_SAMPLES, DEFAULT_TURNS, MAX_GRID, MAX_SAMPLES,
 };
+use super::defaults::{
+    DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
+    MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
+};
 use super::packed::PACKED_FIELDS;
+use super::task::specification::PAPER_INDEX_NOTE;
 use crate::model::{CellStatus, BRANCH_NAMES, MAX_CELLS, OTHER_PREFIX};
-use crate::model::{Mode, PoseVar};
+use crate::model::{Distribution, Mode, PoseVar, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE};
 
 /// The answer to `{"task": {"describe": {}}}`. It does not depend on the
 /// request's geometry or limits.
@@ -33,6 +38,84 @@ pub struct DescribeResult {
     pub defaults: DefaultsInfo,
     /// Branch names of the inverse position.
     pub branches: BranchesInfo,
+    /// What the `specification` task takes and answers.
+    pub specification: SpecificationInfo,
+}
+
+/// Facts of the `specification` task.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SpecificationInfo {
+    /// The `poseSpec` keys, in pose order (see `variables` for kinds).
+    pub components: Vec<String>,
+    /// The units a spec is typed and shown in: µm and arc-seconds.
+    pub units: SpecUnits,
+    /// The Monte-Carlo distributions.
+    pub distributions: Vec<DistributionInfo>,
+    /// The box half-width in σ of the normal distribution (σ = e / 3).
+    pub normal_sigmas_per_tolerance: f64,
+    /// The quantiles of |error| reported (`q95`, `q99`, `q999`).
+    pub quantiles: Vec<f64>,
+    /// The values a request may omit.
+    pub defaults: SpecDefaults,
+    /// The bounds a request is held to.
+    pub limits: SpecLimits,
+    /// `paperIndex.note`.
+    pub paper_index_note: String,
+}
+
+/// The display units of a pose spec.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SpecUnits {
+    /// x, y, z and actuator tolerances: m → µm.
+    pub length: UnitInfo,
+    /// α, β, γ: rad → arc-seconds.
+    pub angle: UnitInfo,
+}
+
+/// A Monte-Carlo distribution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct DistributionInfo {
+    /// `uniform`, `normal`.
+    pub name: String,
+    /// What it draws.
+    pub meaning: String,
+}
+
+/// The specification's defaults.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SpecDefaults {
+    /// Each actuator weight.
+    pub weight: f64,
+    /// Run the exact check.
+    pub exact: bool,
+    /// Monte-Carlo samples.
+    pub samples: usize,
+    /// Monte-Carlo seed.
+    pub seed: u64,
+    /// Monte-Carlo distribution.
+    pub distribution: String,
+    /// Histogram bins.
+    pub bins: usize,
+}
+
+/// The specification's bounds.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct SpecLimits {
+    /// Largest half-width and actuator tolerance, m or rad.
+    pub max_tolerance: f64,
+    /// Range of each weight.
+    pub weight_range: [f64; 2],
+    /// Largest number of samples.
+    pub max_samples: usize,
+    /// Largest seed (2⁵³ − 1).
+    pub max_seed: u64,
+    /// Largest number of bins.
+    pub max_bins: usize,
 }
 
 /// One sweep cell status.
@@ -276,6 +359,42 @@ pub(crate) fn describe() -> DescribeResult {
             named: BRANCH_NAMES.iter().map(|&s| s.to_owned()).collect(),
             numbered_prefix: OTHER_PREFIX.to_owned(),
         },
+        specification: specification(),
+    }
+}
+
+fn specification() -> SpecificationInfo {
+    let meaning = |d: Distribution| match d {
+        Distribution::Uniform => "independent, uniform in the actuator box".to_owned(),
+        Distribution::Normal => {
+            format!("independent normals, σ = tolerance / {NORMAL_SIGMAS_PER_TOLERANCE}, not truncated to the box")
+        }
+    };
+    SpecificationInfo {
+        components: PoseVar::ALL.iter().map(|v| v.name().to_owned()).collect(),
+        units: SpecUnits { length: unit("m", "µm", 1e6), angle: unit("rad", "″", 648_000.0 / std::f64::consts::PI) },
+        distributions: Distribution::ALL
+            .iter()
+            .map(|&d| DistributionInfo { name: d.name().to_owned(), meaning: meaning(d) })
+            .collect(),
+        normal_sigmas_per_tolerance: NORMAL_SIGMAS_PER_TOLERANCE,
+        quantiles: QUANTILES_PER_MILLE.iter().map(|&p| p as f64 / 1000.0).collect(),
+        defaults: SpecDefaults {
+            weight: DEFAULT_WEIGHT,
+            exact: DEFAULT_EXACT,
+            samples: DEFAULT_MONTE_CARLO_SAMPLES,
+            seed: DEFAULT_SEED,
+            distribution: DEFAULT_DISTRIBUTION.name().to_owned(),
+            bins: DEFAULT_BINS,
+        },
+        limits: SpecLimits {
+            max_tolerance: MAX_TOLERANCE,
+            weight_range: WEIGHT_RANGE,
+            max_samples: MAX_MONTE_CARLO_SAMPLES,
+            max_seed: MAX_SEED,
+            max_bins: MAX_BINS,
+        },
+        paper_index_note: PAPER_INDEX_NOTE.to_owned(),
     }
 }
 

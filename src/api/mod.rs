@@ -10,6 +10,7 @@ mod packed;
 mod request;
 mod response;
 mod run;
+mod spec_response;
 mod task;
 mod validate;
 
@@ -24,3 +25,4 @@ pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIEL
 pub use request::*;
 pub use response::*;
 pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress};
+pub use spec_response::*;

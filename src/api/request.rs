@@ -63,6 +63,9 @@ pub enum Task {
     Trajectory(TrajectoryTask),
     /// A grid over a workspace plane (Algorithms 1 and 2).
     Sweep(SweepTask),
+    /// A pose spec at one pose: the guaranteed actuator tolerance, the
+    /// paper's index beside it, the exact check and a Monte-Carlo.
+    Specification(SpecificationTask),
     /// What a client needs to show the answers: `{"describe": {}}`.
     Describe {},
 }
@@ -230,4 +233,76 @@ pub struct SweepTask {
     pub pose_tolerance: Option<[f64; 3]>,
     /// Refine the extremes at the workspace boundary (default true).
     pub refine_boundary: Option<bool>,
+}
+
+/// Half-widths on any of the six pose components (m for x, y, z; rad for
+/// α, β, γ); omitted or `null`: not constrained. At least one is needed.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct PoseSpecInput {
+    /// Tool tip x, m.
+    pub x: Option<f64>,
+    /// Tool tip y, m.
+    pub y: Option<f64>,
+    /// Tool tip z, m.
+    pub z: Option<f64>,
+    /// Roll α, rad.
+    pub alpha: Option<f64>,
+    /// Pitch β, rad.
+    pub beta: Option<f64>,
+    /// Yaw γ (parasitic), rad.
+    pub gamma: Option<f64>,
+}
+
+impl PoseSpecInput {
+    /// The half-widths in pose order (x, y, z, α, β, γ).
+    pub fn to_array(&self) -> [Option<f64>; 6] {
+        [self.x, self.y, self.z, self.alpha, self.beta, self.gamma]
+    }
+}
+
+/// How Monte-Carlo actuator errors are drawn.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum DistributionName {
+    /// Uniform in the actuator box (the default).
+    Uniform,
+    /// Normal, σ = tolerance / 3, not truncated.
+    Normal,
+}
+
+/// A Monte-Carlo run at the pose.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct MonteCarloInput {
+    /// Number of samples (default 10 000, at most 10⁶).
+    pub samples: Option<usize>,
+    /// Seed (default 1; at most 2⁵³ − 1, so JavaScript holds it exactly).
+    pub seed: Option<u64>,
+    /// `uniform` (default) or `normal`.
+    pub distribution: Option<DistributionName>,
+    /// Histogram bins (default 41, at most 1000).
+    pub bins: Option<usize>,
+}
+
+/// A pose spec at one pose (MODEL.md §11, §13).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct SpecificationTask {
+    /// Mode, as in [`AnalysisTask::mode`].
+    pub mode: Vec<String>,
+    /// Values of the inputs (m, rad).
+    pub inputs: [f64; 3],
+    /// Inverse-position branch (default: the mode's default branch).
+    pub branch: Option<String>,
+    /// The half-widths the pose must stay within.
+    pub pose_spec: PoseSpecInput,
+    /// Relative sizes of the actuator box (default equal; each > 0).
+    pub weights: Option<[f64; 3]>,
+    /// An actuator box to check, m (default: the guaranteed box s*·w).
+    pub actuator_tolerance: Option<[f64; 3]>,
+    /// Run the exact worst-case check (default true).
+    pub exact: Option<bool>,
+    /// A Monte-Carlo run; omitted: none.
+    pub monte_carlo: Option<MonteCarloInput>,
 }

@@ -23,6 +23,8 @@ pub enum Response {
     Trajectory(Box<TrajectoryResult>),
     /// Workspace sweep.
     Sweep(Box<SweepResult>),
+    /// A pose spec at one pose.
+    Specification(Box<super::spec_response::SpecificationResult>),
     /// Status codes, sweep fields, limits and defaults.
     Describe(Box<super::describe::DescribeResult>),
 }

@@ -8,6 +8,7 @@ use super::response::Response;
 use super::task::analysis::Analysis;
 use super::task::forward::Forward;
 use super::task::modes;
+use super::task::specification::Specification;
 use super::task::sweep::Sweep;
 use super::task::trajectory::Trajectory;
 use super::validate;
@@ -77,6 +78,7 @@ fn answer(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, 
         Task::Forward(t) => Response::Forward(Forward::try_from(t)?.run(&g, &l)?),
         Task::Trajectory(t) => Response::Trajectory(Box::new(Trajectory::validate(t, &g)?.run(&g, &l))),
         Task::Sweep(t) => Response::Sweep(Box::new(Sweep::validate(t, &g)?.run(&g, &l, progress)?)),
+        Task::Specification(t) => Response::Specification(Box::new(Specification::validate(t, &g)?.run(&g, &l)?)),
     })
 }
 

@@ -5,6 +5,7 @@
 pub(crate) mod analysis;
 pub(crate) mod forward;
 pub(crate) mod modes;
+pub(crate) mod specification;
 pub(crate) mod sweep;
 pub(crate) mod trajectory;
 

@@ -1,0 +1,269 @@
+//! The `specification` task: at one pose, the actuator tolerance that
+//! guarantees a pose spec to first order (MODEL.md §11), the paper's index
+//! beside it, and the exact checks of a box (MODEL.md §13): the worst case
+//! and a Monte-Carlo.
+
+use nalgebra::Vector3;
+
+use super::super::defaults::{
+    DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
+    HOLDS_RELATIVE_SLACK, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
+};
+use super::super::error::ApiError;
+use super::super::request::{DistributionName, PoseSpecInput, SpecificationTask};
+use super::super::spec_response::*;
+use super::super::validate;
+use super::{arr3, echo, finite, mode_names, rows};
+use crate::model::{
+    exact_worst, inscribed, inverse_sensitivity, is_singular, linear_map, mode_rows, monte_carlo, solve_branch, Branch,
+    Distribution, Error, ExactWorst, Geometry, Inscribed, Limits, Matrix6x3, Mode, MonteCarlo, MonteCarloOptions,
+    PoseSpec, PoseVar, DEFAULT_TOLERANCE,
+};
+
+const F: &str = "task.specification";
+
+/// Why the paper's index is not an allowable tolerance (`paperIndex.note`).
+pub(crate) const PAPER_INDEX_NOTE: &str = "The paper's Algorithm 2 index: the largest |δq_i| over J⁻¹ of the pose \
+box of the mode inputs, i.e. the bounding box of that image in actuator space. It is not a guarantee: actuator \
+errors that large, together, move the pose outside the spec. The box that guarantees the spec to first order is \
+`guaranteed` (MODEL.md §11).";
+
+/// A validated specification request.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Specification {
+    mode: Mode,
+    inputs: [f64; 3],
+    branch: Option<Branch>,
+    echo: PoseSpecInput,
+    spec: PoseSpec,
+    weights: Vector3<f64>,
+    given: Option<Vector3<f64>>,
+    exact: bool,
+    monte_carlo: Option<MonteCarloOptions>,
+}
+
+impl Specification {
+    /// Checks `t` against the robot `g`.
+    ///
+    /// # Errors
+    /// The first field at fault, under `task.specification`.
+    pub(crate) fn validate(t: &SpecificationTask, g: &Geometry) -> Result<Specification, ApiError> {
+        let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
+        let spec_field = format!("{F}.poseSpec");
+        let half_widths = t.pose_spec.to_array();
+        for (v, w) in PoseVar::ALL.iter().zip(half_widths) {
+            if let Some(w) = w {
+                let unit = if v.is_angle() { "rad" } else { "m" };
+                validate::positive(&format!("{spec_field}.{}", v.name()), w, MAX_TOLERANCE, unit)?;
+            }
+        }
+        let spec = PoseSpec::new(half_widths).map_err(|e| ApiError::from_core(&spec_field, e))?;
+        let weights = t.weights.unwrap_or([DEFAULT_WEIGHT; 3]);
+        for (k, &w) in weights.iter().enumerate() {
+            validate::within(&format!("{F}.weights[{k}]"), w, WEIGHT_RANGE, "(relative)")?;
+        }
+        let given = match t.actuator_tolerance {
+            Some(v) => Some(validate::tolerance(&format!("{F}.actuatorTolerance"), Some(v), 0.0)?),
+            None => None,
+        };
+        let monte_carlo = t.monte_carlo.map(|m| monte_carlo_options(&m)).transpose()?;
+        Ok(Specification {
+            mode,
+            inputs: validate::inputs(&format!("{F}.inputs"), mode, &t.inputs)?,
+            branch: validate::branch(&format!("{F}.branch"), t.branch.as_deref())?,
+            echo: t.pose_spec,
+            spec,
+            weights: Vector3::from(weights),
+            given,
+            exact: t.exact.unwrap_or(DEFAULT_EXACT),
+            monte_carlo,
+        })
+    }
+
+    /// Solves the pose, then the guaranteed tolerance and the checks.
+    ///
+    /// # Errors
+    /// `task.specification.inputs` when no solution exists or ∂pose/∂q is
+    /// undefined there, `…branch` when the named branch has none.
+    pub(crate) fn run(&self, g: &Geometry, l: &Limits) -> Result<SpecificationResult, ApiError> {
+        let sol = solve_branch(g, self.mode, self.inputs, self.branch).map_err(|e| match e {
+            Error::UnknownBranch { .. } => ApiError::new(format!("{F}.branch"), e.to_string()),
+            e => ApiError::new(format!("{F}.inputs"), e.to_string()),
+        })?;
+        let c = sol.solved.config;
+        let p = linear_map(g, &c).map_err(|e| ApiError::new(format!("{F}.inputs"), e.to_string()))?;
+        let ins = inscribed(&p, &self.spec, &self.weights);
+        let guaranteed_box = ins.box_for(&self.weights);
+        let (checked, unchecked_reason) = match (self.given, guaranteed_box) {
+            (Some(b), _) => (Some((b, BoxSource::Given)), None),
+            (None, Some(b)) if b.max() <= MAX_TOLERANCE => (Some((b, BoxSource::Guaranteed)), None),
+            (None, Some(_)) => (
+                None,
+                Some(format!(
+                    "the guaranteed box exceeds {MAX_TOLERANCE} m; give actuatorTolerance to check a box exactly"
+                )),
+            ),
+            (None, None) => (
+                None,
+                Some(
+                    "the guaranteed tolerance is unbounded: no constrained component moves with the actuators to \
+                     first order here; give actuatorTolerance to check a box exactly"
+                        .into(),
+                ),
+            ),
+        };
+        let exact = match (&checked, self.exact) {
+            (Some((b, _)), true) => Some(
+                exact_worst(g, &c, b)
+                    .map(|w| self.exact_out(&w))
+                    .map_err(|e| ApiError::new(format!("{F}.inputs"), e.to_string()))?,
+            ),
+            _ => None,
+        };
+        let monte_carlo = match (&checked, &self.monte_carlo) {
+            (Some((b, _)), Some(opts)) => {
+                Some(self.monte_carlo_out(&monte_carlo(g, &c, b, Some(&self.spec), opts), opts))
+            }
+            _ => None,
+        };
+        Ok(SpecificationResult {
+            robot: echo(g, l),
+            mode: mode_names(self.mode),
+            inputs: self.inputs,
+            branch: sol.branch.name(),
+            pose: c.pose.to_array(),
+            pose_jacobian: rows(&p),
+            weights: arr3(&self.weights),
+            pose_spec: self.echo_all(),
+            guaranteed: self.guaranteed_out(&ins, guaranteed_box),
+            paper_index: self.paper_index(&p, &ins),
+            checked: checked.map(|(b, source)| CheckedOut { actuator_tolerance: arr3(&b), source }),
+            unchecked_reason,
+            exact,
+            monte_carlo,
+        })
+    }
+
+    /// The spec with every component present (`null`: not constrained).
+    fn echo_all(&self) -> PoseSpecInput {
+        let [x, y, z, alpha, beta, gamma] = self.echo.to_array();
+        PoseSpecInput { x, y, z, alpha, beta, gamma }
+    }
+
+    fn guaranteed_out(&self, ins: &Inscribed, b: Option<Vector3<f64>>) -> GuaranteedOut {
+        let s = finite(ins.scale);
+        GuaranteedOut {
+            scale: s,
+            actuator_tolerance: b.map(|b| arr3(&b)),
+            binding: ins.binding.map(|v| v.name().to_owned()),
+            components: PoseVar::ALL
+                .iter()
+                .map(|&v| {
+                    let spec = self.spec.get(v);
+                    let linear = s.map(|s| ins.extent(v, s));
+                    SpecComponentOut {
+                        name: v.name().to_owned(),
+                        spec,
+                        per_scale: ins.per_scale[v.index()],
+                        linear,
+                        margin: spec.zip(linear).map(|(t, l)| t - l),
+                    }
+                })
+                .collect(),
+        }
+    }
+
+    /// The paper's index for the mode inputs' half-widths (all three
+    /// constrained), through the same mode matrix and formula as an
+    /// analysis.
+    fn paper_index(&self, p: &Matrix6x3, ins: &Inscribed) -> Option<PaperIndexOut> {
+        let vars = self.mode.vars();
+        let dx = vars.map(|v| self.spec.get(v));
+        let dx = Vector3::new(dx[0]?, dx[1]?, dx[2]?);
+        let m = mode_rows(p, self.mode);
+        let m_inv = (!is_singular(&m, DEFAULT_TOLERANCE)).then(|| m.try_inverse()).flatten();
+        let max = m_inv.map(|mi| inverse_sensitivity(&mi, &dx, self.mode).max_actuator_error);
+        let ratio = max.zip(ins.box_for(&self.weights)).map(|(m, b)| arr3(&m.component_div(&b)));
+        Some(PaperIndexOut {
+            pose_tolerance: arr3(&dx),
+            max_actuator_error: max.map(|m| arr3(&m)),
+            ratio,
+            note: PAPER_INDEX_NOTE.to_owned(),
+        })
+    }
+
+    fn exact_out(&self, w: &ExactWorst) -> ExactOut {
+        let within = self.spec.constrained().all(|(v, t)| w.worst[v.index()] <= t * (1.0 + HOLDS_RELATIVE_SLACK));
+        ExactOut {
+            worst: w.worst,
+            linear: w.linear,
+            ratio: w.ratio,
+            worst_at: w.worst_at.map(|d| arr3(&d)),
+            holds: within && w.failed_solves == 0,
+            failed_solves: w.failed_solves,
+        }
+    }
+
+    fn monte_carlo_out(&self, mc: &MonteCarlo, opts: &MonteCarloOptions) -> MonteCarloOut {
+        MonteCarloOut {
+            samples: mc.samples,
+            seed: opts.seed,
+            distribution: match opts.distribution {
+                Distribution::Uniform => DistributionName::Uniform,
+                Distribution::Normal => DistributionName::Normal,
+            },
+            sigma: mc.sigma.map(|s| arr3(&s)),
+            failed_solves: mc.failed_solves,
+            components: PoseVar::ALL
+                .iter()
+                .zip(&mc.components)
+                .map(|(v, s)| {
+                    let [q95, q99, q999] = s.quantiles.map(finite);
+                    MonteCarloComponentOut {
+                        name: v.name().to_owned(),
+                        mean: finite(s.mean),
+                        std: finite(s.std).filter(|_| s.mean.is_finite()),
+                        q95,
+                        q99,
+                        q999,
+                        outside: s.outside,
+                        histogram: HistogramOut {
+                            min: s.histogram.min,
+                            max: s.histogram.max,
+                            counts: s.histogram.counts.clone(),
+                        },
+                    }
+                })
+                .collect(),
+        }
+    }
+}
+
+/// The Monte-Carlo options, defaults filled in, each bound checked.
+fn monte_carlo_options(m: &super::super::request::MonteCarloInput) -> Result<MonteCarloOptions, ApiError> {
+    let f = format!("{F}.monteCarlo");
+    let samples = m.samples.unwrap_or(DEFAULT_MONTE_CARLO_SAMPLES);
+    if !(1..=MAX_MONTE_CARLO_SAMPLES).contains(&samples) {
+        return Err(ApiError::new(
+            format!("{f}.samples"),
+            format!("need 1 to {MAX_MONTE_CARLO_SAMPLES} samples, got {samples}"),
+        ));
+    }
+    let seed = m.seed.unwrap_or(DEFAULT_SEED);
+    if seed > MAX_SEED {
+        return Err(ApiError::new(
+            format!("{f}.seed"),
+            format!("need a seed from 0 to {MAX_SEED} (2⁵³ − 1), got {seed}"),
+        ));
+    }
+    let bins = m.bins.unwrap_or(DEFAULT_BINS);
+    if !(1..=MAX_BINS).contains(&bins) {
+        return Err(ApiError::new(format!("{f}.bins"), format!("need 1 to {MAX_BINS} bins, got {bins}")));
+    }
+    let distribution = match m.distribution {
+        None => DEFAULT_DISTRIBUTION,
+        Some(DistributionName::Uniform) => Distribution::Uniform,
+        Some(DistributionName::Normal) => Distribution::Normal,
+    };
+    Ok(MonteCarloOptions { samples, seed, distribution, bins })
+}
