@@ -23,6 +23,8 @@ pub enum Response {
     Trajectory(Box<TrajectoryResult>),
     /// Workspace sweep.
     Sweep(Box<SweepResult>),
+    /// A pose spec at one pose.
+    Specification(Box<super::spec_response::SpecificationResult>),
     /// Status codes, sweep fields, limits and defaults.
     Describe(Box<super::describe::DescribeResult>),
 }
@@ -427,7 +429,7 @@ pub struct RefinedOut {
 /// actuator box s·w whose first-order pose errors stay within the spec.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
-pub struct GuaranteedOut {
+pub struct SweepGuaranteeOut {
     /// The minimum of s* and where it is (with `refined`, between cells);
     /// `null` when no reachable cell bounds it.
     pub min: Option<Extreme>,
@@ -505,7 +507,7 @@ pub struct SweepMeta {
     pub coverage: CoverageOut,
     /// The guaranteed actuator tolerance over the region, with a
     /// `poseSpec` (the per-cell s* is the field `guaranteed`).
-    pub guarantee: Option<GuaranteedOut>,
+    pub guarantee: Option<SweepGuaranteeOut>,
 }
 
 /// A workspace sweep as a compact grid: its [`SweepMeta`] (flattened into

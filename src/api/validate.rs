@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 
 use super::defaults::{
     DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, MAX_GRID, MAX_LENGTH, MAX_TOLERANCE,
-    MAX_WEIGHT_RATIO,
+    WEIGHT_RANGE,
 };
 use super::error::ApiError;
 use super::request::{AxisInput, GeometryInput, LimitsInput, PoseSpecInput};
@@ -213,38 +213,22 @@ pub(crate) fn input_index(field: &str, k: usize) -> Result<usize, ApiError> {
 /// m or rad, at least one.
 pub(crate) fn pose_spec(task: &str, p: &PoseSpecInput) -> Result<PoseSpec, ApiError> {
     let field = format!("{task}.poseSpec");
-    for (v, t) in PoseVar::ALL.iter().zip(p.half_widths()) {
+    let half_widths = p.to_array();
+    for (v, t) in PoseVar::ALL.iter().zip(half_widths) {
         if let Some(t) = t {
-            if !(t > 0.0 && t <= MAX_TOLERANCE) {
-                return Err(ApiError::new(
-                    format!("{field}.{}", v.name()),
-                    format!("a half-width must be > 0 and ≤ {MAX_TOLERANCE} (m or rad), got {t}"),
-                ));
-            }
+            let unit = if v.is_angle() { "rad" } else { "m" };
+            positive(&format!("{field}.{}", v.name()), t, MAX_TOLERANCE, unit)?;
         }
     }
-    PoseSpec::new(p.half_widths()).map_err(|e| ApiError::from_core(&field, e))
+    PoseSpec::new(half_widths).map_err(|e| ApiError::from_core(&field, e))
 }
 
-/// The actuator weights at `{task}.weights`: finite, > 0, the largest at
-/// most [`MAX_WEIGHT_RATIO`] times the smallest; [`DEFAULT_WEIGHT`] each
-/// when omitted.
+/// The actuator weights at `{task}.weights`, each within [`WEIGHT_RANGE`];
+/// [`DEFAULT_WEIGHT`] each when omitted.
 pub(crate) fn weights(task: &str, w: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
     let w = w.unwrap_or([DEFAULT_WEIGHT; 3]);
     for (k, &x) in w.iter().enumerate() {
-        if !(x.is_finite() && x > 0.0) {
-            return Err(ApiError::new(
-                format!("{task}.weights[{k}]"),
-                format!("a weight must be finite and > 0, got {x}"),
-            ));
-        }
-    }
-    let (lo, hi) = (w.iter().copied().fold(f64::INFINITY, f64::min), w.iter().copied().fold(0.0, f64::max));
-    if hi > MAX_WEIGHT_RATIO * lo {
-        return Err(ApiError::new(
-            format!("{task}.weights"),
-            format!("the largest weight may be at most {MAX_WEIGHT_RATIO} times the smallest, got {w:?}"),
-        ));
+        within(&format!("{task}.weights[{k}]"), x, WEIGHT_RANGE, "(relative)")?;
     }
     Ok(Vector3::from(w))
 }

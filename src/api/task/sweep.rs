@@ -7,7 +7,7 @@ use super::super::defaults::{default_fixed_index, DEFAULT_RANK_TOLERANCE};
 use super::super::error::ApiError;
 use super::super::packed::PackedSweep;
 use super::super::request::{ModeMatrixKind, SweepTask};
-use super::super::response::{CoverageOut, Extreme, GuaranteedOut, RefinedOut, SweepMeta, SweepResult};
+use super::super::response::{CoverageOut, Extreme, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult};
 use super::super::validate;
 use super::{echo, finite, mode_names, planar_pair};
 use crate::model::{
@@ -133,7 +133,7 @@ impl Sweep {
     /// The guaranteed tolerance over the region: the minimum of s* (refined
     /// when asked), its binding component and box, and whether the region
     /// meets `requireReachable`.
-    fn guaranteed(&self, g: &Guarantee, s: &model::Sweep, min: Option<Extreme>, c: &CoverageOut) -> GuaranteedOut {
+    fn guaranteed(&self, g: &Guarantee, s: &model::Sweep, min: Option<Extreme>, c: &CoverageOut) -> SweepGuaranteeOut {
         let refined = s.refined(Objective::Guaranteed);
         let binding = refined.and_then(|r| r.binding).or(s.guaranteed_binding);
         let scale = min.map(|e| e.refined.map_or(e.value, |r| r.value));
@@ -147,7 +147,7 @@ impl Sweep {
                 .collect();
             format!("the region is not all reachable: {unreachable} of {} cells are not ({})", c.cells, why.join(", "))
         });
-        GuaranteedOut {
+        SweepGuaranteeOut {
             min,
             binding: binding.map(|b: PoseVar| b.name().into()),
             pose_spec: PoseVar::ALL.map(|v| g.spec.get(v)),

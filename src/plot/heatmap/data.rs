@@ -5,7 +5,7 @@ use serde::Deserialize;
 
 use super::super::PlotError;
 use super::HeatmapField;
-use crate::api::{AxisInput, Extreme, GuaranteedOut, SweepResult};
+use crate::api::{AxisInput, Extreme, SweepGuaranteeOut, SweepResult};
 
 /// What [`draw_heatmap`](super::draw_heatmap) reads of a sweep: the grid,
 /// the per-cell fields and the extremes, named and laid out as in
@@ -65,7 +65,7 @@ pub struct HeatmapData {
     /// The guaranteed tolerance over the region (its minimum), with a pose
     /// spec.
     #[serde(default)]
-    pub guarantee: Option<GuaranteedOut>,
+    pub guarantee: Option<SweepGuaranteeOut>,
 }
 
 impl From<SweepResult> for HeatmapData {
