@@ -209,8 +209,8 @@ export interface DescribeResult {
     quantiles: number[];
     defaults: { weight: number; exact: boolean; samples: number; seed: number; distribution: Distribution;
                 bins: number };
-    limits: { maxTolerance: number; weightRange: [number, number]; maxSamples: number; maxSeed: number;
-              maxBins: number };
+    limits: { halfWidthRange: [number, number]; maxTolerance: number; weightRange: [number, number];
+              maxSamples: number; maxSeed: number; maxBins: number };
     paperIndexNote: string;
   };
 }

@@ -225,7 +225,7 @@ fn task() -> impl Strategy<Value = Value> {
 
 /// Requests that succeed, every optional number given: the templates of
 /// [`sane_requests_with_a_hostile_number`].
-const SANE: [&str; 8] = [
+const SANE: [&str; 9] = [
     r#"{"geometry": {"a": 0.181, "legAngles": [0, 2.0944, 4.1888], "branchAngles": [0.1, 2.1, 4.2], "h": 0.01},
         "limits": {"stroke": [0.0, 0.4], "branchLength": [0.0, 0.5], "maxTilt": 1.2},
         "task": {"analysis": {"mode": ["z", "alpha", "beta"], "inputs": [0.2, 0.1, -0.05],
@@ -248,6 +248,9 @@ const SANE: [&str; 8] = [
             "path": {"circle": {"center": [0.0, 0.0, 0.2], "radius": 0.02, "axes": [0, 1], "turns": 2}}}}}"#,
     r#"{"task": {"trajectory": {"mode": ["z", "alpha", "beta"],
             "path": {"samples": {"times": [0, 0.1, 0.25, 0.4], "inputs": [[0.2, 0, 0], [0.21, 0.1, 0], [0.22, 0.1, 0.1], [0.2, 0, 0]]}}}}}"#,
+    r#"{"geometry": {"h": 0.08}, "task": {"specification": {"mode": ["x", "y", "z"], "inputs": [0.0214, 0.037, 0.2],
+            "poseSpec": {"x": 1e-5, "y": 2e-5, "z": 1e-5, "alpha": 1e-4, "beta": 1e-4, "gamma": 1e-4},
+            "weights": [1, 2, 1], "monteCarlo": {"samples": 20, "seed": 5, "bins": 7}}}}"#,
 ];
 
 /// The numbers of `v` but the sizes and indices (`count`, the number

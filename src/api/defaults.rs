@@ -21,6 +21,9 @@ pub const DEFAULT_TURNS: f64 = 1.0;
 pub const MAX_SAMPLES: usize = 100_001;
 /// Largest number of values on one sweep axis.
 pub const MAX_GRID: usize = 1000;
+/// Range of a pose spec's half-widths, m or rad: a picometre (or 10⁻¹²
+/// rad) keeps s* and the boxes built from it well above underflow.
+pub const HALF_WIDTH_RANGE: [f64; 2] = [1e-12, MAX_TOLERANCE];
 /// A specification's actuator weight when a request gives none.
 pub const DEFAULT_WEIGHT: f64 = 1.0;
 /// Range of a specification's actuator weights (relative sizes).

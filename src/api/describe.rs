@@ -11,7 +11,7 @@ use super::defaults::{
 };
 use super::defaults::{
     DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
-    MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
+    HALF_WIDTH_RANGE, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::packed::PACKED_FIELDS;
 use super::task::specification::PAPER_INDEX_NOTE;
@@ -106,7 +106,9 @@ pub struct SpecDefaults {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct SpecLimits {
-    /// Largest half-width and actuator tolerance, m or rad.
+    /// Range of each half-width, m or rad.
+    pub half_width_range: [f64; 2],
+    /// Largest actuator tolerance, m.
     pub max_tolerance: f64,
     /// Range of each weight.
     pub weight_range: [f64; 2],
@@ -388,6 +390,7 @@ fn specification() -> SpecificationInfo {
             bins: DEFAULT_BINS,
         },
         limits: SpecLimits {
+            half_width_range: HALF_WIDTH_RANGE,
             max_tolerance: MAX_TOLERANCE,
             weight_range: WEIGHT_RANGE,
             max_samples: MAX_MONTE_CARLO_SAMPLES,

@@ -7,7 +7,7 @@ use nalgebra::Vector3;
 
 use super::super::defaults::{
     DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
-    HOLDS_RELATIVE_SLACK, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
+    HALF_WIDTH_RANGE, HOLDS_RELATIVE_SLACK, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::super::error::ApiError;
 use super::super::request::{DistributionName, PoseSpecInput, SpecificationTask};
@@ -54,7 +54,7 @@ impl Specification {
         for (v, w) in PoseVar::ALL.iter().zip(half_widths) {
             if let Some(w) = w {
                 let unit = if v.is_angle() { "rad" } else { "m" };
-                validate::positive(&format!("{spec_field}.{}", v.name()), w, MAX_TOLERANCE, unit)?;
+                validate::within(&format!("{spec_field}.{}", v.name()), w, HALF_WIDTH_RANGE, unit)?;
             }
         }
         let spec = PoseSpec::new(half_widths).map_err(|e| ApiError::from_core(&spec_field, e))?;
@@ -183,7 +183,11 @@ impl Specification {
         let m = mode_rows(p, self.mode);
         let m_inv = (!is_singular(&m, DEFAULT_TOLERANCE)).then(|| m.try_inverse()).flatten();
         let max = m_inv.map(|mi| inverse_sensitivity(&mi, &dx, self.mode).max_actuator_error);
-        let ratio = max.zip(ins.box_for(&self.weights)).map(|(m, b)| arr3(&m.component_div(&b)));
+        let ratio = max
+            .zip(ins.box_for(&self.weights))
+            .map(|(m, b)| m.component_div(&b))
+            .filter(|r| r.iter().all(|x| x.is_finite()));
+        let ratio = ratio.map(|r| arr3(&r));
         Some(PaperIndexOut {
             pose_tolerance: arr3(&dx),
             max_actuator_error: max.map(|m| arr3(&m)),
