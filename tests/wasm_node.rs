@@ -80,3 +80,20 @@ fn describe_states_the_limits_the_api_holds_requests_to() {
     // the IKS at the centre of an XYZ sweep (h = 0), see above.
     assert_eq!(d["describe"]["statuses"][1]["name"], "singular");
 }
+
+/// The Monte-Carlo draws are the same on both targets: SplitMix64 and the
+/// polar method written out in Python (seed 1, three samples) predict the
+/// mean z error at the Zαβ home pose to first order, δz = Σ δq_i / 3 (the
+/// z row of JDJM there, MODEL.md §10); in a 0.1 µm box the second-order
+/// rest is below 1e-17 m (5e-10 m in a 1 mm box) and the solves close the
+/// loop to 1e-13 m, so a draw that differed would show.
+#[wasm_bindgen_test(unsupported = test)]
+fn monte_carlo_draws_match_an_independent_generator() {
+    for (distribution, mean) in [("uniform", 2.490642104061756e-8), ("normal", 1.514161757640417e-8)] {
+        let r = run(json!({"task": {"specification": {"mode": ["z", "alpha", "beta"], "inputs": [0.2, 0.0, 0.0],
+            "poseSpec": {"z": 1e-5}, "actuatorTolerance": [1e-7, 1e-7, 1e-7], "exact": false,
+            "monteCarlo": {"samples": 3, "seed": 1, "distribution": distribution}}}}));
+        let z = &r["specification"]["monteCarlo"]["components"][2];
+        near(z["mean"].as_f64().unwrap(), mean, 1e-14, distribution);
+    }
+}
