@@ -70,6 +70,34 @@ fn main() {
     let req = r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2, -0.3, 0.5]}}}"#;
     let t = best_of(20, || psp3::run_json(req).unwrap());
     println!("(d') one full Zαβ analysis through run_json         {:8.3} ms", t * 1e3);
+    exact_checks();
+}
+
+/// Issue 10: the exact checks at one pose, a 10 µm actuator box: a
+/// 10 000-sample Monte-Carlo (each sample one exact solve) and the exact
+/// worst case, then the whole `specification` task through run_json.
+fn exact_checks() {
+    use psp3::model::{exact_worst, monte_carlo, solve_branch, Distribution, MonteCarloOptions};
+    let tol = Vector3::repeat(1e-5);
+    for (name, h, mode, inputs) in [
+        ("(e) Zαβ, h = 0, home", 0.0, Mode::ZAB, [0.2, 0.0, 0.0]),
+        ("(e') XYZ, h = 0.08 m, (21.4, 37, 200) mm", 0.08, Mode::XYZ, [0.0214, 0.037, 0.2]),
+    ] {
+        let g = Geometry::fum(h);
+        let c = solve_branch(&g, mode, inputs, None).unwrap().solved.config;
+        for distribution in [Distribution::Uniform, Distribution::Normal] {
+            let opts = MonteCarloOptions { samples: 10_000, seed: 1, distribution, bins: 41 };
+            let t = best_of(5, || monte_carlo(&g, &c, &tol, None, &opts));
+            println!("{name:<46} Monte-Carlo 10 000 {:<8} {:8.2} ms", distribution.name(), t * 1e3);
+        }
+        let t = best_of(5, || exact_worst(&g, &c, &tol).unwrap());
+        let n = exact_worst(&g, &c, &tol).unwrap().solves;
+        println!("{name:<46} exact worst case ({n} solves)  {:8.3} ms", t * 1e3);
+    }
+    let req = r#"{"task": {"specification": {"mode": ["z","alpha","beta"], "inputs": [0.2, 0, 0],
+        "poseSpec": {"z": 1e-5, "alpha": 1e-5, "beta": 1e-5}, "monteCarlo": {"samples": 10000}}}}"#;
+    let t = best_of(5, || psp3::run_json(req).unwrap());
+    println!("(f) specification, exact + Monte-Carlo 10 000, run_json {:8.2} ms", t * 1e3);
 }
 
 /// The sweep requests of scripts/bench-cases.mjs (keep in step).
