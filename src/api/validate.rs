@@ -7,8 +7,8 @@ use std::f64::consts::FRAC_PI_2;
 use nalgebra::Vector3;
 
 use super::defaults::{
-    DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, MAX_GRID, MAX_LENGTH, MAX_TOLERANCE,
-    WEIGHT_RANGE,
+    DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, HALF_WIDTH_RANGE, MAX_GRID, MAX_LENGTH,
+    MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::error::ApiError;
 use super::request::{AxisInput, GeometryInput, LimitsInput, PoseSpecInput};
@@ -209,15 +209,15 @@ pub(crate) fn input_index(field: &str, k: usize) -> Result<usize, ApiError> {
     }
 }
 
-/// The pose spec at `{task}.poseSpec`: half-widths in (0, [`MAX_TOLERANCE`]]
-/// m or rad, at least one.
+/// The pose spec at `{task}.poseSpec`: half-widths within
+/// [`HALF_WIDTH_RANGE`] m or rad, at least one.
 pub(crate) fn pose_spec(task: &str, p: &PoseSpecInput) -> Result<PoseSpec, ApiError> {
     let field = format!("{task}.poseSpec");
     let half_widths = p.to_array();
     for (v, t) in PoseVar::ALL.iter().zip(half_widths) {
         if let Some(t) = t {
             let unit = if v.is_angle() { "rad" } else { "m" };
-            positive(&format!("{field}.{}", v.name()), t, MAX_TOLERANCE, unit)?;
+            within(&format!("{field}.{}", v.name()), t, HALF_WIDTH_RANGE, unit)?;
         }
     }
     PoseSpec::new(half_widths).map_err(|e| ApiError::from_core(&field, e))

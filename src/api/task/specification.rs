@@ -172,7 +172,11 @@ impl Specification {
         let m = mode_rows(p, self.mode);
         let m_inv = (!is_singular(&m, DEFAULT_TOLERANCE)).then(|| m.try_inverse()).flatten();
         let max = m_inv.map(|mi| inverse_sensitivity(&mi, &dx, self.mode).max_actuator_error);
-        let ratio = max.zip(ins.box_for(&self.weights)).map(|(m, b)| arr3(&m.component_div(&b)));
+        let ratio = max
+            .zip(ins.box_for(&self.weights))
+            .map(|(m, b)| m.component_div(&b))
+            .filter(|r| r.iter().all(|x| x.is_finite()));
+        let ratio = ratio.map(|r| arr3(&r));
         Some(PaperIndexOut {
             pose_tolerance: arr3(&dx),
             max_actuator_error: max.map(|m| arr3(&m)),
