@@ -68,11 +68,7 @@ export interface SweepTask {
   mode: PoseVariable[]; fixedIndex?: number; fixedValue: number; u: AxisInput; v: AxisInput;
   branch?: string; modeMatrix?: ModeMatrixKind; actuatorTolerance?: Vec3;
   poseTolerance?: Vec3; refineBoundary?: boolean; refineExtremes?: boolean;
-  poseSpec?: PoseSpec; weights?: Vec3; requireReachable?: boolean;
-}
-/** Half-widths on any non-empty subset of the pose components, m or rad. */
-export interface PoseSpec {
-  x?: number; y?: number; z?: number; alpha?: number; beta?: number; gamma?: number;
+  poseSpec?: PoseSpec; weights?: Vec3; requireReachable?: boolean; exactChecks?: boolean;
 }
 /** Half-widths, m or rad; omitted or null: not constrained. */
 export interface PoseSpec {
@@ -152,15 +148,17 @@ export interface TrajectoryResult {
 }
 export interface Refined { value: number; u: number; v: number; evaluations: number }
 export interface Extreme { value: number; u: number; v: number; refined?: Refined }
-export interface Coverage {
-  /** byStatus[code]: cells with that status (DescribeResult.statuses). */
-  cells: number; reachable: number; fraction: number; byStatus: number[];
+/** byStatus[code]: cells with that status (DescribeResult.statuses). */
+export interface Coverage { cells: number; reachable: number; fraction: number; byStatus: number[] }
+export interface ExactCheck {
+  worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; failedSolves: number;
 }
+export interface FirstOrderCheck { at: string; u: number; v: number; actuatorTolerance: Vec3; ratio: number | null; reliable: boolean }
 export interface Guarantee {
   min: Extreme | null; binding: PoseVariable | null;
-  poseSpec: [number | null, number | null, number | null, number | null, number | null, number | null];
+  poseSpec: Vec6N;
   weights: Vec3; actuatorTolerance: Vec3 | null; requireReachable: boolean; regionOk: boolean;
-  failure: string | null;
+  failure: string | null; exact: ExactCheck | null;
 }
 /** Cell (iu, iv) is at index iv * u.count + iu. */
 export interface SweepResult {
@@ -176,6 +174,7 @@ export interface SweepResult {
   maximax: [Extreme | null, Extreme | null, Extreme | null]; maximaxPlanarNorm: Extreme | null;
   minimax: [Extreme | null, Extreme | null, Extreme | null];
   reachableCount: number; singularCount: number; coverage: Coverage; guarantee: Guarantee | null;
+  firstOrderChecks: FirstOrderCheck[];
 }
 type Vec6N = [number | null, number | null, number | null, number | null, number | null, number | null];
 export interface SpecificationResult {
@@ -191,8 +190,7 @@ export interface SpecificationResult {
   paperIndex: { poseTolerance: Vec3; maxActuatorError: Vec3 | null; ratio: Vec3 | null; note: string } | null;
   checked: { actuatorTolerance: Vec3; source: "guaranteed" | "given" } | null;
   uncheckedReason: string | null;
-  exact: { worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean;
-           failedSolves: number } | null;
+  exact: ExactCheck | null;
   monteCarlo: {
     samples: number; seed: number; distribution: Distribution; sigma: Vec3 | null; failedSolves: number;
     components: { name: PoseVariable; mean: number | null; std: number | null; q95: number | null;

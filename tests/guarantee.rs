@@ -242,3 +242,40 @@ fn the_api_sweep_reports_coverage_the_guarantee_and_field_errors() {
         assert!(e.field.starts_with(field), "{extra}: {} ({})", e.field, e.message);
     }
 }
+
+#[test]
+fn the_api_sweep_checks_its_first_order_figures_exactly() {
+    let ask = |h: f64, spec: &str| -> serde_json::Value {
+        let r = psp3::run_json(&format!(
+            r#"{{"geometry": {{"h": {h}}}, "task": {{"sweep": {{"mode": ["x","y","z"], "fixedValue": 0.2,
+                "u": {{"min": -0.03, "max": 0.03, "count": 13}}, "v": {{"min": -0.03, "max": 0.03, "count": 13}}{spec}}}}}}}"#
+        ))
+        .unwrap();
+        serde_json::from_str::<serde_json::Value>(&r).unwrap()["sweep"].clone()
+    };
+    // h = 0.08 m, ±10 µm on x, y, z: the guaranteed box holds exactly at
+    // its binding point (the exact worst z error is the spec, to rounding).
+    let s = ask(0.08, r#", "poseSpec": {"x": 1e-5, "y": 1e-5, "z": 1e-5}"#);
+    let exact = &s["guarantee"]["exact"];
+    assert_eq!(exact["holds"], true, "{exact}");
+    let z = exact["worst"][2].as_f64().unwrap();
+    assert!((z - 1e-5).abs() < 1e-11, "exact worst z {z}");
+    let checks = s["firstOrderChecks"].as_array().unwrap();
+    assert_eq!(checks[0]["at"], "guarantee");
+    assert!(checks.iter().any(|c| c["at"] == "maximax0"));
+    // h = 0: the centre cell is the IKS of XYZ; there x and y move only to
+    // second order (x + iy ≈ (a/4)(α − iβ)²): their linear bound is 0, the
+    // exact error of a 1 mm box is not. Flagged, with no finite ratio.
+    let s = ask(0.0, "");
+    let checks = s["firstOrderChecks"].as_array().unwrap();
+    let centre = checks.iter().find(|c| c["at"] == "nearSingular" && c["u"] == 0.0 && c["v"] == 0.0);
+    let centre = centre.expect("the IKS cell is checked");
+    assert_eq!(centre["reliable"], false, "{centre}");
+    assert!(centre["ratio"].is_null(), "{centre}");
+    // 5 mm away the same box is nearly linear.
+    let off = checks.iter().find(|c| c["at"] == "nearSingular" && c["u"] == 0.0 && c["v"] != 0.0).unwrap();
+    assert!(off["ratio"].as_f64().unwrap() < 1.05 && off["reliable"] == true, "{off}");
+    // Without exactChecks nothing is solved.
+    let s = ask(0.0, r#", "exactChecks": false"#);
+    assert!(s["firstOrderChecks"].as_array().unwrap().is_empty());
+}

@@ -94,6 +94,7 @@ fn sweep_result() -> SweepResult {
                 by_status: (0..7).map(|c| status.iter().filter(|&&s| s == c).count()).collect(),
             },
             guarantee: None,
+            first_order_checks: Vec::new(),
         },
         status,
         det,

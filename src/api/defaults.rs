@@ -38,6 +38,12 @@ pub const DEFAULT_EXACT: bool = true;
 /// component linear in δq does not fail its own guaranteed bound by
 /// rounding.
 pub const HOLDS_RELATIVE_SLACK: f64 = 1e-6;
+/// Above this exact/linear ratio of a box's worst error the first-order
+/// bound is flagged unreliable (issue 10).
+pub const FIRST_ORDER_RATIO_LIMIT: f64 = 1.05;
+/// How many cells next to an IKS or the workspace boundary (a fold) a
+/// sweep checks exactly, at most, spread evenly over them.
+pub const EXACT_CHECK_CELLS: usize = 16;
 /// The Monte-Carlo distribution when a request names none.
 pub const DEFAULT_DISTRIBUTION: Distribution = Distribution::Uniform;
 /// Monte-Carlo samples when a request gives none.

@@ -245,6 +245,11 @@ pub struct SweepTask {
     /// spec ("the region is not all reachable") instead of being left out
     /// (default false).
     pub require_reachable: Option<bool>,
+    /// Check the first-order figures exactly (the forward kinematics over
+    /// the actuator box) at the guaranteed tolerance's binding point, the
+    /// direct extremes and some cells next to an IKS or a fold (default
+    /// true).
+    pub exact_checks: Option<bool>,
 }
 
 /// Half-widths on any of the six pose components (m for x, y, z; rad for

@@ -449,6 +449,37 @@ pub struct SweepGuaranteeOut {
     pub region_ok: bool,
     /// Why the region fails the spec, if it does.
     pub failure: Option<String>,
+    /// The exact worst case over the box s*·w at the (refined) minimum
+    /// (with `exactChecks`): whether the spec holds exactly there.
+    pub exact: Option<super::ExactOut>,
+}
+
+/// One exact check of a sweep's first-order figures: the exact worst error
+/// over an actuator box at a point, against the linear bound.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct FirstOrderCheckOut {
+    /// What was checked: `guarantee` (the box s*·w at its minimum),
+    /// `maximax0`…`maximax2`, `maximaxPlanarNorm` (the sweep's
+    /// `actuatorTolerance` at those extremes), `nearSingular`, `nearFold`
+    /// (cells next to an IKS or to a cell without a solution).
+    pub at: String,
+    /// u there.
+    pub u: f64,
+    /// v there.
+    pub v: f64,
+    /// The actuator box checked, m.
+    pub actuator_tolerance: [f64; 3],
+    /// The largest exact/linear ratio over the components that matter
+    /// there (the constrained ones, the extreme's own, or the mode's
+    /// inputs); `null` where it is unbounded (a linear bound vanishes, the
+    /// exact error does not: at an IKS), where no solution was found, or
+    /// where no linear bound is non-zero.
+    pub ratio: Option<f64>,
+    /// False when `ratio` exceeds the limit (`describe`:
+    /// `limits.firstOrderRatio`) or a solve failed: the first-order figure
+    /// is not to be trusted there.
+    pub reliable: bool,
 }
 
 /// How much of a sweep's region is reachable, and why the rest is not.
@@ -508,6 +539,9 @@ pub struct SweepMeta {
     /// The guaranteed actuator tolerance over the region, with a
     /// `poseSpec` (the per-cell s* is the field `guaranteed`).
     pub guarantee: Option<SweepGuaranteeOut>,
+    /// The exact checks of the first-order figures (with `exactChecks`).
+    #[serde(default)]
+    pub first_order_checks: Vec<FirstOrderCheckOut>,
 }
 
 /// A workspace sweep as a compact grid: its [`SweepMeta`] (flattened into

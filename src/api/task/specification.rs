@@ -104,7 +104,7 @@ impl Specification {
         let exact = match (&checked, self.exact) {
             (Some((b, _)), true) => Some(
                 exact_worst(g, &c, b)
-                    .map(|w| self.exact_out(&w))
+                    .map(|w| exact_out(&self.spec, &w))
                     .map_err(|e| ApiError::new(format!("{F}.inputs"), e.to_string()))?,
             ),
             _ => None,
@@ -185,18 +185,6 @@ impl Specification {
         })
     }
 
-    fn exact_out(&self, w: &ExactWorst) -> ExactOut {
-        let within = self.spec.constrained().all(|(v, t)| w.worst[v.index()] <= t * (1.0 + HOLDS_RELATIVE_SLACK));
-        ExactOut {
-            worst: w.worst,
-            linear: w.linear,
-            ratio: w.ratio,
-            worst_at: w.worst_at.map(|d| arr3(&d)),
-            holds: within && w.failed_solves == 0,
-            failed_solves: w.failed_solves,
-        }
-    }
-
     fn monte_carlo_out(&self, mc: &MonteCarlo, opts: &MonteCarloOptions) -> MonteCarloOut {
         MonteCarloOut {
             samples: mc.samples,
@@ -259,4 +247,20 @@ fn monte_carlo_options(m: &super::super::request::MonteCarloInput) -> Result<Mon
         Some(DistributionName::Normal) => Distribution::Normal,
     };
     Ok(MonteCarloOptions { samples, seed, distribution, bins })
+}
+
+/// The exact worst case `w` against the pose spec `spec`: it holds when no
+/// solve failed and every constrained component's worst case is within
+/// its half-width (to [`HOLDS_RELATIVE_SLACK`] of it). The sweep's check
+/// at its binding cell reads the same.
+pub(crate) fn exact_out(spec: &PoseSpec, w: &ExactWorst) -> ExactOut {
+    let within = spec.constrained().all(|(v, t)| w.worst[v.index()] <= t * (1.0 + HOLDS_RELATIVE_SLACK));
+    ExactOut {
+        worst: w.worst,
+        linear: w.linear,
+        ratio: w.ratio,
+        worst_at: w.worst_at.map(|d| arr3(&d)),
+        holds: within && w.failed_solves == 0,
+        failed_solves: w.failed_solves,
+    }
 }

@@ -3,16 +3,19 @@
 
 use nalgebra::Vector3;
 
-use super::super::defaults::{default_fixed_index, DEFAULT_RANK_TOLERANCE};
+use super::super::defaults::{default_fixed_index, DEFAULT_RANK_TOLERANCE, EXACT_CHECK_CELLS, FIRST_ORDER_RATIO_LIMIT};
 use super::super::error::ApiError;
 use super::super::packed::PackedSweep;
 use super::super::request::{ModeMatrixKind, SweepTask};
-use super::super::response::{CoverageOut, Extreme, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult};
+use super::super::response::{
+    CoverageOut, Extreme, FirstOrderCheckOut, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult,
+};
 use super::super::validate;
-use super::{echo, finite, mode_names, planar_pair};
+use super::specification::exact_out;
+use super::{arr3, echo, finite, mode_names, planar_pair};
 use crate::model::{
-    self, sweep_with_progress, Branch, CellSpec, CellStatus, Geometry, Guarantee, Limits, Mode, Objective, Plane,
-    PoseVar, Refinement,
+    self, exact_worst, solve_branch, sweep_with_progress, Branch, CellSpec, CellStatus, ExactWorst, Geometry,
+    Guarantee, Limits, Mode, Objective, Plane, PoseVar, Refinement,
 };
 
 const F: &str = "task.sweep";
@@ -30,6 +33,7 @@ pub(crate) struct Sweep {
     refine: Refinement,
     guarantee: Option<Guarantee>,
     require_reachable: bool,
+    exact_checks: bool,
 }
 
 impl Sweep {
@@ -65,6 +69,7 @@ impl Sweep {
             },
             guarantee: validate::guarantee(F, t.pose_spec.as_ref(), t.weights)?,
             require_reachable: t.require_reachable.unwrap_or(false),
+            exact_checks: t.exact_checks.unwrap_or(true),
         })
     }
 
@@ -124,7 +129,8 @@ impl Sweep {
             minimax: [0, 1, 2].map(|k| ext(Objective::InverseMax(k))),
             reachable_count: coverage.reachable,
             singular_count: coverage.by_status[CellStatus::Singular as usize],
-            guarantee: self.guarantee.map(|g| self.guaranteed(&g, &s, ext(Objective::Guaranteed), &coverage)),
+            guarantee: self.guarantee.map(|gu| self.guaranteed(g, &gu, &s, ext(Objective::Guaranteed), &coverage)),
+            first_order_checks: if self.exact_checks { self.first_order_checks(g, &s) } else { Vec::new() },
             coverage,
         };
         Ok((meta, s))
@@ -133,7 +139,14 @@ impl Sweep {
     /// The guaranteed tolerance over the region: the minimum of s* (refined
     /// when asked), its binding component and box, and whether the region
     /// meets `requireReachable`.
-    fn guaranteed(&self, g: &Guarantee, s: &model::Sweep, min: Option<Extreme>, c: &CoverageOut) -> SweepGuaranteeOut {
+    fn guaranteed(
+        &self,
+        robot: &Geometry,
+        g: &Guarantee,
+        s: &model::Sweep,
+        min: Option<Extreme>,
+        c: &CoverageOut,
+    ) -> SweepGuaranteeOut {
         let refined = s.refined(Objective::Guaranteed);
         let binding = refined.and_then(|r| r.binding).or(s.guaranteed_binding);
         let scale = min.map(|e| e.refined.map_or(e.value, |r| r.value));
@@ -147,7 +160,15 @@ impl Sweep {
                 .collect();
             format!("the region is not all reachable: {unreachable} of {} cells are not ({})", c.cells, why.join(", "))
         });
+        let at = min.map(|e| e.refined.map_or((e.u, e.v), |r| (r.u, r.v)));
+        let exact = match (at, scale) {
+            (Some((u, v)), Some(sc)) if self.exact_checks => {
+                self.exact_at(robot, u, v, &(g.weights * sc)).map(|w| exact_out(&g.spec, &w))
+            }
+            _ => None,
+        };
         SweepGuaranteeOut {
+            exact,
             min,
             binding: binding.map(|b: PoseVar| b.name().into()),
             pose_spec: PoseVar::ALL.map(|v| g.spec.get(v)),
@@ -157,6 +178,92 @@ impl Sweep {
             region_ok: failure.is_none(),
             failure,
         }
+    }
+
+    /// The exact worst case over the box `tol` at (u, v) on the sweep's
+    /// branch (`None` where there is no solution or no linear map).
+    fn exact_at(&self, g: &Geometry, u: f64, v: f64, tol: &Vector3<f64>) -> Option<ExactWorst> {
+        let c = solve_branch(g, self.mode, self.plane.inputs(u, v), self.branch).ok()?.solved.config;
+        exact_worst(g, &c, tol).ok()
+    }
+
+    /// The exact checks of the first-order figures: the guaranteed box at
+    /// its minimum, the sweep's actuator box at the direct extremes, and at
+    /// most [`EXACT_CHECK_CELLS`] cells next to an IKS or a fold.
+    fn first_order_checks(&self, g: &Geometry, s: &model::Sweep) -> Vec<FirstOrderCheckOut> {
+        let vars = self.mode.vars();
+        let point = |o: Objective| s.refined(o).map(|r| r.extreme).or(s.extreme(o)).map(|e| (e.u, e.v));
+        let mut checks: Vec<Check> = Vec::new();
+        if let (Some(gu), Some(at)) = (&self.guarantee, point(Objective::Guaranteed)) {
+            let scale =
+                s.refined(Objective::Guaranteed).map_or(s.guaranteed_min.map(|e| e.value), |r| Some(r.extreme.value));
+            if let Some(sc) = scale {
+                checks.push(("guarantee".into(), at, gu.weights * sc, gu.spec.constrained().map(|(v, _)| v).collect()));
+            }
+        }
+        let dq = self.actuator_tolerance;
+        for (k, &var) in vars.iter().enumerate() {
+            if let Some(at) = point(Objective::DirectMax(k)) {
+                checks.push((format!("maximax{k}"), at, dq, vec![var]));
+            }
+        }
+        if let Some(at) = point(Objective::PlanarNorm) {
+            let pair = self.mode.planar_pair().map(|k| vars[k]).to_vec();
+            checks.push(("maximaxPlanarNorm".into(), at, dq, pair));
+        }
+        for (name, k) in self.near_cells(s) {
+            let (iu, iv) = (k % self.plane.u.count, k / self.plane.u.count);
+            let at = (self.plane.u.value(iu), self.plane.v.value(iv));
+            checks.push((name.into(), at, dq, vars.to_vec()));
+        }
+        checks
+            .into_iter()
+            .map(|(at, (u, v), tol, components)| {
+                let w = self.exact_at(g, u, v, &tol);
+                let ratio =
+                    w.as_ref().and_then(|w| components.iter().filter_map(|c| w.ratio[c.index()]).reduce(f64::max));
+                // A component whose linear bound vanishes while its exact
+                // error does not (at an IKS: second order) has an unbounded
+                // ratio.
+                let unbounded = w.as_ref().is_none_or(|w| {
+                    let scale = w.linear.iter().copied().fold(0.0, f64::max);
+                    components.iter().any(|c| w.ratio[c.index()].is_none() && w.worst[c.index()] > 1e-6 * scale)
+                });
+                let solved = w.as_ref().is_some_and(|w| w.failed_solves == 0);
+                FirstOrderCheckOut {
+                    at,
+                    u,
+                    v,
+                    actuator_tolerance: arr3(&tol),
+                    ratio: ratio.filter(|_| !unbounded),
+                    reliable: solved && !unbounded && ratio.is_none_or(|r| r <= FIRST_ORDER_RATIO_LIMIT),
+                }
+            })
+            .collect()
+    }
+
+    /// Reachable cells next to an IKS (status `singular`) or to a cell
+    /// without a solution (a fold of the branch), at most
+    /// [`EXACT_CHECK_CELLS`], spread evenly over them.
+    fn near_cells(&self, s: &model::Sweep) -> Vec<(&'static str, usize)> {
+        let (nu, nv) = (self.plane.u.count, self.plane.v.count);
+        let status = |iu: usize, iv: usize| (iu < nu && iv < nv).then(|| s.status[iv * nu + iu]);
+        let mut near = Vec::new();
+        for k in 0..s.status.len() {
+            let (iu, iv) = (k % nu, k / nu);
+            if !s.status[k].reachable() {
+                continue;
+            }
+            let around = [(iu.wrapping_sub(1), iv), (iu + 1, iv), (iu, iv.wrapping_sub(1)), (iu, iv + 1)];
+            let next_to = |c: CellStatus| around.iter().any(|&(a, b)| status(a, b) == Some(c));
+            if s.status[k] == CellStatus::Singular || next_to(CellStatus::Singular) {
+                near.push(("nearSingular", k));
+            } else if next_to(CellStatus::NoSolution) {
+                near.push(("nearFold", k));
+            }
+        }
+        let step = near.len().div_ceil(EXACT_CHECK_CELLS).max(1);
+        near.into_iter().step_by(step).collect()
     }
 
     /// The sweep with `null` for every undefined cell value.
@@ -195,6 +302,10 @@ impl Sweep {
         Ok(PackedSweep::from_core(guard(meta)?, &s))
     }
 }
+
+/// One exact check to make: its name, the point (u, v), the actuator box
+/// and the pose components whose ratio counts.
+type Check = (String, (f64, f64), Vector3<f64>, Vec<PoseVar>);
 
 /// The axis as the response echoes it.
 fn axis_out(a: model::Axis) -> super::super::request::AxisInput {
