@@ -212,7 +212,7 @@ export interface DescribeResult {
   statuses: StatusInfo[]; fields: FieldInfo[];
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
   units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
-  limits: { maxGrid: number; maxCells: number; maxSamples: number };
+  limits: { maxGrid: number; maxCells: number; maxSamples: number; firstOrderRatio: number };
   defaults: {
     rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;
     samples: number; turns: number;

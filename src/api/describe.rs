@@ -7,7 +7,7 @@ use serde::{Deserialize, Serialize};
 
 use super::defaults::{
     default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_DURATION, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
-    DEFAULT_SAMPLES, DEFAULT_TURNS, MAX_GRID, MAX_SAMPLES,
+    DEFAULT_SAMPLES, DEFAULT_TURNS, FIRST_ORDER_RATIO_LIMIT, MAX_GRID, MAX_SAMPLES,
 };
 use super::defaults::{
     DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
@@ -220,6 +220,9 @@ pub struct LimitsInfo {
     pub max_cells: usize,
     /// Largest number of trajectory samples.
     pub max_samples: usize,
+    /// Above this exact/linear ratio a sweep's first-order figure is
+    /// flagged unreliable (`firstOrderChecks`).
+    pub first_order_ratio: f64,
 }
 
 /// The values a request may omit.
@@ -350,7 +353,12 @@ pub(crate) fn describe() -> DescribeResult {
             force: unit("N", "N", 1.0),
             moment: unit("N·m", "N·m", 1.0),
         },
-        limits: LimitsInfo { max_grid: MAX_GRID, max_cells: MAX_CELLS, max_samples: MAX_SAMPLES },
+        limits: LimitsInfo {
+            max_grid: MAX_GRID,
+            max_cells: MAX_CELLS,
+            max_samples: MAX_SAMPLES,
+            first_order_ratio: FIRST_ORDER_RATIO_LIMIT,
+        },
         defaults: DefaultsInfo {
             rank_tolerance: DEFAULT_RANK_TOLERANCE,
             actuator_tolerance: DEFAULT_ACTUATOR_TOLERANCE,
