@@ -22,8 +22,8 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
 use crate::api::{check_packed_lengths, ApiError, PACKED_FIELDS};
 use crate::plot::{
-    self, HeatmapData, HeatmapField, HeatmapOptions, PlotBackend, PlotError, PlotFrame, RobotData, RobotView,
-    SeriesData, SeriesOptions,
+    self, HeatmapData, HeatmapField, HeatmapOptions, HistogramData, HistogramOptions, PlotBackend, PlotError,
+    PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions,
 };
 
 #[wasm_bindgen(typescript_custom_section)]
@@ -159,7 +159,8 @@ export interface UnitInfo { si: string; shown: string; factor: number }
 export interface DescribeResult {
   statuses: StatusInfo[]; fields: FieldInfo[];
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
-  units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
+  units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo;
+           lengthTolerance: UnitInfo; angleTolerance: UnitInfo };
   limits: { maxGrid: number; maxCells: number; maxSamples: number };
   defaults: {
     rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;
@@ -185,9 +186,13 @@ export interface HeatmapOptions {
     pose?: [number, number] | null;
     /** det = 0 contour; default true. */
     contour?: boolean;
+    /** A level of the field (SI) whose contour is drawn; default none. */
+    threshold?: number | null;
   };
   /** log10 colour scale (not for det); default false. */
   logScale?: boolean;
+  /** Cells pass (value ≥ marks.threshold) or fail, in two colours; default false. */
+  passFail?: boolean;
   /** Set the canvas backing store to CSS size × devicePixelRatio and pass
    *  devicePixelRatio here: fonts and lines scale by it. Default 1. */
   pixelRatio?: number;
@@ -220,6 +225,15 @@ export interface RobotView {
 export type SeriesQuantity =
   | "inputs" | "q" | "pose" | "parasitic" | "b" | "qDot" | "qDdot" | "poseRates" | "poseAccelerations";
 export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number }
+/** Which pose component's Monte-Carlo histogram to draw. */
+export interface HistogramOptions { component: PoseVariable; pixelRatio?: number }
+/** Returned by draw_histogram (null without a Monte-Carlo run): the plot
+ *  area in canvas pixels, the shown x range at its edges, the count at its
+ *  top, and shown = SI × factor. */
+export interface HistogramFrame {
+  left: number; right: number; top: number; bottom: number;
+  xLeft: number; xRight: number; yTop: number; factor: number;
+}
 "#;
 
 #[wasm_bindgen(start)]
@@ -533,4 +547,27 @@ pub fn draw_series(
     let traj: SeriesData = result_from_js(trajectory, "trajectory")?;
     let options: SeriesOptions = from_js(&options, "options")?;
     with_canvas(canvas, |area| plot::draw_series(area, &traj, &options))
+}
+
+/// Draws the Monte-Carlo histogram of one pose component of a
+/// specification result on `canvas`, with the spec and the linear bound
+/// marked; returns where the bars are, or `null` when the result has no
+/// Monte-Carlo run for the component (a note is drawn instead).
+///
+/// # Errors
+///
+/// `{field: "specification.…" | "options.…" | "canvas" | "plot", message}`.
+#[wasm_bindgen(unchecked_return_type = "HistogramFrame | null")]
+pub fn draw_histogram(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(unchecked_param_type = "SpecificationResult | { specification: SpecificationResult } | string")]
+    specification: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "HistogramOptions")] options: JsValue,
+) -> Result<JsValue, JsError> {
+    let data: HistogramData = result_from_js(specification, "specification")?;
+    let options: HistogramOptions = from_js(&options, "options")?;
+    match with_canvas(canvas, |area| plot::draw_histogram(area, &data, &options))? {
+        Some(frame) => to_js(&frame),
+        None => Ok(JsValue::NULL),
+    }
 }

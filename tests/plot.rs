@@ -13,7 +13,7 @@ use psp3::api::{
 use psp3::{
     draw_heatmap, draw_robot, draw_series, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotBackend,
     PlotError, PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions, SeriesQuantity, DIRECT_SINGULAR_RGB,
-    EXTREME_RGB, NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB,
+    EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB, UNREACHABLE_RGB,
 };
 
 const W: u32 = 640;
@@ -200,6 +200,42 @@ fn det_heatmap_colours_cells_by_sign_and_status() {
     // ... but not in the middle of a cell away from it.
     let c = centre_of(&frame, 3, 0);
     assert!(!near(&buf, c, 2, SINGULAR_RGB));
+}
+
+#[test]
+fn pass_fail_colours_cells_by_the_threshold_and_draws_its_contour() {
+    // directMax[0] = 3, 2, (IKS), 2, 3 mm across u; at 2.5 mm the columns
+    // u = ±20 mm pass, u = ±10 mm fail, and the contour crosses at
+    // u = ±15 mm (linear between 3 and 2 mm).
+    let sweep = sweep();
+    let marks = Marks { threshold: Some(2.5e-3), extreme: false, ..Marks::default() };
+    let options = HeatmapOptions { marks, pass_fail: true, ..HeatmapOptions::new(HeatmapField::DirectMax(0)) };
+    let (buf, frame) = bitmap((W, H), false, |root| draw_heatmap(root, &sweep, &options).unwrap());
+    for iv in 0..4 {
+        for (iu, want) in [(0, PASS_RGB), (1, FAIL_RGB), (2, SINGULAR_RGB), (3, FAIL_RGB), (4, PASS_RGB)] {
+            let want = if (iu, iv) == HOLE { UNREACHABLE_RGB } else { want };
+            let c = centre_of(&frame, iu, iv);
+            assert!(near(&buf, c, 0, want), "cell {iu},{iv}: {:?}, want {want:?}", pixel(&buf, c.0, c.1));
+        }
+    }
+    for u in [-0.015, 0.015] {
+        let (px, py) = frame.pixel_of(u, 0.0);
+        assert!(near(&buf, (px.round() as i32, py.round() as i32), 1, THRESHOLD_RGB), "contour at u = {u}");
+    }
+    assert!(!near(&buf, centre_of(&frame, 1, 1), 2, THRESHOLD_RGB));
+    let (s, _) = svg(|root| draw_heatmap(root, &sweep, &options).unwrap());
+    for label in ["≥ 2.5 mm (pass)", "2.5 mm (fail)", "max |δx| = 2.5 mm"] {
+        assert!(s.contains(label), "missing {label:?}");
+    }
+    // Without passFail the cells keep the colour scale; the contour stays.
+    let plain = HeatmapOptions { pass_fail: false, ..options };
+    let (buf, frame) = bitmap((W, H), false, |root| draw_heatmap(root, &sweep, &plain).unwrap());
+    assert!(!near(&buf, centre_of(&frame, 0, 0), 0, PASS_RGB));
+    let (px, py) = frame.pixel_of(-0.015, 0.0);
+    assert!(near(&buf, (px.round() as i32, py.round() as i32), 1, THRESHOLD_RGB));
+    let o: HeatmapOptions =
+        serde_json::from_str(r#"{"field": "inverseMax0", "marks": {"threshold": 1e-5}, "passFail": true}"#).unwrap();
+    assert_eq!((o.marks.threshold, o.pass_fail), (Some(1e-5), true));
 }
 
 #[test]

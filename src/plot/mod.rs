@@ -1,5 +1,6 @@
 //! Plots of api results, generic over plotters' [`DrawingBackend`]: a
-//! workspace heatmap, a 3D view of the robot, and trajectory series.
+//! workspace heatmap, a 3D view of the robot, trajectory series, and the
+//! Monte-Carlo histogram of a specification check.
 //!
 //! A face, not a ring: it reads what it draws of the api's response types
 //! ([`HeatmapData`] of a sweep, [`RobotData`] of an analysis, [`SeriesData`]
@@ -19,6 +20,7 @@ use plotters::style::{FontFamily, TextStyle};
 
 mod backend;
 mod heatmap;
+mod histogram;
 mod robot3d;
 mod series;
 mod units;
@@ -26,7 +28,11 @@ mod units;
 pub use backend::{BlitHook, PlotBackend};
 pub use heatmap::{
     draw_heatmap, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotFrame, DIRECT_SINGULAR_RGB,
-    EXTREME_RGB, NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB,
+    EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB, UNREACHABLE_RGB,
+};
+pub use histogram::{
+    draw_histogram, HistogramBins, HistogramComponent, HistogramData, HistogramExact, HistogramFrame,
+    HistogramGuaranteed, HistogramMonteCarlo, HistogramOptions, HistogramSpec, BAR_RGB, LINEAR_RGB, SPEC_RGB,
 };
 pub use robot3d::{draw_robot, RobotData, RobotView};
 pub use series::{draw_series, SeriesData, SeriesOptions, SeriesQuantity};

@@ -2,8 +2,9 @@
 //! shows (mm, deg, µm) and how it labels them.
 //!
 //! The single home of display units in Rust: the unit facts (1 m = 1e3 mm
-//! = 1e6 µm, 1 rad = 180/π deg) are written here once, in [`Unit::mm`],
-//! [`Unit::um`] and [`Unit::deg`], and every plot converts through a
+//! = 1e6 µm, 1 rad = 180/π deg = 648000/π arcsec) are written here once,
+//! in [`Unit::mm`], [`Unit::um`], [`Unit::deg`] and [`Unit::arcsec`], and
+//! every plot converts through a
 //! [`Unit`]. Which variables are lengths and which angles, and their
 //! symbols, come from the core's [`PoseVar`]. Every value a caller passes
 //! in or gets back (e.g. [`PlotFrame`](super::PlotFrame), which carries the
@@ -63,6 +64,11 @@ impl Unit {
         Unit::new(180.0 / PI, "deg")
     }
 
+    /// Arc-seconds (from rad).
+    pub(crate) fn arcsec() -> Self {
+        Unit::new(648_000.0 / PI, "arcsec")
+    }
+
     /// No conversion, with a label.
     pub(crate) fn raw(label: &str) -> Self {
         Unit::new(1.0, label)
@@ -73,6 +79,16 @@ impl Unit {
         match kind {
             Kind::Length => Unit::mm(),
             Kind::Angle => Unit::deg(),
+            Kind::Other => Unit::raw(""),
+        }
+    }
+
+    /// The unit of a small error (a tolerance) of this kind: µm, arcsec
+    /// or plain.
+    pub(crate) fn fine(kind: Kind) -> Self {
+        match kind {
+            Kind::Length => Unit::um(),
+            Kind::Angle => Unit::arcsec(),
             Kind::Other => Unit::raw(""),
         }
     }
@@ -202,6 +218,9 @@ mod tests {
         assert_eq!(mode_name(&["x".into(), "y".into(), "z".into()]), "XYZ");
         assert_eq!((symbol("x"), symbol("gamma"), symbol("q1")), ("x", "γ", "q1"));
         assert_eq!(kind_of("q1"), Kind::Other);
+        // 1° = 3600 arcsec; 1 m = 1e6 µm.
+        assert!((Unit::fine(Kind::Angle).show(PI / 180.0) - 3600.0).abs() < 1e-9);
+        assert_eq!(Unit::fine(Kind::Length).show(1e-5), 10.0);
     }
 
     #[test]

@@ -16,6 +16,23 @@ pub const EXTREME_RGB: [u8; 3] = [255, 40, 40];
 /// Fill of the current-pose marker (a square with a black border).
 pub const POSE_RGB: [u8; 3] = [255, 255, 255];
 
+/// Colour of a cell whose value reaches the threshold (pass/fail view).
+pub const PASS_RGB: [u8; 3] = [120, 200, 120];
+/// Colour of a cell whose value is below the threshold (pass/fail view).
+pub const FAIL_RGB: [u8; 3] = [235, 110, 90];
+/// Colour of the threshold contour.
+pub const THRESHOLD_RGB: [u8; 3] = [0, 70, 200];
+
+/// The pass/fail colour of a cell, as [`cell_colour`] but for a status-0
+/// cell by whether its value (SI) reaches `threshold`.
+pub(super) fn pass_fail_colour(status: u8, value: Option<f64>, threshold: f64) -> [u8; 3] {
+    match (status, value.filter(|x| x.is_finite())) {
+        (0, Some(x)) if x >= threshold => PASS_RGB,
+        (0, Some(_)) => FAIL_RGB,
+        _ => cell_colour(status, None, None),
+    }
+}
+
 /// The colour of a cell: by its status, and for a status-0 cell by its
 /// value (shown units) on `scale`.
 pub(super) fn cell_colour(status: u8, value: Option<f64>, scale: Option<&ColourScale>) -> [u8; 3] {
@@ -156,7 +173,7 @@ mod tests {
         for k in 0..=1000 {
             let t = f64::from(k) / 1000.0;
             for c in [ramp(&VIRIDIS, t), ramp(&DIVERGING, t)] {
-                for s in [UNREACHABLE_RGB, SINGULAR_RGB, NO_VALUE_RGB, DIRECT_SINGULAR_RGB] {
+                for s in [UNREACHABLE_RGB, SINGULAR_RGB, NO_VALUE_RGB, DIRECT_SINGULAR_RGB, PASS_RGB, FAIL_RGB] {
                     assert_ne!(c, s, "t = {t}");
                 }
             }

@@ -1,5 +1,5 @@
-//! The det = 0 contour of a sweep (the mode's IKS locus) by marching squares
-//! between cell centres.
+//! Contours of a sweep's grids by marching squares between cell centres:
+//! det = 0 (the mode's IKS locus) and a field at a level (a threshold).
 
 use super::colour::unreachable;
 use super::frame::axis_value;
@@ -10,13 +10,19 @@ use super::HeatmapData;
 /// whose four corners have status 0, 1 or 6 and a finite det take part; det = 0
 /// counts as positive, so a zero grid line is drawn once.
 pub(super) fn det_contour(sweep: &HeatmapData) -> Vec<[(f64, f64); 2]> {
+    level_contour(sweep, &sweep.det, 0.0)
+}
+
+/// Line segments of the contour `grid = level`, as [`det_contour`] finds
+/// det = 0 (a cell at the level counts as above it).
+pub(super) fn level_contour(sweep: &HeatmapData, grid: &[Option<f64>], level: f64) -> Vec<[(f64, f64); 2]> {
     let (nu, nv) = (sweep.u.count, sweep.v.count);
     let det = |iu: usize, iv: usize| -> Option<f64> {
         let i = iv * nu + iu;
         if unreachable(sweep.status.get(i).copied().unwrap_or(2)) {
             return None;
         }
-        sweep.det.get(i).copied().flatten().filter(|d| d.is_finite())
+        grid.get(i).copied().flatten().filter(|d| d.is_finite()).map(|d| d - level)
     };
     let mut segments = Vec::new();
     for iv in 0..nv.saturating_sub(1) {

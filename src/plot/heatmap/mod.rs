@@ -20,7 +20,10 @@ mod field;
 mod frame;
 mod options;
 
-pub use colour::{DIRECT_SINGULAR_RGB, EXTREME_RGB, NO_VALUE_RGB, POSE_RGB, SINGULAR_RGB, UNREACHABLE_RGB};
+pub use colour::{
+    DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB,
+    UNREACHABLE_RGB,
+};
 pub use data::{field_value, HeatmapData};
 pub use field::HeatmapField;
 pub use frame::PlotFrame;
@@ -30,8 +33,8 @@ use super::units::{self, kind_of, symbol, Unit};
 use super::{
     centred_note, draw_extreme_marker, draw_legend, draw_pose_marker, legend_height, rgb, PlotError, Scale, Swatch,
 };
-use colour::{cell_colour, unreachable, ColourScale};
-use contour::det_contour;
+use colour::{cell_colour, pass_fail_colour, unreachable, ColourScale};
+use contour::{det_contour, level_contour};
 use field::{describe, FieldInfo};
 use frame::edges;
 
@@ -77,7 +80,11 @@ fn blit<DB: DrawingBackend>(
 /// [`DIRECT_SINGULAR_RGB`], a `null` value in a status-0 cell
 /// [`NO_VALUE_RGB`], else the colour scale
 /// (blue–white–red about 0 for det, viridis otherwise). The det = 0
-/// contour is drawn in [`SINGULAR_RGB`] whatever the field.
+/// contour is drawn in [`SINGULAR_RGB`] whatever the field. With
+/// `marks.threshold` the contour field = threshold is drawn in
+/// [`THRESHOLD_RGB`], and with `passFail` too the cells with a value are
+/// [`PASS_RGB`] (at least the threshold) or [`FAIL_RGB`] (below), the
+/// legend says which, and the colour bar is left out.
 ///
 /// # Errors
 ///
@@ -105,8 +112,23 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     );
 
     let segments = if options.marks.contour { det_contour(sweep) } else { Vec::new() };
+    let threshold = options.marks.threshold.filter(|t| t.is_finite());
+    let pass_fail = threshold.filter(|_| options.pass_fail);
+    let level = threshold.map(|t| level_contour(sweep, info.grid, t)).unwrap_or_default();
     let unit_suffix = if info.unit.label.is_empty() { String::new() } else { format!(" {}", info.unit.label) };
     let mut legend: Vec<(Swatch, String)> = Vec::new();
+    if let Some(t) = pass_fail {
+        let t = units::tick(info.unit.show(t));
+        legend.push((Swatch::Square(PASS_RGB), format!("≥ {t}{unit_suffix} (pass)")));
+        legend.push((Swatch::Square(FAIL_RGB), format!("< {t}{unit_suffix} (fail)")));
+    }
+    if let Some(t) = threshold.filter(|_| !level.is_empty()) {
+        let style = rgb(THRESHOLD_RGB).stroke_width(s.px(2.0));
+        legend.push((
+            Swatch::Line(style),
+            format!("{} = {}{unit_suffix}", info.quantity, units::tick(info.unit.show(t))),
+        ));
+    }
     if sweep.status.iter().any(|&st| unreachable(st)) {
         legend.push((Swatch::Square(UNREACHABLE_RGB), "unreachable".into()));
     }
@@ -176,8 +198,12 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     };
 
     // Cells: one blit.
-    let colours: Vec<[u8; 3]> =
-        (0..n).map(|i| cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), scale.as_ref())).collect();
+    let colours: Vec<[u8; 3]> = (0..n)
+        .map(|i| match pass_fail {
+            Some(t) => pass_fail_colour(sweep.status[i], info.grid[i], t),
+            None => cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), scale.as_ref()),
+        })
+        .collect();
     let pw = usize::try_from(frame.right - frame.left + 1).unwrap_or(0);
     let ph = usize::try_from(frame.bottom - frame.top + 1).unwrap_or(0);
     let cols: Vec<Option<usize>> = (0..pw).map(|i| frame.column_cell(f64::from(frame.left + i as i32))).collect();
@@ -192,6 +218,8 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     let show = |(u, v): (f64, f64)| (uu.show(u), vu.show(v));
     let style = rgb(SINGULAR_RGB).stroke_width(s.px(2.0));
     chart.draw_series(segments.iter().map(|[a, b]| PathElement::new(vec![show(*a), show(*b)], style)))?;
+    let style = rgb(THRESHOLD_RGB).stroke_width(s.px(2.0));
+    chart.draw_series(level.iter().map(|[a, b]| PathElement::new(vec![show(*a), show(*b)], style)))?;
 
     let inside = |u: f64, v: f64| {
         let (px, py) = frame.pixel_of(u, v);
@@ -230,7 +258,9 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         .axis_desc_style(s.font(13.0))
         .draw()?;
 
-    draw_colour_bar(&bar_area, &frame, scale.as_ref(), &info, s)?;
+    if pass_fail.is_none() {
+        draw_colour_bar(&bar_area, &frame, scale.as_ref(), &info, s)?;
+    }
     draw_legend(&legend_area, &legend, legend_x, s)?;
     Ok(frame)
 }

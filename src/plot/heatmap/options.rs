@@ -15,16 +15,21 @@ pub struct Marks {
     pub pose: Option<[f64; 2]>,
     /// The det = 0 contour of the mode matrix (default true).
     pub contour: bool,
+    /// A level of the shown field (SI, in the field's unit) whose contour
+    /// is drawn, e.g. the actuator tolerance the user has on the
+    /// guaranteed-tolerance field; default none.
+    pub threshold: Option<f64>,
 }
 
 impl Default for Marks {
     fn default() -> Self {
-        Marks { extreme: true, pose: None, contour: true }
+        Marks { extreme: true, pose: None, contour: true, threshold: None }
     }
 }
 
 /// Options of [`draw_heatmap`](super::draw_heatmap). In JSON:
-/// `{"field": ..., "marks": {...}, "logScale": false, "pixelRatio": 1}`;
+/// `{"field": ..., "marks": {...}, "logScale": false, "passFail": false,
+/// "pixelRatio": 1}`;
 /// all but `field` optional.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
@@ -38,6 +43,12 @@ pub struct HeatmapOptions {
     /// lowest colour). Default false.
     #[serde(default)]
     pub log_scale: bool,
+    /// Colour the cells with a value by whether it reaches
+    /// `marks.threshold`: at least the threshold [`PASS_RGB`](super::PASS_RGB),
+    /// below it [`FAIL_RGB`](super::FAIL_RGB). Ignored without a
+    /// threshold. Default false.
+    #[serde(default)]
+    pub pass_fail: bool,
     /// Device pixels per CSS pixel: fonts, lines and markers scale by it,
     /// so a canvas whose backing store is `devicePixelRatio` × its CSS size
     /// looks the same as at ratio 1, only sharper. Default 1.
@@ -48,6 +59,6 @@ pub struct HeatmapOptions {
 impl HeatmapOptions {
     /// `field` with the default marks, linear colours, pixel ratio 1.
     pub fn new(field: HeatmapField) -> Self {
-        HeatmapOptions { field, marks: Marks::default(), log_scale: false, pixel_ratio: 1.0 }
+        HeatmapOptions { field, marks: Marks::default(), log_scale: false, pass_fail: false, pixel_ratio: 1.0 }
     }
 }
