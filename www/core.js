@@ -1,7 +1,8 @@
 //! Core calls: loads the wasm module, runs requests on the main thread
 //! (`call`), holds the core's `describe` facts (`facts`), and runs sweeps
-//! in the module worker (`sweeper`). The only module besides draw.js and
-//! worker.js that touches the wasm exports.
+//! (`sweeper`) and specification checks with their Monte-Carlo
+//! (`specifier`) each in a module worker of its own. The only module
+//! besides draw.js and worker.js that touches the wasm exports.
 
 import init, * as wasm from './pkg/psp3.js';
 import { CoreError, describe } from './errors.js';
@@ -79,9 +80,14 @@ function sweepView(packed) {
   return out;
 }
 
-/** The sweep worker: one request at a time; cancel = terminate. */
-class SweepRunner {
-  constructor() {
+/**
+ * A module worker running one request at a time; cancel = terminate. A
+ * sweep resolves to its sweepView, any other request to the response's
+ * `kind` part.
+ */
+class Runner {
+  constructor(what) {
+    this.what = what; // for messages: "sweep", "specification"
     this.worker = null;
     this.nextId = 1;
     this.pending = null; // {id, resolve, reject, onProgress}
@@ -96,7 +102,7 @@ class SweepRunner {
       this.pending = null;
       this.worker?.terminate();
       this.worker = null;
-      p?.reject(new CoreError({ field: '', message: `the sweep worker failed: ${e.message || 'could not start (is www/pkg built?)'}` }));
+      p?.reject(new CoreError({ field: '', message: `the ${this.what} worker failed: ${e.message || 'could not start (is www/pkg built?)'}` }));
     };
   }
 
@@ -110,10 +116,15 @@ class SweepRunner {
     } else if ('packed' in msg) {
       this.pending = null;
       p.resolve(sweepView(msg.packed));
+    } else if ('response' in msg) {
+      this.pending = null;
+      const r = msg.response;
+      if (r && typeof r === 'object' && this.what in r) p.resolve(r[this.what]);
+      else p.reject(new CoreError({ field: '', message: `the core answered without a “${this.what}” result` }));
     }
   }
 
-  /** Run a sweep request; resolves to the sweep (see sweepView). */
+  /** Run a request; resolves to the sweep (see sweepView) or the result. */
   run(request, onProgress) {
     this.cancel();
     if (!this.worker) this.spawn();
@@ -140,5 +151,8 @@ class SweepRunner {
   }
 }
 
-/** The page's one sweep worker. */
-export const sweeper = new SweepRunner();
+/** The page's sweep worker. */
+export const sweeper = new Runner('sweep');
+
+/** The worker of the Specification panel (its Monte-Carlo runs there). */
+export const specifier = new Runner('specification');

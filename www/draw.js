@@ -1,5 +1,5 @@
 //! The one place that calls the wasm drawing exports (draw_heatmap_packed,
-//! heatmap_cell, draw_robot, draw_series). If their names or options
+//! heatmap_cell, draw_robot, draw_series, draw_histogram). If their names or options
 //! change, fix them here.
 //! Drawing runs on the main thread: plotters lays out text through the
 //! window's canvas, which a worker does not have.
@@ -65,13 +65,15 @@ export function fitCanvas(canvas) {
 /**
  * Draw a heatmap of one sweep field (a packed name of describe's
  * `fields`); `extreme`: mark the maximax/minimax cell; `current`: [u, v]
- * in SI or null; `logScale`: log10 colours (the core ignores it for det).
+ * in SI or null; `logScale`: log10 colours (the core ignores it for det);
+ * `threshold`: a level of the field (SI) whose contour is drawn, or null;
+ * `passFail`: colour the cells by whether they reach it.
  * `sweep` is what the worker answered (its `packed` arrays are drawn).
  * Returns the core's PlotFrame (see pkg/psp3.d.ts).
  */
-export function heatmap(canvas, sweep, { field, extreme = true, current = null, logScale = false }) {
+export function heatmap(canvas, sweep, { field, extreme = true, current = null, logScale = false, threshold = null, passFail = false }) {
   const pixelRatio = fitCanvas(canvas);
-  const options = { field, marks: { extreme, pose: current }, logScale, pixelRatio };
+  const options = { field, marks: { extreme, pose: current, threshold }, logScale, passFail, pixelRatio };
   return exported('draw_heatmap_packed')(canvas, sweep.packed, options);
 }
 
@@ -99,4 +101,14 @@ export function series(canvas, trajectory, { quantity }) {
   const pixelRatio = fitCanvas(canvas);
   const draw = exported('draw_series');
   draw(canvas, trajectory, { quantity, pixelRatio });
+}
+
+/**
+ * Draw the Monte-Carlo histogram of pose component `component` of a
+ * specification result; returns the core's HistogramFrame, or null when
+ * the result has no Monte-Carlo run (the core draws a note).
+ */
+export function histogram(canvas, specification, { component }) {
+  const pixelRatio = fitCanvas(canvas);
+  return exported('draw_histogram')(canvas, specification, { component, pixelRatio });
 }

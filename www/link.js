@@ -1,17 +1,19 @@
 //! The link: the page's state in the URL hash (`#state=<analysis request
-//! JSON>&map=<map controls JSON>&embed`), read at load and on hashchange,
-//! written (debounced) after every analysis.
+//! JSON>&map=<map controls JSON>&spec=<Specification panel JSON>&embed`),
+//! read at load and on hashchange, written (debounced) after every
+//! analysis and every change of the map or the spec.
 
 import { Reader } from './form.js';
 import { mapLinkPart } from './map.js';
+import { specLinkPart } from './spec.js';
 import { state } from './state.js';
 
 /**
- * Parse the location hash: `#state=<analysis request JSON>&map=<JSON>&embed`.
+ * Parse the location hash: `#state=<analysis request JSON>&map=<JSON>&spec=<JSON>&embed`.
  * Never throws; whatever it cannot read becomes a problem message.
  */
 export function parseLink() {
-  const out = { embed: false, state: null, map: null, problems: [] };
+  const out = { embed: false, state: null, map: null, spec: null, problems: [] };
   const search = new URLSearchParams(location.search);
   if (search.has('embed')) out.embed = true;
   const raw = location.hash.replace(/^#/, '');
@@ -29,7 +31,7 @@ export function parseLink() {
       continue;
     }
     if (key === 'embed') out.embed = true;
-    else if (key === 'state' || key === 'map') {
+    else if (key === 'state' || key === 'map' || key === 'spec') {
       try {
         const parsed = JSON.parse(value);
         if (!parsed || typeof parsed !== 'object' || Array.isArray(parsed)) throw new Error('not an object');
@@ -39,7 +41,7 @@ export function parseLink() {
       }
     } else unknown += 1;
   }
-  if (unknown) out.problems.push('the link has parts this page does not understand (expected #state=…&map=…&embed)');
+  if (unknown) out.problems.push('the link has parts this page does not understand (expected #state=…&map=…&spec=…&embed)');
   return out;
 }
 
@@ -62,6 +64,8 @@ export function flushHash() {
   const map = mapLinkPart(new Reader());
   const parts = [`state=${encodeURIComponent(JSON.stringify(state.analysisRequest))}`];
   if (map) parts.push(`map=${encodeURIComponent(JSON.stringify(map))}`);
+  const spec = specLinkPart();
+  if (spec) parts.push(`spec=${encodeURIComponent(JSON.stringify(spec))}`);
   if (state.embed) parts.push('embed');
   const hash = `#${parts.join('&')}`;
   if (location.hash !== hash) history.replaceState(null, '', hash);

@@ -1,5 +1,5 @@
 //! The page's boot: loads the wasm core and its describe facts, wires the
-//! controls to the modules (form, results, map, trajectory, link), runs
+//! controls to the modules (form, results, spec, map, trajectory, link), runs
 //! the analysis of the form, and applies a link's state. No numerics live
 //! in the page: every number shown comes from the core, converted to mm
 //! and degrees by units.js; drawing goes through draw.js.
@@ -12,6 +12,7 @@ import * as form from './form.js';
 import { reportError, showNotice } from './marks.js';
 import { renderAnalysis, drawRobot } from './results.js';
 import * as map from './map.js';
+import * as spec from './spec.js';
 import * as traj from './trajectory.js';
 import { parseLink, writeHash, flushHash } from './link.js';
 import { state } from './state.js';
@@ -65,8 +66,10 @@ function showAnalysis(res, req) {
   $('results').classList.remove('stale');
   form.fillEmptyTolerances(res);
   form.updateBranches(res);
-  // Start the map first: the worker computes it while this thread renders.
+  // Start the map and the spec check first: the workers compute them
+  // while this thread renders.
   map.maybeSweep();
+  spec.maybeSpec();
   renderAnalysis(res);
   const s = res.singularity;
   setAnalysisStatus(s.singular.length ? 'singular' : s.nearSingular ? 'near-singular' : 'ok', s.singular.length || s.nearSingular ? 'warn' : 'ok');
@@ -134,6 +137,7 @@ function applyState(link) {
   labelAll(res.mode);
   map.setupMapAxes(res.mode, { keepCounts: true });
   map.applyMapLink(link.map, res.mode);
+  spec.applySpecLink(link.spec);
   traj.setupTrajectory(res.mode, res.inputs);
   state.sweepKey = '';
   state.trajectoryKey = '';
@@ -187,7 +191,7 @@ function wire() {
   });
   $('reset').addEventListener('click', () => {
     history.replaceState(null, '', state.embed ? '#embed' : location.pathname + location.search);
-    applyState({ embed: state.embed, state: null, map: null, problems: [] });
+    applyState({ embed: state.embed, state: null, map: null, spec: null, problems: [] });
   });
   $('notice-close').addEventListener('click', () => {
     $('notice').hidden = true;
@@ -205,6 +209,20 @@ function wire() {
   $('map-field').addEventListener('change', () => { map.drawMap(); writeHash(); });
   $('map-extreme').addEventListener('change', map.drawMap);
   $('map-log').addEventListener('change', map.drawMap);
+  $('map-passfail').addEventListener('change', () => { map.drawMap(); writeHash(); });
+
+  const specInputs = $('spec-inputs');
+  specInputs.addEventListener('submit', (e) => e.preventDefault());
+  const onSpec = () => {
+    spec.maybeSpec();
+    // The sweep carries the spec (when the core's sweep takes one) and
+    // the accuracy is the map's threshold.
+    map.maybeSweep();
+    writeHash();
+  };
+  specInputs.addEventListener('input', onSpec);
+  specInputs.addEventListener('change', onSpec);
+  $('spec-hist-component').addEventListener('change', () => { spec.chooseHistogram(); writeHash(); });
   $('map-run').addEventListener('click', () => map.maybeSweep({ now: true }));
   $('map-cancel').addEventListener('click', () => sweeper.cancel());
   $('map-canvas').addEventListener('mousemove', map.mapHover);
@@ -236,9 +254,10 @@ function wire() {
       drawRobot();
       if (!sweeper.busy) map.drawMap();
       traj.drawTrajectory();
+      spec.drawHistogram();
     });
   };
-  draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas'].map($), redraw);
+  draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas', 'spec-hist'].map($), redraw);
   matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', redraw);
 
   window.addEventListener('hashchange', () => {
@@ -270,6 +289,7 @@ async function boot() {
     // The core's facts first: units, fields, statuses and limits.
     U.configure(loadFacts());
     map.setupLimitsAndLegend();
+    spec.labelSpec();
     state.booted = true;
     applyState(link);
   } catch (err) {

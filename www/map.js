@@ -2,7 +2,8 @@
 //! current form, the sweep in the worker, the heatmap, the hover read-out
 //! and click (through the core's hit test), the extremes, the status
 //! legend and the exports. Fields, statuses and limits come from the
-//! core's describe facts.
+//! core's describe facts. The Specification panel's spec goes with the
+//! sweep, and its actuator accuracy is the pass/fail threshold.
 
 import * as draw from './draw.js';
 import { h, fill, byId as $, table, download } from './dom.js';
@@ -10,13 +11,14 @@ import { CoreError, describe } from './errors.js';
 import { facts, fieldInfo, statusMeaning, defaultFixedIndex, sweeper } from './core.js';
 import { readForm, readBase, setField, currentMode } from './form.js';
 import { reportError } from './marks.js';
+import * as spec from './spec.js';
 import { state } from './state.js';
 import * as U from './units.js';
 
 /** The label of a sweep field for `mode`, naming its variable. */
 function fieldLabel(f, mode) {
   if (f.unit === 'input') return `${f.label} δ${U.symbol(mode[f.index])}`;
-  if (f.unit === 'actuator') return `${f.label} δq${f.index + 1}`;
+  if (f.unit === 'actuator' && f.index !== null) return `${f.label} δq${f.index + 1}`;
   return f.label;
 }
 
@@ -91,6 +93,7 @@ export function readSweepRequest(r) {
     poseTolerance: a.poseTolerance,
   };
   if (a.branch) task.branch = a.branch;
+  Object.assign(task, spec.sweepPart());
   return { geometry: base.geometry, limits: base.limits, task: { sweep: task } };
 }
 
@@ -153,11 +156,16 @@ function startSweep(req, key) {
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
       state.sweep = s;
+      // The core's sweep takes a spec once its answer has a place for it.
+      const takes = s.packed.meta.guaranteed !== undefined;
+      const learned = takes && !state.sweepTakesSpec;
+      state.sweepTakesSpec = takes;
       const ms = Math.round(performance.now() - t0);
       state.lastSweepMs = ms;
       status.textContent = `${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms`;
       drawMap();
       maps.dataset.state = 'drawn';
+      if (learned) maybeSweep();
     })
     .catch((err) => {
       if (err && err.cancelled) {
@@ -193,12 +201,17 @@ export function drawMap() {
     const idx = [0, 1, 2].filter((i) => i !== s.fixedIndex);
     current = [a.inputs[idx[0]], a.inputs[idx[1]]];
   }
+  // The user's actuator accuracy is a threshold of the actuator fields.
+  const accuracy = fieldInfo($('map-field').value)?.unit === 'actuator' ? spec.accuracy() : null;
+  $('map-passfail').disabled = accuracy === null;
   try {
     state.sweepFrame = draw.heatmap($('map-canvas'), s, {
       field: $('map-field').value,
       extreme: $('map-extreme').checked,
       current,
       logScale: $('map-log').checked,
+      threshold: accuracy,
+      passFail: accuracy !== null && $('map-passfail').checked,
     });
     // For tests and tools: where the plot area is (canvas pixels, axis values).
     const f = state.sweepFrame;
@@ -221,11 +234,33 @@ function renderExtremes(s) {
   const pn = s.maximaxPlanarNorm;
   rows.push(['maximax planar norm', pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', at(pn)]);
   s.minimax.forEach((e, i) => rows.push([`minimax δq${i + 1}`, e ? `${U.show('length', e.value)} ${U.unitOf('length').unit}` : '—', at(e)]));
+  rows.push(...specRows(s.packed.meta, at));
   fill($('map-extremes'), table({
     rows: rows.map(([a, b, c]) => [{ text: a, th: true }, { text: '', node: h('span', {}, h('span', { class: 'value', text: b }), c ? h('small', { class: 'where', text: c }) : null) }]),
     className: 'kv extremes',
     caption: `Over the map (${U.symbol(s.mode[s.fixedIndex])} = ${U.show(s.mode[s.fixedIndex], s.fixedValue)} ${U.unitOf(s.mode[s.fixedIndex]).unit})`,
   }));
+}
+
+/** The rows of a sweep's spec answer: the guaranteed tolerance over the map and the coverage. */
+function specRows(meta, at) {
+  const rows = [];
+  const acc = U.toleranceKind('length');
+  const small = (si) => `${U.show(acc, si)} ${U.unitOf(acc).unit}`;
+  const g = meta.guaranteed;
+  if (g) {
+    const binding = g.binding ? ` (binding δ${U.symbol(g.binding)})` : '';
+    rows.push(['guaranteed tolerance s* (min)', `${small(g.value)}${binding}`, at(g)]);
+    if (g.refined) rows.push(['refined between cells', small(g.refined.value), at(g.refined)]);
+    if (g.exact && typeof g.exact.holds === 'boolean') rows.push(['exact check there', g.exact.holds ? 'holds' : 'fails', '']);
+  }
+  const c = meta.coverage;
+  if (c) {
+    const why = Object.entries(c.byStatus ?? {}).filter(([, n]) => n > 0)
+      .map(([name, n]) => `${n} ${facts().statuses.find((st) => st.name === name)?.meaning ?? name}`).join('; ');
+    rows.push(['reachable', `${U.fmt(100 * c.fraction, { digits: 4 })} % of ${c.cells} cells`, why]);
+  }
+  return rows;
 }
 
 /** The cell under a mouse event, by the core's hit test; null outside. */
@@ -308,13 +343,14 @@ export function mapLinkPart(r) {
   const sweep = readSweepRequest(r);
   if (!sweep || r.problems.length) return null;
   const { fixedIndex, u, v } = sweep.task.sweep;
-  return { field: $('map-field').value, fixedIndex, u, v };
+  return { field: $('map-field').value, fixedIndex, u, v, passFail: $('map-passfail').checked };
 }
 
 /** Apply a link's map part to the map controls (the core validates the values). */
 export function applyMapLink(map, mode) {
   if (!map) return;
   if (fieldInfo(map.field)) $('map-field').value = map.field;
+  if (typeof map.passFail === 'boolean') $('map-passfail').checked = map.passFail;
   if ([0, 1, 2].includes(map.fixedIndex)) setupMapAxes(mode, { fixed: map.fixedIndex });
   const [iu, iv] = sweptIndices();
   const isNum = (x) => typeof x === 'number' && Number.isFinite(x);

@@ -32,10 +32,16 @@ function normalizePath(path) {
   return String(path || '').replace(/\.(\d+)(?=\.|\[|$)/g, '[$1]');
 }
 
-/** Map paths of sweep and trajectory requests onto the analysis form. */
+/**
+ * Map paths of sweep, trajectory and specification requests onto the
+ * analysis form, and a sweep's spec onto the Specification panel.
+ */
 function translatePath(path, scope) {
+  const spec = /^task\.(sweep|specification)\.(poseSpec|weights)(.*)$/;
+  const s = path.match(spec);
+  if (s) return `task.specification.${s[2]}${s[3]}`;
   const shared = /^task\.(sweep|trajectory)\.(mode|branch|modeMatrix|actuatorTolerance|poseTolerance)(.*)$/;
-  const m = path.match(shared);
+  const m = path.match(shared) ?? path.match(/^task\.(specification)\.(mode|inputs|branch)(.*)$/);
   if (m) return `task.analysis.${m[2]}${m[3]}`;
   if (scope === 'sweep' && path.startsWith('task.sweep.fixedValue')) {
     return `task.analysis.inputs[${Number($('map-fixed').value) || 0}]`;

@@ -10,6 +10,9 @@ export const state = {
   sweepKey: '', // JSON of the request the sweep (running or done) answers
   sweepFrame: null, // the core's PlotFrame of the drawn map
   lastSweepMs: null, // how long the last sweep took, for the typing debounce
+  spec: null, // last SpecificationResult
+  specKey: '', // JSON of the request it answers (or that is running)
+  sweepTakesSpec: false, // whether the core's sweep answers a spec (its meta has `guaranteed`)
   trajectory: null,
   trajectoryKey: '',
   embed: false,

@@ -48,6 +48,17 @@ export function unitOf(nameOrKind) {
   return u ? { unit: u.shown, si: u.si, factor: u.factor } : NONE;
 }
 
+/**
+ * The units key of small errors of a kind or a pose variable (`z` →
+ * `lengthTolerance`, shown in µm; `alpha` → `angleTolerance`, arcsec: the
+ * keys of describe's units), for specs, accuracies and error statistics;
+ * every function here takes it as a kind.
+ */
+export function toleranceKind(nameOrKind) {
+  const kind = Object.hasOwn(table(), nameOrKind) ? nameOrKind : kindOf(nameOrKind);
+  return `${kind}Tolerance`;
+}
+
 /** SI → display for a kind or a variable name. */
 export function toDisplay(nameOrKind, si) {
   if (si === null || si === undefined) return si;

@@ -1,11 +1,12 @@
-//! Module worker for workspace sweeps: loads its own copy of the wasm
-//! module and answers {id, request} with {id, progress} once it starts and
-//! {id, progress: {fraction}} after each grid row (from the core), then
-//! {id, packed: {meta, status, values}} with the typed arrays transferred,
-//! or {id, error: {field, message}}. The page cancels a sweep by
+//! Module worker for workspace sweeps and specification checks: loads its
+//! own copy of the wasm module and answers {id, request} with {id,
+//! progress} once it starts, then for a sweep {id, progress: {fraction}}
+//! after each grid row (from the core) and {id, packed: {meta, status,
+//! values}} with the typed arrays transferred, for any other request {id,
+//! response}, or {id, error: {field, message}}. The page cancels a run by
 //! terminating this worker and starting a fresh one.
 
-import init, { run_sweep_packed } from './pkg/psp3.js';
+import init, { run, run_sweep_packed } from './pkg/psp3.js';
 import { describe } from './errors.js';
 
 const ready = init();
@@ -20,6 +21,11 @@ self.onmessage = async (event) => {
   }
   self.postMessage({ id, progress: { started: Date.now() } });
   try {
+    if (!request?.task?.sweep) {
+      // A specification check (its Monte-Carlo) or any other task.
+      self.postMessage({ id, response: run(request) });
+      return;
+    }
     let last = 0;
     const progress = (fraction) => {
       // At most ~50 messages a sweep.

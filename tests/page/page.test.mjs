@@ -385,7 +385,121 @@ test('panels out of view are drawn when scrolled to, with the latest numbers', a
   await page.waitForFunction((old) => [...document.querySelectorAll('figure.matrix button.copy')].map((x) => x.dataset.tsv).join('|') !== old, before, { timeout: TIMEOUT });
   await page.fill('#input-0', '200');
   await page.waitForFunction(() => Math.abs(parseFloat(document.querySelector('#pose-z').textContent) - 200) < 1e-9, null, { timeout: TIMEOUT });
+  // Filling the input scrolled the form into view; how far below it the
+  // Jacobians are depends on the page's layout: bring them back on screen.
+  await page.$eval('#jacobians', (e) => e.scrollIntoView());
   await page.waitForFunction((old) => [...document.querySelectorAll('figure.matrix button.copy')].map((x) => x.dataset.tsv).join('|') === old, before, { timeout: TIMEOUT });
+});
+
+/** The page's current state (the link's parts), read from the hash. */
+const linkParts = (page) => page.evaluate(() => {
+  const part = (k) => {
+    const m = location.hash.match(new RegExp(`${k}=([^&]*)`));
+    return m ? JSON.parse(decodeURIComponent(m[1])) : null;
+  };
+  return { state: part('state'), map: part('map'), spec: part('spec') };
+});
+
+/** Pixels of one exact colour on a canvas. */
+const countColour = (page, sel, rgb) => page.$eval(sel, (c, rgb) => {
+  const data = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+  let n = 0;
+  for (let i = 0; i < data.length; i += 4) if (data[i] === rgb[0] && data[i + 1] === rgb[1] && data[i + 2] === rgb[2]) n++;
+  return n;
+}, rgb);
+
+test('specification panel: the required accuracy for a typed spec is the core\'s, with the histogram drawn', async () => {
+  const { page } = main;
+  await page.$eval('#spec', (e) => e.scrollIntoView());
+  await page.fill('#spec-z', '10');
+  await page.fill('#spec-alpha', '5');
+  await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
+  await page.waitForFunction(() => location.hash.includes('spec='), null, { timeout: TIMEOUT });
+  const { state: st, spec } = await linkParts(page);
+  const d = await facts(page);
+  // ±10 µm and ±5 arcsec in SI, by describe's factors.
+  assert.ok(Math.abs(spec.poseSpec.z / (10 / d.units.lengthTolerance.factor) - 1) < 1e-12, JSON.stringify(spec));
+  assert.ok(Math.abs(spec.poseSpec.alpha / (5 / d.units.angleTolerance.factor) - 1) < 1e-12, JSON.stringify(spec));
+  // The same spec straight through the wasm module's JSON api.
+  const expected = await page.evaluate(async ([st, spec]) => {
+    const a = st.task.analysis;
+    const core = await import('./pkg/psp3.js');
+    const text = core.run_json(JSON.stringify({ geometry: st.geometry, limits: st.limits, task: { specification: {
+      mode: a.mode, inputs: a.inputs, poseSpec: spec.poseSpec, exact: true, monteCarlo: {},
+    } } }));
+    return JSON.parse(text).specification;
+  }, [st, spec]);
+  const g = expected.guaranteed;
+  assert.ok(g.scale > 0, `s* = ${g.scale}`);
+  for (const i of [0, 1, 2]) {
+    const [value, unit] = (await page.textContent(`#spec-required-${i}`)).trim().split(' ');
+    assert.equal(unit, d.units.lengthTolerance.shown);
+    const si = Number(value) / d.units.lengthTolerance.factor;
+    assert.ok(Math.abs(si - g.actuatorTolerance[i]) <= 1e-5 * g.actuatorTolerance[i], `δq${i + 1}: page ${si}, core ${g.actuatorTolerance[i]} m`);
+  }
+  const symbol = d.variables.find((v) => v.name === g.binding).symbol;
+  assert.equal((await page.textContent('#spec-binding')).trim(), `δ${symbol}`);
+  assert.match(await page.textContent('#spec-paper'), /paper/i);
+  assert.match(await page.textContent('#spec-paper'), /not a guarantee/i);
+  assert.match(await page.textContent('#spec-holds'), expected.exact.holds ? /holds/ : /fails/);
+  // The Monte-Carlo histogram of the binding component, drawn by the core.
+  assert.equal(await page.inputValue('#spec-hist-component'), g.binding);
+  assert.equal(await page.getAttribute('#spec-hist', 'data-drawn'), 'histogram');
+  assert.ok((await colours(page, '#spec-hist')) >= 4, 'histogram canvas is blank');
+  await page.selectOption('#spec-hist-component', 'alpha');
+  assert.ok((await colours(page, '#spec-hist')) >= 4, 'α histogram is blank');
+  // The link brings the spec back.
+  await page.waitForFunction(() => location.hash.includes(encodeURIComponent('"histogram":"alpha"')), null, { timeout: TIMEOUT });
+  const again = await open(base + (await page.evaluate(() => location.hash)));
+  await again.page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.equal(await again.page.inputValue('#spec-z'), '10');
+  assert.equal(await again.page.textContent('#spec-required-0'), await page.textContent('#spec-required-0'));
+  assert.deepEqual(again.log.errors, []);
+  await again.page.close();
+});
+
+test('a bad half-width is marked at its field by the core', async () => {
+  const { page } = main;
+  await page.fill('#spec-z', '-1');
+  await page.waitForSelector('#spec-z[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
+  assert.equal(await page.getAttribute('#spec', 'data-state'), 'error');
+  await page.fill('#spec-z', '10');
+  await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.equal(await page.$$eval('#spec .field-error', (n) => n.length), 0);
+});
+
+test('the map shows pass/fail at the actuator accuracy, and the guaranteed-tolerance field', async (t) => {
+  const { page } = main;
+  const PASS = [120, 200, 120];
+  const FAIL = [235, 110, 90];
+  const d = await facts(page);
+  // The paper's index as a pass/fail field: inverse max |δq1| ≥ accuracy.
+  await page.selectOption('#map-field', 'inverseMax0');
+  assert.equal(await page.isDisabled('#map-passfail'), true, 'pass/fail needs an accuracy');
+  await page.fill('#spec-accuracy', '20');
+  await page.waitForFunction(() => !document.querySelector('#map-passfail').disabled, null, { timeout: TIMEOUT });
+  await page.check('#map-passfail');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await canvasBox(page, '#map-canvas');
+  const pass = await countColour(page, '#map-canvas', PASS);
+  const fail = await countColour(page, '#map-canvas', FAIL);
+  assert.ok(pass > 100 || fail > 100, `pass/fail map: ${pass} pass, ${fail} fail pixels`);
+  const field = d.fields.find((f) => f.name === 'guaranteed');
+  if (!field) {
+    t.diagnostic('the core lists no guaranteed field yet (the lead adds it on main): its map is not checked');
+    await page.uncheck('#map-passfail');
+    return;
+  }
+  // The sweep carries the spec, and the field of s* is drawn.
+  await page.waitForFunction(() => location.hash.includes('spec='), null, { timeout: TIMEOUT });
+  await page.selectOption('#map-field', field.name);
+  await page.click('#map-run');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const both = [await countColour(page, '#map-canvas', PASS), await countColour(page, '#map-canvas', FAIL)];
+  assert.ok(both[0] + both[1] > 100, `guaranteed pass/fail map: ${both}`);
+  await page.uncheck('#map-passfail');
+  assert.ok((await colours(page, '#map-canvas')) >= 5, 'the guaranteed-tolerance field is blank');
+  assert.match(await page.textContent('#map-extremes'), /guaranteed tolerance/);
 });
 
 test('no console errors on the main page', async () => {
