@@ -195,8 +195,7 @@ export interface UnitInfo { si: string; shown: string; factor: number }
 export interface DescribeResult {
   statuses: StatusInfo[]; fields: FieldInfo[];
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
-  units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo;
-           lengthTolerance: UnitInfo; angleTolerance: UnitInfo };
+  units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
   limits: { maxGrid: number; maxCells: number; maxSamples: number };
   defaults: {
     rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;

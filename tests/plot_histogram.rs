@@ -2,7 +2,7 @@
 //! from a hand-built result whose picture is known in advance: the bars'
 //! heights follow the counts, the spec ±t and the linear bound ±L are
 //! vertical lines at their values, and the axes are labelled in µm or
-//! arcsec.
+//! arc-seconds (″).
 
 use plotters::prelude::*;
 use psp3::{
@@ -143,7 +143,7 @@ fn angles_are_in_arcsec_and_without_an_exact_check_the_guaranteed_bound_is_marke
     let (s, frame) = svg(&data, &HistogramOptions::new("alpha"));
     let f = frame.unwrap().unwrap();
     assert!((f.factor - 648_000.0 / std::f64::consts::PI).abs() < 1e-6);
-    for label in ["δα [arcsec]", "spec ±5 arcsec, 1 % outside", "linear bound ±4 arcsec"] {
+    for label in ["δα [″]", "spec ±5 ″, 1 % outside", "linear bound ±4 ″"] {
         assert!(s.contains(label), "missing {label:?}");
     }
     // An empty bin draws no bar: 3 bars on the zero line.

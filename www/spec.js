@@ -11,7 +11,7 @@
 import * as draw from './draw.js';
 import { h, fill, byId as $, table } from './dom.js';
 import { describe } from './errors.js';
-import { specifier } from './core.js';
+import { facts, specifier } from './core.js';
 import { Reader, readForm, readBase, setField } from './form.js';
 import { reportError, clearMarks } from './marks.js';
 import { state } from './state.js';
@@ -29,6 +29,15 @@ export function labelSpec() {
   }
   $('spec-accuracy-unit').textContent = U.unitOf(ACC()).unit;
   fill($('spec-hist-component'), U.variableNames().map((v) => h('option', { value: v, text: `δ${U.symbol(v)}` })));
+  // The core's distributions and defaults.
+  const sp = facts().specification;
+  fill($('spec-mc-distribution'), h('option', { value: '', text: `default (${sp.defaults.distribution})` }),
+    sp.distributions.map((d) => h('option', { value: d.name, text: d.name, title: d.meaning })));
+  for (let i = 0; i < 3; i++) $(`spec-w-${i}`).placeholder = String(sp.defaults.weight);
+  $('spec-mc-samples').placeholder = String(sp.defaults.samples);
+  $('spec-mc-samples').max = String(sp.limits.maxSamples);
+  $('spec-mc-seed').placeholder = String(sp.defaults.seed);
+  $('spec-exact').checked = sp.defaults.exact;
 }
 
 /** The spec part of a request (SI): `{poseSpec, weights?}`, or null while no half-width is typed. */
@@ -188,6 +197,10 @@ function renderPaper(res) {
 function renderExact(res) {
   const e = res.exact;
   const c = res.checked;
+  if (!c) {
+    fill($('spec-exact-out'), h('p', { class: 'hint', id: 'spec-unchecked', text: `Nothing checked: ${res.uncheckedReason ?? 'no actuator box'}.` }));
+    return;
+  }
   const box = c.source === 'given' ? `your accuracy, δq = ${c.actuatorTolerance.map((t) => small('length', t)).join(', ')}` : 'the guaranteed box';
   if (!e) {
     fill($('spec-exact-out'), h('p', { class: 'hint', text: `Exact check off; the Monte-Carlo uses ${box}.` }));
@@ -198,7 +211,7 @@ function renderExact(res) {
     { text: `δ${U.symbol(x.name)}`, th: true },
     small(x.name, e.worst[k]),
     small(x.name, e.linear[k]),
-    { text: fmt(e.ratio[k], { digits: 4 }), id: `spec-ratio-${x.name}` },
+    { text: e.ratio[k] == null ? '—' : fmt(e.ratio[k], { digits: 4 }), id: `spec-ratio-${x.name}` },
   ]);
   fill($('spec-exact-out'),
     h('h3', {}, 'Exact check ', h('small', { text: `(nonlinear kinematics over ${box})` })),

@@ -9,7 +9,9 @@ let variables = []; // describe.variables: {name, symbol, kind}
 
 /** Take the units and variables of the core's describe result. */
 export function configure(describe) {
-  units = describe.units;
+  units = { ...describe.units };
+  // The units a pose spec is typed in (µm, arc-seconds), as kinds `spec.length`, `spec.angle`.
+  for (const [kind, u] of Object.entries(describe.specification?.units ?? {})) units[`spec.${kind}`] = u;
   variables = describe.variables;
 }
 
@@ -50,13 +52,13 @@ export function unitOf(nameOrKind) {
 
 /**
  * The units key of small errors of a kind or a pose variable (`z` →
- * `lengthTolerance`, shown in µm; `alpha` → `angleTolerance`, arcsec: the
- * keys of describe's units), for specs, accuracies and error statistics;
- * every function here takes it as a kind.
+ * `spec.length`, shown in µm; `alpha` → `spec.angle`, arc-seconds: the
+ * units of describe's `specification`), for specs, accuracies and error
+ * statistics; every function here takes it as a kind.
  */
 export function toleranceKind(nameOrKind) {
   const kind = Object.hasOwn(table(), nameOrKind) ? nameOrKind : kindOf(nameOrKind);
-  return `${kind}Tolerance`;
+  return `spec.${kind}`;
 }
 
 /** SI → display for a kind or a variable name. */

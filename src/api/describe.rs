@@ -208,10 +208,6 @@ pub struct Units {
     pub force: UnitInfo,
     /// Wrench moments, N·m.
     pub moment: UnitInfo,
-    /// Small lengths (pose specs, actuator accuracies, errors): m → µm.
-    pub length_tolerance: UnitInfo,
-    /// Small angles (pose specs, errors): rad → arc-seconds.
-    pub angle_tolerance: UnitInfo,
 }
 
 /// Size bounds.
@@ -347,8 +343,6 @@ pub(crate) fn describe() -> DescribeResult {
             angle: unit("rad", "°", 180.0 / std::f64::consts::PI),
             force: unit("N", "N", 1.0),
             moment: unit("N·m", "N·m", 1.0),
-            length_tolerance: unit("m", "µm", 1e6),
-            angle_tolerance: unit("rad", "arcsec", 648_000.0 / std::f64::consts::PI),
         },
         limits: LimitsInfo { max_grid: MAX_GRID, max_cells: MAX_CELLS, max_samples: MAX_SAMPLES },
         defaults: DefaultsInfo {

@@ -1,6 +1,6 @@
 //! Histogram of one pose-error component of a specification's Monte-Carlo
 //! run, with the spec ±t and the first-order (linear) bound ±L marked as
-//! vertical lines, in the display units of small errors (µm, arcsec).
+//! vertical lines, in the display units of small errors (µm, ″).
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -146,7 +146,7 @@ pub struct HistogramFrame {
 /// Plots the Monte-Carlo histogram of `options.component` on `area` filled
 /// white: one bar per bin (height = count), the spec ±t in [`SPEC_RGB`]
 /// and the linear bound ±L in [`LINEAR_RGB`] as vertical lines, the x axis
-/// the component's error in µm (x, y, z) or arcsec (α, β, γ), the y axis
+/// the component's error in µm (x, y, z) or arc-seconds ″ (α, β, γ), the y axis
 /// the number of samples. The linear bound is the exact check's over the
 /// checked box when it ran, else the guaranteed box's. Without a
 /// Monte-Carlo run (or without this component in it) a labelled note.

@@ -66,7 +66,7 @@ impl Unit {
 
     /// Arc-seconds (from rad).
     pub(crate) fn arcsec() -> Self {
-        Unit::new(648_000.0 / PI, "arcsec")
+        Unit::new(648_000.0 / PI, "″")
     }
 
     /// No conversion, with a label.
@@ -83,8 +83,8 @@ impl Unit {
         }
     }
 
-    /// The unit of a small error (a tolerance) of this kind: µm, arcsec
-    /// or plain.
+    /// The unit of a small error (a tolerance) of this kind: µm, ″
+    /// (arc-seconds) or plain, as the api's describe states for specs.
     pub(crate) fn fine(kind: Kind) -> Self {
         match kind {
             Kind::Length => Unit::um(),

@@ -418,8 +418,8 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   const { state: st, spec } = await linkParts(page);
   const d = await facts(page);
   // ±10 µm and ±5 arcsec in SI, by describe's factors.
-  assert.ok(Math.abs(spec.poseSpec.z / (10 / d.units.lengthTolerance.factor) - 1) < 1e-12, JSON.stringify(spec));
-  assert.ok(Math.abs(spec.poseSpec.alpha / (5 / d.units.angleTolerance.factor) - 1) < 1e-12, JSON.stringify(spec));
+  assert.ok(Math.abs(spec.poseSpec.z / (10 / d.specification.units.length.factor) - 1) < 1e-12, JSON.stringify(spec));
+  assert.ok(Math.abs(spec.poseSpec.alpha / (5 / d.specification.units.angle.factor) - 1) < 1e-12, JSON.stringify(spec));
   // The same spec straight through the wasm module's JSON api.
   const expected = await page.evaluate(async ([st, spec]) => {
     const a = st.task.analysis;
@@ -433,8 +433,8 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   assert.ok(g.scale > 0, `s* = ${g.scale}`);
   for (const i of [0, 1, 2]) {
     const [value, unit] = (await page.textContent(`#spec-required-${i}`)).trim().split(' ');
-    assert.equal(unit, d.units.lengthTolerance.shown);
-    const si = Number(value) / d.units.lengthTolerance.factor;
+    assert.equal(unit, d.specification.units.length.shown);
+    const si = Number(value) / d.specification.units.length.factor;
     assert.ok(Math.abs(si - g.actuatorTolerance[i]) <= 1e-5 * g.actuatorTolerance[i], `δq${i + 1}: page ${si}, core ${g.actuatorTolerance[i]} m`);
   }
   const symbol = d.variables.find((v) => v.name === g.binding).symbol;
