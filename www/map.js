@@ -157,9 +157,8 @@ function startSweep(req, key) {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
       state.sweep = s;
       // The core's sweep takes a spec once its answer has a place for it.
-      const takes = s.packed.meta.guaranteed !== undefined;
-      const learned = takes && !state.sweepTakesSpec;
-      state.sweepTakesSpec = takes;
+      const learned = s.packed.meta.guarantee !== undefined && !state.sweepTakesSpec;
+      if (learned) state.sweepTakesSpec = true;
       const ms = Math.round(performance.now() - t0);
       state.lastSweepMs = ms;
       status.textContent = `${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms`;
@@ -247,17 +246,18 @@ function specRows(meta, at) {
   const rows = [];
   const acc = U.toleranceKind('length');
   const small = (si) => `${U.show(acc, si)} ${U.unitOf(acc).unit}`;
-  const g = meta.guaranteed;
+  const g = meta.guarantee;
   if (g) {
     const binding = g.binding ? ` (binding δ${U.symbol(g.binding)})` : '';
-    rows.push(['guaranteed tolerance s* (min)', `${small(g.value)}${binding}`, at(g)]);
-    if (g.refined) rows.push(['refined between cells', small(g.refined.value), at(g.refined)]);
-    if (g.exact && typeof g.exact.holds === 'boolean') rows.push(['exact check there', g.exact.holds ? 'holds' : 'fails', '']);
+    rows.push(['guaranteed tolerance s* (min)', g.min ? `${small(g.min.value)}${binding}` : '—', at(g.min)]);
+    const r = g.min?.refined;
+    if (r && typeof r.value === 'number') rows.push(['refined between cells', small(r.value), at(r)]);
+    if (g.failure) rows.push(['region', g.failure, '']);
   }
   const c = meta.coverage;
   if (c) {
-    const why = Object.entries(c.byStatus ?? {}).filter(([, n]) => n > 0)
-      .map(([name, n]) => `${n} ${facts().statuses.find((st) => st.name === name)?.meaning ?? name}`).join('; ');
+    const why = (c.byStatus ?? []).map((n, code) => [n, code]).filter(([n, code]) => n > 0 && !facts().statuses[code]?.reachable)
+      .map(([n, code]) => `${n} ${statusMeaning(code)}`).join('; ');
     rows.push(['reachable', `${U.fmt(100 * c.fraction, { digits: 4 })} % of ${c.cells} cells`, why]);
   }
   return rows;

@@ -100,7 +100,11 @@ export function maybeSpec({ now = false } = {}) {
   clearTimeout(specTimer);
   $('spec-mc-controls').hidden = !$('spec-mc').checked;
   if (now) runSpec();
-  else specTimer = setTimeout(runSpec, 250);
+  else {
+    // "drawn" means the check of the current panel: not while one waits.
+    if (state.formOk) $('spec').dataset.state = 'pending';
+    specTimer = setTimeout(runSpec, 250);
+  }
 }
 
 function runSpec() {
@@ -122,7 +126,10 @@ function runSpec() {
     return;
   }
   const key = JSON.stringify(req);
-  if (key === state.specKey) return;
+  if (key === state.specKey) {
+    if (panel.dataset.state === 'pending') panel.dataset.state = specifier.busy ? 'running' : state.spec ? 'drawn' : 'idle';
+    return;
+  }
   state.specKey = key;
   const run = ++specRuns;
   panel.dataset.state = 'running';

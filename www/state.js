@@ -12,7 +12,7 @@ export const state = {
   lastSweepMs: null, // how long the last sweep took, for the typing debounce
   spec: null, // last SpecificationResult
   specKey: '', // JSON of the request it answers (or that is running)
-  sweepTakesSpec: false, // whether the core's sweep answers a spec (its meta has `guaranteed`)
+  sweepTakesSpec: false, // whether the core's sweep answers a spec (its meta has `guarantee`)
   trajectory: null,
   trajectoryKey: '',
   embed: false,

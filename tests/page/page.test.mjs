@@ -414,7 +414,7 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   await page.fill('#spec-z', '10');
   await page.fill('#spec-alpha', '5');
   await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
-  await page.waitForFunction(() => location.hash.includes('spec='), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => decodeURIComponent(location.hash).includes('"poseSpec":{"z"') && decodeURIComponent(location.hash).includes('"alpha"'), null, { timeout: TIMEOUT });
   const { state: st, spec } = await linkParts(page);
   const d = await facts(page);
   // ±10 µm and ±5 arcsec in SI, by describe's factors.
