@@ -24,9 +24,11 @@ pub const MAX_GRID: usize = 1000;
 /// Range of a pose spec's half-widths, m or rad: a picometre (or 10⁻¹²
 /// rad) keeps s* and the boxes built from it well above underflow.
 pub const HALF_WIDTH_RANGE: [f64; 2] = [1e-12, MAX_TOLERANCE];
-/// A specification's actuator weight when a request gives none.
+/// An actuator weight w_j of a guaranteed box s·w (specification and sweep)
+/// when a request gives none: equal weights, so s* is the accuracy every
+/// actuator needs, m.
 pub const DEFAULT_WEIGHT: f64 = 1.0;
-/// Range of a specification's actuator weights (relative sizes).
+/// Range of the actuator weights (relative sizes).
 pub const WEIGHT_RANGE: [f64; 2] = [1e-6, 1e6];
 /// Whether a specification runs the exact check when a request does not say.
 pub const DEFAULT_EXACT: bool = true;

@@ -233,6 +233,18 @@ pub struct SweepTask {
     pub pose_tolerance: Option<[f64; 3]>,
     /// Refine the extremes at the workspace boundary (default true).
     pub refine_boundary: Option<bool>,
+    /// Refine each extreme on the continuous plane, between the grid's
+    /// cells (default true).
+    pub refine_extremes: Option<bool>,
+    /// The pose spec of the guaranteed actuator tolerance (MODEL.md §11):
+    /// adds the per-cell field `guaranteed` and its minimum.
+    pub pose_spec: Option<PoseSpecInput>,
+    /// Actuator weights w of the guaranteed box s·w (default equal).
+    pub weights: Option<[f64; 3]>,
+    /// With a pose spec: an unreachable cell inside the region fails the
+    /// spec ("the region is not all reachable") instead of being left out
+    /// (default false).
+    pub require_reachable: Option<bool>,
 }
 
 /// Half-widths on any of the six pose components (m for x, y, z; rad for

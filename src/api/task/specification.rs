@@ -6,8 +6,8 @@
 use nalgebra::Vector3;
 
 use super::super::defaults::{
-    DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
-    HALF_WIDTH_RANGE, HOLDS_RELATIVE_SLACK, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
+    DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, HOLDS_RELATIVE_SLACK,
+    MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE,
 };
 use super::super::error::ApiError;
 use super::super::request::{DistributionName, PoseSpecInput, SpecificationTask};
@@ -49,19 +49,8 @@ impl Specification {
     /// The first field at fault, under `task.specification`.
     pub(crate) fn validate(t: &SpecificationTask, g: &Geometry) -> Result<Specification, ApiError> {
         let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
-        let spec_field = format!("{F}.poseSpec");
-        let half_widths = t.pose_spec.to_array();
-        for (v, w) in PoseVar::ALL.iter().zip(half_widths) {
-            if let Some(w) = w {
-                let unit = if v.is_angle() { "rad" } else { "m" };
-                validate::within(&format!("{spec_field}.{}", v.name()), w, HALF_WIDTH_RANGE, unit)?;
-            }
-        }
-        let spec = PoseSpec::new(half_widths).map_err(|e| ApiError::from_core(&spec_field, e))?;
-        let weights = t.weights.unwrap_or([DEFAULT_WEIGHT; 3]);
-        for (k, &w) in weights.iter().enumerate() {
-            validate::within(&format!("{F}.weights[{k}]"), w, WEIGHT_RANGE, "(relative)")?;
-        }
+        let spec = validate::pose_spec(F, &t.pose_spec)?;
+        let weights = validate::weights(F, t.weights)?;
         let given = match t.actuator_tolerance {
             Some(v) => Some(validate::tolerance(&format!("{F}.actuatorTolerance"), Some(v), 0.0)?),
             None => None,
@@ -73,7 +62,7 @@ impl Specification {
             branch: validate::branch(&format!("{F}.branch"), t.branch.as_deref())?,
             echo: t.pose_spec,
             spec,
-            weights: Vector3::from(weights),
+            weights,
             given,
             exact: t.exact.unwrap_or(DEFAULT_EXACT),
             monte_carlo,
