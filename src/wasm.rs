@@ -249,13 +249,11 @@ export interface HeatmapOptions {
     pose?: [number, number] | null;
     /** det = 0 contour; default true. */
     contour?: boolean;
-    /** A level of the field (SI) whose contour is drawn; default none. */
-    threshold?: number | null;
+    /** A level of the field (SI) whose contour is drawn; default none. */ threshold?: number | null;
   };
   /** log10 colour scale (not for det); default false. */
   logScale?: boolean;
-  /** Cells pass (value ≥ marks.threshold) or fail, in two colours; default false. */
-  passFail?: boolean;
+  /** Cells pass (value ≥ marks.threshold) or fail, in two colours; default false. */ passFail?: boolean;
   /** Set the canvas backing store to CSS size × devicePixelRatio and pass
    *  devicePixelRatio here: fonts and lines scale by it. Default 1. */
   pixelRatio?: number;
@@ -288,15 +286,9 @@ export interface RobotView {
 export type SeriesQuantity =
   | "inputs" | "q" | "pose" | "parasitic" | "b" | "qDot" | "qDdot" | "poseRates" | "poseAccelerations";
 export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number }
-/** Which pose component's Monte-Carlo histogram to draw. */
 export interface HistogramOptions { component: PoseVariable; pixelRatio?: number }
-/** Returned by draw_histogram (null without a Monte-Carlo run): the plot
- *  area in canvas pixels, the shown x range at its edges, the count at its
- *  top, and shown = SI × factor. */
-export interface HistogramFrame {
-  left: number; right: number; top: number; bottom: number;
-  xLeft: number; xRight: number; yTop: number; factor: number;
-}
+/** draw_histogram's plot area (canvas pixels), shown x at its edges, count at its top; shown = SI × factor. */
+export interface HistogramFrame { left: number; right: number; top: number; bottom: number; xLeft: number; xRight: number; yTop: number; factor: number }
 "#;
 
 #[wasm_bindgen(start)]
@@ -417,20 +409,7 @@ fn with_canvas<T>(
 fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option<(u32, u32)> {
     context.set_font(font);
     let width = context.measure_text(text).ok().map(|m| m.width());
-    Some((width?.ceil() as u32, font_px(font)?))
-}
-
-/// The size of a CSS font such as `bold 19.5px sans-serif` in px, rounded
-/// up; read by hand, as `str::parse::<f64>` would ship a float parser for
-/// this alone.
-fn font_px(font: &str) -> Option<u32> {
-    let size = font.split_whitespace().find_map(|w| w.strip_suffix("px"))?;
-    let (whole, fraction) = size.split_once('.').unwrap_or((size, ""));
-    let whole: u32 = whole.parse().ok()?;
-    if !fraction.bytes().all(|b| b.is_ascii_digit()) {
-        return None;
-    }
-    Some(whole + u32::from(fraction.bytes().any(|b| b != b'0')))
+    Some((width?.ceil() as u32, plot::font_px(font)?))
 }
 
 /// Puts an RGB image on the canvas at `pos`; false if the browser refuses.
@@ -565,17 +544,9 @@ pub fn heatmap_cell(
 ) -> Result<JsValue, JsError> {
     let frame: PlotFrame = from_js(&frame, "frame")?;
     match (frame.cell_at(px, py), frame.index_at(px, py)) {
-        (Some((iu, iv)), Some(index)) => to_js(&Cell { iu, iv, index }),
+        (Some((iu, iv)), Some(index)) => to_js(&serde_json::json!({ "iu": iu, "iv": iv, "index": index })),
         _ => Ok(JsValue::NULL),
     }
-}
-
-/// A heatmap cell for JavaScript.
-#[derive(Serialize)]
-struct Cell {
-    iu: usize,
-    iv: usize,
-    index: usize,
 }
 
 /// Draws the robot of an analysis on `canvas`.
@@ -612,10 +583,7 @@ pub fn draw_series(
     with_canvas(canvas, |area| plot::draw_series(area, &traj, &options))
 }
 
-/// Draws the Monte-Carlo histogram of one pose component of a
-/// specification result on `canvas`, with the spec and the linear bound
-/// marked; returns where the bars are, or `null` when the result has no
-/// Monte-Carlo run for the component (a note is drawn instead).
+/// Draws a pose component's Monte-Carlo histogram (`null`: no run to draw).
 ///
 /// # Errors
 ///
@@ -623,14 +591,10 @@ pub fn draw_series(
 #[wasm_bindgen(unchecked_return_type = "HistogramFrame | null")]
 pub fn draw_histogram(
     canvas: HtmlCanvasElement,
-    #[wasm_bindgen(unchecked_param_type = "SpecificationResult | { specification: SpecificationResult } | string")]
-    specification: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "SpecificationResult | string")] specification: JsValue,
     #[wasm_bindgen(unchecked_param_type = "HistogramOptions")] options: JsValue,
 ) -> Result<JsValue, JsError> {
     let data: HistogramData = result_from_js(specification, "specification")?;
     let options: HistogramOptions = from_js(&options, "options")?;
-    match with_canvas(canvas, |area| plot::draw_histogram(area, &data, &options))? {
-        Some(frame) => to_js(&frame),
-        None => Ok(JsValue::NULL),
-    }
+    to_js(&with_canvas(canvas, |area| plot::draw_histogram(area, &data, &options))?)
 }

@@ -186,7 +186,8 @@ function renderComponents(res) {
 function renderPaper(res) {
   const p = res.paperIndex;
   if (!p) {
-    fill($('spec-paper'));
+    const inputs = res.mode.map((v) => U.symbol(v)).join(', ');
+    fill($('spec-paper'), h('p', { class: 'hint', text: `The paper’s index (Algorithm 2) is shown when each of the mode’s inputs (${inputs}) has a half-width.` }));
     return;
   }
   const rows = [['pose box used', p.poseTolerance.map((t, i) => `±${small(res.mode[i], t)}`).join(', ')]];

@@ -221,6 +221,20 @@ impl<DB: DrawingBackend> DrawingBackend for PlotBackend<'_, DB> {
     }
 }
 
+/// The size of a CSS font such as `bold 19.5px sans-serif` in px, rounded
+/// up; read by hand, as `str::parse::<f64>` would ship a float parser for
+/// this alone.
+#[cfg_attr(not(target_arch = "wasm32"), allow(dead_code))]
+pub(crate) fn font_px(font: &str) -> Option<u32> {
+    let size = font.split_whitespace().find_map(|w| w.strip_suffix("px"))?;
+    let (whole, fraction) = size.split_once('.').unwrap_or((size, ""));
+    let whole: u32 = whole.parse().ok()?;
+    if !fraction.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some(whole + u32::from(fraction.bytes().any(|b| b != b'0')))
+}
+
 /// Draws an RGB image as filled rectangles: rows that are identical are
 /// merged into one band, and each band into runs of equal colour.
 fn blit_as_rects<DB: DrawingBackend>(

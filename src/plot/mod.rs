@@ -25,6 +25,8 @@ mod robot3d;
 mod series;
 mod units;
 
+#[cfg(target_arch = "wasm32")]
+pub(crate) use backend::font_px;
 pub use backend::{BlitHook, PlotBackend};
 pub use heatmap::{
     draw_heatmap, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotFrame, DIRECT_SINGULAR_RGB,

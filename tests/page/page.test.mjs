@@ -371,6 +371,10 @@ test('clicking the heatmap moves the robot to that cell', async () => {
 test('panels out of view are drawn when scrolled to, with the latest numbers', async () => {
   const { page } = main;
   const matrices = () => page.$$eval('figure.matrix button.copy', (b) => b.map((x) => x.dataset.tsv).join('|'));
+  // Start from the Jacobians of the current pose: drawn once on screen
+  // (the observer reports within two frames).
+  await page.$eval('#jacobians', (e) => e.scrollIntoView());
+  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
   const before = await matrices();
   await page.evaluate(() => window.scrollTo(0, document.body.scrollHeight));
   const offScreen = await page.$eval('#jacobians', (e) => {
@@ -413,8 +417,10 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   await page.$eval('#spec', (e) => e.scrollIntoView());
   await page.fill('#spec-z', '10');
   await page.fill('#spec-alpha', '5');
+  // The paper's index needs a half-width on each of the mode's inputs.
+  await page.fill('#spec-beta', '5');
   await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
-  await page.waitForFunction(() => decodeURIComponent(location.hash).includes('"poseSpec":{"z"') && decodeURIComponent(location.hash).includes('"alpha"'), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => decodeURIComponent(location.hash).includes('"poseSpec":{"z"') && decodeURIComponent(location.hash).includes('"beta"'), null, { timeout: TIMEOUT });
   const { state: st, spec } = await linkParts(page);
   const d = await facts(page);
   // ±10 µm and ±5 arcsec in SI, by describe's factors.
@@ -462,7 +468,7 @@ test('a bad half-width is marked at its field by the core', async () => {
   const { page } = main;
   await page.fill('#spec-z', '-1');
   await page.waitForSelector('#spec-z[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
-  assert.equal(await page.getAttribute('#spec', 'data-state'), 'error');
+  await page.waitForSelector('#spec[data-state="error"]', { timeout: TIMEOUT });
   await page.fill('#spec-z', '10');
   await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
   assert.equal(await page.$$eval('#spec .field-error', (n) => n.length), 0);
