@@ -3,7 +3,8 @@
 //! direct and inverse sensitivity), plus one full single-pose analysis
 //! through the JSON api. Run with `cargo bench --bench sweep`; results are
 //! recorded in BENCHMARKS.md, never asserted. `cargo bench --bench sweep --
-//! "(c)"` runs only the lines whose name contains `(c)` (for a profiler).
+//! "(c)"` runs only the lines whose name contains `(c)`, `-- "(a) Zαβ, h =
+//! 0, α, β ∈ [−30°, 30°] plain"` one line (for a profiler).
 
 use std::hint::black_box;
 use std::time::Instant;
@@ -39,7 +40,7 @@ fn main() {
         ("(c') Zαβ, h = 0.08 m, α, β ∈ [−30°, 30°]", 0.08, Mode::ZAB, 30f64.to_radians()),
     ];
     println!("sweep of {n}×{n} = {} cells, z = 0.2 m, best of 5 runs, one thread", n * n);
-    for (name, h, mode, r) in cases.into_iter().filter(|c| wanted(c.0)) {
+    for (name, h, mode, r) in cases {
         let g = Geometry::fum(h);
         let spec = CellSpec {
             geometry: &g,
@@ -71,7 +72,7 @@ fn main() {
             ("+guaranteed boundary", &guaranteed, Refinement { boundary: true, extremes: false }),
             ("+guaranteed boundary extremes", &guaranteed, Refinement { boundary: true, extremes: true }),
         ];
-        for (what, spec, refine) in runs {
+        for (what, spec, refine) in runs.into_iter().filter(|r| wanted(&format!("{name} {}", r.0))) {
             let t = best_of(5, || sweep(spec, &plane, refine).unwrap());
             println!("{name:<46} {what:<30} {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         }

@@ -29,3 +29,15 @@ for (const [name, req] of cases) {
   const obj = JSON.parse(req);
   row(name, 'packed', time(() => pkg.run_sweep_packed(obj, () => {})));
 }
+
+// Issue 10: the specification task of benches/sweep.rs case (f) (Zαβ home,
+// exact check + a 10 000-sample Monte-Carlo), as the page's spec worker runs it.
+const spec = JSON.stringify({
+  task: {
+    specification: {
+      mode: ['z', 'alpha', 'beta'], inputs: [0.2, 0, 0],
+      poseSpec: { z: 1e-5, alpha: 1e-5, beta: 1e-5 }, monteCarlo: { samples: 10000 },
+    },
+  },
+});
+console.log(`(f) specification, exact + Monte-Carlo 10 000, run_json ${time(() => pkg.run_json(spec)).toFixed(2).padStart(8)} ms`);
