@@ -22,11 +22,11 @@ fn on_inputs(mode: Mode, t: f64) -> Guarantee {
     Guarantee { spec: PoseSpec::new(w).unwrap(), weights: Vector3::repeat(1.0) }
 }
 
-fn run(g: &Geometry, mode: Mode, guarantee: Guarantee, range: f64, n: usize, refine: Refinement) -> Sweep {
-    let limits = Limits::default();
-    let spec = CellSpec {
+/// The cells of `mode` on `g` with the paper's tolerances and `guarantee`.
+fn cells<'a>(g: &'a Geometry, limits: &'a Limits, mode: Mode, guarantee: Guarantee) -> CellSpec<'a> {
+    CellSpec {
         geometry: g,
-        limits: &limits,
+        limits,
         mode,
         branch: None,
         pose_rates: true,
@@ -34,7 +34,12 @@ fn run(g: &Geometry, mode: Mode, guarantee: Guarantee, range: f64, n: usize, ref
         pose_tolerance: Vector3::repeat(1e-5),
         singular_tolerance: 1e-9,
         guarantee: Some(guarantee),
-    };
+    }
+}
+
+fn run(g: &Geometry, mode: Mode, guarantee: Guarantee, range: f64, n: usize, refine: Refinement) -> Sweep {
+    let limits = Limits::default();
+    let spec = cells(g, &limits, mode, guarantee);
     let axis = Axis { min: -range, max: range * 0.9, count: n };
     let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
     sweep(&spec, &plane, refine).unwrap()
@@ -142,20 +147,7 @@ fn the_guarantee_is_tight_at_its_binding_component() {
     assert!(worst > guarantee.spec.get(binding).unwrap());
     // The sweep's own cell value agrees (a one-cell plane at that point).
     let limits = Limits::default();
-    let cell = psp3::model::evaluate(
-        &CellSpec {
-            geometry: &g,
-            limits: &limits,
-            mode: Mode::XYZ,
-            branch: None,
-            pose_rates: true,
-            actuator_tolerance: Vector3::repeat(1e-3),
-            pose_tolerance: Vector3::repeat(1e-5),
-            singular_tolerance: 1e-9,
-            guarantee: Some(guarantee),
-        },
-        inputs,
-    );
+    let cell = psp3::model::evaluate(&cells(&g, &limits, Mode::XYZ, guarantee), inputs);
     assert_eq!(cell.status, CellStatus::Reachable);
     assert!((cell.guaranteed - s).abs() < 1e-6 * s && cell.binding == Some(binding));
 }
