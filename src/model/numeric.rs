@@ -71,7 +71,10 @@ pub fn rank<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, tol: f64) ->
 ///
 /// Fast on regular matrices: with unit columns σ_max ≤ √N, and
 /// |det| = Π σ_i ≤ σ_min σ_max^(N−1), so σ_min/σ_max ≥ |det| / N^(N/2);
-/// a determinant above τ N^(N/2) proves the rank full without an SVD.
+/// a determinant above τ N^(N/2) proves the rank full without an SVD. The
+/// scaled determinant is bounded below from the row norms alone first
+/// (one division), then computed (one division per row), and only near the
+/// threshold is the matrix scaled entry by entry.
 pub fn is_singular<const N: usize>(m: &SMatrix<f64, N, N>, tol: f64) -> bool
 where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
@@ -80,6 +83,14 @@ where
         return true;
     }
     let bound = tol * (N as f64).sqrt().powi(N as i32);
+    // Cheapest first: the row-scaled matrix has columns of norm ≤ √N, so
+    // |det of the equilibrated matrix| ≥ |det m| / (Π ‖row_i‖ · N^(N/2)).
+    let det = m.determinant();
+    let rows: f64 = (0..N).map(|r| m.row(r).norm_squared()).product();
+    let hadamard = det * det / (rows * (N as f64).powi(N as i32));
+    if hadamard.is_finite() && hadamard > bound * bound {
+        return false;
+    }
     if equilibrated_det_squared(m).is_some_and(|d2| d2 > bound * bound) {
         return false;
     }
