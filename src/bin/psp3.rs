@@ -126,7 +126,7 @@ fn table(a: &AnalysisResult) -> String {
         if g.near_singular { "  NEAR SINGULAR" } else { "" }
     );
     let unit = |k: usize| {
-        if a.mode[k] == "alpha" || a.mode[k] == "beta" || a.mode[k] == "gamma" {
+        if psp3::model::PoseVar::from_name(&a.mode[k]).is_some_and(|v| v.is_angle()) {
             (deg(1.0), "°")
         } else {
             (1e3, "mm")
