@@ -150,13 +150,15 @@ export interface Refined { value: number; u: number; v: number; evaluations: num
 export interface Extreme { value: number; u: number; v: number; refined?: Refined }
 /** byStatus[code]: cells with that status (DescribeResult.statuses). */
 export interface Coverage { cells: number; reachable: number; fraction: number; byStatus: number[] }
+type PoseSpecEcho = { x: number | null; y: number | null; z: number | null;
+  alpha: number | null; beta: number | null; gamma: number | null };
 export interface ExactCheck {
   worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; failedSolves: number;
 }
 export interface FirstOrderCheck { at: string; u: number; v: number; actuatorTolerance: Vec3; ratio: number | null; reliable: boolean }
 export interface Guarantee {
   min: Extreme | null; binding: PoseVariable | null;
-  poseSpec: Vec6N;
+  poseSpec: PoseSpecEcho;
   weights: Vec3; actuatorTolerance: Vec3 | null; requireReachable: boolean; regionOk: boolean;
   failure: string | null; exact: ExactCheck | null;
 }
@@ -180,8 +182,7 @@ type Vec6N = [number | null, number | null, number | null, number | null, number
 export interface SpecificationResult {
   robot: RobotEcho; mode: [string, string, string]; inputs: Vec3; branch: string; pose: Vec6;
   poseJacobian: Matrix; weights: Vec3;
-  poseSpec: { x: number | null; y: number | null; z: number | null;
-              alpha: number | null; beta: number | null; gamma: number | null };
+  poseSpec: PoseSpecEcho;
   guaranteed: {
     scale: number | null; actuatorTolerance: Vec3 | null; binding: PoseVariable | null;
     components: { name: PoseVariable; spec: number | null; perScale: number; linear: number | null;

@@ -435,9 +435,9 @@ pub struct SweepGuaranteeOut {
     pub min: Option<Extreme>,
     /// The pose component that binds there (`x` … `gamma`).
     pub binding: Option<String>,
-    /// The pose spec's half-widths in pose order (x, y, z, α, β, γ), m or
-    /// rad, `null` where not constrained.
-    pub pose_spec: [Option<f64>; 6],
+    /// The pose spec, echoed as the specification task echoes it (every
+    /// component, `null` where not constrained), m or rad.
+    pub pose_spec: super::request::PoseSpecInput,
     /// The actuator weights w.
     pub weights: [f64; 3],
     /// The guaranteed actuator box s*·w at the (refined) minimum, m.

@@ -123,7 +123,7 @@ impl Specification {
             pose: c.pose.to_array(),
             pose_jacobian: rows(&p),
             weights: arr3(&self.weights),
-            pose_spec: self.echo_all(),
+            pose_spec: self.echo,
             guaranteed: self.guaranteed_out(&ins, guaranteed_box),
             paper_index: self.paper_index(&p, &ins),
             checked: checked.map(|(b, source)| CheckedOut { actuator_tolerance: arr3(&b), source }),
@@ -134,11 +134,6 @@ impl Specification {
     }
 
     /// The spec with every component present (`null`: not constrained).
-    fn echo_all(&self) -> PoseSpecInput {
-        let [x, y, z, alpha, beta, gamma] = self.echo.to_array();
-        PoseSpecInput { x, y, z, alpha, beta, gamma }
-    }
-
     fn guaranteed_out(&self, ins: &Inscribed, b: Option<Vector3<f64>>) -> GuaranteedOut {
         let s = finite(ins.scale);
         GuaranteedOut {

@@ -6,7 +6,7 @@ use nalgebra::Vector3;
 use super::super::defaults::{default_fixed_index, DEFAULT_RANK_TOLERANCE, EXACT_CHECK_CELLS, FIRST_ORDER_RATIO_LIMIT};
 use super::super::error::ApiError;
 use super::super::packed::PackedSweep;
-use super::super::request::{ModeMatrixKind, SweepTask};
+use super::super::request::{ModeMatrixKind, PoseSpecInput, SweepTask};
 use super::super::response::{
     CoverageOut, Extreme, FirstOrderCheckOut, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult,
 };
@@ -171,7 +171,7 @@ impl Sweep {
             exact,
             min,
             binding: binding.map(|b: PoseVar| b.name().into()),
-            pose_spec: PoseVar::ALL.map(|v| g.spec.get(v)),
+            pose_spec: pose_spec_echo(&g.spec),
             weights: g.weights.into(),
             actuator_tolerance: scale.map(|s| (g.weights * s).into()),
             require_reachable: self.require_reachable,
@@ -306,6 +306,13 @@ impl Sweep {
 /// One exact check to make: its name, the point (u, v), the actuator box
 /// and the pose components whose ratio counts.
 type Check = (String, (f64, f64), Vector3<f64>, Vec<PoseVar>);
+
+/// The pose spec as a response echoes it: every component, `null` where
+/// not constrained.
+fn pose_spec_echo(spec: &model::PoseSpec) -> PoseSpecInput {
+    let [x, y, z, alpha, beta, gamma] = PoseVar::ALL.map(|v| spec.get(v));
+    PoseSpecInput { x, y, z, alpha, beta, gamma }
+}
 
 /// The axis as the response echoes it.
 fn axis_out(a: model::Axis) -> super::super::request::AxisInput {
