@@ -2,11 +2,17 @@
 //!
 //! The 12 coordinates are ordered `(q1, q2, q3, x, y, z, α, β, γ, b1, b2, b3)`
 //! ([`Coord`]); the 9 equations are, for leg i = 1..3,
-//! `F_i = P + R (b_i u_i − h_T) − A_i − q_i z_B = 0` (rows 3i..3i+3).
+//! `F_i = P + R (c_i + b_i u_i − p_T) − A_i − q_i d_i − o_i = 0` (rows
+//! 3i..3i+3): Eq. 2 with the parts of a built machine (MODEL.md §12; by
+//! design c_i = o_i = 0, d_i = z_B, p_T = h_T, and F is the paper's).
 
 use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::geometry::Geometry;
+use super::parts::{
+    branch_offset_frame, leg_frame, ACTUATOR_DIRECTION, BASE_POINT, BRANCH_DIRECTION, BRANCH_OFFSET, JOINT_OFFSET,
+    PARAMETER_COUNT, PER_LEG, TOOL,
+};
 use super::pose::{rotation_second, Pose, PoseVar, RotationJet};
 
 /// The 12 coordinates of a configuration.
@@ -69,24 +75,28 @@ impl Configuration {
         }
     }
 
-    /// MS centre T = P − R h_T.
+    /// MS centre T = P − R p_T.
     pub fn centre(&self, g: &Geometry) -> Vector3<f64> {
         self.pose.position - self.pose.rotation() * g.tool()
     }
 
-    /// Spherical-joint centre S_i = A_i + q_i z_B.
+    /// Spherical-joint centre S_i = A_i + q_i d_i + o_i.
     pub fn spherical(&self, g: &Geometry, i: usize) -> Vector3<f64> {
-        g.base_point(i) + Vector3::z() * self.q[i]
+        g.base_point(i) + g.actuator_dir(i) * self.q[i] + g.joint_offset(i)
     }
+}
+
+/// Leg i's arm in {T}: c_i + b_i u_i − p_T (S_i − P = R · arm).
+fn arm(g: &Geometry, c: &Configuration, i: usize) -> Vector3<f64> {
+    g.branch_offset(i) + g.branch_dir(i) * c.b[i] - g.tool()
 }
 
 /// The 9 loop equations at `c`.
 pub fn residual(g: &Geometry, c: &Configuration) -> SVector<f64, 9> {
     let r = c.pose.rotation();
-    let ht = g.tool();
     let mut f = SVector::<f64, 9>::zeros();
     for i in 0..3 {
-        let fi = c.pose.position + r * (g.branch_dir(i) * c.b[i] - ht) - g.base_point(i) - Vector3::z() * c.q[i];
+        let fi = c.pose.position + r * arm(g, c, i) - g.base_point(i) - g.actuator_dir(i) * c.q[i] - g.joint_offset(i);
         f.fixed_rows_mut::<3>(3 * i).copy_from(&fi);
     }
     f
@@ -101,12 +111,11 @@ pub fn residual_norm(g: &Geometry, c: &Configuration) -> f64 {
 pub fn jacobian(g: &Geometry, c: &Configuration) -> ClosureJacobian {
     let p = &c.pose;
     let jet = RotationJet::new(p.alpha, p.beta, p.gamma);
-    let ht = g.tool();
     let mut j = ClosureJacobian::zeros();
     for i in 0..3 {
         let row = 3 * i;
-        let arm = g.branch_dir(i) * c.b[i] - ht;
-        j[(row + 2, Coord::Q(i).index())] = -1.0;
+        let arm = arm(g, c, i);
+        j.fixed_view_mut::<3, 1>(row, Coord::Q(i).index()).copy_from(&(Vector3::zeros() - g.actuator_dir(i)));
         for k in 0..3 {
             j[(row + k, 3 + k)] = 1.0;
         }
@@ -139,14 +148,50 @@ pub fn acceleration_bias(g: &Geometry, c: &Configuration, rates: &Coords) -> SVe
             rdd += dd[j][k] * (th[j] * th[k]);
         }
     }
-    let ht = g.tool();
     let mut out = SVector::<f64, 9>::zeros();
     for i in 0..3 {
         let u = g.branch_dir(i);
-        let bi = rdd * (u * c.b[i] - ht) + rd * u * (2.0 * rates[9 + i]);
+        let bi = rdd * arm(g, c, i) + rd * u * (2.0 * rates[9 + i]);
         out.fixed_rows_mut::<3>(3 * i).copy_from(&bi);
     }
     out
+}
+
+/// ∂F/∂(the 39 part parameters) at `c`, 9×39 (MODEL.md §12;
+/// [`parts`](super::parts) orders and frames them): leg i's 12 parameters
+/// move only its 3 equations ([`leg_parameter_jacobian`]), the tool offset
+/// moves every leg's by −R.
+pub fn parameter_jacobian(g: &Geometry, c: &Configuration) -> SMatrix<f64, 9, PARAMETER_COUNT> {
+    let mut out = SMatrix::<f64, 9, PARAMETER_COUNT>::zeros();
+    let minus_r = -c.pose.rotation();
+    for i in 0..3 {
+        out.fixed_view_mut::<3, PER_LEG>(3 * i, PER_LEG * i).copy_from(&leg_parameter_jacobian(g, c, i));
+        out.fixed_view_mut::<3, 3>(3 * i, TOOL).copy_from(&minus_r);
+    }
+    out
+}
+
+/// ∂F_i/∂(leg i's 12 parameters), 3×12: −[r̂ t̂ z_B] for the base point
+/// and the joint offset, −q_i ∂d_i for the actuator direction, b_i R ∂u_i
+/// for the branch direction, R [ŵ z_T] for the branch offset.
+pub fn leg_parameter_jacobian(g: &Geometry, c: &Configuration, i: usize) -> SMatrix<f64, 3, PER_LEG> {
+    let r = c.pose.rotation();
+    let frame = leg_frame(g.leg_angles()[i]);
+    let [dr, dt] = g.actuator_dir_derivatives(i);
+    let [ua, ut] = g.branch_dir_derivatives(i);
+    let [w, n] = branch_offset_frame(g.branch_angles()[i]);
+    let mut m = SMatrix::<f64, 3, PER_LEG>::zeros();
+    for (k, v) in frame.iter().enumerate() {
+        m.set_column(BASE_POINT + k, &-v);
+        m.set_column(JOINT_OFFSET + k, &-v);
+    }
+    m.set_column(ACTUATOR_DIRECTION, &(dr * -c.q[i]));
+    m.set_column(ACTUATOR_DIRECTION + 1, &(dt * -c.q[i]));
+    m.set_column(BRANCH_DIRECTION, &(r * ua * c.b[i]));
+    m.set_column(BRANCH_DIRECTION + 1, &(r * ut * c.b[i]));
+    m.set_column(BRANCH_OFFSET, &(r * w));
+    m.set_column(BRANCH_OFFSET + 1, &(r * n));
+    m
 }
 
 /// The 9 indices other than `known` (3 distinct indices), ascending.

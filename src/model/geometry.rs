@@ -5,21 +5,45 @@ use std::f64::consts::PI;
 use nalgebra::Vector3;
 
 use super::error::Error;
+use super::parts::{
+    actuator_direction, branch_direction, branch_offset_frame, leg_frame, Deviations, ACTUATOR_DIRECTION, BASE_POINT,
+    BRANCH_DIRECTION, BRANCH_OFFSET, GROUPS, JOINT_OFFSET, PER_LEG, TOOL,
+};
 
-/// Geometry of a 3-PSP robot. Build it with [`Geometry::new`], which checks
-/// every parameter; the fields are read-only afterwards.
+/// Geometry of a 3-PSP robot: the design (a, θ_i, φ_i, h) and, for a built
+/// machine, the deviations of its 39 part parameters from it (MODEL.md §12,
+/// [`parts`](super::parts)). Build it with [`Geometry::new`] and
+/// [`Geometry::built`], which check every parameter; the fields are
+/// read-only afterwards.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Geometry {
     a: f64,
     leg_angles: [f64; 3],
     branch_angles: [f64; 3],
     h: f64,
-    /// Rod base points A_i (z = 0) in {B}.
+    deviations: Deviations,
+    /// Rod base points A_i in {B}.
     base: [Vector3<f64>; 3],
-    /// Branch directions u_i in {T}.
-    branch_dirs: [Vector3<f64>; 3],
-    symmetric: bool,
+    /// Actuator directions d_i in {B}, with their derivatives in the two
+    /// tilt parameters.
+    actuator_dirs: [(Vector3<f64>, [Vector3<f64>; 2]); 3],
+    /// Joint-centre offsets o_i in {B}.
+    joint_offsets: [Vector3<f64>; 3],
+    /// Branch directions u_i in {T}, with their derivatives in the two
+    /// angle parameters.
+    branch_dirs: [(Vector3<f64>, [Vector3<f64>; 2]); 3],
+    /// Branch offsets c_i in {T}.
+    branch_offsets: [Vector3<f64>; 3],
+    /// Tool offset p_T in {T}.
+    tool: Vector3<f64>,
+    /// The 0/120/240° layout with branches along the legs.
+    symmetric_layout: bool,
 }
+
+/// The largest deviation [`Geometry::built`] accepts: lengths up to a / 10,
+/// angles up to 0.1 rad (5.7°). Beyond them the machine is another design,
+/// not a built one, and first-order budgets mean little.
+pub const MAX_DEVIATION: [f64; 2] = [0.1, 0.1];
 
 /// The paper's FUM robot: base radius a = 0.181 m.
 pub const FUM_A: f64 = 0.181;
@@ -58,12 +82,70 @@ impl Geometry {
         if !h.is_finite() || h.abs() >= 10.0 * a {
             return Err(invalid("h", format!("tool length must be finite with |h| < 10 a = {} m, got {h}", 10.0 * a)));
         }
-        let base = leg_angles.map(|t| Vector3::new(a * t.cos(), a * t.sin(), 0.0));
-        let branch_dirs = branch_angles.map(|t| Vector3::new(t.cos(), t.sin(), 0.0));
         let same = |x: f64, y: f64| wrap(x - y).abs() < 1e-12;
-        let symmetric =
+        let symmetric_layout =
             (0..3).all(|i| same(leg_angles[i], FUM_LEG_ANGLES[i]) && same(branch_angles[i], FUM_LEG_ANGLES[i]));
-        Ok(Geometry { a, leg_angles, branch_angles, h, base, branch_dirs, symmetric })
+        let nominal = Geometry {
+            a,
+            leg_angles,
+            branch_angles,
+            h,
+            deviations: Deviations::zeros(),
+            base: [Vector3::zeros(); 3],
+            actuator_dirs: [(Vector3::z(), [Vector3::zeros(); 2]); 3],
+            joint_offsets: [Vector3::zeros(); 3],
+            branch_dirs: [(Vector3::zeros(), [Vector3::zeros(); 2]); 3],
+            branch_offsets: [Vector3::zeros(); 3],
+            tool: Vector3::zeros(),
+            symmetric_layout,
+        };
+        Ok(nominal.with(Deviations::zeros()))
+    }
+
+    /// The machine of this design built with part deviations `deviations`
+    /// (the 39 parameters of [`parts`](super::parts), m and rad), replacing
+    /// any this geometry has. Zero deviations give the design back, bit for
+    /// bit.
+    ///
+    /// # Errors
+    /// [`Error::InvalidGeometry`] on `deviations`, naming the parameter, when
+    /// one is not finite or exceeds [`MAX_DEVIATION`].
+    pub fn built(&self, deviations: &Deviations) -> Result<Geometry, Error> {
+        let [length, angle] = MAX_DEVIATION;
+        for (p, &x) in deviations.iter().enumerate() {
+            let g = &GROUPS[super::parts::source_group(3 + p)];
+            let limit = if g.angle { angle } else { length * self.a };
+            if !(x.is_finite() && x.abs() <= limit) {
+                let leg = super::parts::source_leg(3 + p).map(|i| format!(" of leg {}", i + 1)).unwrap_or_default();
+                let unit = if g.angle { "rad" } else { "m" };
+                return Err(invalid(
+                    "deviations",
+                    format!("{}{leg} must be finite and at most {limit} {unit} in size, got {x}", g.name),
+                ));
+            }
+        }
+        Ok(self.with(*deviations))
+    }
+
+    /// This design with `d` (unchecked), every derived vector recomputed.
+    fn with(mut self, d: Deviations) -> Geometry {
+        for i in 0..3 {
+            let p = &d.as_slice()[PER_LEG * i..PER_LEG * (i + 1)];
+            let frame = leg_frame(self.leg_angles[i]);
+            let [r, t, z] = frame;
+            let (s, c) = self.leg_angles[i].sin_cos();
+            let at = |k: usize| r * p[k] + t * p[k + 1] + z * p[k + 2];
+            self.base[i] = Vector3::new(self.a * c, self.a * s, 0.0) + at(BASE_POINT);
+            self.actuator_dirs[i] = actuator_direction(&frame, p[ACTUATOR_DIRECTION], p[ACTUATOR_DIRECTION + 1]);
+            self.joint_offsets[i] = at(JOINT_OFFSET);
+            let phi = self.branch_angles[i];
+            self.branch_dirs[i] = branch_direction(phi, p[BRANCH_DIRECTION], p[BRANCH_DIRECTION + 1]);
+            let [w, n] = branch_offset_frame(phi);
+            self.branch_offsets[i] = w * p[BRANCH_OFFSET] + n * p[BRANCH_OFFSET + 1];
+        }
+        self.tool = Vector3::new(d[TOOL], d[TOOL + 1], self.h + d[TOOL + 2]);
+        self.deviations = d;
+        self
     }
 
     /// The FUM robot of the paper with tool length `h`.
@@ -87,22 +169,50 @@ impl Geometry {
     pub fn h(&self) -> f64 {
         self.h
     }
-    /// Tool vector h_T = (0, 0, h) in {T}.
+    /// The part deviations from the design (zero for the design itself).
+    pub fn deviations(&self) -> &Deviations {
+        &self.deviations
+    }
+    /// Tool offset p_T in {T}: (0, 0, h) by design.
     pub fn tool(&self) -> Vector3<f64> {
-        Vector3::new(0.0, 0.0, self.h)
+        self.tool
     }
     /// Rod base point A_i in {B}.
     pub fn base_point(&self, i: usize) -> Vector3<f64> {
         self.base[i]
     }
-    /// Branch direction u_i in {T}.
-    pub fn branch_dir(&self, i: usize) -> Vector3<f64> {
-        self.branch_dirs[i]
+    /// Actuator direction d_i in {B} (unit; z_B by design).
+    pub fn actuator_dir(&self, i: usize) -> Vector3<f64> {
+        self.actuator_dirs[i].0
     }
-    /// True for the 0/120/240° layout with branches along the legs, where
-    /// the closed forms of MODEL.md §3 hold.
+    /// ∂d_i/∂(radial tilt, tangential tilt).
+    pub fn actuator_dir_derivatives(&self, i: usize) -> [Vector3<f64>; 2] {
+        self.actuator_dirs[i].1
+    }
+    /// Joint-centre offset o_i in {B} (zero by design).
+    pub fn joint_offset(&self, i: usize) -> Vector3<f64> {
+        self.joint_offsets[i]
+    }
+    /// Branch direction u_i in {T} (unit).
+    pub fn branch_dir(&self, i: usize) -> Vector3<f64> {
+        self.branch_dirs[i].0
+    }
+    /// ∂u_i/∂(in-plane angle, tilt).
+    pub fn branch_dir_derivatives(&self, i: usize) -> [Vector3<f64>; 2] {
+        self.branch_dirs[i].1
+    }
+    /// Branch offset c_i in {T} (zero by design).
+    pub fn branch_offset(&self, i: usize) -> Vector3<f64> {
+        self.branch_offsets[i]
+    }
+    /// True for the design itself (every deviation zero).
+    pub fn is_nominal(&self) -> bool {
+        self.deviations.iter().all(|&x| x == 0.0)
+    }
+    /// True for the 0/120/240° layout with branches along the legs, built
+    /// without deviations: where the closed forms of MODEL.md §3 hold.
     pub fn is_symmetric(&self) -> bool {
-        self.symmetric
+        self.symmetric_layout && self.is_nominal()
     }
 }
 
@@ -182,5 +292,47 @@ mod tests {
         bad(Geometry::new(0.2, FUM_LEG_ANGLES, FUM_LEG_ANGLES, f64::INFINITY), "h");
         assert!(Geometry::fum(0.08).is_symmetric());
         assert!(!Geometry::new(0.2, [0.0, 2.0, 4.0], [0.0, 2.0, 4.0], 0.0).unwrap().is_symmetric());
+    }
+
+    #[test]
+    fn zero_deviations_are_the_design_bit_for_bit() {
+        // The design's vectors as the paper writes them (MODEL.md §1).
+        let g = Geometry::fum(0.08);
+        for (i, &t) in FUM_LEG_ANGLES.iter().enumerate() {
+            assert_eq!(g.base_point(i), Vector3::new(FUM_A * t.cos(), FUM_A * t.sin(), 0.0));
+            assert_eq!(g.branch_dir(i), Vector3::new(t.cos(), t.sin(), 0.0));
+            assert_eq!(g.actuator_dir(i), Vector3::z());
+            assert_eq!((g.joint_offset(i), g.branch_offset(i)), (Vector3::zeros(), Vector3::zeros()));
+        }
+        assert_eq!(g.tool(), Vector3::new(0.0, 0.0, 0.08));
+        assert_eq!(g.built(&Deviations::zeros()).unwrap(), g);
+        let mut d = Deviations::zeros();
+        d[TOOL + 2] = 1e-6;
+        let b = g.built(&d).unwrap();
+        assert!(!b.is_symmetric() && !b.is_nominal() && b.tool().z == 0.08 + 1e-6);
+    }
+
+    #[test]
+    fn deviations_set_the_vectors_in_the_leg_frames() {
+        // Leg 2 (θ = 120°): 1 mm radially moves A_2 along (cos θ, sin θ, 0);
+        // an axial joint offset of 2 mm is o_2 = 2 mm z_B; a branch-offset
+        // normal of 3 mm is c_2 = 3 mm z_T.
+        let g = Geometry::fum(0.0);
+        let mut d = Deviations::zeros();
+        d[PER_LEG + BASE_POINT] = 1e-3;
+        d[PER_LEG + JOINT_OFFSET + 2] = 2e-3;
+        d[PER_LEG + BRANCH_OFFSET + 1] = 3e-3;
+        let b = g.built(&d).unwrap();
+        let t = FUM_LEG_ANGLES[1];
+        assert!((b.base_point(1) - (FUM_A + 1e-3) * Vector3::new(t.cos(), t.sin(), 0.0)).amax() < 1e-16);
+        assert_eq!(
+            (b.joint_offset(1), b.branch_offset(1)),
+            (Vector3::new(0.0, 0.0, 2e-3), Vector3::new(0.0, 0.0, 3e-3))
+        );
+        d[5] = f64::NAN;
+        let e = g.built(&d).unwrap_err().to_string();
+        assert!(e.contains("deviations") && e.contains("jointOffset.radial of leg 1"), "{e}");
+        d[5] = 0.5;
+        assert!(g.built(&d).is_err(), "50 cm is no deviation of a 18 cm robot");
     }
 }

@@ -4,6 +4,12 @@
 //! velocity of the moving star, both in {B}. With r_i = S_i − P,
 //! b̂_i = R u_i, m = R z_B and e_i = unit(z_B × b̂_i), each leg obeys
 //! q̇_i z_B = v_P + ω × r_i + ḃ_i b̂_i (Eq. 8).
+//!
+//! A built machine (MODEL.md §12) has actuator directions d_i for z_B and
+//! may have branches tilted out of the MS plane: then e_i = unit(d_i × b̂_i)
+//! and each leg's JMS row and Jac entry use n_i = R unit(z_T − (z_T·u_i) u_i),
+//! the MS normal made perpendicular to its branch (n_i = m by design, bit
+//! for bit), so that q̇_i (d_i·n_i) = n_i·v_P + (r_i × n_i)·ω still holds.
 
 use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3};
 
@@ -26,11 +32,16 @@ pub type Matrix9x3 = SMatrix<f64, 9, 3>;
 pub struct LegVectors {
     /// MS normal m = R z_B.
     pub m: Vector3<f64>,
+    /// Per leg, the normal n_i ⟂ b̂_i of the JMS row (module docs; = m by
+    /// design).
+    pub n: [Vector3<f64>; 3],
+    /// Actuator directions d_i (z_B by design).
+    pub d: [Vector3<f64>; 3],
     /// Branch directions b̂_i = R u_i.
     pub bhat: [Vector3<f64>; 3],
     /// r_i = S_i − P.
     pub r: [Vector3<f64>; 3],
-    /// e_i = unit(z_B × b̂_i).
+    /// e_i = unit(d_i × b̂_i).
     pub e: [Vector3<f64>; 3],
 }
 
@@ -39,13 +50,19 @@ impl LegVectors {
     pub fn new(g: &Geometry, c: &Configuration) -> LegVectors {
         let rot = c.pose.rotation();
         let m = rot * Vector3::z();
+        let n = [0, 1, 2].map(|i| {
+            let u = g.branch_dir(i);
+            let nu = Vector3::z() - u * u.z;
+            rot * (nu / nu.norm())
+        });
+        let d = [0, 1, 2].map(|i| g.actuator_dir(i));
         let bhat = [0, 1, 2].map(|i| rot * g.branch_dir(i));
         let r = [0, 1, 2].map(|i| c.spherical(g, i) - c.pose.position);
-        let e = bhat.map(|b| {
-            let n = Vector3::z().cross(&b);
+        let e = [0, 1, 2].map(|i| {
+            let n = d[i].cross(&bhat[i]);
             n / n.norm()
         });
-        LegVectors { m, bhat, r, e }
+        LegVectors { m, n, d, bhat, r, e }
     }
 }
 
@@ -53,9 +70,10 @@ impl LegVectors {
 /// `None` where that inverse does not exist.
 #[derive(Debug, Clone, Copy)]
 pub struct Jacobians {
-    /// 3×3 diag(z_B · m): Jac q̇ = JMS t (Eq. 9).
+    /// 3×3 diag(d_i · n_i) (= z_B · m by design): Jac q̇ = JMS t (Eq. 9).
     pub jac: Matrix3<f64>,
-    /// 3×6 rows [mᵀ, (r_i × m)ᵀ]: twist → Jac q̇ (Eq. 10).
+    /// 3×6 rows [n_iᵀ, (r_i × n_i)ᵀ] (n_i = m by design): twist → Jac q̇
+    /// (Eq. 10).
     pub jms: Matrix3x6,
     /// 3×6 inverse Jacobian Jac⁻¹ JMS: twist → q̇ (Eq. 11).
     pub jijm: Option<Matrix3x6>,
@@ -66,7 +84,7 @@ pub struct Jacobians {
     /// 6×3 direct Jacobian, first three columns of JFIJM⁻¹: q̇ → twist
     /// (Eqs. 17–18).
     pub jdjm: Option<Matrix6x3>,
-    /// 9×3 Jac,overall: block i, column i = z_B (Eq. 25).
+    /// 9×3 Jac,overall: block i, column i = d_i (z_B by design; Eq. 25).
     pub jac_overall: Matrix9x3,
     /// 9×9 JOIJM: block i = `[I₃, −[r_i]×, b̂_i in column 6+i]`:
     /// [t; ḃ] → Jac,overall q̇ (Eq. 26).
@@ -84,26 +102,30 @@ pub fn jac_jms_jc(lv: &LegVectors) -> (Matrix3<f64>, Matrix3x6, Matrix3x6) {
     let mut jms = Matrix3x6::zeros();
     let mut jc = Matrix3x6::zeros();
     for i in 0..3 {
-        let rm = lv.r[i].cross(&lv.m);
+        let n = &lv.n[i];
+        let rn = lv.r[i].cross(n);
         let re = lv.r[i].cross(&lv.e[i]);
         for k in 0..3 {
-            jms[(i, k)] = lv.m[k];
-            jms[(i, 3 + k)] = rm[k];
+            jms[(i, k)] = n[k];
+            jms[(i, 3 + k)] = rn[k];
             jc[(i, k)] = lv.e[i][k];
             jc[(i, 3 + k)] = re[k];
         }
     }
-    (Matrix3::from_diagonal_element(lv.m.z), jms, jc)
+    let jac = Matrix3::from_fn(|i, k| if i == k { lv.d[i].dot(&lv.n[i]) } else { 0.0 });
+    (jac, jms, jc)
 }
 
-/// JFIJM = [Jac⁻¹ JMS; Jc] (`None` when z_B · m = 0).
+/// JIJM = Jac⁻¹ JMS (`None` when an entry of Jac is 0).
+fn jijm(jac: &Matrix3<f64>, jms: &Matrix3x6) -> Option<Matrix3x6> {
+    (0..3).all(|i| jac[(i, i)] != 0.0).then(|| Matrix3x6::from_fn(|i, k| jms[(i, k)] / jac[(i, i)]))
+}
+
+/// JFIJM = [Jac⁻¹ JMS; Jc] (`None` when an entry of Jac is 0).
 pub fn jfijm(lv: &LegVectors) -> Option<Matrix6<f64>> {
     let (jac, jms, jc) = jac_jms_jc(lv);
-    if jac[(0, 0)] == 0.0 {
-        return None;
-    }
     let mut f = Matrix6::zeros();
-    f.fixed_view_mut::<3, 6>(0, 0).copy_from(&(jms / jac[(0, 0)]));
+    f.fixed_view_mut::<3, 6>(0, 0).copy_from(&jijm(&jac, &jms)?);
     f.fixed_view_mut::<3, 6>(3, 0).copy_from(&jc);
     Some(f)
 }
@@ -123,13 +145,13 @@ impl Jacobians {
     pub fn new(g: &Geometry, c: &Configuration) -> Jacobians {
         let lv = LegVectors::new(g, c);
         let (jac, jms, jc) = jac_jms_jc(&lv);
-        let jijm = (jac[(0, 0)] != 0.0).then(|| jms / jac[(0, 0)]);
+        let jijm = jijm(&jac, &jms);
         let jfijm = jfijm(&lv);
         let jdjm = jdjm(&lv);
         let mut jac_overall = Matrix9x3::zeros();
         let mut joijm = Matrix9::zeros();
         for i in 0..3 {
-            jac_overall[(3 * i + 2, i)] = 1.0;
+            jac_overall.fixed_view_mut::<3, 1>(3 * i, i).copy_from(&lv.d[i]);
             joijm.fixed_view_mut::<3, 3>(3 * i, 0).fill_with_identity();
             joijm.fixed_view_mut::<3, 3>(3 * i, 3).copy_from(&(-skew(&lv.r[i])));
             joijm.fixed_view_mut::<3, 1>(3 * i, 6 + i).copy_from(&lv.bhat[i]);

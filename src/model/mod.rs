@@ -8,12 +8,13 @@
 //! are layered, each importing only from the ones listed before it
 //! (checked by `tests/architecture.rs`):
 //!
-//! branch → error → pose → geometry → closure → limits → numeric → mode →
+//! branch → error → pose → parts → geometry → closure → limits → numeric → mode →
 //! closed_form → solver → continuation → route → jacobian → fast →
 //! inverse → classify → motion → singularity → sensitivity → tolerance →
-//! exact → workspace → trajectory.
+//! budget → exact → workspace → trajectory.
 
 mod branch;
+mod budget;
 mod classify;
 mod closed_form;
 mod closure;
@@ -28,6 +29,7 @@ mod limits;
 mod mode;
 mod motion;
 mod numeric;
+mod parts;
 mod pose;
 mod route;
 mod sensitivity;
@@ -38,6 +40,7 @@ mod trajectory;
 mod workspace;
 
 pub use branch::{Branch, BRANCH_NAMES, OTHER_PREFIX};
+pub use budget::{error_jacobian, source_jacobian, Budget, Matrix6x39, Matrix6x42, PoseBudget, Synthesis};
 pub use classify::{classify, classify_all, generic_configuration, system_rank, ModeClass};
 pub use closed_form::{
     centre_xy as parasitic_centre_xy, configuration as closed_form_configuration, gamma as parasitic_gamma, small_tilt,
@@ -45,14 +48,15 @@ pub use closed_form::{
 };
 pub use closure::{
     acceleration_bias as loop_acceleration_bias, block as loop_block, complement, jacobian as loop_jacobian,
-    residual as loop_residual, residual_norm, ClosureJacobian, Configuration, Coord, Coords,
+    leg_parameter_jacobian, parameter_jacobian, residual as loop_residual, residual_norm, ClosureJacobian,
+    Configuration, Coord, Coords,
 };
 pub use error::Error;
 pub use exact::{
     exact_worst, linear_map, monte_carlo, ComponentStats, Distribution, ExactWorst, Histogram, MonteCarlo,
     MonteCarloOptions, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE,
 };
-pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES};
+pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES, MAX_DEVIATION};
 pub use inverse::{flat_pose, forward, solve_all, solve_branch, solve_near, Solution};
 pub use jacobian::{
     actuator_forces, jac_jms_jc, jdjm, jfijm, mode_matrix, mode_row_names, mode_rows, pose_jacobian, Jacobians,
@@ -65,6 +69,10 @@ pub use motion::{
     twist_from_rates,
 };
 pub use numeric::{is_singular, rank, DEFAULT_TOLERANCE};
+pub use parts::{
+    group_sources, source_group, source_leg, Deviations, Group, SourceVector, ACTUATOR_DIRECTION, BASE_POINT,
+    BRANCH_DIRECTION, BRANCH_OFFSET, GROUPS, JOINT_OFFSET, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL,
+};
 pub use pose::{euler_rate_matrix, euler_rate_matrix_dot, rotation, rotation_from, Pose, PoseVar, RotationJet, Trig};
 pub use route::{continued_branches, default_branch, route, Route};
 pub use sensitivity::{
@@ -73,7 +81,10 @@ pub use sensitivity::{
 };
 pub use singularity::{SingularityReport, NEAR_FACTOR};
 pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
-pub use tolerance::{inscribed, zonotope_extent, Guarantee, Inscribed, PoseSpec};
+pub use tolerance::{
+    fit_scale, inscribed, zonotope_extent, Guarantee, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE,
+    UNIFORM_SIGMA_PER_TOLERANCE,
+};
 pub use trajectory::{sample_path, solve_path, InputPath, PathSample, TimeLaw, TrajectoryPoint};
 pub use workspace::{
     evaluate, evaluate_config, metrics, sweep, sweep_with_progress, Axis, CellMetrics, CellSpec, CellStatus, Extreme,

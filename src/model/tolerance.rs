@@ -83,17 +83,44 @@ impl Guarantee {
     }
 }
 
-/// The guaranteed actuator tolerance at one pose.
+/// How the first-order errors of several sources add up in one pose
+/// component.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Stack {
+    /// Worst case: Σ |∂pose_k/∂source| · tolerance.
+    WorstCase,
+    /// Statistical: [`STATISTICAL_COVERAGE`] σ_k, with σ_k² = Σ
+    /// (|∂pose_k/∂source| · σ_source)² for independent sources uniform in
+    /// their boxes, σ = tolerance · [`UNIFORM_SIGMA_PER_TOLERANCE`].
+    Statistical,
+}
+
+/// σ of an error uniform in [−t, t], per unit t: 1/√3.
+pub const UNIFORM_SIGMA_PER_TOLERANCE: f64 = 0.577_350_269_189_625_8;
+/// The statistical error bound in σ: 3σ (about 99.7 % of a normal error,
+/// the sum of many independent sources tends to one).
+pub const STATISTICAL_COVERAGE: f64 = 3.0;
+
+/// The guaranteed actuator tolerance at one pose, or more generally the
+/// largest scale s of the free error sources' tolerances under which the
+/// spec holds to first order ([`fit_scale`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Inscribed {
     /// s*: the box s*·w guarantees the spec to first order. `+∞` when no
-    /// constrained component moves with the actuators (to first order).
+    /// constrained component moves with the free sources (to first order);
+    /// 0 when the fixed sources alone break the spec.
     pub scale: f64,
     /// The component whose bound s* reaches (`None` when s* is infinite).
     pub binding: Option<PoseVar>,
     /// Per pose component, the linear extent Σ_j |J_kj| w_j per unit scale
-    /// (m or rad per unit of s), constrained or not.
+    /// (m or rad per unit of s), constrained or not; for
+    /// [`Stack::Statistical`] the sum of the squares instead.
     pub per_scale: [f64; 6],
+    /// Per pose component, the extent of the fixed sources (0 without; for
+    /// [`Stack::Statistical`] the sum of the squares).
+    pub fixed: [f64; 6],
+    /// How the extents add.
+    pub stack: Stack,
 }
 
 impl Inscribed {
@@ -102,10 +129,43 @@ impl Inscribed {
         self.scale.is_finite().then(|| weights * self.scale)
     }
 
-    /// The first-order extent of component `v` over the box s·w.
+    /// The first-order error bound of component `v` at scale `s`: fixed +
+    /// s · per-scale (worst case), or [`STATISTICAL_COVERAGE`] σ.
     pub fn extent(&self, v: PoseVar, s: f64) -> f64 {
-        self.per_scale[v.index()] * s
+        let (f, p) = (self.fixed[v.index()], self.per_scale[v.index()]);
+        match self.stack {
+            Stack::WorstCase => f + p * s,
+            Stack::Statistical => STATISTICAL_COVERAGE * UNIFORM_SIGMA_PER_TOLERANCE * (f + p * s * s).sqrt(),
+        }
     }
+}
+
+/// The largest scale s ≥ 0 with [`Inscribed::extent`] ≤ t_k for every
+/// constrained k, and the component that binds (ties go to the first in
+/// pose order). Worst case: s_k = (t_k − fixed_k) / per_scale_k.
+/// Statistical, with σ_k = [`UNIFORM_SIGMA_PER_TOLERANCE`] √(fixed_k +
+/// s² per_scale_k) and the bound [`STATISTICAL_COVERAGE`] σ_k:
+/// s_k = √((t_k / (coverage · σ per tolerance))² − fixed_k) / √per_scale_k.
+/// 0 where the fixed part alone exceeds t_k. The one home of "the largest
+/// uniform scale that fits the spec".
+pub fn fit_scale(fixed: &[f64; 6], per_scale: &[f64; 6], spec: &PoseSpec, stack: Stack) -> Inscribed {
+    let mut out = Inscribed { scale: f64::INFINITY, binding: None, per_scale: *per_scale, fixed: *fixed, stack };
+    for (v, t) in spec.constrained() {
+        let k = v.index();
+        let s = match stack {
+            Stack::WorstCase => (t - fixed[k]) / per_scale[k],
+            Stack::Statistical => {
+                let c = t / (STATISTICAL_COVERAGE * UNIFORM_SIGMA_PER_TOLERANCE);
+                ((c * c - fixed[k]) / per_scale[k]).sqrt()
+            }
+        };
+        let s = if s.is_nan() || s < 0.0 { 0.0 } else { s };
+        if s < out.scale {
+            out.scale = s;
+            out.binding = Some(v);
+        }
+    }
+    out
 }
 
 /// The extent per unit scale of every pose component over the box
@@ -120,16 +180,7 @@ pub fn zonotope_extent(p: &Matrix6x3, weights: &Vector3<f64>) -> [f64; 6] {
 /// actuator weights `weights` (> 0, relative sizes of the actuator box).
 /// Ties go to the first component in pose order.
 pub fn inscribed(p: &Matrix6x3, spec: &PoseSpec, weights: &Vector3<f64>) -> Inscribed {
-    let per_scale = zonotope_extent(p, weights);
-    let mut out = Inscribed { scale: f64::INFINITY, binding: None, per_scale };
-    for (v, t) in spec.constrained() {
-        let s = t / per_scale[v.index()];
-        if s < out.scale {
-            out.scale = s;
-            out.binding = Some(v);
-        }
-    }
-    out
+    fit_scale(&[0.0; 6], &zonotope_extent(p, weights), spec, Stack::WorstCase)
 }
 
 #[cfg(test)]
