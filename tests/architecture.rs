@@ -1,5 +1,5 @@
 //! Architecture invariants (ARCHITECTURE.md), checked on the source text:
-//! the core knows no serde, JS or I/O; only `src/wasm.rs` knows wasm-bindgen.
+//! the core knows no serde, JS or I/O; only `src/wasm/` knows wasm-bindgen.
 
 use std::path::{Path, PathBuf};
 
@@ -39,12 +39,15 @@ fn the_core_is_pure() {
 
 #[test]
 fn only_the_wasm_module_knows_wasm_bindgen() {
-    for (path, text) in sources("src") {
-        if path.ends_with("wasm.rs") {
+    let face = Path::new(env!("CARGO_MANIFEST_DIR")).join("src/wasm");
+    let files = sources("src");
+    assert!(files.iter().any(|(p, _)| p.starts_with(&face)), "src/wasm/ not found");
+    for (path, text) in files {
+        if path.starts_with(&face) {
             continue;
         }
         for banned in ["wasm_bindgen", "js_sys", "web_sys", "JsValue"] {
-            assert!(!text.contains(banned), "{} mentions `{banned}` outside src/wasm.rs", path.display());
+            assert!(!text.contains(banned), "{} mentions `{banned}` outside src/wasm/", path.display());
         }
     }
 }

@@ -1,5 +1,5 @@
 //! The page re-types none of the core's facts, and the TypeScript
-//! declarations of `src/wasm.rs` match the JSON the api sends.
+//! declarations of `src/wasm/types.rs` match the JSON the api sends.
 //!
 //! 1. `www/` (the page's JavaScript and HTML) holds no status meaning, no
 //!    packed field name, no hard-coded bound on a count and no default of
@@ -326,11 +326,11 @@ impl Parser {
     }
 }
 
-/// The declarations in `src/wasm.rs`'s `typescript_custom_section`.
+/// The declarations in `src/wasm/types.rs`'s `typescript_custom_section`.
 fn declarations() -> BTreeMap<String, Ty> {
-    let src = read(&root().join("src/wasm.rs"));
-    let start =
-        src.find("const TS_TYPES: &str = r#\"").expect("TS_TYPES in src/wasm.rs") + "const TS_TYPES: &str = r#\"".len();
+    let src = read(&root().join("src/wasm/types.rs"));
+    let start = src.find("const TS_TYPES: &str = r#\"").expect("TS_TYPES in src/wasm/types.rs")
+        + "const TS_TYPES: &str = r#\"".len();
     let end = start + src[start..].find("\"#;").unwrap();
     Parser { tokens: tokenize(&src[start..end]), at: 0 }.declarations()
 }
@@ -415,8 +415,8 @@ fn typescript_responses_have_the_keys_of_the_goldens() {
         let mut objects = BTreeSet::new();
         object_paths(&live, "", &mut objects);
         let unsent: Vec<_> = ts.iter().filter(|k| objects.contains(parent(k)) && !golden.contains(*k)).collect();
-        assert!(undeclared.is_empty(), "{kind}: the api sends keys src/wasm.rs does not declare: {undeclared:?}");
-        assert!(unsent.is_empty(), "{kind}: src/wasm.rs declares keys the api does not send: {unsent:?}");
+        assert!(undeclared.is_empty(), "{kind}: the api sends keys src/wasm/types.rs does not declare: {undeclared:?}");
+        assert!(unsent.is_empty(), "{kind}: src/wasm/types.rs declares keys the api does not send: {unsent:?}");
     }
     // describe has no golden file: its live answer is the schema.
     let mut live = BTreeSet::new();

@@ -1,0 +1,271 @@
+//! The TypeScript declarations of the wasm face: the request and response
+//! JSON of the api (`src/api/request.rs`, `src/api/response.rs`) and the
+//! options and frames of the draw exports, as one `typescript_custom_section`
+//! that wasm-bindgen appends to `pkg/psp3.d.ts`. `tests/page_facts.rs`
+//! checks its keys against the api's goldens and the live `describe`.
+
+use wasm_bindgen::prelude::*;
+
+#[wasm_bindgen(typescript_custom_section)]
+const TS_TYPES: &str = r#"
+/** SI units (m, rad) throughout. See src/api/request.rs. */
+/** Named Api* so they do not shadow the Fetch API's Request/Response. */
+export interface ApiRequest {
+  geometry?: { a?: number; legAngles?: [number, number, number];
+               branchAngles?: [number, number, number]; h?: number };
+  limits?: { stroke?: [number, number]; branchLength?: [number, number | null];
+             maxTilt?: number | null };
+  task: Task;
+}
+export type PoseVariable = "x" | "y" | "z" | "alpha" | "beta" | "gamma";
+export type Vec3 = [number, number, number];
+export type ModeMatrixKind = "poseRates" | "twist";
+export type Task =
+  | { modes: {} }
+  | { analysis: AnalysisTask }
+  | { forward: { q: Vec3; initialPose?: [number, number, number, number, number, number] } }
+  | { trajectory: TrajectoryTask }
+  | { sweep: SweepTask }
+  | { specification: SpecificationTask }
+  | { describe: {} };
+export interface AnalysisTask {
+  mode: PoseVariable[]; inputs: Vec3; branch?: string; modeMatrix?: ModeMatrixKind;
+  actuatorTolerance?: Vec3; poseTolerance?: Vec3;
+  wrench?: [number, number, number, number, number, number];
+  inputRates?: Vec3; inputAccelerations?: Vec3; rankTolerance?: number;
+}
+export type PathInput =
+  | { line: { start: Vec3; end: Vec3 } }
+  | { circle: { center: Vec3; radius: number; axes?: [number, number]; turns?: number } }
+  | { helix: { center: Vec3; radius: number; axes?: [number, number]; pitch: number; turns?: number } }
+  | { samples: { times: number[]; inputs: Vec3[] } };
+export interface TrajectoryTask {
+  mode: PoseVariable[]; path: PathInput; duration?: number; samples?: number;
+  timing?: "uniform" | "cycloidal"; branch?: string;
+}
+export interface AxisInput { min: number; max: number; count: number }
+export interface SweepTask {
+  mode: PoseVariable[]; fixedIndex?: number; fixedValue: number; u: AxisInput; v: AxisInput;
+  branch?: string; modeMatrix?: ModeMatrixKind; actuatorTolerance?: Vec3;
+  poseTolerance?: Vec3; refineBoundary?: boolean; refineExtremes?: boolean;
+  poseSpec?: PoseSpec; weights?: Vec3; requireReachable?: boolean; exactChecks?: boolean;
+}
+/** Half-widths, m or rad; omitted or null: not constrained. */
+export interface PoseSpec {
+  x?: number | null; y?: number | null; z?: number | null;
+  alpha?: number | null; beta?: number | null; gamma?: number | null;
+}
+export type Distribution = "uniform" | "normal";
+export interface SpecificationTask {
+  mode: PoseVariable[]; inputs: Vec3; branch?: string; poseSpec: PoseSpec; weights?: Vec3;
+  actuatorTolerance?: Vec3; exact?: boolean;
+  monteCarlo?: { samples?: number; seed?: number; distribution?: Distribution; bins?: number };
+}
+
+/** See src/api/response.rs. null = undefined/unbounded there. */
+export type ApiResponse =
+  | { modes: ModesResult } | { analysis: AnalysisResult } | { forward: ForwardResult }
+  | { trajectory: TrajectoryResult } | { sweep: SweepResult } | { describe: DescribeResult }
+  | { specification: SpecificationResult };
+export interface RobotEcho {
+  a: number; legAngles: Vec3; branchAngles: Vec3; h: number; stroke: [number, number];
+  branchLength: [number, number | null]; maxTilt: number | null;
+}
+export interface ModesResult {
+  robot: RobotEcho;
+  modes: { variables: [string, string, string]; name: string; feasible: boolean; rank: number; reason: string }[];
+}
+export interface PoseOut { x: number; y: number; z: number; alpha: number; beta: number; gamma: number }
+export interface Violation { limit: string; leg: number; value: number; min: number | null; max: number | null }
+export interface ConfigurationOut {
+  branch: string; pose: PoseOut; q: Vec3; b: Vec3; residual: number; iterations: number;
+  inWorkspace: boolean; violations: Violation[];
+}
+export type Matrix = number[][];
+export interface JacobiansOut {
+  jac: Matrix; jms: Matrix; jijm: Matrix | null; jc: Matrix; jfijm: Matrix | null;
+  jdjm: Matrix | null; jacOverall: Matrix; joijm: Matrix; jodjm: Matrix | null;
+  mode: { kind: ModeMatrixKind; rows: [string, string, string]; matrix: Matrix | null;
+          inverse: Matrix | null; other: Matrix | null };
+}
+export interface SingularityOut {
+  rankTolerance: number; detJac: number; rankJms: number; rankJc: number; detJfijm: number;
+  condJfijm: number | null; sigmaMinJfijm: number; detMode: number; condMode: number | null;
+  sigmaMinMode: number; singular: string[]; nearSingular: boolean;
+}
+export interface DirectSensitivityOut {
+  actuatorTolerance: Vec3; maxError: Vec3; planarPair: [string, string]; planarNorm: number;
+  volume: number; vertices: Vec3[];
+  ballPosition: number | null; ballRotation: number | null;
+}
+export interface InverseSensitivityOut {
+  poseTolerance: Vec3; bounded: boolean; maxActuatorError: Vec3 | null; volume: number | null;
+  vertices: Vec3[] | null; ballPosition: number | null; ballRotation: number | null;
+}
+export interface RobotPointsOut {
+  base: [Vec3, Vec3, Vec3]; spherical: [Vec3, Vec3, Vec3]; centre: Vec3; tip: Vec3;
+  normal: Vec3; branches: [Vec3, Vec3, Vec3];
+}
+type Vec6 = [number, number, number, number, number, number];
+export interface AnalysisResult {
+  robot: RobotEcho; mode: [string, string, string]; inputs: Vec3; solutions: ConfigurationOut[];
+  points: RobotPointsOut; chosen: number; jacobians: JacobiansOut; singularity: SingularityOut;
+  sensitivity: { direct: DirectSensitivityOut | null; inverse: InverseSensitivityOut };
+  statics: { wrench: Vec6; forces: Vec3 } | null;
+  velocity: { inputRates: Vec3; qDot: Vec3; twist: Vec6; poseRates: Vec6; bDot: Vec3 } | null;
+  acceleration: { inputAccelerations: Vec3; qDdot: Vec3; twistDot: Vec6;
+                  poseAccelerations: Vec6; bDdot: Vec3 } | null;
+}
+export interface ForwardResult { robot: RobotEcho; configuration: ConfigurationOut }
+type Series = (number | null)[];
+export interface TrajectoryResult {
+  robot: RobotEcho; mode: [string, string, string]; times: number[];
+  failures: (string | null)[]; inWorkspace: boolean[]; inputs: [number[], number[], number[]];
+  q: [Series, Series, Series]; pose: [Series, Series, Series, Series, Series, Series];
+  b: [Series, Series, Series]; qDot: [Series, Series, Series]; qDdot: [Series, Series, Series];
+  poseRates: [Series, Series, Series, Series, Series, Series];
+  poseAccelerations: [Series, Series, Series, Series, Series, Series];
+}
+export interface Refined { value: number; u: number; v: number; evaluations: number }
+export interface Extreme { value: number; u: number; v: number; refined?: Refined }
+/** byStatus[code]: cells with that status (DescribeResult.statuses). */
+export interface Coverage { cells: number; reachable: number; fraction: number; byStatus: number[] }
+type PoseSpecEcho = { x: number | null; y: number | null; z: number | null;
+  alpha: number | null; beta: number | null; gamma: number | null };
+export interface ExactCheck {
+  worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; failedSolves: number;
+}
+export interface FirstOrderCheck { at: string; u: number; v: number; actuatorTolerance: Vec3; ratio: number | null; reliable: boolean }
+export interface Guarantee {
+  min: Extreme | null; binding: PoseVariable | null;
+  poseSpec: PoseSpecEcho;
+  weights: Vec3; actuatorTolerance: Vec3 | null; requireReachable: boolean; regionOk: boolean;
+  failure: string | null; exact: ExactCheck | null;
+}
+/** Cell (iu, iv) is at index iv * u.count + iu. */
+export interface SweepResult {
+  robot: RobotEcho; mode: [string, string, string]; fixedIndex: number; fixedValue: number;
+  axisNames: [string, string]; planarPair: [string, string]; u: AxisInput; v: AxisInput;
+  uValues: number[]; vValues: number[];
+  /** Codes of DescribeResult.statuses. */
+  status: number[];
+  det: Series; directMax: [Series, Series, Series]; planarNorm: Series; directVolume: Series;
+  inverseMax: [Series, Series, Series]; inverseVolume: Series;
+  /** s* per cell, present with a poseSpec. */
+  guaranteed?: Series;
+  maximax: [Extreme | null, Extreme | null, Extreme | null]; maximaxPlanarNorm: Extreme | null;
+  minimax: [Extreme | null, Extreme | null, Extreme | null];
+  reachableCount: number; singularCount: number; coverage: Coverage; guarantee: Guarantee | null;
+  firstOrderChecks: FirstOrderCheck[];
+}
+type Vec6N = [number | null, number | null, number | null, number | null, number | null, number | null];
+export interface SpecificationResult {
+  robot: RobotEcho; mode: [string, string, string]; inputs: Vec3; branch: string; pose: Vec6;
+  poseJacobian: Matrix; weights: Vec3;
+  poseSpec: PoseSpecEcho;
+  guaranteed: {
+    scale: number | null; actuatorTolerance: Vec3 | null; binding: PoseVariable | null;
+    components: { name: PoseVariable; spec: number | null; perScale: number; linear: number | null;
+                  margin: number | null }[];
+  };
+  paperIndex: { poseTolerance: Vec3; maxActuatorError: Vec3 | null; ratio: Vec3 | null; note: string } | null;
+  checked: { actuatorTolerance: Vec3; source: "guaranteed" | "given" } | null;
+  uncheckedReason: string | null;
+  exact: ExactCheck | null;
+  monteCarlo: {
+    samples: number; seed: number; distribution: Distribution; sigma: Vec3 | null; failedSolves: number;
+    components: { name: PoseVariable; mean: number | null; std: number | null; q95: number | null;
+                  q99: number | null; q999: number | null; outside: number | null;
+                  histogram: { min: number; max: number; counts: number[] } }[];
+  } | null;
+}
+/** A sweep from run_sweep_packed: the per-cell arrays of `meta` are empty;
+ *  `values` holds the fields of DescribeResult.fields one after another
+ *  (each status.length long), NaN for null. */
+export interface PackedSweep { meta: SweepResult; status: Uint8Array; values: Float64Array }
+export interface StatusInfo { code: number; name: string; meaning: string; reachable: boolean }
+export type FieldUnit = "none" | "input" | "planarPair" | "inputProduct" | "actuator" | "actuatorProduct";
+export interface FieldInfo {
+  name: string; key: string; index: number | null; label: string; unit: FieldUnit; meaning: string;
+}
+export interface UnitInfo { si: string; shown: string; factor: number }
+export interface DescribeResult {
+  statuses: StatusInfo[]; fields: FieldInfo[];
+  variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
+  units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
+  limits: { maxGrid: number; maxCells: number; maxSamples: number; firstOrderRatio: number };
+  defaults: {
+    rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;
+    samples: number; turns: number;
+    sweepFixedIndex: { mode: [string, string, string]; fixedIndex: number | null }[];
+  };
+  branches: { named: string[]; numberedPrefix: string };
+  specification: {
+    components: PoseVariable[]; units: { length: UnitInfo; angle: UnitInfo };
+    distributions: { name: Distribution; meaning: string }[]; normalSigmasPerTolerance: number;
+    quantiles: number[];
+    defaults: { weight: number; exact: boolean; samples: number; seed: number; distribution: Distribution;
+                bins: number };
+    limits: { halfWidthRange: [number, number]; maxTolerance: number; weightRange: [number, number];
+              maxSamples: number; maxSeed: number; maxBins: number };
+    paperIndexNote: string;
+  };
+}
+/** The message of every error thrown by this module, as JSON text. */
+export interface ApiError { field: string; message: string }
+
+/** Which sweep grid to show. */
+export type HeatmapField =
+  | "det" | "planarNorm" | "directVolume" | "inverseVolume"
+  | "directMax0" | "directMax1" | "directMax2"
+  | "inverseMax0" | "inverseMax1" | "inverseMax2";
+export interface HeatmapOptions {
+  field: HeatmapField;
+  marks?: {
+    /** maximax (directMax, planarNorm) / minimax (inverseMax) marker; default true. */
+    extreme?: boolean;
+    /** Current pose [u, v] in SI units; default none. */
+    pose?: [number, number] | null;
+    /** det = 0 contour; default true. */
+    contour?: boolean;
+    /** A level of the field (SI) whose contour is drawn; default none. */ threshold?: number | null;
+  };
+  /** log10 colour scale (not for det); default false. */
+  logScale?: boolean;
+  /** Cells pass (value ≥ marks.threshold) or fail, in two colours; default false. */ passFail?: boolean;
+  /** Set the canvas backing store to CSS size × devicePixelRatio and pass
+   *  devicePixelRatio here: fonts and lines scale by it. Default 1. */
+  pixelRatio?: number;
+}
+/** Returned by draw_heatmap. Pixels are canvas backing-store pixels
+ *  (event.offsetX * devicePixelRatio). Plot area: columns left..right,
+  *  rows top..bottom (inclusive); heatmap_cell finds the cell under a pixel:
+ *  the one whose centre is nearest to pixel (floor(px), floor(py)), a pixel
+ *  on a border belonging to the cell right of it / below it
+ *  (PlotFrame::cell_at in src/plot/heatmap/frame.rs is the rule).
+ *  Shown value = SI value * factor, in unit. */
+export interface PlotFrame {
+  left: number; right: number; top: number; bottom: number;
+  uLeft: number; uRight: number; vTop: number; vBottom: number;
+  u: AxisInput; v: AxisInput; uName: string; vName: string;
+  uFactor: number; uUnit: string; vFactor: number; vUnit: string;
+  valueFactor: number; valueUnit: string; valueLabel: string;
+}
+/** A grid cell of heatmap_cell: index = iv * u.count + iu. */
+export interface HeatmapCell { iu: number; iv: number; index: number }
+export interface RobotView {
+  /** rad, default 0.6 */ yaw?: number;
+  /** rad, default 0.35 */ pitch?: number;
+  /** Magnification of errors at the tip (XYZ modes); null/omitted = auto. */
+  errorScale?: number | null;
+  /** Error parallelepiped in input coordinates, top right; default true. */
+  inset?: boolean;
+  pixelRatio?: number;
+}
+export type SeriesQuantity =
+  | "inputs" | "q" | "pose" | "parasitic" | "b" | "qDot" | "qDdot" | "poseRates" | "poseAccelerations";
+export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number }
+export interface HistogramOptions { component: PoseVariable; pixelRatio?: number }
+/** draw_histogram's plot area (canvas pixels), shown x at its edges, count at its top; shown = SI × factor. */
+export interface HistogramFrame { left: number; right: number; top: number; bottom: number; xLeft: number; xRight: number; yTop: number; factor: number }
+"#;
