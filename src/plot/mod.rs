@@ -1,6 +1,7 @@
 //! Plots of api results, generic over plotters' [`DrawingBackend`]: a
-//! workspace heatmap, a 3D view of the robot, trajectory series, and the
-//! Monte-Carlo histogram of a specification check.
+//! workspace heatmap, a 3D view of the robot, trajectory series, the
+//! Monte-Carlo histogram of a specification check, and the ranked bars of
+//! an error budget.
 //!
 //! A face, not a ring: it reads what it draws of the api's response types
 //! ([`HeatmapData`] of a sweep, [`RobotData`] of an analysis, [`SeriesData`]
@@ -19,6 +20,7 @@ use plotters::prelude::*;
 use plotters::style::{FontFamily, TextStyle};
 
 mod backend;
+mod bars;
 mod heatmap;
 mod histogram;
 mod robot3d;
@@ -28,6 +30,7 @@ mod units;
 #[cfg(target_arch = "wasm32")]
 pub(crate) use backend::font_px;
 pub use backend::{BlitHook, PlotBackend};
+pub use bars::{draw_bars, Bar, BarsData, BarsFrame, BarsKind, BarsOptions, STATISTICAL_RGB, TOTAL_RGB};
 pub use heatmap::{
     draw_heatmap, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotFrame, DIRECT_SINGULAR_RGB,
     EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB, UNREACHABLE_RGB,
