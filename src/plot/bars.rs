@@ -289,7 +289,7 @@ pub fn draw_bars<DB: DrawingBackend>(
         let text = format!("{}{share}", with_unit(v));
         let (end, _) = chart.backend_coord(&(unit.show(v).max(x0), 0.0));
         let (tw, _) = area.estimate_text_size(&text, &value_font)?;
-        if end + s.ipx(4.0) + tw as i32 <= xr.end - 1 || end - s.ipx(4.0) - (tw as i32) < xr.start {
+        if end + s.ipx(4.0) + (tw as i32) < xr.end || end - s.ipx(4.0) - (tw as i32) < xr.start {
             area.draw(&Text::new(text, at((end + s.ipx(4.0), y)), value_font.clone()))?;
         } else {
             area.draw(&Text::new(text, at((end - s.ipx(4.0), y)), inside_font.clone()))?;

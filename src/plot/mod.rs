@@ -32,8 +32,9 @@ pub(crate) use backend::font_px;
 pub use backend::{BlitHook, PlotBackend};
 pub use bars::{draw_bars, Bar, BarsData, BarsFrame, BarsKind, BarsOptions, STATISTICAL_RGB, TOTAL_RGB};
 pub use heatmap::{
-    draw_heatmap, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotFrame, DIRECT_SINGULAR_RGB,
-    EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB, UNREACHABLE_RGB,
+    draw_categorical_heatmap, draw_heatmap, field_value, CategoricalField, CategoricalOptions, HeatmapData,
+    HeatmapField, HeatmapOptions, Marks, PlotFrame, CATEGORY_RGB, DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB,
+    NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB, UNREACHABLE_RGB,
 };
 pub use histogram::{
     draw_histogram, HistogramBins, HistogramComponent, HistogramData, HistogramExact, HistogramFrame,

@@ -7,12 +7,15 @@
 //!
 //! This file lays the plot out and draws it; the parts each have a module:
 //! `data` (what is read of a sweep), `field` (which grid, its names and
-//! labels), `options`, `frame` (pixels ↔ cells), `colour`, `contour`.
+//! labels), `options`, `frame` (pixels ↔ cells), `colour`, `contour`, and
+//! `categorical` (a per-cell field of category indices, e.g. the dominant
+//! error source, drawn in a discrete palette by the same layout).
 
 use plotters::backend::RGBPixel;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+mod categorical;
 mod colour;
 mod contour;
 mod data;
@@ -20,6 +23,7 @@ mod field;
 mod frame;
 mod options;
 
+pub use categorical::{draw_categorical_heatmap, CategoricalField, CategoricalOptions, CATEGORY_RGB};
 pub use colour::{
     DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB,
     UNREACHABLE_RGB,
@@ -37,6 +41,8 @@ use colour::{cell_colour, pass_fail_colour, unreachable, ColourScale};
 use contour::{det_contour, level_contour};
 use field::{describe, FieldInfo};
 use frame::edges;
+
+use crate::api::Extreme;
 
 /// Width of the y label area in CSS pixels.
 const LEFT_LABELS: f64 = 70.0;
@@ -99,10 +105,6 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     let s = Scale::new(options.pixel_ratio);
     let info = describe(sweep, options.field)?;
     let n = sweep.cell_count(info.grid)?;
-    let (u_kind, v_kind) = (kind_of(&sweep.axis_names[0]), kind_of(&sweep.axis_names[1]));
-    let (uu, vu) = (Unit::of(u_kind), Unit::of(v_kind));
-    let (u_left, u_right) = edges(&sweep.u, u_kind)?;
-    let (v_bottom, v_top) = edges(&sweep.v, v_kind)?;
 
     let reachable = |i: usize| sweep.status[i] <= 1;
     let scale = ColourScale::fit(
@@ -111,7 +113,6 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         options.log_scale,
     );
 
-    let segments = if options.marks.contour { det_contour(sweep) } else { Vec::new() };
     let threshold = options.marks.threshold.filter(|t| t.is_finite());
     let pass_fail = threshold.filter(|_| options.pass_fail);
     let level = threshold.map(|t| level_contour(sweep, info.grid, t)).unwrap_or_default();
@@ -129,6 +130,81 @@ pub fn draw_heatmap<DB: DrawingBackend>(
             format!("{} = {}{unit_suffix}", info.quantity, units::tick(info.unit.show(t))),
         ));
     }
+    let extreme = info.extreme.filter(|_| options.marks.extreme).map(|(e, name)| {
+        let value = units::tick(info.unit.show(e.value));
+        (e, format!("{name} {value}{unit_suffix}"))
+    });
+    let colours: Vec<[u8; 3]> = (0..n)
+        .map(|i| match pass_fail {
+            Some(t) => pass_fail_colour(sweep.status[i], info.grid[i], t),
+            None => cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), scale.as_ref()),
+        })
+        .collect();
+    let paint = Paint {
+        title: info.title.clone(),
+        colours,
+        legend,
+        no_value: (0..n).any(|i| sweep.status[i] == 0 && info.grid[i].filter(|x| x.is_finite()).is_none()),
+        level,
+        extreme,
+        bar: if pass_fail.is_some() { ColourBar::Blank } else { ColourBar::Scale(scale, &info) },
+        value: (info.unit.factor, info.unit.label.clone(), info.quantity.clone()),
+    };
+    draw_cells(area, sweep, paint, &options.marks, s)
+}
+
+/// What a heatmap's cells show: their colours (one per cell), what
+/// explains them (legend entries, a colour bar) and what a hover reads.
+struct Paint<'a> {
+    /// The title before the mode and fixed input.
+    title: String,
+    /// Per cell, index `iv · u.count + iu`.
+    colours: Vec<[u8; 3]>,
+    /// Legend entries before the status entries.
+    legend: Vec<(Swatch, String)>,
+    /// Whether a status-0 cell has no value ("no value" in the legend).
+    no_value: bool,
+    /// The threshold contour, drawn in [`THRESHOLD_RGB`].
+    level: Vec<[(f64, f64); 2]>,
+    /// The extreme to mark, with its legend text.
+    extreme: Option<(Extreme, String)>,
+    /// The colour bar on the right.
+    bar: ColourBar<'a>,
+    /// The [`PlotFrame`]'s value factor, unit and label.
+    value: (f64, String, String),
+}
+
+/// The right-hand side of a heatmap.
+enum ColourBar<'a> {
+    /// A colour bar of this scale ("no data" without one).
+    Scale(Option<ColourScale>, &'a FieldInfo<'a>),
+    /// The bar's room, left blank (the legend explains the colours).
+    Blank,
+    /// No bar: the cells take the width but for a margin for the last
+    /// tick label.
+    None,
+}
+
+/// Lays out and draws a heatmap whose cells `paint` colours: the title,
+/// the raster, the det = 0 contour (if `marks.contour`), the threshold
+/// contour, the extreme and pose markers, the axes, the colour bar and the
+/// legend (`paint`'s entries, the statuses that occur, "no value", the
+/// extreme, the pose). Fills `area` white.
+fn draw_cells<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    sweep: &HeatmapData,
+    paint: Paint<'_>,
+    marks: &Marks,
+    s: Scale,
+) -> Result<PlotFrame, PlotError> {
+    let n = paint.colours.len();
+    let (u_kind, v_kind) = (kind_of(&sweep.axis_names[0]), kind_of(&sweep.axis_names[1]));
+    let (uu, vu) = (Unit::of(u_kind), Unit::of(v_kind));
+    let (u_left, u_right) = edges(&sweep.u, u_kind)?;
+    let (v_bottom, v_top) = edges(&sweep.v, v_kind)?;
+    let segments = if marks.contour { det_contour(sweep) } else { Vec::new() };
+
+    let mut legend = paint.legend;
     if sweep.status.iter().any(|&st| unreachable(st)) {
         legend.push((Swatch::Square(UNREACHABLE_RGB), "unreachable".into()));
     }
@@ -138,15 +214,13 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     if sweep.status.contains(&6) {
         legend.push((Swatch::Square(DIRECT_SINGULAR_RGB), "direct singularity".into()));
     }
-    if (0..n).any(|i| sweep.status[i] == 0 && info.grid[i].filter(|x| x.is_finite()).is_none()) {
+    if paint.no_value {
         legend.push((Swatch::Square(NO_VALUE_RGB), "no value".into()));
     }
-    let extreme = info.extreme.filter(|_| options.marks.extreme);
-    if let Some((e, name)) = extreme {
-        let value = units::tick(info.unit.show(e.value));
-        legend.push((Swatch::Extreme, format!("{name} {value}{unit_suffix}")));
+    if let Some((_, text)) = &paint.extreme {
+        legend.push((Swatch::Extreme, text.clone()));
     }
-    if options.marks.pose.is_some() {
+    if marks.pose.is_some() {
         legend.push((Swatch::Pose, "pose".into()));
     }
 
@@ -155,13 +229,14 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     let legend_x = s.ipx(LEFT_LABELS + 8.0);
     let legend_h = legend_height(area, &legend, legend_x, s)?;
     let (upper, legend_area) = area.split_vertically(h.saturating_sub(legend_h));
-    let (chart_area, bar_area) = upper.split_horizontally(w.saturating_sub(s.px(BAR_WIDTH)));
+    let bar_w = s.px(if matches!(paint.bar, ColourBar::None) { 16.0 } else { BAR_WIDTH });
+    let (chart_area, bar_area) = upper.split_horizontally(w.saturating_sub(bar_w));
 
     let fixed_name = sweep.mode.get(sweep.fixed_index).map(String::as_str).unwrap_or("?");
     let fixed_unit = Unit::of(kind_of(fixed_name));
     let title = format!(
         "{} ({}, {} = {}{})",
-        info.title,
+        paint.title,
         units::mode_name(&sweep.mode),
         symbol(fixed_name),
         units::tick(fixed_unit.show(sweep.fixed_value)),
@@ -175,6 +250,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         .build_cartesian_2d(uu.show(u_left)..uu.show(u_right), vu.show(v_bottom)..vu.show(v_top))?;
 
     let (xr, yr) = chart.plotting_area().get_pixel_range();
+    let (value_factor, value_unit, value_label) = paint.value;
     let frame = PlotFrame {
         left: xr.start,
         right: xr.end - 1,
@@ -192,18 +268,13 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         u_unit: uu.label.clone(),
         v_factor: vu.factor,
         v_unit: vu.label.clone(),
-        value_factor: info.unit.factor,
-        value_unit: info.unit.label.clone(),
-        value_label: info.quantity.clone(),
+        value_factor,
+        value_unit,
+        value_label,
     };
 
     // Cells: one blit.
-    let colours: Vec<[u8; 3]> = (0..n)
-        .map(|i| match pass_fail {
-            Some(t) => pass_fail_colour(sweep.status[i], info.grid[i], t),
-            None => cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), scale.as_ref()),
-        })
-        .collect();
+    let colours = paint.colours;
     let pw = usize::try_from(frame.right - frame.left + 1).unwrap_or(0);
     let ph = usize::try_from(frame.bottom - frame.top + 1).unwrap_or(0);
     let cols: Vec<Option<usize>> = (0..pw).map(|i| frame.column_cell(f64::from(frame.left + i as i32))).collect();
@@ -219,19 +290,19 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     let style = rgb(SINGULAR_RGB).stroke_width(s.px(2.0));
     chart.draw_series(segments.iter().map(|[a, b]| PathElement::new(vec![show(*a), show(*b)], style)))?;
     let style = rgb(THRESHOLD_RGB).stroke_width(s.px(2.0));
-    chart.draw_series(level.iter().map(|[a, b]| PathElement::new(vec![show(*a), show(*b)], style)))?;
+    chart.draw_series(paint.level.iter().map(|[a, b]| PathElement::new(vec![show(*a), show(*b)], style)))?;
 
     let inside = |u: f64, v: f64| {
         let (px, py) = frame.pixel_of(u, v);
         let (px, py) = (px.round(), py.round());
         frame.contains(px, py).then(|| (px as i32 - frame.left, py as i32 - frame.top))
     };
-    if let Some((e, _)) = extreme {
+    if let Some((e, _)) = &paint.extreme {
         if let Some(p) = inside(e.u, e.v) {
             draw_extreme_marker(&plot, p, s)?;
         }
     }
-    if let Some([u, v]) = options.marks.pose {
+    if let Some([u, v]) = marks.pose {
         match inside(u, v) {
             Some(p) => draw_pose_marker(&plot, p, s)?,
             None => {
@@ -258,8 +329,8 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         .axis_desc_style(s.font(13.0))
         .draw()?;
 
-    if pass_fail.is_none() {
-        draw_colour_bar(&bar_area, &frame, scale.as_ref(), &info, s)?;
+    if let ColourBar::Scale(scale, info) = &paint.bar {
+        draw_colour_bar(&bar_area, &frame, scale.as_ref(), info, s)?;
     }
     draw_legend(&legend_area, &legend, legend_x, s)?;
     Ok(frame)
