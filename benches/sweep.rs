@@ -52,6 +52,7 @@ fn main() {
             pose_tolerance: Vector3::repeat(1e-5),
             singular_tolerance: 1e-9,
             guarantee: None,
+            budget: None,
         };
         let axis = Axis { min: -r, max: r, count: n };
         let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };

@@ -34,6 +34,7 @@ fn cells<'a>(g: &'a Geometry, limits: &'a Limits, mode: Mode, guarantee: Guarant
         pose_tolerance: Vector3::repeat(1e-5),
         singular_tolerance: 1e-9,
         guarantee: Some(guarantee),
+        budget: None,
     }
 }
 

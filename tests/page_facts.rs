@@ -398,7 +398,7 @@ fn declared(decls: &BTreeMap<String, Ty>, name: &str, prefix: &str) -> BTreeSet<
         .collect()
 }
 
-const KINDS: [&str; 5] = ["modes", "analysis", "forward", "trajectory", "sweep"];
+const KINDS: [&str; 6] = ["modes", "analysis", "forward", "trajectory", "sweep", "budget"];
 
 #[test]
 fn typescript_responses_have_the_keys_of_the_goldens() {

@@ -95,6 +95,7 @@ fn sweep_result() -> SweepResult {
             },
             guarantee: None,
             first_order_checks: Vec::new(),
+            budget: None,
         },
         status,
         det,
@@ -104,6 +105,7 @@ fn sweep_result() -> SweepResult {
         inverse_max: [imax.clone(), imax.clone(), imax.clone()],
         inverse_volume: vec![None; n],
         guaranteed: Vec::new(),
+        budget_cells: None,
     }
 }
 

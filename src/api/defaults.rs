@@ -58,6 +58,9 @@ pub const MAX_SEED: u64 = (1 << 53) - 1;
 /// Monte-Carlo histogram bins when a request gives none (odd: a bin
 /// centred on zero).
 pub const DEFAULT_BINS: usize = 41;
+/// Monte-Carlo samples of a sweep's budget check at its binding cell
+/// (every source drawn, each sample one exact solve of the built machine).
+pub const BUDGET_SWEEP_MONTE_CARLO_SAMPLES: usize = 2_000;
 /// Largest number of histogram bins.
 pub const MAX_BINS: usize = 1000;
 

@@ -40,6 +40,8 @@ pub struct DescribeResult {
     pub branches: BranchesInfo,
     /// What the `specification` task takes and answers.
     pub specification: SpecificationInfo,
+    /// The error sources of a budget (`budget` task, a sweep's `budget`).
+    pub budget: super::budget_response::BudgetInfo,
 }
 
 /// Facts of the `specification` task.
@@ -151,6 +153,12 @@ pub enum FieldUnit {
     Actuator,
     /// The cube of the actuator unit.
     ActuatorProduct,
+    /// The unit of pose component `index` (x, y, z: m; α, β, γ: rad).
+    Component,
+    /// A category: an index into the sweep's `budget.groups`.
+    Group,
+    /// A plain factor (a synthesis scale).
+    Scale,
 }
 
 /// One per-cell field of a sweep.
@@ -159,7 +167,8 @@ pub enum FieldUnit {
 pub struct FieldInfo {
     /// Its packed name, as `HeatmapOptions::field` takes it (`directMax1`).
     pub name: String,
-    /// The `SweepResult` key that holds it (`directMax`).
+    /// The `SweepResult` key that holds it (`directMax`), a dotted path
+    /// for the budget's (`budgetCells.worst`).
     pub key: String,
     /// The index within that key's array (`directMax[1]`), if it is one.
     pub index: Option<usize>,
@@ -269,6 +278,9 @@ pub struct BranchesInfo {
 
 /// The facts of a packed field name, or `None` for a name it does not know.
 fn field_info(name: &str) -> Option<FieldInfo> {
+    if let Some(f) = budget_field_info(name) {
+        return Some(f);
+    }
     let key = name.trim_end_matches(|c: char| c.is_ascii_digit());
     let index = name[key.len()..].parse::<usize>().ok();
     let (label, unit, meaning) = match key {
@@ -313,6 +325,54 @@ fn field_info(name: &str) -> Option<FieldInfo> {
         label: label.to_owned(),
         unit,
         meaning: meaning.to_owned(),
+    })
+}
+
+/// The facts of a budget field (`budgetWorstX` …, `synthesisScale`).
+fn budget_field_info(name: &str) -> Option<FieldInfo> {
+    let info = |key: &str, index: usize, label: String, unit: FieldUnit, meaning: &str| FieldInfo {
+        name: name.to_owned(),
+        key: format!("budgetCells.{key}"),
+        index: Some(index),
+        label,
+        unit,
+        meaning: meaning.to_owned(),
+    };
+    if let Some(how) = name.strip_prefix("synthesisScale") {
+        let k = ["", "Statistical"].iter().position(|s| *s == how)?;
+        let meaning = "scale of the free tolerances that fits the pose spec at the cell (MODEL §12; null without a \
+                       synthesis)";
+        let label = format!("synthesis scale ({})", ["worst case", "statistical"][k]);
+        return Some(info("scale", k, label, FieldUnit::Scale, meaning));
+    }
+    const FAMILIES: [(&str, &str, &str, FieldUnit, &str); 3] = [
+        (
+            "budgetWorst",
+            "worst",
+            "budget worst-case error",
+            FieldUnit::Component,
+            "Σ|J||δq| + Σ|G||δg| of the component over every error source (MODEL §12)",
+        ),
+        (
+            "budgetStatistical",
+            "statistical",
+            "budget statistical error",
+            FieldUnit::Component,
+            "3σ of the component's error for independent sources uniform in their boxes",
+        ),
+        (
+            "dominant",
+            "dominant",
+            "dominant error source",
+            FieldUnit::Group,
+            "the group contributing most to the component's worst case (an index into budget.groups)",
+        ),
+    ];
+    FAMILIES.iter().find_map(|&(prefix, key, label, unit, meaning)| {
+        let c = name.strip_prefix(prefix)?;
+        let k =
+            PoseVar::ALL.iter().position(|v| c.eq_ignore_ascii_case(v.name()) && c.starts_with(char::is_uppercase))?;
+        Some(info(key, k, format!("{label} δ{}", PoseVar::ALL[k].symbol()), unit, meaning))
     })
 }
 
@@ -376,6 +436,7 @@ pub(crate) fn describe() -> DescribeResult {
             numbered_prefix: OTHER_PREFIX.to_owned(),
         },
         specification: specification(),
+        budget: super::task::budget::budget_info(),
     }
 }
 
@@ -449,10 +510,19 @@ mod tests {
         let d = described();
         let names: Vec<&str> = d.fields.iter().map(|f| f.name.as_str()).collect();
         assert_eq!(names, PACKED_FIELDS);
-        // The key and index spell the field back.
-        for f in &d.fields {
+        // The key and index spell the field back (the budget's: a path
+        // into `budgetCells` and the component's index).
+        for f in d.fields.iter().filter(|f| !f.key.starts_with("budgetCells.")) {
             assert_eq!(format!("{}{}", f.key, f.index.map(|k| k.to_string()).unwrap_or_default()), f.name);
         }
+        let budget: Vec<_> = d.fields.iter().filter(|f| f.key.starts_with("budgetCells.")).collect();
+        assert_eq!(budget.len(), 20);
+        assert_eq!(
+            (budget[4].key.as_str(), budget[4].index, budget[4].unit),
+            ("budgetCells.worst", Some(4), FieldUnit::Component)
+        );
+        assert_eq!((budget[13].key.as_str(), budget[13].index), ("budgetCells.dominant", Some(1)));
+        assert_eq!((budget[19].key.as_str(), budget[19].index), ("budgetCells.scale", Some(1)));
         let unit = |name: &str| d.fields.iter().find(|f| f.name == name).unwrap().unit;
         assert_eq!(unit("directMax2"), FieldUnit::Input);
         assert_eq!(unit("inverseMax0"), FieldUnit::Actuator);
@@ -463,12 +533,14 @@ mod tests {
     fn the_field_keys_are_keys_of_the_sweep_response() {
         let req: Request = serde_json::from_str(
             r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2, "poseSpec": {"z": 1e-5},
-                "u": {"min": -0.1, "max": 0.1, "count": 3}, "v": {"min": -0.1, "max": 0.1, "count": 3}}}}"#,
+                "u": {"min": -0.1, "max": 0.1, "count": 3}, "v": {"min": -0.1, "max": 0.1, "count": 3},
+                "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "basePoint.radial", "tolerance": 1e-5}],
+                           "free": ["basePoint.radial"]}}}}"#,
         )
         .unwrap();
         let json = serde_json::to_value(crate::api::run(&req).unwrap()).unwrap();
         for f in described().fields {
-            let v = &json["sweep"][&f.key];
+            let v = f.key.split('.').fold(&json["sweep"], |v, k| &v[k]);
             let cells = match f.index {
                 Some(k) => &v[k],
                 None => v,

@@ -1,6 +1,7 @@
 //! The api ring: JSON request/response types, validation, and the one entry
 //! point [`run`]. Only this module (and the faces above it) knows serde.
 
+mod budget_response;
 pub mod defaults;
 mod describe;
 mod error;
@@ -14,6 +15,7 @@ mod spec_response;
 mod task;
 mod validate;
 
+pub use budget_response::*;
 pub use defaults::{MAX_GRID, MAX_SAMPLES};
 pub use describe::{
     BranchesInfo, DefaultsInfo, DescribeResult, FieldInfo, FieldUnit, LimitsInfo, ModeFixedIndex, StatusInfo, UnitInfo,

@@ -1,8 +1,14 @@
 //! A sweep in flat arrays, for handing to JavaScript as typed arrays
 //! without a per-cell JSON round trip: the sweep's [`SweepMeta`], the
-//! statuses as bytes, and the eleven per-cell fields as one `f64` array in
-//! which NaN stands for `null`.
+//! statuses as bytes, and the per-cell fields ([`PACKED_FIELDS`]) as one
+//! `f64` array in which NaN stands for `null`.
+//!
+//! The budget's fields (with a `budget` request) come after the eleven of
+//! every sweep: the worst-case and the statistical error per pose
+//! component, the dominant group per component (its index into
+//! `budget.groups`, as a number) and the synthesis scales.
 
+use super::budget_response::SweepBudgetCells;
 use super::error::ApiError;
 use super::response::{SweepMeta, SweepResult};
 use crate::model::Sweep;
@@ -10,8 +16,8 @@ use crate::model::Sweep;
 /// The per-cell fields of [`SweepResult`] in the packed order, each
 /// `cells` long: det, directMax[0..3], planarNorm, directVolume,
 /// inverseMax[0..3], inverseVolume, guaranteed (all NaN without a pose
-/// spec).
-pub const PACKED_FIELDS: [&str; 11] = [
+/// spec), then the budget's 20 (module docs; NaN without a budget).
+pub const PACKED_FIELDS: [&str; 31] = [
     "det",
     "directMax0",
     "directMax1",
@@ -23,7 +29,60 @@ pub const PACKED_FIELDS: [&str; 11] = [
     "inverseMax2",
     "inverseVolume",
     "guaranteed",
+    "budgetWorstX",
+    "budgetWorstY",
+    "budgetWorstZ",
+    "budgetWorstAlpha",
+    "budgetWorstBeta",
+    "budgetWorstGamma",
+    "budgetStatisticalX",
+    "budgetStatisticalY",
+    "budgetStatisticalZ",
+    "budgetStatisticalAlpha",
+    "budgetStatisticalBeta",
+    "budgetStatisticalGamma",
+    "dominantX",
+    "dominantY",
+    "dominantZ",
+    "dominantAlpha",
+    "dominantBeta",
+    "dominantGamma",
+    "synthesisScale",
+    "synthesisScaleStatistical",
 ];
+
+/// The fields every sweep has, before the budget's.
+const SWEEP_FIELDS: usize = 11;
+
+/// The budget's 20 columns of `cells` values (NaN without a budget).
+fn budget_columns(b: Option<&SweepBudgetCells>, cells: usize) -> Vec<Vec<f64>> {
+    let nan = || vec![f64::NAN; cells];
+    let Some(b) = b else { return (SWEEP_FIELDS..PACKED_FIELDS.len()).map(|_| nan()).collect() };
+    let col =
+        |v: &Vec<Option<f64>>| if v.is_empty() { nan() } else { v.iter().map(|x| x.unwrap_or(f64::NAN)).collect() };
+    let dom = |v: &Vec<Option<u8>>| v.iter().map(|x| x.map_or(f64::NAN, f64::from)).collect();
+    b.worst
+        .iter()
+        .chain(&b.statistical)
+        .map(col)
+        .chain(b.dominant.iter().map(dom))
+        .chain(b.scale.iter().map(col))
+        .collect()
+}
+
+/// The budget's cells back from its 20 columns (`synthesis`: the scale
+/// columns hold values).
+fn budget_cells(columns: &[f64], cells: usize, synthesis: bool) -> SweepBudgetCells {
+    let col = |k: usize| -> Vec<Option<f64>> {
+        columns[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect()
+    };
+    SweepBudgetCells {
+        worst: std::array::from_fn(col),
+        statistical: std::array::from_fn(|k| col(6 + k)),
+        dominant: std::array::from_fn(|k| col(12 + k).into_iter().map(|v| v.map(|x| x as u8)).collect()),
+        scale: std::array::from_fn(|k| if synthesis { col(18 + k) } else { Vec::new() }),
+    }
+}
 
 /// A sweep split into its small part and two flat arrays.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,6 +130,16 @@ impl PackedSweep {
             0 => values.resize(values.len() + cells, f64::NAN),
             _ => values.extend(s.guaranteed.iter().map(|&v| if v.is_finite() { v } else { f64::NAN })),
         }
+        let b = s.budget.as_ref().map(|b| {
+            let col = |v: &Vec<f64>| v.iter().map(|&x| x.is_finite().then_some(x)).collect::<Vec<_>>();
+            SweepBudgetCells {
+                worst: b.worst.each_ref().map(col),
+                statistical: b.statistical.each_ref().map(col),
+                dominant: b.dominant.clone(),
+                scale: b.scale.each_ref().map(col),
+            }
+        });
+        values.extend(budget_columns(b.as_ref(), cells).into_iter().flatten());
         PackedSweep { meta, status: s.status.iter().map(|&c| c as u8).collect(), values }
     }
 
@@ -84,6 +153,7 @@ impl PackedSweep {
             // An absent grid (`guaranteed` without a pose spec) packs as NaN.
             values.resize(start + status.len(), f64::NAN);
         }
+        values.extend(budget_columns(sweep.budget_cells.as_ref(), status.len()).into_iter().flatten());
         PackedSweep { meta: sweep.meta, status, values }
     }
 
@@ -105,6 +175,7 @@ impl PackedSweep {
             inverse_max: Default::default(),
             inverse_volume: Vec::new(),
             guaranteed: Vec::new(),
+            budget_cells: None,
         };
         for (k, field) in fields_mut(&mut sweep).into_iter().enumerate() {
             *field = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
@@ -112,6 +183,10 @@ impl PackedSweep {
         // Without a pose spec the s* grid is absent, as in `SweepResult`.
         if sweep.meta.guarantee.is_none() {
             sweep.guaranteed.clear();
+        }
+        if let Some(b) = &sweep.meta.budget {
+            let synthesis = b.synthesis.is_some();
+            sweep.budget_cells = Some(budget_cells(&values[SWEEP_FIELDS * cells..], cells, synthesis));
         }
         Ok(sweep)
     }

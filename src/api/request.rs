@@ -66,6 +66,9 @@ pub enum Task {
     /// A pose spec at one pose: the guaranteed actuator tolerance, the
     /// paper's index beside it, the exact check and a Monte-Carlo.
     Specification(SpecificationTask),
+    /// The error budget of every source at one pose, ranked, and its
+    /// tolerance synthesis (MODEL.md §12).
+    Budget(BudgetTask),
     /// What a client needs to show the answers: `{"describe": {}}`.
     Describe {},
 }
@@ -250,6 +253,72 @@ pub struct SweepTask {
     /// direct extremes and some cells next to an IKS or a fold (default
     /// true).
     pub exact_checks: Option<bool>,
+    /// The error budget of every source per cell (MODEL.md §12), and with
+    /// free groups and a pose spec its synthesis over the region.
+    pub budget: Option<BudgetInput>,
+}
+
+/// A group's tolerance: one half-width for every leg, or one per leg (the
+/// tool's groups take one). m or rad by the group.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum GroupValue {
+    /// The same for every leg.
+    Same(f64),
+    /// Legs 1, 2, 3.
+    PerLeg([f64; 3]),
+}
+
+/// One group's tolerance in a request.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct GroupToleranceInput {
+    /// The group (`describe.budget.groups`: `actuator`, `basePoint.radial` …).
+    pub name: String,
+    /// Its half-width, m or rad by the group.
+    pub tolerance: GroupValue,
+}
+
+/// The tolerances of the error sources (MODEL.md §12) and, for a
+/// synthesis, which groups are free.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct BudgetInput {
+    /// Half-widths by group, each group at most once; a group not named
+    /// has tolerance 0 (an exact part), and the response echoes every
+    /// group.
+    #[serde(default)]
+    pub tolerances: Vec<GroupToleranceInput>,
+    /// The groups whose tolerances a synthesis scales (each must have a
+    /// tolerance above 0 somewhere); the others stay fixed. Needs a pose
+    /// spec. Omitted: no synthesis.
+    pub free: Option<Vec<String>>,
+}
+
+/// The error budget at one pose (MODEL.md §12).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct BudgetTask {
+    /// Mode, as in [`AnalysisTask::mode`].
+    pub mode: Vec<String>,
+    /// Values of the inputs (m, rad).
+    pub inputs: [f64; 3],
+    /// Inverse-position branch (default: the mode's default branch).
+    pub branch: Option<String>,
+    /// Half-widths by group, as in [`BudgetInput::tolerances`].
+    #[serde(default)]
+    pub tolerances: Vec<GroupToleranceInput>,
+    /// The free groups of a synthesis, as in [`BudgetInput::free`].
+    pub free: Option<Vec<String>>,
+    /// The spec the budget is compared with and a synthesis fits; omitted:
+    /// none.
+    pub pose_spec: Option<PoseSpecInput>,
+    /// Check the worst case exactly at its first-order vertex per
+    /// constrained component (default true; needs a pose spec).
+    pub exact: Option<bool>,
+    /// A Monte-Carlo run over every source (with a synthesis, at its
+    /// tolerances); omitted: none.
+    pub monte_carlo: Option<MonteCarloInput>,
 }
 
 /// Half-widths on any of the six pose components (m for x, y, z; rad for

@@ -25,6 +25,8 @@ pub enum Response {
     Sweep(Box<SweepResult>),
     /// A pose spec at one pose.
     Specification(Box<super::spec_response::SpecificationResult>),
+    /// The error budget at one pose.
+    Budget(Box<super::budget_response::BudgetResult>),
     /// Status codes, sweep fields, limits and defaults.
     Describe(Box<super::describe::DescribeResult>),
 }
@@ -542,6 +544,9 @@ pub struct SweepMeta {
     /// The exact checks of the first-order figures (with `exactChecks`).
     #[serde(default)]
     pub first_order_checks: Vec<FirstOrderCheckOut>,
+    /// The error budget over the region, with a `budget` request.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget: Option<super::budget_response::SweepBudgetOut>,
 }
 
 /// A workspace sweep as a compact grid: its [`SweepMeta`] (flattened into
@@ -575,4 +580,7 @@ pub struct SweepResult {
     /// `poseSpec`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub guaranteed: Vec<Option<f64>>,
+    /// The budget's per-cell fields, with a `budget` request.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub budget_cells: Option<super::budget_response::SweepBudgetCells>,
 }

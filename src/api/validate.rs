@@ -11,9 +11,10 @@ use super::defaults::{
     MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::error::ApiError;
-use super::request::{AxisInput, GeometryInput, LimitsInput, PoseSpecInput};
+use super::request::{AxisInput, GeometryInput, GroupToleranceInput, GroupValue, LimitsInput, PoseSpecInput};
 use crate::model::{
-    classify_all, Axis, Branch, Geometry, Guarantee, Limits, Mode, ModeClass, PoseSpec, PoseVar, FUM_A, FUM_LEG_ANGLES,
+    classify_all, group_sources, source_leg, Axis, Branch, Budget, Geometry, Guarantee, Limits, Mode, ModeClass,
+    PoseSpec, PoseVar, SourceVector, Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS, MAX_DEVIATION, SOURCE_COUNT,
 };
 
 /// The geometry, FUM defaults filled in.
@@ -245,4 +246,81 @@ pub(crate) fn guarantee(
         None if w.is_some() => Err(ApiError::new(format!("{task}.weights"), "weights need a poseSpec")),
         None => Ok(None),
     }
+}
+
+/// The largest tolerance of group `g` (an index into [`GROUPS`]) on `robot`:
+/// [`MAX_TOLERANCE`] for the actuators, [`MAX_DEVIATION`] for the parts
+/// (lengths as a fraction of a), with its unit.
+pub(crate) fn group_limit(g: usize, robot: &Geometry) -> (f64, &'static str) {
+    let [length, angle] = MAX_DEVIATION;
+    match (g, GROUPS[g].angle) {
+        (0, _) => (MAX_TOLERANCE, "m"),
+        (_, true) => (angle, "rad"),
+        (_, false) => (length * robot.a(), "m"),
+    }
+}
+
+/// The budget at `{field}` (`tolerances[k]`, `free`): every group named
+/// is one of [`GROUPS`], at most once, each value within [0,
+/// [`group_limit`]]; groups not named have tolerance 0. A synthesis needs
+/// `spec` and a free source with a tolerance above 0.
+pub(crate) fn budget(
+    field: &str,
+    robot: &Geometry,
+    tolerances: &[GroupToleranceInput],
+    free: Option<&[String]>,
+    spec: Option<PoseSpec>,
+) -> Result<Budget, ApiError> {
+    let group = |f: String, name: &str| {
+        GROUPS.iter().position(|g| g.name == name).ok_or_else(|| {
+            let names: Vec<&str> = GROUPS.iter().map(|g| g.name).collect();
+            ApiError::new(f, format!("unknown error-source group `{name}` (groups: {})", names.join(", ")))
+        })
+    };
+    let mut tol = SourceVector::zeros();
+    let mut seen = [false; GROUPS.len()];
+    for (k, GroupToleranceInput { name, tolerance: value }) in tolerances.iter().enumerate() {
+        let g = group(format!("{field}.tolerances[{k}].name"), name)?;
+        if std::mem::replace(&mut seen[g], true) {
+            return Err(ApiError::new(format!("{field}.tolerances[{k}].name"), format!("group `{name}` given twice")));
+        }
+        let f = format!("{field}.tolerances[{k}].tolerance");
+        let (max, unit) = group_limit(g, robot);
+        let values = match (value, GROUPS[g].per_leg) {
+            (GroupValue::Same(x), _) => [*x; 3],
+            (GroupValue::PerLeg(x), true) => *x,
+            (GroupValue::PerLeg(_), false) => {
+                return Err(ApiError::new(f, "the tool's groups take one half-width, not one per leg"))
+            }
+        };
+        for (k, x) in values.iter().enumerate() {
+            let at = if matches!(value, GroupValue::PerLeg(_)) { format!("{f}[{k}]") } else { f.clone() };
+            if !(x.is_finite() && *x >= 0.0 && *x <= max) {
+                return Err(ApiError::new(at, format!("a tolerance must be from 0 to {max} {unit}, got {x}")));
+            }
+        }
+        for p in group_sources(g) {
+            tol[p] = values[source_leg(p).unwrap_or(0)];
+        }
+    }
+    let synthesis = match (free, spec) {
+        (None, _) => None,
+        (Some(_), None) => return Err(ApiError::new(format!("{field}.free"), "a synthesis needs a poseSpec")),
+        (Some(names), Some(spec)) => {
+            let mut mask = [false; SOURCE_COUNT];
+            for (k, name) in names.iter().enumerate() {
+                for p in group_sources(group(format!("{field}.free[{k}]"), name)?) {
+                    mask[p] = true;
+                }
+            }
+            if !(0..SOURCE_COUNT).any(|p| mask[p] && tol[p] > 0.0) {
+                return Err(ApiError::new(
+                    format!("{field}.free"),
+                    "no free group has a tolerance above 0: a synthesis scales the free tolerances, give them one",
+                ));
+            }
+            Some(Synthesis { spec, free: mask })
+        }
+    };
+    Ok(Budget { tolerances: tol, synthesis })
 }

@@ -19,7 +19,8 @@ use super::error::Error;
 use super::geometry::Geometry;
 use super::jacobian::Matrix6x3;
 use super::parts::{source_group, SourceVector, GROUPS, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL};
-use super::tolerance::{fit_scale, Inscribed, PoseSpec, Stack, UNIFORM_SIGMA_PER_TOLERANCE};
+use super::pose::PoseVar;
+use super::tolerance::{fit_scale, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE};
 
 /// 6×39: pose errors per unit part parameter.
 pub type Matrix6x39 = SMatrix<f64, 6, PARAMETER_COUNT>;
@@ -101,8 +102,43 @@ pub struct PoseBudget {
     /// Per component, the group with the largest contribution (`None`
     /// where nothing contributes); ties go to the first group.
     pub dominant: [Option<usize>; 6],
-    /// The synthesis, worst case and statistical, when asked for.
+    /// The synthesis, worst case and statistical, when asked for. The
+    /// statistical one is never below the worst case's (its bound is
+    /// capped at the worst case, [`PoseBudget::statistical`]).
     pub synthesis: Option<[Inscribed; 2]>,
+}
+
+/// What a sweep keeps of a [`PoseBudget`] per cell.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BudgetCell {
+    /// Per component, the worst-case error.
+    pub worst: [f64; 6],
+    /// Per component, the statistical bound [`STATISTICAL_COVERAGE`] σ.
+    pub statistical: [f64; 6],
+    /// Per component, the dominant group (an index into [`GROUPS`]).
+    pub dominant: [Option<usize>; 6],
+    /// The synthesis's scale and binding component, worst case and
+    /// statistical, when asked for.
+    pub synthesis: Option<[(f64, Option<PoseVar>); 2]>,
+}
+
+impl PoseBudget {
+    /// Per component, the statistical bound: [`STATISTICAL_COVERAGE`] σ,
+    /// capped at the worst case (which no error exceeds; 3σ does when a
+    /// few sources dominate: one uniform source has 3σ = √3 · its bound).
+    pub fn statistical(&self) -> [f64; 6] {
+        std::array::from_fn(|k| (STATISTICAL_COVERAGE * self.sigma[k]).min(self.worst[k]))
+    }
+
+    /// The per-cell summary.
+    pub fn cell(&self) -> BudgetCell {
+        BudgetCell {
+            worst: self.worst,
+            statistical: self.statistical(),
+            dominant: self.dominant,
+            synthesis: self.synthesis.map(|s| s.map(|i| (i.scale, i.binding))),
+        }
+    }
 }
 
 impl Budget {
@@ -138,10 +174,9 @@ impl Budget {
                     sq[k] += c * c;
                 }
             }
-            [
-                fit_scale(&fixed, &free, &s.spec, Stack::WorstCase),
-                fit_scale(&fixed2, &free2, &s.spec, Stack::Statistical),
-            ]
+            let worst = fit_scale(&fixed, &free, &s.spec, Stack::WorstCase);
+            let statistical = fit_scale(&fixed2, &free2, &s.spec, Stack::Statistical);
+            [worst, if statistical.scale < worst.scale { worst } else { statistical }]
         });
         PoseBudget { contributions, worst, sigma, groups, dominant, synthesis }
     }
@@ -170,7 +205,9 @@ mod tests {
         // contributions 2 and 3, worst 5, σ = √(4 + 9)/√3; the base point
         // dominates. Spec x ±10 with the base point free: worst case
         // 2 + 3 s ≤ 10 → s = 8/3; statistical 3σ ≤ 10 with σ² =
-        // (4 + 9 s²)/3 → 4 + 9 s² ≤ 100/3 → s = √(88/27).
+        // (4 + 9 s²)/3 → 4 + 9 s² ≤ 100/3 → s = √(88/27) = 1.81, below
+        // 8/3: two sources, 3σ exceeds the worst case, and the capped
+        // statistical bound is the worst case (s = 8/3 too).
         let mut sj = Matrix6x42::zeros();
         sj[(0, 0)] = 2.0;
         sj[(0, 3)] = -1.0;
@@ -187,9 +224,24 @@ mod tests {
         assert_eq!(b.dominant, [Some(1), None, None, None, None, None]);
         let [w, s] = b.synthesis.unwrap();
         assert!((w.scale - 8.0 / 3.0).abs() < 1e-15 && w.binding == Some(PoseVar::X));
-        assert!((s.scale - (88.0f64 / 27.0).sqrt()).abs() < 1e-15, "{}", s.scale);
+        assert_eq!(s, w);
         assert!((w.extent(PoseVar::X, w.scale) - 10.0).abs() < 1e-14);
-        assert!((s.extent(PoseVar::X, s.scale) - 10.0).abs() < 1e-14);
+        let two =
+            fit_scale(&[4.0, 0.0, 0.0, 0.0, 0.0, 0.0], &[9.0, 0.0, 0.0, 0.0, 0.0, 0.0], &spec, Stack::Statistical);
+        assert!((two.scale - (88.0f64 / 27.0).sqrt()).abs() < 1e-15, "{}", two.scale);
+        assert!((two.extent(PoseVar::X, two.scale) - 10.0).abs() < 1e-14);
+        // Nine equal sources (coefficient 1, tolerance 1, all free): worst
+        // case 9 s ≤ 10 → s = 10/9; 3σ = 3 √(9 s²/3) = 3√3 s ≤ 10 → s =
+        // 10/(3√3), above 10/9; the bound 3√3 stays below the worst case 9.
+        let (mut sj9, mut tol9, mut free9) = (Matrix6x42::zeros(), SourceVector::zeros(), [false; SOURCE_COUNT]);
+        for p in 0..9 {
+            (sj9[(0, 3 + p)], tol9[3 + p], free9[3 + p]) = (1.0, 1.0, true);
+        }
+        let b = Budget { tolerances: tol9, synthesis: Some(Synthesis { spec, free: free9 }) }.at(&sj9);
+        assert!((b.statistical()[0] - 27.0f64.sqrt()).abs() < 1e-14 && b.worst[0] == 9.0);
+        let [w, s] = b.synthesis.unwrap();
+        assert!((w.scale - 10.0 / 9.0).abs() < 1e-15);
+        assert!((s.scale - 10.0 / 27.0f64.sqrt()).abs() < 1e-15, "{}", s.scale);
         // The fixed source alone over the spec: no scale fits.
         let spec = PoseSpec::new([Some(1.5), None, None, None, None, None]).unwrap();
         let b = Budget { tolerances, synthesis: Some(Synthesis { spec, free }) }.at(&sj);

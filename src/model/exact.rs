@@ -10,6 +10,11 @@
 //! or ends outside |α|, |β|, |γ| < 90°, is a failed solve: the box leaves
 //! the branch there. Failed solves are counted and reported, never dropped
 //! silently.
+//!
+//! With part errors too (MODEL.md §12) the error of a source vector (δq,
+//! δg) is pose on the machine built with δg added, actuators at q + δq,
+//! minus pose(c): the 9×9 solve on that machine ([`exact_error`],
+//! [`monte_carlo_sources`]).
 
 use nalgebra::Vector3;
 
@@ -20,6 +25,7 @@ use super::fast::forward_near;
 use super::geometry::Geometry;
 use super::jacobian::{pose_jacobian, Jacobians, Matrix6x3};
 use super::mode::Mode;
+use super::parts::{Deviations, SourceVector, PARAMETER_COUNT};
 use super::route::{route, Route};
 use super::sensitivity::vertex;
 use super::solver::solve;
@@ -48,12 +54,24 @@ impl<'a> Perturbed<'a> {
 
     /// pose(q + δq) − pose(c), `None` when the solve fails (module docs).
     fn error(&self, dq: &Vector3<f64>) -> Option<[f64; 6]> {
+        self.error_with(dq, None)
+    }
+
+    /// pose(q + δq) on the machine built with `dg` more − pose(c) (`dg`
+    /// `None` or zero: [`Perturbed::error`]).
+    fn error_with(&self, dq: &Vector3<f64>, dg: Option<&Deviations>) -> Option<[f64; 6]> {
         let mut start = self.c;
         start.q += dq;
-        let fast = self.closed.and_then(|near| forward_near(self.g, &start.q, &near));
-        let p = match fast {
-            Some(x) => configuration(self.g, x.x, x.y, x.z).pose,
-            None => solve(self.g, &start, &self.unknowns).ok()?.config.pose,
+        let built = match dg.filter(|d| d.iter().any(|&x| x != 0.0)) {
+            Some(d) => Some(self.g.built(&(self.g.deviations() + d)).ok()?),
+            None => None,
+        };
+        let p = match built {
+            Some(b) => solve(&b, &start, &self.unknowns).ok()?.config.pose,
+            None => match self.closed.and_then(|near| forward_near(self.g, &start.q, &near)) {
+                Some(x) => configuration(self.g, x.x, x.y, x.z).pose,
+                None => solve(self.g, &start, &self.unknowns).ok()?.config.pose,
+            },
         };
         let half = std::f64::consts::FRAC_PI_2;
         if !(p.alpha.abs() < half && p.beta.abs() < half && p.gamma.abs() < half) {
@@ -185,6 +203,19 @@ pub fn exact_worst(g: &Geometry, c: &Configuration, tol: &Vector3<f64>) -> Resul
     Ok(out)
 }
 
+/// The exact pose error (x, y, z, α, β, γ; m, rad) at `c` of the source
+/// errors `e` (3 actuators, then the 39 part parameters; module docs).
+/// `None` when the solve fails (the errors leave the branch).
+pub fn exact_error(g: &Geometry, c: &Configuration, e: &SourceVector) -> Option<[f64; 6]> {
+    let (dq, dg) = split(e);
+    Perturbed::new(g, c, true).error_with(&dq, Some(&dg))
+}
+
+/// Actuator and part errors of a source vector.
+fn split(e: &SourceVector) -> (Vector3<f64>, Deviations) {
+    (e.fixed_rows::<3>(0).into_owned(), e.fixed_rows::<PARAMETER_COUNT>(3).into_owned())
+}
+
 /// How Monte-Carlo actuator errors are drawn in the box |δq_j| ≤ e_j.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Distribution {
@@ -284,13 +315,31 @@ pub fn monte_carlo(
     spec: Option<&PoseSpec>,
     opts: &MonteCarloOptions,
 ) -> MonteCarlo {
+    let mut sources = SourceVector::zeros();
+    sources.fixed_rows_mut::<3>(0).copy_from(tol);
+    monte_carlo_sources(g, c, &sources, spec, opts)
+}
+
+/// [`monte_carlo`] over every error source: `tol` holds the half-widths of
+/// the 3 actuators and the 39 part parameters (m, rad); each sample draws
+/// the actuators, then each part parameter whose half-width is not 0, by
+/// `opts.distribution` (σ = half-width / 3 for the normal one), and solves
+/// the built machine exactly ([`exact_error`]). Without part errors it
+/// draws the same samples as [`monte_carlo`] does.
+pub fn monte_carlo_sources(
+    g: &Geometry,
+    c: &Configuration,
+    tol: &SourceVector,
+    spec: Option<&PoseSpec>,
+    opts: &MonteCarloOptions,
+) -> MonteCarlo {
     let fk = Perturbed::new(g, c, true);
     let mut draw = Draw::new(opts.seed, opts.distribution);
     let mut errors: [Vec<f64>; 6] = std::array::from_fn(|_| Vec::with_capacity(opts.samples));
     let mut failed = 0;
     for _ in 0..opts.samples {
-        let dq = draw.next(tol);
-        match fk.error(&dq) {
+        let (dq, dg) = split(&draw.next(tol));
+        match fk.error_with(&dq, Some(&dg)) {
             Some(e) => {
                 for k in 0..6 {
                     errors[k].push(e[k]);
@@ -301,7 +350,8 @@ pub fn monte_carlo(
     }
     let limit = |k: usize| spec.and_then(|s| s.get(super::pose::PoseVar::ALL[k]));
     let components = std::array::from_fn(|k| stats(&mut errors[k], limit(k), opts.bins.max(1)));
-    MonteCarlo { samples: opts.samples, failed_solves: failed, sigma: opts.distribution.sigma(tol), components }
+    let sigma = opts.distribution.sigma(&tol.fixed_rows::<3>(0).into_owned());
+    MonteCarlo { samples: opts.samples, failed_solves: failed, sigma, components }
 }
 
 /// The statistics of one component's signed errors (reordered in place).
@@ -379,12 +429,14 @@ impl Draw {
         }
     }
 
-    /// One actuator error in the box `tol`.
-    fn next(&mut self, tol: &Vector3<f64>) -> Vector3<f64> {
-        match self.distribution {
-            Distribution::Uniform => Vector3::from_fn(|j, _| tol[j] * self.symmetric()),
-            Distribution::Normal => Vector3::from_fn(|j, _| tol[j] / NORMAL_SIGMAS_PER_TOLERANCE * self.normal()),
-        }
+    /// One error per source in the box `tol`: every actuator, then the
+    /// part parameters whose half-width is not 0 (the others stay 0).
+    fn next(&mut self, tol: &SourceVector) -> SourceVector {
+        SourceVector::from_fn(|p, _| match self.distribution {
+            _ if p >= 3 && tol[p] == 0.0 => 0.0,
+            Distribution::Uniform => tol[p] * self.symmetric(),
+            Distribution::Normal => tol[p] / NORMAL_SIGMAS_PER_TOLERANCE * self.normal(),
+        })
     }
 }
 
@@ -440,8 +492,10 @@ mod tests {
             let (fast, generic) = (Perturbed::new(&g, &c, true), Perturbed::new(&g, &c, false));
             assert!(fast.closed.is_some() && generic.closed.is_none());
             let mut d = Draw::new(7, Distribution::Uniform);
+            let mut tol = SourceVector::zeros();
+            tol.fixed_rows_mut::<3>(0).fill(5e-3);
             for _ in 0..200 {
-                let dq = d.next(&Vector3::repeat(5e-3));
+                let dq = d.next(&tol).fixed_rows::<3>(0).into_owned();
                 let (a, b) = (fast.error(&dq).unwrap(), generic.error(&dq).unwrap());
                 for k in 0..6 {
                     assert!(

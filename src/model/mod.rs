@@ -40,7 +40,7 @@ mod trajectory;
 mod workspace;
 
 pub use branch::{Branch, BRANCH_NAMES, OTHER_PREFIX};
-pub use budget::{error_jacobian, source_jacobian, Budget, Matrix6x39, Matrix6x42, PoseBudget, Synthesis};
+pub use budget::{error_jacobian, source_jacobian, Budget, BudgetCell, Matrix6x39, Matrix6x42, PoseBudget, Synthesis};
 pub use classify::{classify, classify_all, generic_configuration, system_rank, ModeClass};
 pub use closed_form::{
     centre_xy as parasitic_centre_xy, configuration as closed_form_configuration, gamma as parasitic_gamma, small_tilt,
@@ -53,8 +53,8 @@ pub use closure::{
 };
 pub use error::Error;
 pub use exact::{
-    exact_worst, linear_map, monte_carlo, ComponentStats, Distribution, ExactWorst, Histogram, MonteCarlo,
-    MonteCarloOptions, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE,
+    exact_error, exact_worst, linear_map, monte_carlo, monte_carlo_sources, ComponentStats, Distribution, ExactWorst,
+    Histogram, MonteCarlo, MonteCarloOptions, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE,
 };
 pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES, MAX_DEVIATION};
 pub use inverse::{flat_pose, forward, solve_all, solve_branch, solve_near, Solution};
@@ -88,7 +88,7 @@ pub use tolerance::{
 pub use trajectory::{sample_path, solve_path, InputPath, PathSample, TimeLaw, TrajectoryPoint};
 pub use workspace::{
     evaluate, evaluate_config, metrics, sweep, sweep_with_progress, Axis, CellMetrics, CellSpec, CellStatus, Extreme,
-    Objective, Plane, Refined, Refinement, Sweep, MAX_CELLS,
+    Objective, Plane, Refined, Refinement, Sweep, SweepBudget, MAX_CELLS,
 };
 
 /// The closed-form route's building blocks, for benchmarks and tests that

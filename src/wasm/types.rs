@@ -27,6 +27,7 @@ export type Task =
   | { trajectory: TrajectoryTask }
   | { sweep: SweepTask }
   | { specification: SpecificationTask }
+  | { budget: BudgetTask }
   | { describe: {} };
 export interface AnalysisTask {
   mode: PoseVariable[]; inputs: Vec3; branch?: string; modeMatrix?: ModeMatrixKind;
@@ -49,6 +50,16 @@ export interface SweepTask {
   branch?: string; modeMatrix?: ModeMatrixKind; actuatorTolerance?: Vec3;
   poseTolerance?: Vec3; refineBoundary?: boolean; refineExtremes?: boolean;
   poseSpec?: PoseSpec; weights?: Vec3; requireReachable?: boolean; exactChecks?: boolean;
+  budget?: BudgetInput;
+}
+/** Half-width of a group of DescribeResult.budget.groups (m or rad by its
+ *  kind): one for every leg, or one per leg; groups not named are 0. */
+export interface GroupToleranceInput { name: string; tolerance: number | Vec3 }
+export interface BudgetInput { tolerances?: GroupToleranceInput[]; free?: string[] | null }
+export interface BudgetTask {
+  mode: PoseVariable[]; inputs: Vec3; branch?: string; tolerances?: GroupToleranceInput[]; free?: string[] | null;
+  poseSpec?: PoseSpec; exact?: boolean;
+  monteCarlo?: { samples?: number; seed?: number; distribution?: Distribution; bins?: number };
 }
 /** Half-widths, m or rad; omitted or null: not constrained. */
 export interface PoseSpec {
@@ -66,7 +77,7 @@ export interface SpecificationTask {
 export type ApiResponse =
   | { modes: ModesResult } | { analysis: AnalysisResult } | { forward: ForwardResult }
   | { trajectory: TrajectoryResult } | { sweep: SweepResult } | { describe: DescribeResult }
-  | { specification: SpecificationResult };
+  | { specification: SpecificationResult } | { budget: BudgetResult };
 export interface RobotEcho {
   a: number; legAngles: Vec3; branchAngles: Vec3; h: number; stroke: [number, number];
   branchLength: [number, number | null]; maxTilt: number | null;
@@ -157,6 +168,40 @@ export interface SweepResult {
   minimax: [Extreme | null, Extreme | null, Extreme | null];
   reachableCount: number; singularCount: number; coverage: Coverage; guarantee: Guarantee | null;
   firstOrderChecks: FirstOrderCheck[];
+  /** With a budget request. */
+  budget?: SweepBudget;
+  /** With a budget request; dominant: indices into budget.groups. */
+  budgetCells?: { worst: Series[]; statistical: Series[]; dominant: Series[]; scale: Series[] };
+}
+export interface GroupTolerance { name: string; tolerance: number[] }
+/** An extreme of the budget over the grid's cells (not refined). */
+export interface CellExtreme { value: number; u: number; v: number }
+export interface StatisticalInfo { distribution: "uniform"; sigmaPerTolerance: number; coverage: number; note: string }
+export interface SynthesisScale {
+  scale: number | null; feasible: boolean; binding: PoseVariable | null; at: CellExtreme | null;
+  tolerances: GroupTolerance[];
+}
+export interface Synthesis { free: string[]; worstCase: SynthesisScale; statistical: SynthesisScale }
+export interface VertexCheck {
+  component: PoseVariable; linear: number; exact: number | null; ratio: number | null; spec: number | null;
+  holds: boolean | null;
+}
+export interface SweepBudget {
+  tolerances: GroupTolerance[]; groups: string[]; maximax: (CellExtreme | null)[];
+  maximaxStatistical: (CellExtreme | null)[]; statistical: StatisticalInfo; synthesis: Synthesis | null;
+  exact: VertexCheck[] | null; monteCarlo: MonteCarloOut | null;
+}
+export interface BudgetComponent {
+  name: PoseVariable; unit: "m" | "rad"; worst: number; sigma: number; statistical: number;
+  spec: number | null; holds: boolean | null; holdsStatistical: boolean | null; dominant: string | null;
+  ranking: { group: string; label: string; contribution: number; share: number }[];
+}
+export interface BudgetResult {
+  robot: RobotEcho; mode: [string, string, string]; inputs: Vec3; branch: string; pose: Vec6;
+  poseJacobian: Matrix; errorJacobian: Matrix; parameters: { group: string; leg: number | null }[];
+  groups: { name: string; label: string; unit: "m" | "rad"; tolerance: number[]; contribution: Vec6 }[];
+  components: BudgetComponent[]; statistical: StatisticalInfo; poseSpec: PoseSpecEcho | null;
+  synthesis: Synthesis | null; exact: VertexCheck[] | null; monteCarlo: MonteCarloOut | null;
 }
 type Vec6N = [number | null, number | null, number | null, number | null, number | null, number | null];
 export interface SpecificationResult {
@@ -172,19 +217,22 @@ export interface SpecificationResult {
   checked: { actuatorTolerance: Vec3; source: "guaranteed" | "given" } | null;
   uncheckedReason: string | null;
   exact: ExactCheck | null;
-  monteCarlo: {
-    samples: number; seed: number; distribution: Distribution; sigma: Vec3 | null; failedSolves: number;
-    components: { name: PoseVariable; mean: number | null; std: number | null; q95: number | null;
-                  q99: number | null; q999: number | null; outside: number | null;
-                  histogram: { min: number; max: number; counts: number[] } }[];
-  } | null;
+  monteCarlo: MonteCarloOut | null;
+}
+export interface MonteCarloOut {
+  samples: number; seed: number; distribution: Distribution; sigma: Vec3 | null; failedSolves: number;
+  components: { name: PoseVariable; mean: number | null; std: number | null; q95: number | null;
+                q99: number | null; q999: number | null; outside: number | null;
+                histogram: { min: number; max: number; counts: number[] } }[];
 }
 /** A sweep from run_sweep_packed: the per-cell arrays of `meta` are empty;
  *  `values` holds the fields of DescribeResult.fields one after another
  *  (each status.length long), NaN for null. */
 export interface PackedSweep { meta: SweepResult; status: Uint8Array; values: Float64Array }
 export interface StatusInfo { code: number; name: string; meaning: string; reachable: boolean }
-export type FieldUnit = "none" | "input" | "planarPair" | "inputProduct" | "actuator" | "actuatorProduct";
+export type FieldUnit =
+  | "none" | "input" | "planarPair" | "inputProduct" | "actuator" | "actuatorProduct"
+  | "component" | "group" | "scale";
 export interface FieldInfo {
   name: string; key: string; index: number | null; label: string; unit: FieldUnit; meaning: string;
 }
@@ -209,6 +257,10 @@ export interface DescribeResult {
     limits: { halfWidthRange: [number, number]; maxTolerance: number; weightRange: [number, number];
               maxSamples: number; maxSeed: number; maxBins: number };
     paperIndexNote: string;
+  };
+  budget: {
+    groups: { name: string; label: string; kind: "length" | "angle"; perLeg: boolean }[];
+    maxLengthFraction: number; maxAngle: number; statistical: StatisticalInfo; sweepMonteCarloSamples: number;
   };
 }
 /** The message of every error thrown by this module, as JSON text. */

@@ -3,6 +3,7 @@
 //! This file holds the response pieces several tasks share.
 
 pub(crate) mod analysis;
+pub(crate) mod budget;
 pub(crate) mod forward;
 pub(crate) mod modes;
 pub(crate) mod specification;

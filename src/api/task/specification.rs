@@ -55,7 +55,7 @@ impl Specification {
             Some(v) => Some(validate::tolerance(&format!("{F}.actuatorTolerance"), Some(v), 0.0)?),
             None => None,
         };
-        let monte_carlo = t.monte_carlo.map(|m| monte_carlo_options(&m)).transpose()?;
+        let monte_carlo = t.monte_carlo.map(|m| monte_carlo_options(F, &m)).transpose()?;
         Ok(Specification {
             mode,
             inputs: validate::inputs(&format!("{F}.inputs"), mode, &t.inputs)?,
@@ -110,9 +110,7 @@ impl Specification {
             _ => None,
         };
         let monte_carlo = match (&checked, &self.monte_carlo) {
-            (Some((b, _)), Some(opts)) => {
-                Some(self.monte_carlo_out(&monte_carlo(g, &c, b, Some(&self.spec), opts), opts))
-            }
+            (Some((b, _)), Some(opts)) => Some(monte_carlo_out(&monte_carlo(g, &c, b, Some(&self.spec), opts), opts)),
             _ => None,
         };
         Ok(SpecificationResult {
@@ -179,45 +177,50 @@ impl Specification {
             note: PAPER_INDEX_NOTE.to_owned(),
         })
     }
+}
 
-    fn monte_carlo_out(&self, mc: &MonteCarlo, opts: &MonteCarloOptions) -> MonteCarloOut {
-        MonteCarloOut {
-            samples: mc.samples,
-            seed: opts.seed,
-            distribution: match opts.distribution {
-                Distribution::Uniform => DistributionName::Uniform,
-                Distribution::Normal => DistributionName::Normal,
-            },
-            sigma: mc.sigma.map(|s| arr3(&s)),
-            failed_solves: mc.failed_solves,
-            components: PoseVar::ALL
-                .iter()
-                .zip(&mc.components)
-                .map(|(v, s)| {
-                    let [q95, q99, q999] = s.quantiles.map(finite);
-                    MonteCarloComponentOut {
-                        name: v.name().to_owned(),
-                        mean: finite(s.mean),
-                        std: finite(s.std).filter(|_| s.mean.is_finite()),
-                        q95,
-                        q99,
-                        q999,
-                        outside: s.outside,
-                        histogram: HistogramOut {
-                            min: s.histogram.min,
-                            max: s.histogram.max,
-                            counts: s.histogram.counts.clone(),
-                        },
-                    }
-                })
-                .collect(),
-        }
+/// A Monte-Carlo run as a response gives it.
+pub(crate) fn monte_carlo_out(mc: &MonteCarlo, opts: &MonteCarloOptions) -> MonteCarloOut {
+    MonteCarloOut {
+        samples: mc.samples,
+        seed: opts.seed,
+        distribution: match opts.distribution {
+            Distribution::Uniform => DistributionName::Uniform,
+            Distribution::Normal => DistributionName::Normal,
+        },
+        sigma: mc.sigma.map(|s| arr3(&s)),
+        failed_solves: mc.failed_solves,
+        components: PoseVar::ALL
+            .iter()
+            .zip(&mc.components)
+            .map(|(v, s)| {
+                let [q95, q99, q999] = s.quantiles.map(finite);
+                MonteCarloComponentOut {
+                    name: v.name().to_owned(),
+                    mean: finite(s.mean),
+                    std: finite(s.std).filter(|_| s.mean.is_finite()),
+                    q95,
+                    q99,
+                    q999,
+                    outside: s.outside,
+                    histogram: HistogramOut {
+                        min: s.histogram.min,
+                        max: s.histogram.max,
+                        counts: s.histogram.counts.clone(),
+                    },
+                }
+            })
+            .collect(),
     }
 }
 
-/// The Monte-Carlo options, defaults filled in, each bound checked.
-fn monte_carlo_options(m: &super::super::request::MonteCarloInput) -> Result<MonteCarloOptions, ApiError> {
-    let f = format!("{F}.monteCarlo");
+/// The Monte-Carlo options at `{task}.monteCarlo`, defaults filled in,
+/// each bound checked.
+pub(crate) fn monte_carlo_options(
+    task: &str,
+    m: &super::super::request::MonteCarloInput,
+) -> Result<MonteCarloOptions, ApiError> {
+    let f = format!("{task}.monteCarlo");
     let samples = m.samples.unwrap_or(DEFAULT_MONTE_CARLO_SAMPLES);
     if !(1..=MAX_MONTE_CARLO_SAMPLES).contains(&samples) {
         return Err(ApiError::new(

@@ -3,7 +3,11 @@
 
 use nalgebra::Vector3;
 
-use super::super::defaults::{default_fixed_index, DEFAULT_RANK_TOLERANCE, EXACT_CHECK_CELLS, FIRST_ORDER_RATIO_LIMIT};
+use super::super::budget_response::{SweepBudgetCells, SweepBudgetOut};
+use super::super::defaults::{
+    default_fixed_index, BUDGET_SWEEP_MONTE_CARLO_SAMPLES, DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_RANK_TOLERANCE,
+    DEFAULT_SEED, EXACT_CHECK_CELLS, FIRST_ORDER_RATIO_LIMIT,
+};
 use super::super::error::ApiError;
 use super::super::packed::PackedSweep;
 use super::super::request::{ModeMatrixKind, PoseSpecInput, SweepTask};
@@ -11,11 +15,13 @@ use super::super::response::{
     CoverageOut, Extreme, FirstOrderCheckOut, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult,
 };
 use super::super::validate;
-use super::specification::exact_out;
+use super::budget::{statistical_out, synthesis_out, tolerances_out, vertex_checks};
+use super::specification::{exact_out, monte_carlo_out};
 use super::{arr3, echo, finite, mode_names, planar_pair};
 use crate::model::{
-    self, exact_worst, solve_branch, sweep_with_progress, Branch, CellSpec, CellStatus, ExactWorst, Geometry,
-    Guarantee, Limits, Mode, Objective, Plane, PoseVar, Refinement,
+    self, error_jacobian, exact_worst, linear_map, monte_carlo_sources, solve_branch, source_jacobian,
+    sweep_with_progress, Branch, Budget, CellSpec, CellStatus, ExactWorst, Geometry, Guarantee, Limits, Mode,
+    MonteCarloOptions, Objective, Plane, PoseVar, Refinement, GROUPS,
 };
 
 const F: &str = "task.sweep";
@@ -34,6 +40,7 @@ pub(crate) struct Sweep {
     guarantee: Option<Guarantee>,
     require_reachable: bool,
     exact_checks: bool,
+    budget: Option<Budget>,
 }
 
 impl Sweep {
@@ -56,6 +63,17 @@ impl Sweep {
         let [iu, iv] = Plane { fixed, value, u: any, v: any }.swept();
         let u = validate::axis(&format!("{F}.u"), vars[iu], &t.u)?;
         let v = validate::axis(&format!("{F}.v"), vars[iv], &t.v)?;
+        let guarantee = validate::guarantee(F, t.pose_spec.as_ref(), t.weights)?;
+        let budget = match &t.budget {
+            Some(b) => Some(validate::budget(
+                &format!("{F}.budget"),
+                g,
+                &b.tolerances,
+                b.free.as_deref(),
+                guarantee.map(|gu| gu.spec),
+            )?),
+            None => None,
+        };
         Ok(Sweep {
             mode,
             plane: Plane { fixed, value, u, v },
@@ -67,7 +85,8 @@ impl Sweep {
                 boundary: t.refine_boundary.unwrap_or(true),
                 extremes: t.refine_extremes.unwrap_or(true),
             },
-            guarantee: validate::guarantee(F, t.pose_spec.as_ref(), t.weights)?,
+            guarantee,
+            budget,
             require_reachable: t.require_reachable.unwrap_or(false),
             exact_checks: t.exact_checks.unwrap_or(true),
         })
@@ -93,6 +112,7 @@ impl Sweep {
             pose_tolerance: self.pose_tolerance,
             singular_tolerance: DEFAULT_RANK_TOLERANCE,
             guarantee: self.guarantee,
+            budget: self.budget.as_ref(),
         };
         let s =
             sweep_with_progress(&spec, &self.plane, self.refine, progress).map_err(|e| ApiError::from_core(F, e))?;
@@ -132,6 +152,7 @@ impl Sweep {
             guarantee: self.guarantee.map(|gu| self.guaranteed(g, &gu, &s, ext(Objective::Guaranteed), &coverage)),
             first_order_checks: if self.exact_checks { self.first_order_checks(g, &s) } else { Vec::new() },
             coverage,
+            budget: self.budget.as_ref().zip(s.budget.as_ref()).map(|(b, sb)| self.budget_out(g, b, sb)),
         };
         Ok((meta, s))
     }
@@ -177,6 +198,47 @@ impl Sweep {
             require_reachable: self.require_reachable,
             region_ok: failure.is_none(),
             failure,
+        }
+    }
+
+    /// The budget over the region: the maximax per component, the
+    /// synthesis's scale and where it binds, and its exact checks there (a
+    /// vertex check per constrained component and a Monte-Carlo over every
+    /// source, with `exactChecks`).
+    fn budget_out(&self, g: &Geometry, b: &Budget, sb: &model::SweepBudget) -> SweepBudgetOut {
+        let ext = |e: Option<model::Extreme>| e.map(|e| Extreme { value: e.value, u: e.u, v: e.v, refined: None });
+        let synthesis = b.synthesis.map(|_| {
+            let s = [0, 1].map(|k| (sb.scale_min[k].map_or(f64::INFINITY, |e| e.value), sb.binding[k]));
+            synthesis_out(b, s, sb.scale_min.map(ext))
+        });
+        let checks = match (b.synthesis, sb.scale_min[0]) {
+            (Some(syn), Some(at)) if self.exact_checks && at.value.is_finite() => {
+                let c = solve_branch(g, self.mode, self.plane.inputs(at.u, at.v), self.branch).ok();
+                c.map(|c| c.solved.config).and_then(|c| {
+                    let sj = source_jacobian(&linear_map(g, &c).ok()?, &error_jacobian(g, &c).ok()?);
+                    let tol = b.scaled(at.value);
+                    let opts = MonteCarloOptions {
+                        samples: BUDGET_SWEEP_MONTE_CARLO_SAMPLES,
+                        seed: DEFAULT_SEED,
+                        distribution: DEFAULT_DISTRIBUTION,
+                        bins: DEFAULT_BINS,
+                    };
+                    let mc = monte_carlo_sources(g, &c, &tol, Some(&syn.spec), &opts);
+                    Some((vertex_checks(g, &c, &sj, &tol, &syn.spec), monte_carlo_out(&mc, &opts)))
+                })
+            }
+            _ => None,
+        };
+        let (exact, monte_carlo) = checks.unzip();
+        SweepBudgetOut {
+            tolerances: tolerances_out(&b.tolerances),
+            groups: GROUPS.iter().map(|g| g.name.into()).collect(),
+            maximax: sb.maximax[0].map(ext),
+            maximax_statistical: sb.maximax[1].map(ext),
+            statistical: statistical_out(),
+            synthesis,
+            exact,
+            monte_carlo,
         }
     }
 
@@ -283,6 +345,12 @@ impl Sweep {
             inverse_max: s.inverse_max.each_ref().map(opt),
             inverse_volume: opt(&s.inverse_volume),
             guaranteed: opt(&s.guaranteed),
+            budget_cells: s.budget.as_ref().map(|b| SweepBudgetCells {
+                worst: b.worst.each_ref().map(opt),
+                statistical: b.statistical.each_ref().map(opt),
+                dominant: b.dominant.clone(),
+                scale: b.scale.each_ref().map(opt),
+            }),
         })
     }
 

@@ -7,6 +7,8 @@
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 use crate::model::branch::Branch;
+use crate::model::budget::{error_jacobian, source_jacobian, Budget, BudgetCell};
+use crate::model::closed_form::configuration;
 use crate::model::closure::Configuration;
 use crate::model::fast::{kernel, xyz_tilt, FoldTable};
 use crate::model::geometry::Geometry;
@@ -119,6 +121,9 @@ pub struct CellSpec<'a> {
     /// The pose spec and actuator weights of the guaranteed tolerance
     /// (MODEL.md §11), if one is asked for.
     pub guarantee: Option<Guarantee>,
+    /// The error budget of every source (MODEL.md §12) and its synthesis,
+    /// if one is asked for.
+    pub budget: Option<&'a Budget>,
 }
 
 /// Metrics of one cell (NaN where undefined).
@@ -145,6 +150,9 @@ pub struct CellMetrics {
     pub guaranteed: f64,
     /// The pose component that binds s*.
     pub binding: Option<PoseVar>,
+    /// The error budget (with a budget in the spec and a regular loop
+    /// system at fixed actuators).
+    pub budget: Option<BudgetCell>,
 }
 
 impl CellMetrics {
@@ -160,6 +168,7 @@ impl CellMetrics {
             inverse_volume: f64::NAN,
             guaranteed: f64::NAN,
             binding: None,
+            budget: None,
         }
     }
 }
@@ -189,11 +198,21 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
     }
     let lv = LegVectors::new(spec.geometry, c);
     let Some(jd) = jdjm(&lv) else { return CellMetrics::empty(CellStatus::DirectSingular) };
-    let pose = spec.guarantee.and_then(|_| pose_jacobian(&jd, c));
+    let pose = (spec.guarantee.is_some() || spec.budget.is_some()).then(|| pose_jacobian(&jd, c)).flatten();
     match mode_matrix(&jd, c, spec.mode, spec.pose_rates) {
-        Some(m) => metrics(spec, &m, pose.as_ref()),
+        Some(m) => with_budget(spec, metrics(spec, &m, pose.as_ref()), pose.as_ref(), c),
         None => CellMetrics::empty(CellStatus::DirectSingular),
     }
+}
+
+/// `m` with the cell's error budget when `spec` asks for one: [J | G] from
+/// the 6×3 ∂pose/∂q `pose` and the error Jacobian at `c`
+/// ([`Budget::at`]).
+fn with_budget(spec: &CellSpec<'_>, mut m: CellMetrics, pose: Option<&Matrix6x3>, c: &Configuration) -> CellMetrics {
+    if let (Some(b), Some(p)) = (spec.budget, pose) {
+        m.budget = error_jacobian(spec.geometry, c).ok().map(|gm| b.at(&source_jacobian(p, &gm)).cell());
+    }
+    m
 }
 
 /// Cell metrics from the mode matrix `m` (q̇ → input rates): the direct
@@ -279,7 +298,14 @@ impl FastCells {
             return (CellMetrics::empty(kind.into()), Some(tilt));
         }
         match kern.pose_jacobian() {
-            Some(p) => (metrics(spec, &mode_rows(&p, spec.mode), Some(&p)), Some(tilt)),
+            Some(p) => {
+                let m = metrics(spec, &mode_rows(&p, spec.mode), Some(&p));
+                let m = match spec.budget {
+                    Some(_) => with_budget(spec, m, Some(&p), &configuration(g, at(PoseVar::Z), tilt.x, tilt.y)),
+                    None => m,
+                };
+                (m, Some(tilt))
+            }
             None => (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)),
         }
     }

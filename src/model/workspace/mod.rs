@@ -2,12 +2,14 @@
 //! per-cell metrics over a plane of the mode's inputs and their extremes.
 //! The limits themselves are [`limits`](super::limits).
 
+mod budget_map;
 mod cell;
 mod extremes;
 mod grid;
 mod refine;
 mod sweep;
 
+pub use budget_map::SweepBudget;
 pub use cell::{evaluate, evaluate_config, metrics, CellMetrics, CellSpec, CellStatus};
 pub use extremes::{Extreme, Objective};
 pub use grid::{Axis, Plane, MAX_CELLS};

@@ -7,6 +7,7 @@
 
 use nalgebra::Vector2;
 
+use super::budget_map::SweepBudget;
 use super::cell::{evaluate, CellSpec, CellStatus, FastCells};
 use super::extremes::{Extreme, Objective};
 use super::grid::Plane;
@@ -61,6 +62,9 @@ pub struct Sweep {
     /// Each extreme refined on the continuous plane, indexed by
     /// [`Objective::index`] (`None` without refinement or an extreme).
     pub refined: [Option<Refined>; 8],
+    /// The error budget's fields, with a budget in the spec (over the
+    /// grid's cells; not refined).
+    pub budget: Option<SweepBudget>,
 }
 
 impl Sweep {
@@ -122,6 +126,7 @@ fn sweep_by(
         guaranteed_min: None,
         guaranteed_binding: None,
         refined: [None; 8],
+        budget: spec.budget.map(|b| SweepBudget::new(n, b.synthesis.is_some())),
     };
     // Tilt of each cell of the previous row and of the two previous cells,
     // to warm-start the fast XYZ inverse position: from the line through
@@ -164,9 +169,14 @@ fn sweep_by(
                 *g = m.guaranteed;
             }
             s.consider(&m, u, v);
+            if let Some(b) = &mut s.budget {
+                b.record(k, u, v, &m);
+            }
         }
         progress((iv + 1) as f64 / nv as f64);
     }
+    // The refinements need no budget.
+    let spec = &CellSpec { budget: None, ..*spec };
     if refine.boundary {
         s.refine_boundary(spec, fast.as_ref(), &tilts);
     }
@@ -226,6 +236,7 @@ mod tests {
                 pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
                 singular_tolerance: 1e-9,
                 guarantee: None,
+                budget: None,
             };
             let fast = FastCells::new(&spec).expect("the fast route serves this spec");
             let fixed = mode.position(PoseVar::Z).unwrap();
@@ -275,6 +286,7 @@ mod tests {
                 pose_tolerance: Vector3::new(1e-5, 2e-5, 3e-5),
                 singular_tolerance: 1e-9,
                 guarantee: None,
+                budget: None,
             };
             let axis = Axis { min: -range, max: range * 0.93, count: 13 };
             let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
@@ -319,6 +331,7 @@ mod tests {
             pose_tolerance: Vector3::repeat(1e-5),
             singular_tolerance: 1e-9,
             guarantee: None,
+            budget: None,
         };
         let fast = FastCells::new(&spec).unwrap();
         let (mut inside, mut outside) = (0, 0);

@@ -5,7 +5,7 @@ use serde::Deserialize;
 
 use super::super::PlotError;
 use super::HeatmapField;
-use crate::api::{AxisInput, Extreme, SweepGuaranteeOut, SweepResult};
+use crate::api::{AxisInput, Extreme, SweepBudgetOut, SweepGuaranteeOut, SweepResult};
 
 /// What [`draw_heatmap`](super::draw_heatmap) reads of a sweep: the grid,
 /// the per-cell fields and the extremes, named and laid out as in
@@ -66,6 +66,31 @@ pub struct HeatmapData {
     /// spec.
     #[serde(default)]
     pub guarantee: Option<SweepGuaranteeOut>,
+    /// The error budget over the region, with a budget.
+    #[serde(default)]
+    pub budget: Option<SweepBudgetOut>,
+    /// The budget's per-cell grids, with a budget (`budgetCells`).
+    #[serde(default)]
+    pub budget_cells: Option<HeatmapBudgetCells>,
+}
+
+/// The budget's per-cell grids as a heatmap reads them (the dominant group
+/// as a number).
+#[derive(Debug, Clone, Default, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct HeatmapBudgetCells {
+    /// Worst-case error per pose component.
+    #[serde(default)]
+    pub worst: [Vec<Option<f64>>; 6],
+    /// Statistical bound per pose component.
+    #[serde(default)]
+    pub statistical: [Vec<Option<f64>>; 6],
+    /// Dominant group index per pose component.
+    #[serde(default)]
+    pub dominant: [Vec<Option<f64>>; 6],
+    /// Synthesis scale, worst case and statistical.
+    #[serde(default)]
+    pub scale: [Vec<Option<f64>>; 2],
 }
 
 impl From<SweepResult> for HeatmapData {
@@ -90,6 +115,13 @@ impl From<SweepResult> for HeatmapData {
             maximax_planar_norm: m.maximax_planar_norm,
             minimax: m.minimax,
             guarantee: m.guarantee,
+            budget: m.budget,
+            budget_cells: s.budget_cells.map(|b| HeatmapBudgetCells {
+                worst: b.worst,
+                statistical: b.statistical,
+                dominant: b.dominant.map(|d| d.into_iter().map(|x| x.map(f64::from)).collect()),
+                scale: b.scale,
+            }),
         }
     }
 }
@@ -112,7 +144,16 @@ impl HeatmapData {
             HeatmapField::InverseMax(k) => self.inverse_max.get_mut(k)?,
             HeatmapField::InverseVolume => &mut self.inverse_volume,
             HeatmapField::Guaranteed => &mut self.guaranteed,
+            HeatmapField::BudgetWorst(k) => self.budget_cells_mut().worst.get_mut(k)?,
+            HeatmapField::BudgetStatistical(k) => self.budget_cells_mut().statistical.get_mut(k)?,
+            HeatmapField::Dominant(k) => self.budget_cells_mut().dominant.get_mut(k)?,
+            HeatmapField::SynthesisScale(k) => self.budget_cells_mut().scale.get_mut(k)?,
         })
+    }
+
+    /// The budget's grids, created empty when absent.
+    fn budget_cells_mut(&mut self) -> &mut HeatmapBudgetCells {
+        self.budget_cells.get_or_insert_with(Default::default)
     }
 
     /// The per-cell grid of `field`.
@@ -131,7 +172,24 @@ impl HeatmapData {
             HeatmapField::InverseMax(k) => self.inverse_max.get(k).ok_or_else(|| bad("inverseMax", k))?,
             HeatmapField::InverseVolume => &self.inverse_volume,
             HeatmapField::Guaranteed => &self.guaranteed,
+            HeatmapField::BudgetWorst(k) => self.budget_grid(field, |b| b.worst.get(k))?,
+            HeatmapField::BudgetStatistical(k) => self.budget_grid(field, |b| b.statistical.get(k))?,
+            HeatmapField::Dominant(k) => self.budget_grid(field, |b| b.dominant.get(k))?,
+            HeatmapField::SynthesisScale(k) => self.budget_grid(field, |b| b.scale.get(k))?,
         })
+    }
+
+    /// A budget grid of `field`, chosen by `pick`.
+    fn budget_grid<'a>(
+        &'a self,
+        field: HeatmapField,
+        pick: impl FnOnce(&'a HeatmapBudgetCells) -> Option<&'a Vec<Option<f64>>>,
+    ) -> Result<&'a [Option<f64>], PlotError> {
+        let b = self
+            .budget_cells
+            .as_ref()
+            .ok_or_else(|| PlotError::InvalidOption(format!("{} needs a sweep with a budget", field.name())))?;
+        pick(b).map(Vec::as_slice).ok_or_else(|| PlotError::InvalidOption(format!("{}: no such grid", field.name())))
     }
 
     /// Checks that `status`, `det` and `grid` have u.count × v.count cells;

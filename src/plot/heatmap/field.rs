@@ -7,6 +7,7 @@ use super::super::units::{self, kind_of, symbol, Kind, Unit};
 use super::super::PlotError;
 use super::HeatmapData;
 use crate::api::{Extreme, PACKED_FIELDS};
+use crate::model::PoseVar;
 
 /// Which sweep grid a heatmap shows. In JSON one of the names of
 /// [`PACKED_FIELDS`]: `"det"`, `"directMax0"`..`"directMax2"`,
@@ -30,11 +31,25 @@ pub enum HeatmapField {
     /// `guaranteed`: the guaranteed actuator tolerance's scale s* in µm
     /// (the accuracy every actuator needs, for unit weights).
     Guaranteed,
+    /// `budgetWorst{X…Gamma}`: the error budget's worst-case error of pose
+    /// component k (µm or ″).
+    BudgetWorst(usize),
+    /// `budgetStatistical{X…Gamma}`: its statistical bound 3σ.
+    BudgetStatistical(usize),
+    /// `dominant{X…Gamma}`: the group contributing most to component k (a
+    /// category: an index into the sweep's `budget.groups`).
+    Dominant(usize),
+    /// `synthesisScale` (k = 0) or `synthesisScaleStatistical` (k = 1): the
+    /// scale of the free tolerances that fits the spec at the cell.
+    SynthesisScale(usize),
 }
+
+/// The suffixes of the budget fields' names per pose component.
+const COMPONENT_SUFFIX: [&str; 6] = ["X", "Y", "Z", "Alpha", "Beta", "Gamma"];
 
 impl HeatmapField {
     /// Every field with a JSON name, in the order of [`PACKED_FIELDS`].
-    pub const ALL: [HeatmapField; 11] = [
+    pub const ALL: [HeatmapField; 31] = [
         HeatmapField::Det,
         HeatmapField::DirectMax(0),
         HeatmapField::DirectMax(1),
@@ -46,6 +61,26 @@ impl HeatmapField {
         HeatmapField::InverseMax(2),
         HeatmapField::InverseVolume,
         HeatmapField::Guaranteed,
+        HeatmapField::BudgetWorst(0),
+        HeatmapField::BudgetWorst(1),
+        HeatmapField::BudgetWorst(2),
+        HeatmapField::BudgetWorst(3),
+        HeatmapField::BudgetWorst(4),
+        HeatmapField::BudgetWorst(5),
+        HeatmapField::BudgetStatistical(0),
+        HeatmapField::BudgetStatistical(1),
+        HeatmapField::BudgetStatistical(2),
+        HeatmapField::BudgetStatistical(3),
+        HeatmapField::BudgetStatistical(4),
+        HeatmapField::BudgetStatistical(5),
+        HeatmapField::Dominant(0),
+        HeatmapField::Dominant(1),
+        HeatmapField::Dominant(2),
+        HeatmapField::Dominant(3),
+        HeatmapField::Dominant(4),
+        HeatmapField::Dominant(5),
+        HeatmapField::SynthesisScale(0),
+        HeatmapField::SynthesisScale(1),
     ];
 
     /// The JSON name, e.g. `directMax1` (for an index above 2, which has
@@ -59,6 +94,11 @@ impl HeatmapField {
             HeatmapField::InverseMax(k) => format!("inverseMax{k}"),
             HeatmapField::InverseVolume => "inverseVolume".into(),
             HeatmapField::Guaranteed => "guaranteed".into(),
+            HeatmapField::BudgetWorst(k) => format!("budgetWorst{}", suffix(*k)),
+            HeatmapField::BudgetStatistical(k) => format!("budgetStatistical{}", suffix(*k)),
+            HeatmapField::Dominant(k) => format!("dominant{}", suffix(*k)),
+            HeatmapField::SynthesisScale(0) => "synthesisScale".into(),
+            HeatmapField::SynthesisScale(k) => format!("synthesisScale{}", if *k == 1 { "Statistical" } else { "?" }),
         }
     }
 
@@ -66,6 +106,11 @@ impl HeatmapField {
     pub fn from_name(name: &str) -> Option<Self> {
         PACKED_FIELDS.iter().position(|n| *n == name).map(|i| HeatmapField::ALL[i])
     }
+}
+
+/// A pose component's suffix (`?` past γ, for messages).
+fn suffix(k: usize) -> &'static str {
+    COMPONENT_SUFFIX.get(k).copied().unwrap_or("?")
 }
 
 impl Serialize for HeatmapField {
@@ -169,6 +214,38 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
             extreme: sweep.guarantee.as_ref().and_then(|g| g.min).map(|e| (e, "minimum")),
             ..info("s*".into(), "Guaranteed actuator tolerance s* (first order)".into(), Unit::um())
         },
+        HeatmapField::BudgetWorst(k) | HeatmapField::BudgetStatistical(k) => {
+            let var = PoseVar::ALL.get(k).ok_or_else(|| PlotError::InvalidOption(format!("{}: no such pose component", field.name())))?;
+            let worst = matches!(field, HeatmapField::BudgetWorst(_));
+            let extreme =
+                sweep.budget.as_ref().and_then(|b| if worst { b.maximax[k] } else { b.maximax_statistical[k] });
+            let unit = Unit::fine(kind_of(var.name()));
+            let (what, quantity) = if worst { ("worst case", "max") } else { ("statistical 3σ", "3σ") };
+            FieldInfo {
+                extreme: extreme.map(|e| (e, "maximax")),
+                ..info(
+                    format!("{quantity} |δ{}|", symbol(var.name())),
+                    format!("Error budget, every source: {what} |δ{}|", symbol(var.name())),
+                    unit,
+                )
+            }
+        }
+        HeatmapField::Dominant(k) => {
+            let var = PoseVar::ALL.get(k).ok_or_else(|| PlotError::InvalidOption(format!("{}: no such pose component", field.name())))?;
+            let title = format!("Dominant error source of δ{} (group index)", symbol(var.name()));
+            info("group".into(), title, Unit::raw(""))
+        }
+        HeatmapField::SynthesisScale(k) => {
+            let stat = if k == 1 { ", statistical" } else { "" };
+            let at = sweep.budget.as_ref().and_then(|b| b.synthesis.as_ref()).and_then(|s| {
+                let scale = if k == 1 { &s.statistical } else { &s.worst_case };
+                scale.at
+            });
+            FieldInfo {
+                extreme: at.map(|e| (e, "minimum")),
+                ..info("s".into(), format!("Tolerance synthesis: scale of the free tolerances{stat}"), Unit::raw(""))
+            }
+        }
     })
 }
 
