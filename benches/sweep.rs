@@ -112,6 +112,82 @@ fn main() {
     if wanted("(e)") || wanted("(f)") {
         exact_checks();
     }
+    budget(&wanted);
+}
+
+/// Issue 11: the error Jacobian G at one pose, and the budget over a 201²
+/// map (all 42 sources, worst case and statistical, dominant group) with a
+/// synthesis, natively, plain grid (the page's map) and through the
+/// packed api as the page's worker runs it.
+fn budget(wanted: &dyn Fn(&str) -> bool) {
+    use psp3::model::{error_jacobian, solve_branch, Budget, SourceVector, Synthesis, SOURCE_COUNT};
+    for (name, h, mode, inputs) in [
+        ("(g) G at the home pose, XYZ, h = 0", 0.0, Mode::XYZ, [0.0, 0.0, 0.2]),
+        ("(g') G, Zαβ, h = 0.08 m, (200 mm, 20°, −15°)", 0.08, Mode::ZAB, [0.2, 0.35, -0.26]),
+    ]
+    .into_iter()
+    .filter(|c| wanted(c.0))
+    {
+        let g = Geometry::fum(h);
+        let c = solve_branch(&g, mode, inputs, None).unwrap().solved.config;
+        let reps = 10_000;
+        let t = best_of(5, || (0..reps).map(|_| black_box(error_jacobian(&g, black_box(&c)).unwrap())).count());
+        println!("{name:<52} {:8.2} µs", t / reps as f64 * 1e6);
+    }
+    let limits = Limits::default();
+    let n = 201;
+    let mut spec = [None; 6];
+    for k in 0..3 {
+        spec[k] = Some(1e-5);
+    }
+    let budget = Budget {
+        tolerances: SourceVector::repeat(1e-5),
+        synthesis: Some(Synthesis { spec: PoseSpec::new(spec).unwrap(), free: [true; SOURCE_COUNT] }),
+    };
+    for (name, h, mode, r) in [
+        ("(h) budget map, XYZ, h = 0, x, y ∈ [−0.06, 0.06] m", 0.0, Mode::XYZ, 0.06),
+        ("(h') budget map, Zαβ, h = 0.08 m, α, β ∈ [−30°, 30°]", 0.08, Mode::ZAB, 30f64.to_radians()),
+    ]
+    .into_iter()
+    .filter(|c| wanted(c.0))
+    {
+        let g = Geometry::fum(h);
+        let base = CellSpec {
+            geometry: &g,
+            limits: &limits,
+            mode,
+            branch: None,
+            pose_rates: true,
+            actuator_tolerance: Vector3::repeat(1e-3),
+            pose_tolerance: Vector3::repeat(1e-5),
+            singular_tolerance: 1e-9,
+            guarantee: None,
+            budget: None,
+        };
+        let with = CellSpec { budget: Some(&budget), ..base };
+        let axis = Axis { min: -r, max: r, count: n };
+        let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
+        let plain = Refinement { boundary: false, extremes: false };
+        let t0 = best_of(5, || sweep(&base, &plane, plain).unwrap());
+        let t = best_of(5, || sweep(&with, &plane, plain).unwrap());
+        println!("{name:<56} {:8.1} ms (the sweep alone {:6.1} ms)", t * 1e3, t0 * 1e3);
+    }
+    let req = r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+        "u": {"min": -0.06, "max": 0.06, "count": 201}, "v": {"min": -0.06, "max": 0.06, "count": 201},
+        "refineBoundary": false, "refineExtremes": false, "exactChecks": false, "poseSpec": {"x": 1e-5, "y": 1e-5, "z": 1e-5},
+        "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "basePoint.radial", "tolerance": 1e-5},
+            {"name": "basePoint.tangential", "tolerance": 1e-5}, {"name": "basePoint.axial", "tolerance": 1e-5},
+            {"name": "branchDirection.inPlane", "tolerance": 1e-5}, {"name": "tool.x", "tolerance": 1e-5}],
+            "free": ["basePoint.radial", "basePoint.tangential"]}}}}"#;
+    let name = "(h'') budget map XYZ h = 0 through run_sweep_packed (the page's worker)";
+    if !wanted(name) {
+        return;
+    }
+    let t = best_of(5, || {
+        let r: psp3::api::Request = serde_json::from_str(req).unwrap();
+        psp3::api::run_sweep_packed(&r, &mut |_| {}).unwrap()
+    });
+    println!("{name} {:8.1} ms", t * 1e3);
 }
 
 /// Issue 10: the exact checks at one pose, a 10 µm actuator box: a

@@ -278,6 +278,13 @@ fn cli_prints_the_response_and_fails_with_a_json_error() {
 
     let out = Command::new(bin).arg("--frobnicate").output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+
+    // A budget as a table: the golden's 1 mm tool offset along x_T moves x
+    // by 1 mm (R = I at home), the tool's x may be 2 mm for ±2 mm.
+    let out = Command::new(bin).arg("--table").arg(data("budget.request.json")).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("tool offset, x_T") && text.contains("1000.000 µm  100.0 %"), "{text}");
+    assert!(text.contains("synthesis (worst case): scale 2.0000"), "{text}");
 }
 
 #[test]

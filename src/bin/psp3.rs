@@ -5,12 +5,13 @@
 use std::io::{Read, Write};
 use std::process::ExitCode;
 
-use psp3::api::{AnalysisResult, Response};
+use psp3::api::{AnalysisResult, BudgetResult, Response};
 
 const USAGE: &str = "usage: psp3 [--pretty | --table] [REQUEST.json | -]\n\
   Reads a JSON request (see README.md, \"API\") from the file or stdin and\n\
   prints the JSON response. --pretty indents it; --table prints a human\n\
-  summary of an analysis in mm and degrees instead.";
+  summary of an analysis (mm, degrees) or a budget (µm, arc-seconds)\n\
+  instead.";
 
 enum Format {
     Compact,
@@ -58,6 +59,7 @@ fn main() -> ExitCode {
                 },
                 Format::Table => match serde_json::from_str::<Response>(&json) {
                     Ok(Response::Analysis(a)) => table(&a),
+                    Ok(Response::Budget(b)) => budget_table(&b),
                     _ => json,
                 },
             };
@@ -147,6 +149,33 @@ fn table(a: &AnalysisResult) -> String {
         }
         None => {
             let _ = writeln!(s, "inverse: unbounded (inverse-kinematics singularity of the mode)");
+        }
+    }
+    s
+}
+
+/// A human summary of a budget: per pose component the worst-case and
+/// statistical error and the five largest groups, in µm and arc-seconds,
+/// then the synthesis.
+fn budget_table(b: &BudgetResult) -> String {
+    use std::fmt::Write;
+    let mut s = String::new();
+    let arcsec = 648_000.0 / std::f64::consts::PI;
+    let _ = writeln!(s, "mode {:?}  branch {}  inputs {:?}", b.mode, b.branch, b.inputs);
+    for c in &b.components {
+        let (f, u) = if c.unit == "rad" { (arcsec, "″") } else { (1e6, "µm") };
+        let spec = c.spec.map(|t| format!("  spec ±{:.3} {u}", t * f)).unwrap_or_default();
+        let _ =
+            writeln!(s, "{:<6} worst {:9.3} {u}  statistical {:9.3} {u}{spec}", c.name, c.worst * f, c.statistical * f);
+        for r in c.ranking.iter().take(5) {
+            let _ = writeln!(s, "         {:<40} {:9.3} {u}  {:5.1} %", r.label, r.contribution * f, r.share * 100.0);
+        }
+    }
+    if let Some(syn) = &b.synthesis {
+        for (what, x) in [("worst case", &syn.worst_case), ("statistical", &syn.statistical)] {
+            let scale = x.scale.map_or("unbounded".to_owned(), |v| format!("{v:.4}"));
+            let _ =
+                writeln!(s, "synthesis ({what}): scale {scale} of the free {:?}, binding {:?}", syn.free, x.binding);
         }
     }
     s

@@ -7,19 +7,20 @@
 //! ∂F/∂(pose, b) the 9×9 block at fixed q, the implicit function theorem
 //! gives ∂(pose, b)/∂g = −M⁻¹ ∂F/∂g; G is its pose rows (x, y, z in m,
 //! α, β, γ as the Euler angles, per m or rad of the parameter). Only
-//! W = the pose rows of M⁻¹ (6×9) is solved for; leg i's parameters enter
-//! its 3 equations only, so G's columns for leg i are −W_i ∂F_i/∂g_i.
+//! W = the pose rows of M⁻¹ (6×9) is formed, from a 6×6 system
+//! ([`error_jacobian`]); leg i's parameters enter its 3 equations only, so
+//! G's columns for leg i are −W_i ∂F_i/∂g_i.
 //!
 //! [`residual`]: super::closure::residual
 
-use nalgebra::{SMatrix, Vector3};
+use nalgebra::{Matrix2x3, Matrix3, Matrix6, SMatrix, Vector3};
 
-use super::closure::{block, complement, jacobian, leg_parameter_jacobian, Configuration};
+use super::closure::{arm, leg_parameter_block, Configuration};
 use super::error::Error;
 use super::geometry::Geometry;
 use super::jacobian::Matrix6x3;
 use super::parts::{source_group, SourceVector, GROUPS, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL};
-use super::pose::PoseVar;
+use super::pose::{PoseVar, RotationJet};
 use super::tolerance::{fit_scale, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE};
 
 /// 6×39: pose errors per unit part parameter.
@@ -30,29 +31,42 @@ pub type Matrix6x42 = SMatrix<f64, 6, SOURCE_COUNT>;
 
 /// The error Jacobian G at `c` on `g` (module docs).
 ///
+/// W comes from the 6×6 system left when each leg's equations are
+/// projected on the plane ⟂ b̂_i = R u_i, which removes δb_i: with P_i (2×3)
+/// an orthonormal basis of that plane and D_i = [∂R/∂α, ∂R/∂β, ∂R/∂γ] ·
+/// (c_i + b_i u_i − p_T), K = [P_i, P_i D_i] (rows of legs 1–3) and W =
+/// K⁻¹ · blockdiag(P_1, P_2, P_3) (the pose rows of M⁻¹, as M's b columns
+/// are the b̂_i).
+///
 /// # Errors
-/// [`Error::Singular`] where M has no inverse (a direct singularity).
+/// [`Error::Singular`] where K has no inverse (a direct singularity).
 pub fn error_jacobian(g: &Geometry, c: &Configuration) -> Result<Matrix6x39, Error> {
-    let m = block(&jacobian(g, c), &complement([0, 1, 2]));
-    // Mᵀ X = [I₆; 0] gives X = Wᵀ, the pose rows of M⁻¹ transposed.
-    let mut e = SMatrix::<f64, 9, 6>::zeros();
-    e.fill_with_identity();
-    let w = m
-        .transpose()
-        .lu()
-        .solve(&e)
-        .filter(|x| x.iter().all(|v| v.is_finite()))
-        .ok_or(Error::Singular { what: "the loop system at fixed actuators (9×9)", det: 0.0, tolerance: 0.0 })?
-        .transpose();
+    let p = &c.pose;
+    let jet = RotationJet::new(p.alpha, p.beta, p.gamma);
+    let r = jet.r;
+    let mut k = Matrix6::zeros();
+    let mut planes = [Matrix2x3::zeros(); 3];
+    for i in 0..3 {
+        let bhat = r * g.branch_dir(i);
+        let a1 = bhat.cross(&Vector3::z()).normalize();
+        let a2 = bhat.cross(&a1);
+        planes[i] = Matrix2x3::from_rows(&[a1.transpose(), a2.transpose()]);
+        let arm = arm(g, c, i);
+        let d = Matrix3::from_columns(&jet.d.map(|m| m * arm));
+        k.fixed_view_mut::<2, 3>(2 * i, 0).copy_from(&planes[i]);
+        k.fixed_view_mut::<2, 3>(2 * i, 3).copy_from(&(planes[i] * d));
+    }
+    let singular = || Error::Singular { what: "the loop system at fixed actuators", det: 0.0, tolerance: 0.0 };
+    let k_inv = k.try_inverse().filter(|x| x.iter().all(|v| v.is_finite())).ok_or_else(singular)?;
     let mut out = Matrix6x39::zeros();
     let mut sum = Matrix6x3::zeros();
     for i in 0..3 {
-        let wi = w.fixed_columns::<3>(3 * i);
-        out.fixed_columns_mut::<PER_LEG>(PER_LEG * i).copy_from(&(-(wi * leg_parameter_jacobian(g, c, i))));
+        let wi = k_inv.fixed_columns::<2>(2 * i) * planes[i];
+        out.fixed_columns_mut::<PER_LEG>(PER_LEG * i).copy_from(&(-(wi * leg_parameter_block(g, c, &r, i))));
         sum += wi;
     }
     // ∂F_i/∂p_T = −R for every leg: G_tool = −Σ_i W_i (−R).
-    out.fixed_columns_mut::<3>(TOOL).copy_from(&(sum * c.pose.rotation()));
+    out.fixed_columns_mut::<3>(TOOL).copy_from(&(sum * r));
     Ok(out)
 }
 
@@ -123,62 +137,113 @@ pub struct BudgetCell {
 }
 
 impl PoseBudget {
-    /// Per component, the statistical bound: [`STATISTICAL_COVERAGE`] σ,
-    /// capped at the worst case (which no error exceeds; 3σ does when a
-    /// few sources dominate: one uniform source has 3σ = √3 · its bound).
+    /// Per component, the statistical bound ([`statistical_bound`]).
     pub fn statistical(&self) -> [f64; 6] {
-        std::array::from_fn(|k| (STATISTICAL_COVERAGE * self.sigma[k]).min(self.worst[k]))
-    }
-
-    /// The per-cell summary.
-    pub fn cell(&self) -> BudgetCell {
-        BudgetCell {
-            worst: self.worst,
-            statistical: self.statistical(),
-            dominant: self.dominant,
-            synthesis: self.synthesis.map(|s| s.map(|i| (i.scale, i.binding))),
-        }
+        std::array::from_fn(|k| statistical_bound(self.sigma[k], self.worst[k]))
     }
 }
 
+/// The statistical bound of a component with σ `sigma` and worst case
+/// `worst`: [`STATISTICAL_COVERAGE`] σ, capped at the worst case (which no
+/// error exceeds; 3σ does when a few sources dominate: one uniform source
+/// has 3σ = √3 · its bound).
+pub fn statistical_bound(sigma: f64, worst: f64) -> f64 {
+    (STATISTICAL_COVERAGE * sigma).min(worst)
+}
+
+/// The group of each source, as an index into [`GROUPS`].
+const SOURCE_GROUPS: [usize; SOURCE_COUNT] = {
+    let mut out = [0; SOURCE_COUNT];
+    let mut p = 0;
+    while p < SOURCE_COUNT {
+        out[p] = source_group(p);
+        p += 1;
+    }
+    out
+};
+
+/// The sums every budget figure is made of, from one pass over the
+/// sources ([`Budget::sums`]).
+struct Sums {
+    /// Per component, Σ contributions.
+    worst: [f64; 6],
+    /// Per component, Σ contributions².
+    squares: [f64; 6],
+    /// Per group and component, Σ contributions.
+    groups: [[f64; 6]; GROUPS.len()],
+    /// Per component, Σ over the fixed and over the free sources of the
+    /// contributions, then of their squares: [fixed, free, fixed², free²].
+    split: [[f64; 6]; 4],
+}
+
 impl Budget {
-    /// The budget at a pose with sensitivities `sj` = [J | G]
-    /// ([`source_jacobian`]).
-    pub fn at(&self, sj: &Matrix6x42) -> PoseBudget {
-        let contributions = Matrix6x42::from_fn(|k, p| sj[(k, p)].abs() * self.tolerances[p]);
-        let mut groups = [[0.0; 6]; GROUPS.len()];
+    /// One pass over the sources with a tolerance: each contribution
+    /// |∂pose_k/∂source p| · tolerance_p is handed to `each(k, p, c)` and
+    /// summed.
+    fn sums(&self, sj: &Matrix6x42, mut each: impl FnMut(usize, usize, f64)) -> Sums {
+        let mut s = Sums { worst: [0.0; 6], squares: [0.0; 6], groups: [[0.0; 6]; GROUPS.len()], split: [[0.0; 6]; 4] };
+        let free = self.synthesis.map(|x| x.free);
         for p in 0..SOURCE_COUNT {
-            let g = &mut groups[source_group(p)];
+            let t = self.tolerances[p];
+            if t == 0.0 {
+                continue;
+            }
+            let g = SOURCE_GROUPS[p];
+            let side = usize::from(free.is_some_and(|f| f[p]));
             for k in 0..6 {
-                g[k] += contributions[(k, p)];
+                let c = sj[(k, p)].abs() * t;
+                each(k, p, c);
+                s.worst[k] += c;
+                s.squares[k] += c * c;
+                s.groups[g][k] += c;
+                s.split[side][k] += c;
+                s.split[2 + side][k] += c * c;
             }
         }
-        let worst = std::array::from_fn(|k| contributions.row(k).sum());
-        let sigma = std::array::from_fn(|k| contributions.row(k).norm() * UNIFORM_SIGMA_PER_TOLERANCE);
+        s
+    }
+
+    /// σ, the dominant groups and the synthesis from the sums.
+    fn finish(&self, s: &Sums) -> ([f64; 6], [Option<usize>; 6], Option<[Inscribed; 2]>) {
+        let sigma = s.squares.map(|q| q.sqrt() * UNIFORM_SIGMA_PER_TOLERANCE);
         let dominant = std::array::from_fn(|k| {
             let (mut best, mut at) = (0.0, None);
-            for (g, v) in groups.iter().enumerate() {
+            for (g, v) in s.groups.iter().enumerate() {
                 if v[k] > best {
                     (best, at) = (v[k], Some(g));
                 }
             }
             at
         });
-        let synthesis = self.synthesis.map(|s| {
-            let (mut fixed, mut free, mut fixed2, mut free2) = ([0.0; 6], [0.0; 6], [0.0; 6], [0.0; 6]);
-            for p in 0..SOURCE_COUNT {
-                let (lin, sq) = if s.free[p] { (&mut free, &mut free2) } else { (&mut fixed, &mut fixed2) };
-                for k in 0..6 {
-                    let c = contributions[(k, p)];
-                    lin[k] += c;
-                    sq[k] += c * c;
-                }
-            }
-            let worst = fit_scale(&fixed, &free, &s.spec, Stack::WorstCase);
-            let statistical = fit_scale(&fixed2, &free2, &s.spec, Stack::Statistical);
+        let synthesis = self.synthesis.map(|x| {
+            let [fixed, free, fixed2, free2] = &s.split;
+            let worst = fit_scale(fixed, free, &x.spec, Stack::WorstCase);
+            let statistical = fit_scale(fixed2, free2, &x.spec, Stack::Statistical);
             [worst, if statistical.scale < worst.scale { worst } else { statistical }]
         });
-        PoseBudget { contributions, worst, sigma, groups, dominant, synthesis }
+        (sigma, dominant, synthesis)
+    }
+
+    /// The budget at a pose with sensitivities `sj` = [J | G]
+    /// ([`source_jacobian`]).
+    pub fn at(&self, sj: &Matrix6x42) -> PoseBudget {
+        let mut contributions = Matrix6x42::zeros();
+        let s = self.sums(sj, |k, p, c| contributions[(k, p)] = c);
+        let (sigma, dominant, synthesis) = self.finish(&s);
+        PoseBudget { contributions, worst: s.worst, sigma, groups: s.groups, dominant, synthesis }
+    }
+
+    /// What a sweep keeps of [`Budget::at`], without the per-source
+    /// contributions.
+    pub fn cell(&self, sj: &Matrix6x42) -> BudgetCell {
+        let s = self.sums(sj, |_, _, _| {});
+        let (sigma, dominant, synthesis) = self.finish(&s);
+        BudgetCell {
+            worst: s.worst,
+            statistical: std::array::from_fn(|k| statistical_bound(sigma[k], s.worst[k])),
+            dominant,
+            synthesis: synthesis.map(|x| x.map(|i| (i.scale, i.binding))),
+        }
     }
 
     /// The tolerances after a synthesis at scale `s`: the free ones × s.

@@ -10,8 +10,7 @@ use nalgebra::{SMatrix, SVector, Vector3};
 
 use super::geometry::Geometry;
 use super::parts::{
-    branch_offset_frame, leg_frame, ACTUATOR_DIRECTION, BASE_POINT, BRANCH_DIRECTION, BRANCH_OFFSET, JOINT_OFFSET,
-    PARAMETER_COUNT, PER_LEG, TOOL,
+    ACTUATOR_DIRECTION, BASE_POINT, BRANCH_DIRECTION, BRANCH_OFFSET, JOINT_OFFSET, PARAMETER_COUNT, PER_LEG, TOOL,
 };
 use super::pose::{rotation_second, Pose, PoseVar, RotationJet};
 
@@ -87,7 +86,7 @@ impl Configuration {
 }
 
 /// Leg i's arm in {T}: c_i + b_i u_i − p_T (S_i − P = R · arm).
-fn arm(g: &Geometry, c: &Configuration, i: usize) -> Vector3<f64> {
+pub(crate) fn arm(g: &Geometry, c: &Configuration, i: usize) -> Vector3<f64> {
     g.branch_offset(i) + g.branch_dir(i) * c.b[i] - g.tool()
 }
 
@@ -175,11 +174,20 @@ pub fn parameter_jacobian(g: &Geometry, c: &Configuration) -> SMatrix<f64, 9, PA
 /// and the joint offset, −q_i ∂d_i for the actuator direction, b_i R ∂u_i
 /// for the branch direction, R [ŵ z_T] for the branch offset.
 pub fn leg_parameter_jacobian(g: &Geometry, c: &Configuration, i: usize) -> SMatrix<f64, 3, PER_LEG> {
-    let r = c.pose.rotation();
-    let frame = leg_frame(g.leg_angles()[i]);
+    leg_parameter_block(g, c, &c.pose.rotation(), i)
+}
+
+/// [`leg_parameter_jacobian`] with R = `r` computed once by the caller.
+pub(crate) fn leg_parameter_block(
+    g: &Geometry,
+    c: &Configuration,
+    r: &nalgebra::Matrix3<f64>,
+    i: usize,
+) -> SMatrix<f64, 3, PER_LEG> {
+    let frame = g.leg_frame(i);
     let [dr, dt] = g.actuator_dir_derivatives(i);
     let [ua, ut] = g.branch_dir_derivatives(i);
-    let [w, n] = branch_offset_frame(g.branch_angles()[i]);
+    let [w, n] = g.branch_offset_frame(i);
     let mut m = SMatrix::<f64, 3, PER_LEG>::zeros();
     for (k, v) in frame.iter().enumerate() {
         m.set_column(BASE_POINT + k, &-v);

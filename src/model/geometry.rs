@@ -36,6 +36,10 @@ pub struct Geometry {
     branch_offsets: [Vector3<f64>; 3],
     /// Tool offset p_T in {T}.
     tool: Vector3<f64>,
+    /// Per leg, its frame in {B}: radial, tangential, axial.
+    leg_frames: [[Vector3<f64>; 3]; 3],
+    /// Per leg, its branch offset's frame in {T}: in-plane, normal.
+    offset_frames: [[Vector3<f64>; 2]; 3],
     /// The 0/120/240° layout with branches along the legs.
     symmetric_layout: bool,
 }
@@ -97,6 +101,8 @@ impl Geometry {
             branch_dirs: [(Vector3::zeros(), [Vector3::zeros(); 2]); 3],
             branch_offsets: [Vector3::zeros(); 3],
             tool: Vector3::zeros(),
+            leg_frames: [[Vector3::zeros(); 3]; 3],
+            offset_frames: [[Vector3::zeros(); 2]; 3],
             symmetric_layout,
         };
         Ok(nominal.with(Deviations::zeros()))
@@ -142,6 +148,7 @@ impl Geometry {
             self.branch_dirs[i] = branch_direction(phi, p[BRANCH_DIRECTION], p[BRANCH_DIRECTION + 1]);
             let [w, n] = branch_offset_frame(phi);
             self.branch_offsets[i] = w * p[BRANCH_OFFSET] + n * p[BRANCH_OFFSET + 1];
+            (self.leg_frames[i], self.offset_frames[i]) = (frame, [w, n]);
         }
         self.tool = Vector3::new(d[TOOL], d[TOOL + 1], self.h + d[TOOL + 2]);
         self.deviations = d;
@@ -200,6 +207,15 @@ impl Geometry {
     /// ∂u_i/∂(in-plane angle, tilt).
     pub fn branch_dir_derivatives(&self, i: usize) -> [Vector3<f64>; 2] {
         self.branch_dirs[i].1
+    }
+    /// Leg i's frame in {B}: radial r̂_i, tangential t̂_i, axial z_B
+    /// ([`parts`](super::parts)).
+    pub fn leg_frame(&self, i: usize) -> [Vector3<f64>; 3] {
+        self.leg_frames[i]
+    }
+    /// Leg i's branch-offset frame in {T}: in-plane ŵ_i, normal z_T.
+    pub fn branch_offset_frame(&self, i: usize) -> [Vector3<f64>; 2] {
+        self.offset_frames[i]
     }
     /// Branch offset c_i in {T} (zero by design).
     pub fn branch_offset(&self, i: usize) -> Vector3<f64> {

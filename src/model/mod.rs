@@ -40,7 +40,10 @@ mod trajectory;
 mod workspace;
 
 pub use branch::{Branch, BRANCH_NAMES, OTHER_PREFIX};
-pub use budget::{error_jacobian, source_jacobian, Budget, BudgetCell, Matrix6x39, Matrix6x42, PoseBudget, Synthesis};
+pub use budget::{
+    error_jacobian, source_jacobian, statistical_bound, Budget, BudgetCell, Matrix6x39, Matrix6x42, PoseBudget,
+    Synthesis,
+};
 pub use classify::{classify, classify_all, generic_configuration, system_rank, ModeClass};
 pub use closed_form::{
     centre_xy as parasitic_centre_xy, configuration as closed_form_configuration, gamma as parasitic_gamma, small_tilt,

@@ -93,7 +93,7 @@ pub const GROUPS: [Group; 16] = [
 
 /// The group of error source `k` (< [`SOURCE_COUNT`]), as an index into
 /// [`GROUPS`].
-pub fn source_group(k: usize) -> usize {
+pub const fn source_group(k: usize) -> usize {
     match k {
         0..3 => 0,
         _ if k - 3 < TOOL => 1 + (k - 3) % PER_LEG,

@@ -210,7 +210,7 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
 /// ([`Budget::at`]).
 fn with_budget(spec: &CellSpec<'_>, mut m: CellMetrics, pose: Option<&Matrix6x3>, c: &Configuration) -> CellMetrics {
     if let (Some(b), Some(p)) = (spec.budget, pose) {
-        m.budget = error_jacobian(spec.geometry, c).ok().map(|gm| b.at(&source_jacobian(p, &gm)).cell());
+        m.budget = error_jacobian(spec.geometry, c).ok().map(|gm| b.cell(&source_jacobian(p, &gm)));
     }
     m
 }
