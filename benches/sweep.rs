@@ -131,15 +131,16 @@ fn budget(wanted: &dyn Fn(&str) -> bool) {
         let g = Geometry::fum(h);
         let c = solve_branch(&g, mode, inputs, None).unwrap().solved.config;
         let reps = 10_000;
-        let t = best_of(5, || (0..reps).map(|_| black_box(error_jacobian(&g, black_box(&c)).unwrap())).count());
+        let t = best_of(5, || {
+            for _ in 0..reps {
+                black_box(error_jacobian(&g, black_box(&c)).unwrap());
+            }
+        });
         println!("{name:<52} {:8.2} µs", t / reps as f64 * 1e6);
     }
     let limits = Limits::default();
     let n = 201;
-    let mut spec = [None; 6];
-    for k in 0..3 {
-        spec[k] = Some(1e-5);
-    }
+    let spec = [Some(1e-5), Some(1e-5), Some(1e-5), None, None, None];
     let budget = Budget {
         tolerances: SourceVector::repeat(1e-5),
         synthesis: Some(Synthesis { spec: PoseSpec::new(spec).unwrap(), free: [true; SOURCE_COUNT] }),

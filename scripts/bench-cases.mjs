@@ -16,3 +16,22 @@ export const sweepCases = [
 
 /** Cells per case. */
 export const cells = 201 * 201;
+
+/** Issue 11: the budget map of benches/sweep.rs case (h''): XYZ, h = 0,
+ *  201² cells, six groups with a tolerance, a synthesis over two, no
+ *  refinement and no exact checks (the page's map recomputation). */
+const g = (name, tolerance) => ({ name, tolerance });
+export const budgetCase = ['(h\'\') budget map XYZ h = 0, packed', {
+  task: {
+    sweep: {
+      mode: ['x', 'y', 'z'], fixedValue: 0.2,
+      u: { min: -0.06, max: 0.06, count: 201 }, v: { min: -0.06, max: 0.06, count: 201 },
+      refineBoundary: false, refineExtremes: false, exactChecks: false, poseSpec: { x: 1e-5, y: 1e-5, z: 1e-5 },
+      budget: {
+        tolerances: [g('actuator', 1e-5), g('basePoint.radial', 1e-5), g('basePoint.tangential', 1e-5),
+          g('basePoint.axial', 1e-5), g('branchDirection.inPlane', 1e-5), g('tool.x', 1e-5)],
+        free: ['basePoint.radial', 'basePoint.tangential'],
+      },
+    },
+  },
+}];

@@ -4,7 +4,7 @@
 import { readFileSync } from 'node:fs';
 import { fileURLToPath } from 'node:url';
 import { dirname, join } from 'node:path';
-import { sweepCases, cells } from './bench-cases.mjs';
+import { sweepCases, cells, budgetCase } from './bench-cases.mjs';
 
 const root = join(dirname(fileURLToPath(import.meta.url)), '..');
 const pkg = await import(join(root, 'www/pkg/psp3.js'));
@@ -41,3 +41,9 @@ const spec = JSON.stringify({
   },
 });
 console.log(`(f) specification, exact + Monte-Carlo 10 000, run_json ${time(() => pkg.run_json(spec)).toFixed(2).padStart(8)} ms`);
+
+// Issue 11: the budget map (benches/sweep.rs case (h'')), as the page's worker runs it.
+{
+  const [name, req] = budgetCase;
+  row(name, 'packed', time(() => pkg.run_sweep_packed(req, () => {})));
+}

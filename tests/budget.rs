@@ -11,8 +11,9 @@
 
 use nalgebra::Vector3;
 use psp3::model::{
-    error_jacobian, forward, linear_map, solve_branch, Configuration, Deviations, Geometry, Mode, PoseVar, BASE_POINT,
-    BRANCH_DIRECTION, BRANCH_OFFSET, JOINT_OFFSET, PARAMETER_COUNT, PER_LEG, TOOL,
+    error_jacobian, exact_error, forward, linear_map, monte_carlo_sources, solve_branch, Configuration, Deviations,
+    Distribution, Geometry, Mode, MonteCarloOptions, PoseVar, SourceVector, BASE_POINT, BRANCH_DIRECTION,
+    BRANCH_OFFSET, JOINT_OFFSET, PARAMETER_COUNT, PER_LEG, TOOL,
 };
 
 /// The pose of `g` with the actuators at `q`, by `forward` started at `near`.
@@ -174,4 +175,33 @@ fn the_home_pose_sensitivity_quoted_in_the_model() {
     let gm = error_jacobian(&g, &c).unwrap();
     let dy = gm[(PoseVar::Y.index(), BASE_POINT + 1)];
     assert!((dy - 2.0 / 3.0).abs() < 1e-9, "∂y/∂A_1,tangential = {dy}");
+}
+
+#[test]
+fn exact_errors_of_a_tool_offset_and_their_monte_carlo() {
+    // At the home pose (R = I) a tool offset error δp_T moves the tip by
+    // exactly δp_T (P = T + R p_T; the loop holds T fixed): the exact error
+    // is linear. A Monte-Carlo of tool.x alone, uniform in ±t, gives x
+    // errors uniform in ±t: |x| has quantiles 0.95 t, 0.99 t, 0.999 t.
+    let g = Geometry::fum(0.0);
+    let c = solve_branch(&g, Mode::XYZ, [0.0, 0.0, 0.2], None).unwrap().solved.config;
+    let mut e = SourceVector::zeros();
+    e[3 + TOOL] = 1e-4;
+    e[3 + TOOL + 2] = -3e-5;
+    let x = exact_error(&g, &c, &e).unwrap();
+    let want = [1e-4, 0.0, -3e-5, 0.0, 0.0, 0.0];
+    for k in 0..6 {
+        assert!((x[k] - want[k]).abs() < 1e-13, "component {k}: {} vs {}", x[k], want[k]);
+    }
+    let t = 1e-4;
+    let mut tol = SourceVector::zeros();
+    tol[3 + TOOL] = t;
+    let opts = MonteCarloOptions { samples: 20_000, seed: 3, distribution: Distribution::Uniform, bins: 10 };
+    let mc = monte_carlo_sources(&g, &c, &tol, None, &opts);
+    assert_eq!(mc.failed_solves, 0);
+    let q = mc.components[0].quantiles;
+    for (got, p) in q.iter().zip([0.95, 0.99, 0.999]) {
+        assert!((got / t - p).abs() < 0.01, "quantile {p}: {}", got / t);
+    }
+    assert!(mc.components[1].quantiles[2] < 1e-12 && mc.components[3].quantiles[2] < 1e-12);
 }

@@ -13,14 +13,14 @@
 //!
 //! [`residual`]: super::closure::residual
 
-use nalgebra::{Matrix2x3, Matrix3, Matrix6, SMatrix, Vector3};
+use nalgebra::{Matrix2x3, Matrix6, SMatrix, Vector3, Vector6};
 
 use super::closure::{arm, leg_parameter_block, Configuration};
 use super::error::Error;
 use super::geometry::Geometry;
 use super::jacobian::Matrix6x3;
 use super::parts::{source_group, SourceVector, GROUPS, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL};
-use super::pose::{PoseVar, RotationJet};
+use super::pose::{euler_rate_matrix, PoseVar};
 use super::tolerance::{fit_scale, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE};
 
 /// 6×39: pose errors per unit part parameter.
@@ -33,45 +33,55 @@ pub type Matrix6x42 = SMatrix<f64, 6, SOURCE_COUNT>;
 ///
 /// W comes from the 6×6 system left when each leg's equations are
 /// projected on the plane ⟂ b̂_i = R u_i, which removes δb_i: with P_i (2×3)
-/// an orthonormal basis of that plane and D_i = [∂R/∂α, ∂R/∂β, ∂R/∂γ] ·
-/// (c_i + b_i u_i − p_T), K = [P_i, P_i D_i] (rows of legs 1–3) and W =
-/// K⁻¹ · blockdiag(P_1, P_2, P_3) (the pose rows of M⁻¹, as M's b columns
-/// are the b̂_i).
+/// an orthonormal basis of that plane, s_i = S_i − P = R (c_i + b_i u_i −
+/// p_T) and E the Euler-rate matrix (∂(R v)/∂θ_j = E_j × R v),
+/// K = [P_i, P_i (E_j × s_i)_j] (rows of legs 1–3) and W = K⁻¹ ·
+/// blockdiag(P_1, P_2, P_3) (the pose rows of M⁻¹, as M's b columns are
+/// the b̂_i).
 ///
 /// # Errors
 /// [`Error::Singular`] where K has no inverse (a direct singularity).
 pub fn error_jacobian(g: &Geometry, c: &Configuration) -> Result<Matrix6x39, Error> {
-    let p = &c.pose;
-    let jet = RotationJet::new(p.alpha, p.beta, p.gamma);
-    let r = jet.r;
+    Ok(source_jacobian_at(g, c, &Matrix6x3::zeros())?.fixed_columns::<PARAMETER_COUNT>(3).into_owned())
+}
+
+/// [J | G] at `c` from the 6×3 ∂pose/∂q `j`, G written in place
+/// ([`error_jacobian`]; what a sweep cell calls).
+///
+/// # Errors
+/// As [`error_jacobian`].
+pub fn source_jacobian_at(g: &Geometry, c: &Configuration, j: &Matrix6x3) -> Result<Matrix6x42, Error> {
+    let r = c.pose.rotation();
+    let e = euler_rate_matrix(c.pose.beta, c.pose.gamma);
     let mut k = Matrix6::zeros();
     let mut planes = [Matrix2x3::zeros(); 3];
-    for i in 0..3 {
+    for (i, plane) in planes.iter_mut().enumerate() {
         let bhat = r * g.branch_dir(i);
         let a1 = bhat.cross(&Vector3::z()).normalize();
         let a2 = bhat.cross(&a1);
-        planes[i] = Matrix2x3::from_rows(&[a1.transpose(), a2.transpose()]);
-        let arm = arm(g, c, i);
-        let d = Matrix3::from_columns(&jet.d.map(|m| m * arm));
-        k.fixed_view_mut::<2, 3>(2 * i, 0).copy_from(&planes[i]);
-        k.fixed_view_mut::<2, 3>(2 * i, 3).copy_from(&(planes[i] * d));
+        let s = r * arm(g, c, i);
+        *plane = Matrix2x3::from_rows(&[a1.transpose(), a2.transpose()]);
+        let turn = Matrix2x3::from_rows(&[s.cross(&a1).transpose(), s.cross(&a2).transpose()]) * e;
+        k.fixed_view_mut::<2, 3>(2 * i, 0).copy_from(plane);
+        k.fixed_view_mut::<2, 3>(2 * i, 3).copy_from(&turn);
     }
     let singular = || Error::Singular { what: "the loop system at fixed actuators", det: 0.0, tolerance: 0.0 };
     let k_inv = k.try_inverse().filter(|x| x.iter().all(|v| v.is_finite())).ok_or_else(singular)?;
-    let mut out = Matrix6x39::zeros();
+    let mut out = Matrix6x42::zeros();
+    out.fixed_columns_mut::<3>(0).copy_from(j);
     let mut sum = Matrix6x3::zeros();
-    for i in 0..3 {
-        let wi = k_inv.fixed_columns::<2>(2 * i) * planes[i];
-        out.fixed_columns_mut::<PER_LEG>(PER_LEG * i).copy_from(&(-(wi * leg_parameter_block(g, c, &r, i))));
+    for (i, plane) in planes.iter().enumerate() {
+        let wi = k_inv.fixed_columns::<2>(2 * i) * plane;
+        let block = leg_parameter_block(g, c, &r, i);
+        out.fixed_columns_mut::<PER_LEG>(3 + PER_LEG * i).gemm(-1.0, &wi, &block, 0.0);
         sum += wi;
     }
     // ∂F_i/∂p_T = −R for every leg: G_tool = −Σ_i W_i (−R).
-    out.fixed_columns_mut::<3>(TOOL).copy_from(&(sum * r));
+    out.fixed_columns_mut::<3>(3 + TOOL).gemm(1.0, &sum, &r, 0.0);
     Ok(out)
 }
 
-/// [J | G]: the sensitivities of the pose to every error source, from the
-/// 6×3 ∂pose/∂q `j` and the error Jacobian `gm`.
+/// [J | G] from the 6×3 ∂pose/∂q `j` and the error Jacobian `gm`.
 pub fn source_jacobian(j: &Matrix6x3, gm: &Matrix6x39) -> Matrix6x42 {
     let mut out = Matrix6x42::zeros();
     out.fixed_columns_mut::<3>(0).copy_from(j);
@@ -177,30 +187,34 @@ struct Sums {
 }
 
 impl Budget {
-    /// One pass over the sources with a tolerance: each contribution
-    /// |∂pose_k/∂source p| · tolerance_p is handed to `each(k, p, c)` and
-    /// summed.
-    fn sums(&self, sj: &Matrix6x42, mut each: impl FnMut(usize, usize, f64)) -> Sums {
-        let mut s = Sums { worst: [0.0; 6], squares: [0.0; 6], groups: [[0.0; 6]; GROUPS.len()], split: [[0.0; 6]; 4] };
+    /// One pass over the sources with a tolerance: the contributions
+    /// |∂pose_k/∂source p| · tolerance_p of source p, k = x … γ, are handed
+    /// to `each(p, c)` and summed.
+    fn sums(&self, sj: &Matrix6x42, mut each: impl FnMut(usize, &Vector6<f64>)) -> Sums {
+        let z = Vector6::zeros();
+        let (mut worst, mut squares, mut groups, mut split) = (z, z, [z; GROUPS.len()], [z; 4]);
         let free = self.synthesis.map(|x| x.free);
         for p in 0..SOURCE_COUNT {
             let t = self.tolerances[p];
             if t == 0.0 {
                 continue;
             }
-            let g = SOURCE_GROUPS[p];
             let side = usize::from(free.is_some_and(|f| f[p]));
-            for k in 0..6 {
-                let c = sj[(k, p)].abs() * t;
-                each(k, p, c);
-                s.worst[k] += c;
-                s.squares[k] += c * c;
-                s.groups[g][k] += c;
-                s.split[side][k] += c;
-                s.split[2 + side][k] += c * c;
-            }
+            let c = sj.column(p).abs() * t;
+            let c2 = c.component_mul(&c);
+            each(p, &c);
+            worst += c;
+            squares += c2;
+            groups[SOURCE_GROUPS[p]] += c;
+            split[side] += c;
+            split[2 + side] += c2;
         }
-        s
+        Sums {
+            worst: worst.into(),
+            squares: squares.into(),
+            groups: groups.map(Into::into),
+            split: split.map(Into::into),
+        }
     }
 
     /// σ, the dominant groups and the synthesis from the sums.
@@ -228,7 +242,7 @@ impl Budget {
     /// ([`source_jacobian`]).
     pub fn at(&self, sj: &Matrix6x42) -> PoseBudget {
         let mut contributions = Matrix6x42::zeros();
-        let s = self.sums(sj, |k, p, c| contributions[(k, p)] = c);
+        let s = self.sums(sj, |p, c| contributions.set_column(p, c));
         let (sigma, dominant, synthesis) = self.finish(&s);
         PoseBudget { contributions, worst: s.worst, sigma, groups: s.groups, dominant, synthesis }
     }
@@ -236,7 +250,7 @@ impl Budget {
     /// What a sweep keeps of [`Budget::at`], without the per-source
     /// contributions.
     pub fn cell(&self, sj: &Matrix6x42) -> BudgetCell {
-        let s = self.sums(sj, |_, _, _| {});
+        let s = self.sums(sj, |_, _| {});
         let (sigma, dominant, synthesis) = self.finish(&s);
         BudgetCell {
             worst: s.worst,

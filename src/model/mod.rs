@@ -41,8 +41,8 @@ mod workspace;
 
 pub use branch::{Branch, BRANCH_NAMES, OTHER_PREFIX};
 pub use budget::{
-    error_jacobian, source_jacobian, statistical_bound, Budget, BudgetCell, Matrix6x39, Matrix6x42, PoseBudget,
-    Synthesis,
+    error_jacobian, source_jacobian, source_jacobian_at, statistical_bound, Budget, BudgetCell, Matrix6x39, Matrix6x42,
+    PoseBudget, Synthesis,
 };
 pub use classify::{classify, classify_all, generic_configuration, system_rank, ModeClass};
 pub use closed_form::{

@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 use crate::model::branch::Branch;
-use crate::model::budget::{error_jacobian, source_jacobian, Budget, BudgetCell};
+use crate::model::budget::{source_jacobian_at, Budget, BudgetCell};
 use crate::model::closed_form::configuration;
 use crate::model::closure::Configuration;
 use crate::model::fast::{kernel, xyz_tilt, FoldTable};
@@ -210,7 +210,7 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
 /// ([`Budget::at`]).
 fn with_budget(spec: &CellSpec<'_>, mut m: CellMetrics, pose: Option<&Matrix6x3>, c: &Configuration) -> CellMetrics {
     if let (Some(b), Some(p)) = (spec.budget, pose) {
-        m.budget = error_jacobian(spec.geometry, c).ok().map(|gm| b.cell(&source_jacobian(p, &gm)));
+        m.budget = source_jacobian_at(spec.geometry, c, p).ok().map(|sj| b.cell(&sj));
     }
     m
 }
