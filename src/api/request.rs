@@ -259,14 +259,52 @@ pub struct SweepTask {
 }
 
 /// A group's tolerance: one half-width for every leg, or one per leg (the
-/// tool's groups take one). m or rad by the group.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+/// tool's groups take one). m or rad by the group. In JSON a number or an
+/// array of three numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum GroupValue {
     /// The same for every leg.
     Same(f64),
     /// Legs 1, 2, 3.
     PerLeg([f64; 3]),
+}
+
+impl<'de> Deserialize<'de> for GroupValue {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct Value;
+        impl<'de> serde::de::Visitor<'de> for Value {
+            type Value = GroupValue;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                write!(f, "a half-width (a number) or three, one per leg")
+            }
+
+            fn visit_f64<E: serde::de::Error>(self, x: f64) -> Result<GroupValue, E> {
+                Ok(GroupValue::Same(x))
+            }
+
+            fn visit_u64<E: serde::de::Error>(self, x: u64) -> Result<GroupValue, E> {
+                Ok(GroupValue::Same(x as f64))
+            }
+
+            fn visit_i64<E: serde::de::Error>(self, x: i64) -> Result<GroupValue, E> {
+                Ok(GroupValue::Same(x as f64))
+            }
+
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, mut seq: A) -> Result<GroupValue, A::Error> {
+                let mut legs = [0.0; 3];
+                for (k, leg) in legs.iter_mut().enumerate() {
+                    *leg = seq.next_element()?.ok_or_else(|| serde::de::Error::invalid_length(k, &self))?;
+                }
+                match seq.next_element::<f64>()? {
+                    None => Ok(GroupValue::PerLeg(legs)),
+                    Some(_) => Err(serde::de::Error::invalid_length(4, &self)),
+                }
+            }
+        }
+        deserializer.deserialize_any(Value)
+    }
 }
 
 /// One group's tolerance in a request.
