@@ -11,12 +11,11 @@ use super::super::request::{BudgetTask, PoseSpecInput};
 use super::super::response::Extreme;
 use super::super::validate;
 use super::specification::{monte_carlo_options, monte_carlo_out};
-use super::{echo, mode_names, rows};
+use super::{echo, mode_names, rows, solve_pose};
 use crate::model::{
-    error_jacobian, exact_error, linear_map, monte_carlo_sources, solve_branch, source_group, source_jacobian,
-    source_leg, Branch, Budget, Configuration, Error, Geometry, Limits, Matrix6x42, Mode, MonteCarloOptions,
-    PoseBudget, PoseSpec, PoseVar, SourceVector, GROUPS, MAX_DEVIATION, SOURCE_COUNT, STATISTICAL_COVERAGE,
-    UNIFORM_SIGMA_PER_TOLERANCE,
+    error_jacobian, exact_error, linear_map, monte_carlo_sources, source_group, source_jacobian, source_leg, Branch,
+    Budget, Configuration, Error, Geometry, Limits, Matrix6x42, Mode, MonteCarloOptions, PoseBudget, PoseSpec, PoseVar,
+    SourceVector, GROUPS, MAX_DEVIATION, SOURCE_COUNT, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE,
 };
 
 const F: &str = "task.budget";
@@ -65,10 +64,7 @@ impl BudgetAtPose {
     /// `task.budget.inputs` when no solution exists or the Jacobians are
     /// undefined there, `…branch` when the named branch has none.
     pub(crate) fn run(&self, g: &Geometry, l: &Limits) -> Result<BudgetResult, ApiError> {
-        let sol = solve_branch(g, self.mode, self.inputs, self.branch).map_err(|e| match e {
-            Error::UnknownBranch { .. } => ApiError::new(format!("{F}.branch"), e.to_string()),
-            e => ApiError::new(format!("{F}.inputs"), e.to_string()),
-        })?;
+        let sol = solve_pose(F, g, self.mode, self.inputs, self.branch)?;
         let c = sol.solved.config;
         let at_inputs = |e: Error| ApiError::new(format!("{F}.inputs"), e.to_string());
         let j = linear_map(g, &c).map_err(at_inputs)?;

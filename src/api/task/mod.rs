@@ -12,8 +12,9 @@ pub(crate) mod trajectory;
 
 use nalgebra::{SMatrix, Vector3};
 
+use super::error::ApiError;
 use super::response::{ConfigurationOut, PoseOut, RobotEcho, Violation};
-use crate::model::{residual_norm, violations, Geometry, Limits, Mode, Solution};
+use crate::model::{residual_norm, solve_branch, violations, Branch, Error, Geometry, Limits, Mode, Solution};
 
 /// The geometry and limits actually used.
 pub(crate) fn echo(g: &Geometry, l: &Limits) -> RobotEcho {
@@ -27,6 +28,22 @@ pub(crate) fn echo(g: &Geometry, l: &Limits) -> RobotEcho {
         branch_length: (b_min, finite(b_max)),
         max_tilt: finite(l.max_tilt()),
     }
+}
+
+/// The pose of a one-pose task under `task` (`task.budget` …): the
+/// inverse position on the branch; a missing branch is the fault of
+/// `{task}.branch`, any other failure of `{task}.inputs`.
+pub(crate) fn solve_pose(
+    task: &str,
+    g: &Geometry,
+    mode: Mode,
+    inputs: [f64; 3],
+    branch: Option<Branch>,
+) -> Result<Solution, ApiError> {
+    solve_branch(g, mode, inputs, branch).map_err(|e| match e {
+        Error::UnknownBranch { .. } => ApiError::new(format!("{task}.branch"), e.to_string()),
+        e => ApiError::new(format!("{task}.inputs"), e.to_string()),
+    })
 }
 
 /// A matrix as an array of rows.

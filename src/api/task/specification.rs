@@ -13,11 +13,11 @@ use super::super::error::ApiError;
 use super::super::request::{DistributionName, PoseSpecInput, SpecificationTask};
 use super::super::spec_response::*;
 use super::super::validate;
-use super::{arr3, echo, finite, mode_names, rows};
+use super::{arr3, echo, finite, mode_names, rows, solve_pose};
 use crate::model::{
-    exact_worst, inscribed, inverse_sensitivity, is_singular, linear_map, mode_rows, monte_carlo, solve_branch, Branch,
-    Distribution, Error, ExactWorst, Geometry, Inscribed, Limits, Matrix6x3, Mode, MonteCarlo, MonteCarloOptions,
-    PoseSpec, PoseVar, DEFAULT_TOLERANCE,
+    exact_worst, inscribed, inverse_sensitivity, is_singular, linear_map, mode_rows, monte_carlo, Branch, Distribution,
+    ExactWorst, Geometry, Inscribed, Limits, Matrix6x3, Mode, MonteCarlo, MonteCarloOptions, PoseSpec, PoseVar,
+    DEFAULT_TOLERANCE,
 };
 
 const F: &str = "task.specification";
@@ -75,10 +75,7 @@ impl Specification {
     /// `task.specification.inputs` when no solution exists or ∂pose/∂q is
     /// undefined there, `…branch` when the named branch has none.
     pub(crate) fn run(&self, g: &Geometry, l: &Limits) -> Result<SpecificationResult, ApiError> {
-        let sol = solve_branch(g, self.mode, self.inputs, self.branch).map_err(|e| match e {
-            Error::UnknownBranch { .. } => ApiError::new(format!("{F}.branch"), e.to_string()),
-            e => ApiError::new(format!("{F}.inputs"), e.to_string()),
-        })?;
+        let sol = solve_pose(F, g, self.mode, self.inputs, self.branch)?;
         let c = sol.solved.config;
         let p = linear_map(g, &c).map_err(|e| ApiError::new(format!("{F}.inputs"), e.to_string()))?;
         let ins = inscribed(&p, &self.spec, &self.weights);
