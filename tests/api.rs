@@ -331,6 +331,45 @@ fn cli_prints_the_response_and_fails_with_a_json_error() {
 }
 
 #[test]
+fn a_built_machine_through_the_api() {
+    // A tool 0.1 mm longer than designed (tool.z = +1e-4 m in {T}): at the
+    // XYZ home pose (0, 0, 200) mm the star sits 0.1 mm lower, flat, so
+    // every actuator reads 199.9 mm (MODEL.md §1: q_i = t_z at the flat
+    // pose). The echo names the deviation.
+    let req = r#"{"geometry": {"deviations": [{"name": "tool.z", "value": 1e-4}]},
+        "task": {"analysis": {"mode": ["x","y","z"], "inputs": [0, 0, 0.2]}}}"#;
+    let v: Value = serde_json::from_str(&psp3::run_json(req).unwrap()).unwrap();
+    let a = &v["analysis"];
+    for i in 0..3 {
+        let q = a["solutions"][0]["q"][i].as_f64().unwrap();
+        assert!((q - 0.1999).abs() < 1e-12, "q{i} = {q}");
+    }
+    assert_eq!(a["robot"]["deviations"], serde_json::json!([{"name": "tool.z", "value": 1e-4}]));
+    let nominal: Value = serde_json::from_str(
+        &psp3::run_json(r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0, 0, 0.2]}}}"#).unwrap(),
+    )
+    .unwrap();
+    assert_eq!(nominal["analysis"]["robot"]["deviations"], serde_json::json!([]));
+    for (geometry, field, says) in [
+        (
+            r#"{"deviations": [{"name": "actuator", "value": 1e-4}]}"#,
+            "geometry.deviations[0].name",
+            "unknown part group",
+        ),
+        (r#"{"deviations": [{"name": "tool.x", "value": [0, 0, 0]}]}"#, "geometry.deviations[0].value", "one value"),
+        (
+            r#"{"deviations": [{"name": "basePoint.axial", "value": 1}]}"#,
+            "geometry.deviations",
+            "basePoint.axial of leg 1",
+        ),
+    ] {
+        let req = format!(r#"{{"geometry": {geometry}, "task": {{"modes": {{}}}}}}"#);
+        let e = psp3::run_json(&req).unwrap_err();
+        assert!(e.field == field && e.message.contains(says), "{req}: {e:?}");
+    }
+}
+
+#[test]
 fn sweeps_report_progress_row_by_row() {
     let req: psp3::api::Request =
         serde_json::from_str(&std::fs::read_to_string(data("sweep.request.json")).unwrap()).unwrap();

@@ -33,6 +33,20 @@ pub struct GeometryInput {
     pub branch_angles: Option<[f64; 3]>,
     /// Tool length `h` in m along the MS normal (default 0).
     pub h: Option<f64>,
+    /// A built machine: its parts' deviations from this design by group
+    /// (MODEL.md §12, `describe.budget.groups` but `actuator`; signed, m or
+    /// rad), each group at most once. Omitted: the design itself.
+    pub deviations: Option<Vec<DeviationInput>>,
+}
+
+/// One group's deviation of a built machine.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct DeviationInput {
+    /// The group (`basePoint.radial` …).
+    pub name: String,
+    /// The same for every leg, or one per leg (the tool's groups: one).
+    pub value: GroupValue,
 }
 
 /// Workspace limits (MODEL.md §9).

@@ -49,6 +49,9 @@ pub struct RobotEcho {
     pub branch_length: (f64, Option<f64>),
     /// Spherical-joint cone in rad (`null`: none).
     pub max_tilt: Option<f64>,
+    /// The part deviations of a built machine, the groups with one
+    /// (empty for the design).
+    pub deviations: Vec<super::request::DeviationInput>,
 }
 
 /// Classification of all 20 operational modes.

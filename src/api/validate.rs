@@ -11,17 +11,45 @@ use super::defaults::{
     MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::error::ApiError;
-use super::request::{AxisInput, GeometryInput, GroupToleranceInput, GroupValue, LimitsInput, PoseSpecInput};
+use super::request::{
+    AxisInput, DeviationInput, GeometryInput, GroupToleranceInput, GroupValue, LimitsInput, PoseSpecInput,
+};
 use crate::model::{
-    classify_all, group_sources, source_leg, Axis, Branch, Budget, Geometry, Guarantee, Limits, Mode, ModeClass,
-    PoseSpec, PoseVar, SourceVector, Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS, MAX_DEVIATION, SOURCE_COUNT,
+    classify_all, group_sources, source_leg, Axis, Branch, Budget, Deviations, Geometry, Guarantee, Limits, Mode,
+    ModeClass, PoseSpec, PoseVar, SourceVector, Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS, MAX_DEVIATION, SOURCE_COUNT,
 };
 
-/// The geometry, FUM defaults filled in.
+/// The geometry, FUM defaults filled in, built with its deviations
+/// (`geometry.deviations[k]`: a part group at most once, per-leg values
+/// for per-leg groups only; the core checks the sizes).
 pub(crate) fn geometry(g: &GeometryInput) -> Result<Geometry, ApiError> {
     let legs = g.leg_angles.unwrap_or(FUM_LEG_ANGLES);
-    Geometry::new(g.a.unwrap_or(FUM_A), legs, g.branch_angles.unwrap_or(legs), g.h.unwrap_or(0.0))
-        .map_err(|e| ApiError::from_core("geometry", e))
+    let design = Geometry::new(g.a.unwrap_or(FUM_A), legs, g.branch_angles.unwrap_or(legs), g.h.unwrap_or(0.0))
+        .map_err(|e| ApiError::from_core("geometry", e))?;
+    let Some(list) = &g.deviations else { return Ok(design) };
+    let mut d = Deviations::zeros();
+    let mut seen = [false; GROUPS.len()];
+    for (k, DeviationInput { name, value }) in list.iter().enumerate() {
+        let f = format!("geometry.deviations[{k}]");
+        let group = GROUPS.iter().position(|g| g.name == name && g.name != "actuator").ok_or_else(|| {
+            let names: Vec<&str> = GROUPS[1..].iter().map(|g| g.name).collect();
+            ApiError::new(format!("{f}.name"), format!("unknown part group `{name}` (groups: {})", names.join(", ")))
+        })?;
+        if std::mem::replace(&mut seen[group], true) {
+            return Err(ApiError::new(format!("{f}.name"), format!("group `{name}` given twice")));
+        }
+        let values = match (value, GROUPS[group].per_leg) {
+            (GroupValue::Same(x), _) => [*x; 3],
+            (GroupValue::PerLeg(x), true) => *x,
+            (GroupValue::PerLeg(_), false) => {
+                return Err(ApiError::new(format!("{f}.value"), "the tool's groups take one value, not one per leg"))
+            }
+        };
+        for p in group_sources(group) {
+            d[p - 3] = values[source_leg(p).unwrap_or(0)];
+        }
+    }
+    design.built(&d).map_err(|e| ApiError::from_core("geometry", e))
 }
 
 /// The limits, defaults filled in.

@@ -12,7 +12,7 @@ const TS_TYPES: &str = r#"
 /** Named Api* so they do not shadow the Fetch API's Request/Response. */
 export interface ApiRequest {
   geometry?: { a?: number; legAngles?: [number, number, number];
-               branchAngles?: [number, number, number]; h?: number };
+               branchAngles?: [number, number, number]; h?: number; deviations?: DeviationInput[] };
   limits?: { stroke?: [number, number]; branchLength?: [number, number | null];
              maxTilt?: number | null };
   task: Task;
@@ -80,8 +80,10 @@ export type ApiResponse =
   | { specification: SpecificationResult } | { budget: BudgetResult };
 export interface RobotEcho {
   a: number; legAngles: Vec3; branchAngles: Vec3; h: number; stroke: [number, number];
-  branchLength: [number, number | null]; maxTilt: number | null;
+  branchLength: [number, number | null]; maxTilt: number | null; deviations: DeviationInput[];
 }
+/** A built machine's deviation of one part group (signed, m or rad). */
+export interface DeviationInput { name: string; value: number | Vec3 }
 export interface ModesResult {
   robot: RobotEcho;
   modes: { variables: [string, string, string]; name: string; feasible: boolean; rank: number; reason: string }[];

@@ -27,7 +27,27 @@ pub(crate) fn echo(g: &Geometry, l: &Limits) -> RobotEcho {
         stroke: l.stroke(),
         branch_length: (b_min, finite(b_max)),
         max_tilt: finite(l.max_tilt()),
+        deviations: deviations_echo(g),
     }
+}
+
+/// The part groups of `g` with a deviation, as a request gives them.
+fn deviations_echo(g: &Geometry) -> Vec<super::request::DeviationInput> {
+    use super::request::{DeviationInput, GroupValue};
+    use crate::model::{group_sources, GROUPS};
+    let d = g.deviations();
+    (1..GROUPS.len())
+        .filter_map(|k| {
+            let v: Vec<f64> = group_sources(k).map(|p| d[p - 3]).collect();
+            let value = match v[..] {
+                [x] => GroupValue::Same(x),
+                [a, b, c] if a == b && b == c => GroupValue::Same(a),
+                [a, b, c] => GroupValue::PerLeg([a, b, c]),
+                _ => return None,
+            };
+            v.iter().any(|&x| x != 0.0).then(|| DeviationInput { name: GROUPS[k].name.into(), value })
+        })
+        .collect()
 }
 
 /// The pose of a one-pose task under `task` (`task.budget` …): the
