@@ -28,6 +28,7 @@ fn robot() -> RobotEcho {
         stroke: [0.0, 0.4],
         branch_length: (0.0, None),
         max_tilt: None,
+        deviations: Vec::new(),
     }
 }
 

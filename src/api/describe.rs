@@ -372,7 +372,9 @@ fn budget_field_info(name: &str) -> Option<FieldInfo> {
         let c = name.strip_prefix(prefix)?;
         let k =
             PoseVar::ALL.iter().position(|v| c.eq_ignore_ascii_case(v.name()) && c.starts_with(char::is_uppercase))?;
-        Some(info(key, k, format!("{label} δ{}", PoseVar::ALL[k].symbol()), unit, meaning))
+        let v = PoseVar::ALL[k];
+        let symbol = if v.is_angle() { v.symbol() } else { v.name() };
+        Some(info(key, k, format!("{label} δ{symbol}"), unit, meaning))
     })
 }
 

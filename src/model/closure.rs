@@ -157,7 +157,7 @@ pub fn acceleration_bias(g: &Geometry, c: &Configuration, rates: &Coords) -> SVe
 }
 
 /// ∂F/∂(the 39 part parameters) at `c`, 9×39 (MODEL.md §12;
-/// [`parts`](super::parts) orders and frames them): leg i's 12 parameters
+/// [`Deviations`](crate::model::Deviations) orders and frames them): leg i's 12 parameters
 /// move only its 3 equations ([`leg_parameter_jacobian`]), the tool offset
 /// moves every leg's by −R.
 pub fn parameter_jacobian(g: &Geometry, c: &Configuration) -> SMatrix<f64, 9, PARAMETER_COUNT> {

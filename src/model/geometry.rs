@@ -12,7 +12,7 @@ use super::parts::{
 
 /// Geometry of a 3-PSP robot: the design (a, θ_i, φ_i, h) and, for a built
 /// machine, the deviations of its 39 part parameters from it (MODEL.md §12,
-/// [`parts`](super::parts)). Build it with [`Geometry::new`] and
+/// [`Deviations`](crate::model::Deviations)). Build it with [`Geometry::new`] and
 /// [`Geometry::built`], which check every parameter; the fields are
 /// read-only afterwards.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -109,7 +109,7 @@ impl Geometry {
     }
 
     /// The machine of this design built with part deviations `deviations`
-    /// (the 39 parameters of [`parts`](super::parts), m and rad), replacing
+    /// (the 39 parameters of [`Deviations`](crate::model::Deviations), m and rad), replacing
     /// any this geometry has. Zero deviations give the design back, bit for
     /// bit.
     ///
@@ -209,7 +209,7 @@ impl Geometry {
         self.branch_dirs[i].1
     }
     /// Leg i's frame in {B}: radial r̂_i, tangential t̂_i, axial z_B
-    /// ([`parts`](super::parts)).
+    /// ([`Deviations`](crate::model::Deviations)).
     pub fn leg_frame(&self, i: usize) -> [Vector3<f64>; 3] {
         self.leg_frames[i]
     }

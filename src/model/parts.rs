@@ -2,22 +2,7 @@
 //! parameters of its parts, how they are named and grouped, and the
 //! vectors of the loop equations they set.
 //!
-//! Per leg i (12 parameters, in this order), in the leg's frame
-//! (radial r̂_i = (cos θ_i, sin θ_i, 0), tangential t̂_i = z_B × r̂_i,
-//! axial z_B) or the branch's frame in {T} (in-plane ŵ_i = z_T × u_i of the
-//! nominal branch, normal z_T):
-//!
-//! | index | part | components | unit |
-//! |---|---|---|---|
-//! | 0–2 | base point A_i (its axial part is the actuator's zero) | radial, tangential, axial | m |
-//! | 3–4 | actuator direction d_i, tilt towards | radial, tangential | rad |
-//! | 5–7 | joint-centre offset o_i on the slider | radial, tangential, axial | m |
-//! | 8–9 | branch direction u_i in {T} | in-plane angle, out-of-plane tilt | rad |
-//! | 10–11 | branch offset c_i ⟂ u_i in {T} | in-plane, normal | m |
-//!
-//! then the tool offset p_T in {T} (indices 36–38: x, y, z; m). The
-//! nominal machine has every parameter 0: A_i = a r̂_i, d_i = z_B, o_i = 0,
-//! u_i = (cos φ_i, sin φ_i, 0), c_i = 0, p_T = (0, 0, h).
+//! The parameters' order, frames and units are on [`Deviations`].
 //!
 //! The error sources of a budget are the three actuators' position errors
 //! (sources 0–2) and these 39 (sources 3–41); they form the 16 [`GROUPS`]
@@ -34,19 +19,36 @@ pub const TOOL: usize = 3 * PER_LEG;
 /// Number of error sources: 3 actuators and the 39 parameters.
 pub const SOURCE_COUNT: usize = 3 + PARAMETER_COUNT;
 
-/// Within-leg index of the base point's radial component.
+/// Within-leg index ([`Deviations`]) of the base point's radial component.
 pub const BASE_POINT: usize = 0;
-/// Within-leg index of the actuator direction's radial tilt.
+/// Within-leg index ([`Deviations`]) of the actuator direction's radial tilt.
 pub const ACTUATOR_DIRECTION: usize = 3;
-/// Within-leg index of the joint offset's radial component.
+/// Within-leg index ([`Deviations`]) of the joint offset's radial component.
 pub const JOINT_OFFSET: usize = 5;
-/// Within-leg index of the branch direction's in-plane angle.
+/// Within-leg index ([`Deviations`]) of the branch direction's in-plane angle.
 pub const BRANCH_DIRECTION: usize = 8;
-/// Within-leg index of the branch offset's in-plane component.
+/// Within-leg index ([`Deviations`]) of the branch offset's in-plane component.
 pub const BRANCH_OFFSET: usize = 10;
 
-/// The 39 parameters' deviations from the nominal machine (module docs'
-/// order; m or rad).
+/// The 39 parameters' deviations from the nominal machine (m or rad).
+///
+/// Per leg i (12 parameters, in this order), in the leg's frame
+/// (radial r̂_i = (cos θ_i, sin θ_i, 0), tangential t̂_i = z_B × r̂_i,
+/// axial z_B) or the branch's frame in {T} (in-plane ŵ_i = z_T × u_i of the
+/// nominal branch, normal z_T):
+///
+/// | index | part | components | unit |
+/// |---|---|---|---|
+/// | 0–2 | base point A_i (its axial part is the actuator's zero) | radial, tangential, axial | m |
+/// | 3–4 | actuator direction d_i, tilt towards | radial, tangential | rad |
+/// | 5–7 | joint-centre offset o_i on the slider | radial, tangential, axial | m |
+/// | 8–9 | branch direction u_i in {T} | in-plane angle, out-of-plane tilt | rad |
+/// | 10–11 | branch offset c_i ⟂ u_i in {T} | in-plane, normal | m |
+///
+/// then the tool offset p_T in {T} (indices 36–38: x, y, z; m). The
+/// nominal machine has every parameter 0: A_i = a r̂_i, d_i = z_B, o_i = 0,
+/// u_i = (cos φ_i, sin φ_i, 0), c_i = 0, p_T = (0, 0, h).
+///
 pub type Deviations = SVector<f64, PARAMETER_COUNT>;
 /// One value per error source: the 3 actuators (m), then the 39
 /// parameters.
