@@ -219,3 +219,51 @@ fn no_bars_give_a_note_and_long_labels_are_shortened() {
     assert_eq!(shortened.len(), 1, "{shortened:?}");
     assert!(f.left < (W as i32) / 2, "the label area takes at most about half the width: left = {}", f.left);
 }
+
+#[test]
+fn a_real_budget_draws_its_ranking_for_the_component_asked() {
+    // The FUM robot in XYZ at x = 10 mm, z = 200 mm with 10 µm on every
+    // length group and 10 µrad on every angle group (the groups from the
+    // core's describe), spec ±10 µm on x.
+    let describe: serde_json::Value =
+        serde_json::from_str(&psp3::run_json(r#"{"task": {"describe": {}}}"#).unwrap()).unwrap();
+    let tolerances: Vec<serde_json::Value> = describe["describe"]["budget"]["groups"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|g| serde_json::json!({"name": g["name"], "tolerance": 1e-5}))
+        .collect();
+    let request = serde_json::json!({"task": {"budget": {"mode": ["x", "y", "z"], "inputs": [0.01, 0.0, 0.2],
+        "tolerances": tolerances, "poseSpec": {"x": 1e-5}, "exact": false}}});
+    let text = psp3::run_json(&request.to_string()).unwrap();
+    let json: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let data: psp3::BudgetBarsData = serde_json::from_value(json["budget"].clone()).unwrap();
+    let mut s = String::new();
+    let frame = {
+        let root = PlotBackend::vector(SVGBackend::with_string(&mut s, (W, 2 * H))).into_drawing_area();
+        let options = psp3::BudgetBarsOptions { component: "x".into(), pixel_ratio: 1.0 };
+        let frame = psp3::draw_budget_bars(&root, &data, &options).unwrap();
+        root.present().unwrap();
+        frame
+    };
+    let x = &json["budget"]["components"][0];
+    assert_eq!(x["name"], "x");
+    let ranking = x["ranking"].as_array().unwrap();
+    assert!(ranking.len() >= 3, "{ranking:?}");
+    // The core's ranking is largest first: the chart keeps its order, top
+    // to bottom, one label each.
+    assert_eq!(frame.order, (0..ranking.len()).collect::<Vec<_>>());
+    let ys: Vec<f64> = ranking.iter().map(|r| y_of(&s, r["label"].as_str().unwrap())).collect();
+    assert!(ys.windows(2).all(|w| w[0] < w[1]), "{ys:?}");
+    // The worst case and the spec as lines at their values (µm).
+    let worst = x["worst"].as_f64().unwrap() * 1e6;
+    let lines = vertical_lines(&s, TOTAL_RGB);
+    assert_eq!(lines.len(), 1);
+    assert!((lines[0] - column(&frame, worst)).abs() <= 1.0);
+    assert!((vertical_lines(&s, SPEC_RGB)[0] - column(&frame, 10.0)).abs() <= 1.0);
+    // A component the result does not have is an error.
+    let bad = psp3::BudgetBarsOptions { component: "q1".into(), pixel_ratio: 1.0 };
+    let mut sink = String::new();
+    let root = PlotBackend::vector(SVGBackend::with_string(&mut sink, (W, H))).into_drawing_area();
+    assert!(matches!(psp3::draw_budget_bars(&root, &data, &bad), Err(psp3::PlotError::InvalidOption(_))));
+}

@@ -172,3 +172,63 @@ fn the_continuous_heatmap_keeps_its_layout() {
     assert!(frame.right < W as i32 - 100, "right = {}", frame.right);
     assert_eq!(frame.value_label, "det");
 }
+
+#[test]
+fn a_real_sweep_draws_its_dominant_source_by_the_core_s_group_labels() {
+    // XYZ at z = 200 mm, ±30 mm, every group at 10 µm / 10 µrad but the
+    // tool's x at 50 µm, which then dominates δx wherever the actuators do
+    // not.
+    let describe: serde_json::Value =
+        serde_json::from_str(&psp3::run_json(r#"{"task": {"describe": {}}}"#).unwrap()).unwrap();
+    let groups = describe["describe"]["budget"]["groups"].as_array().unwrap().clone();
+    let tolerances: Vec<serde_json::Value> = groups
+        .iter()
+        .map(|g| serde_json::json!({"name": g["name"], "tolerance": if g["name"] == "tool.x" { 5e-5 } else { 1e-5 }}))
+        .collect();
+    let axis = serde_json::json!({"min": -0.03, "max": 0.03, "count": 7});
+    let request = serde_json::json!({"task": {"sweep": {"mode": ["x", "y", "z"], "fixedValue": 0.2, "u": axis, "v": axis,
+        "budget": {"tolerances": tolerances}}}});
+    let json: serde_json::Value = serde_json::from_str(&psp3::run_json(&request.to_string()).unwrap()).unwrap();
+    let sweep: HeatmapData = serde_json::from_value(json["sweep"].clone()).unwrap();
+    let dominant = json["sweep"]["budgetCells"]["dominant"][0].as_array().unwrap().clone();
+    let status = json["sweep"]["status"].as_array().unwrap().clone();
+
+    let mut buf = vec![0_u8; (W * H * 3) as usize];
+    let frame = {
+        let root = PlotBackend::without_text(BitMapBackend::with_buffer(&mut buf, (W, H))).into_drawing_area();
+        draw_heatmap(&root, &sweep, &HeatmapOptions::new(HeatmapField::Dominant(0))).unwrap()
+    };
+    // The categories are the core's group labels, in the sweep's order.
+    let names: Vec<String> =
+        json["sweep"]["budget"]["groups"].as_array().unwrap().iter().map(|n| n.as_str().unwrap().to_owned()).collect();
+    let label = |name: &str| groups.iter().find(|g| g["name"] == name).unwrap()["label"].as_str().unwrap().to_owned();
+    assert_eq!(frame.categories, Some(names.iter().map(|n| label(n)).collect()));
+    let mut seen = std::collections::BTreeSet::new();
+    for iv in 0..7 {
+        for iu in 0..7 {
+            let i = iv * 7 + iu;
+            if status[i] != 0 {
+                continue;
+            }
+            let k = dominant[i].as_u64().expect("a dominant group in a reachable cell") as usize;
+            seen.insert(k);
+            assert_eq!(pixel(&buf, centre_of(&frame, iu, iv)), CATEGORY_RGB[k], "cell ({iu}, {iv})");
+        }
+    }
+    assert!(
+        seen.contains(&names.iter().position(|n| n == "tool.x").unwrap()),
+        "tool.x dominates δx somewhere: {seen:?}"
+    );
+    // The legend names exactly the groups that occur.
+    let mut s = String::new();
+    {
+        let root = PlotBackend::vector(SVGBackend::with_string(&mut s, (W, H))).into_drawing_area();
+        draw_heatmap(&root, &sweep, &HeatmapOptions::new(HeatmapField::Dominant(0))).unwrap();
+    }
+    assert!(s.contains("Dominant error source of δx"));
+    for (k, name) in names.iter().enumerate() {
+        let shown =
+            s.contains(&format!(">\n{}\n</text>", label(name))) || s.contains(&format!(">{}</text>", label(name)));
+        assert_eq!(shown, seen.contains(&k), "legend entry of {name}");
+    }
+}

@@ -92,6 +92,27 @@ impl Default for BarsOptions {
     }
 }
 
+/// What [`draw_budget_bars`] reads of a `budget` result (its JSON; the
+/// other fields are ignored): the components, each a [`BarsData`].
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct BudgetBarsData {
+    /// Per pose component, x … γ.
+    pub components: Vec<BarsData>,
+}
+
+/// Options of [`draw_budget_bars`]. In JSON: `{"component": "x",
+/// "pixelRatio": 1}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct BudgetBarsOptions {
+    /// The pose component to show (`x` … `gamma`).
+    pub component: String,
+    /// Device pixels per CSS pixel (default 1).
+    #[serde(default = "super::one")]
+    pub pixel_ratio: f64,
+}
+
 /// Where [`draw_bars`] drew: the plot area's pixels, the shown value at
 /// its left and right edges, and the bars' order, so a test or the page
 /// can find a bar.
@@ -297,4 +318,23 @@ pub fn draw_bars<DB: DrawingBackend>(
     }
     draw_legend(&legend_area, &legend, legend_x, s)?;
     Ok(frame)
+}
+
+/// [`draw_bars`] of pose component `options.component` of a budget result.
+///
+/// # Errors
+///
+/// [`PlotError::InvalidOption`] for a component the result does not have;
+/// as [`draw_bars`] otherwise.
+pub fn draw_budget_bars<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &BudgetBarsData,
+    options: &BudgetBarsOptions,
+) -> Result<BarsFrame, PlotError> {
+    let name = options.component.as_str();
+    let component =
+        data.components.iter().find(|c| c.name == name).ok_or_else(|| {
+            PlotError::InvalidOption(format!("component {name:?} is not a pose component of the budget"))
+        })?;
+    draw_bars(area, component, &BarsOptions { pixel_ratio: options.pixel_ratio })
 }

@@ -30,7 +30,10 @@ mod units;
 #[cfg(target_arch = "wasm32")]
 pub(crate) use backend::font_px;
 pub use backend::{BlitHook, PlotBackend};
-pub use bars::{draw_bars, Bar, BarsData, BarsFrame, BarsKind, BarsOptions, STATISTICAL_RGB, TOTAL_RGB};
+pub use bars::{
+    draw_bars, draw_budget_bars, Bar, BarsData, BarsFrame, BarsKind, BarsOptions, BudgetBarsData, BudgetBarsOptions,
+    STATISTICAL_RGB, TOTAL_RGB,
+};
 pub use heatmap::{
     draw_categorical_heatmap, draw_heatmap, field_value, CategoricalField, CategoricalOptions, HeatmapData,
     HeatmapField, HeatmapOptions, Marks, PlotFrame, CATEGORY_RGB, DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB,

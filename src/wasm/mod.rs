@@ -24,8 +24,8 @@ use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
 use crate::api::{check_packed_lengths, ApiError, PACKED_FIELDS};
 use crate::plot::{
-    self, HeatmapData, HeatmapField, HeatmapOptions, HistogramData, HistogramOptions, PlotBackend, PlotError,
-    PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions,
+    self, BudgetBarsData, BudgetBarsOptions, HeatmapData, HeatmapField, HeatmapOptions, HistogramData,
+    HistogramOptions, PlotBackend, PlotError, PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions,
 };
 
 #[wasm_bindgen(start)]
@@ -334,4 +334,22 @@ pub fn draw_histogram(
     let data: HistogramData = result_from_js(specification, "specification")?;
     let options: HistogramOptions = from_js(&options, "options")?;
     to_js(&with_canvas(canvas, |area| plot::draw_histogram(area, &data, &options))?)
+}
+
+/// Draws the ranked contributions of the error sources to one pose
+/// component of a budget result (the core ranks them; the chart shows the
+/// spec and the worst-case and statistical totals as lines).
+///
+/// # Errors
+///
+/// `{field: "budget.…" | "options.…" | "canvas" | "plot", message}`.
+#[wasm_bindgen(unchecked_return_type = "BarsFrame")]
+pub fn draw_budget_bars(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(unchecked_param_type = "BudgetResult | { budget: BudgetResult } | string")] budget: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "BudgetBarsOptions")] options: JsValue,
+) -> Result<JsValue, JsError> {
+    let data: BudgetBarsData = result_from_js(budget, "budget")?;
+    let options: BudgetBarsOptions = from_js(&options, "options")?;
+    to_js(&with_canvas(canvas, |area| plot::draw_budget_bars(area, &data, &options))?)
 }

@@ -266,11 +266,16 @@ export interface DescribeResult {
 /** The message of every error thrown by this module, as JSON text. */
 export interface ApiError { field: string; message: string }
 
-/** Which sweep grid to show. */
+/** Which sweep grid to show (DescribeResult.fields' names). dominant*:
+ *  a categorical map of the budget's groups. */
 export type HeatmapField =
-  | "det" | "planarNorm" | "directVolume" | "inverseVolume"
+  | "det" | "planarNorm" | "directVolume" | "inverseVolume" | "guaranteed"
   | "directMax0" | "directMax1" | "directMax2"
-  | "inverseMax0" | "inverseMax1" | "inverseMax2";
+  | "inverseMax0" | "inverseMax1" | "inverseMax2"
+  | "budgetWorstX" | "budgetWorstY" | "budgetWorstZ" | "budgetWorstAlpha" | "budgetWorstBeta" | "budgetWorstGamma"
+  | "budgetStatisticalX" | "budgetStatisticalY" | "budgetStatisticalZ" | "budgetStatisticalAlpha" | "budgetStatisticalBeta" | "budgetStatisticalGamma"
+  | "dominantX" | "dominantY" | "dominantZ" | "dominantAlpha" | "dominantBeta" | "dominantGamma"
+  | "synthesisScale" | "synthesisScaleStatistical";
 export interface HeatmapOptions {
   field: HeatmapField;
   marks?: {
@@ -302,6 +307,8 @@ export interface PlotFrame {
   u: AxisInput; v: AxisInput; uName: string; vName: string;
   uFactor: number; uUnit: string; vFactor: number; vUnit: string;
   valueFactor: number; valueUnit: string; valueLabel: string;
+  /** A categorical map (dominant*): category k's name; a cell's value is k. */
+  categories?: string[];
 }
 /** A grid cell of heatmap_cell: index = iv * u.count + iu. */
 export interface HeatmapCell { iu: number; iv: number; index: number }
@@ -319,5 +326,13 @@ export type SeriesQuantity =
 export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number }
 export interface HistogramOptions { component: PoseVariable; pixelRatio?: number }
 /** draw_histogram's plot area (canvas pixels), shown x at its edges, count at its top; shown = SI × factor. */
+export interface BudgetBarsOptions { component: PoseVariable; pixelRatio?: number }
+/** draw_budget_bars' plot area (canvas pixels), shown value at its left and
+ *  right edges (shown = SI × factor, in unit), and the ranking's indices
+ *  top to bottom. */
+export interface BarsFrame {
+  left: number; right: number; top: number; bottom: number; xLeft: number; xRight: number;
+  factor: number; unit: string; order: number[];
+}
 export interface HistogramFrame { left: number; right: number; top: number; bottom: number; xLeft: number; xRight: number; yTop: number; factor: number }
 "#;

@@ -6,9 +6,11 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
+use super::super::units::symbol;
 use super::super::{PlotError, Scale, Swatch};
 use super::colour::cell_colour;
-use super::{draw_cells, ColourBar, HeatmapData, Marks, Paint, PlotFrame, NO_VALUE_RGB};
+use super::{draw_cells, ColourBar, HeatmapData, HeatmapField, HeatmapOptions, Marks, Paint, PlotFrame, NO_VALUE_RGB};
+use crate::model::{PoseVar, GROUPS};
 
 /// The categories' colours, category k in `CATEGORY_RGB[k % 16]`:
 /// Tableau 20 without its greys, which mean "unreachable" and "no value"
@@ -93,7 +95,7 @@ fn category(value: Option<f64>, count: usize, cell: usize) -> Result<Option<usiz
 /// [`CATEGORY_RGB`]`[k % 16]`, one without a category [`NO_VALUE_RGB`],
 /// and there is no colour bar: the legend names each category that occurs
 /// in a status-0 cell, in index order. The frame's value factor is 1, its
-/// unit empty and its label `field.title`.
+/// unit empty, its label `field.title` and its `categories` the names.
 ///
 /// # Errors
 ///
@@ -139,8 +141,39 @@ pub fn draw_categorical_heatmap<DB: DrawingBackend>(
         extreme: None,
         bar: ColourBar::None,
         value: (1.0, String::new(), field.title.clone()),
+        categories: Some(field.names.clone()),
     };
     draw_cells(area, sweep, paint, &options.marks, s)
+}
+
+/// The heatmap of `dominant{X…Gamma}` (pose component `k`): the sweep's
+/// dominant error source per cell as a categorical map, its categories the
+/// labels of the sweep's `budget.groups` (the core's group labels).
+///
+/// # Errors
+///
+/// As [`draw_categorical_heatmap`]; [`PlotError::InvalidOption`] for a
+/// sweep without a budget or `k` past γ.
+pub(super) fn draw_dominant<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    sweep: &HeatmapData,
+    k: usize,
+    options: &HeatmapOptions,
+) -> Result<PlotFrame, PlotError> {
+    let field = HeatmapField::Dominant(k);
+    let values = sweep.grid(field)?.to_vec();
+    let var = PoseVar::ALL
+        .get(k)
+        .ok_or_else(|| PlotError::InvalidOption(format!("{}: no such pose component", field.name())))?;
+    let label = |name: &String| GROUPS.iter().find(|g| g.name == name).map_or_else(|| name.clone(), |g| g.label.into());
+    let names = sweep.budget.as_ref().map(|b| b.groups.iter().map(label).collect()).unwrap_or_default();
+    let field = CategoricalField { title: format!("Dominant error source of δ{}", symbol(var.name())), names, values };
+    draw_categorical_heatmap(
+        area,
+        sweep,
+        &field,
+        &CategoricalOptions { marks: options.marks, pixel_ratio: options.pixel_ratio },
+    )
 }
 
 #[cfg(test)]

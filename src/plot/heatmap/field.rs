@@ -215,7 +215,9 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
             ..info("s*".into(), "Guaranteed actuator tolerance s* (first order)".into(), Unit::um())
         },
         HeatmapField::BudgetWorst(k) | HeatmapField::BudgetStatistical(k) => {
-            let var = PoseVar::ALL.get(k).ok_or_else(|| PlotError::InvalidOption(format!("{}: no such pose component", field.name())))?;
+            let var = PoseVar::ALL
+                .get(k)
+                .ok_or_else(|| PlotError::InvalidOption(format!("{}: no such pose component", field.name())))?;
             let worst = matches!(field, HeatmapField::BudgetWorst(_));
             let extreme =
                 sweep.budget.as_ref().and_then(|b| if worst { b.maximax[k] } else { b.maximax_statistical[k] });
@@ -231,7 +233,9 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
             }
         }
         HeatmapField::Dominant(k) => {
-            let var = PoseVar::ALL.get(k).ok_or_else(|| PlotError::InvalidOption(format!("{}: no such pose component", field.name())))?;
+            let var = PoseVar::ALL
+                .get(k)
+                .ok_or_else(|| PlotError::InvalidOption(format!("{}: no such pose component", field.name())))?;
             let title = format!("Dominant error source of δ{} (group index)", symbol(var.name()));
             info("group".into(), title, Unit::raw(""))
         }

@@ -86,6 +86,10 @@ pub struct PlotFrame {
     pub value_unit: String,
     /// What the field is, e.g. `max |δx|`.
     pub value_label: String,
+    /// For a categorical map, category k's name: a cell's value is an
+    /// index into it. Absent for a continuous field.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub categories: Option<Vec<String>>,
 }
 
 impl PlotFrame {
@@ -222,6 +226,7 @@ mod tests {
             value_factor: 1.0,
             value_unit: String::new(),
             value_label: "det".into(),
+            categories: None,
         }
     }
 

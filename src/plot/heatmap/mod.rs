@@ -23,6 +23,7 @@ mod field;
 mod frame;
 mod options;
 
+use categorical::draw_dominant;
 pub use categorical::{draw_categorical_heatmap, CategoricalField, CategoricalOptions, CATEGORY_RGB};
 pub use colour::{
     DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB,
@@ -102,6 +103,9 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     sweep: &HeatmapData,
     options: &HeatmapOptions,
 ) -> Result<PlotFrame, PlotError> {
+    if let HeatmapField::Dominant(k) = options.field {
+        return draw_dominant(area, sweep, k, options);
+    }
     let s = Scale::new(options.pixel_ratio);
     let info = describe(sweep, options.field)?;
     let n = sweep.cell_count(info.grid)?;
@@ -149,6 +153,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         extreme,
         bar: if pass_fail.is_some() { ColourBar::Blank } else { ColourBar::Scale(scale, &info) },
         value: (info.unit.factor, info.unit.label.clone(), info.quantity.clone()),
+        categories: None,
     };
     draw_cells(area, sweep, paint, &options.marks, s)
 }
@@ -172,6 +177,8 @@ struct Paint<'a> {
     bar: ColourBar<'a>,
     /// The [`PlotFrame`]'s value factor, unit and label.
     value: (f64, String, String),
+    /// The [`PlotFrame`]'s category names (a categorical field).
+    categories: Option<Vec<String>>,
 }
 
 /// The right-hand side of a heatmap.
@@ -271,6 +278,7 @@ fn draw_cells<DB: DrawingBackend>(
         value_factor,
         value_unit,
         value_label,
+        categories: paint.categories,
     };
 
     // Cells: one blit.
