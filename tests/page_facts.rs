@@ -75,6 +75,13 @@ fn retyped_facts(d: &Value) -> Vec<(String, String)> {
             facts.push((format!("the packed field {name}"), spelling));
         }
     }
+    // The budget's groups: the page lists them from describe.
+    for g in d["budget"]["groups"].as_array().unwrap() {
+        let (name, label) = (g["name"].as_str().unwrap(), g["label"].as_str().unwrap());
+        for spelling in [format!("'{name}'"), format!("\"{name}\""), format!("'{label}'"), format!("\"{label}\"")] {
+            facts.push((format!("the budget group {name}"), spelling));
+        }
+    }
     let rank = d["defaults"]["rankTolerance"].as_f64().unwrap();
     facts.push(("the default rank tolerance".into(), format!("\"{rank:e}\"")));
     facts
@@ -108,11 +115,18 @@ fn the_scan_finds_retyped_facts() {
                const STATUS_TEXT = ['reachable', 'outside the actuator stroke'];\n\
                return { planarNorm: field(4) };\n\
                if (a.count >= 2 && a.count <= 401) ok();\n\
-               <input id=\"rank-tol\" placeholder=\"1e-9\"><input id=\"map-u-count\" max=\"401\">";
+               <input id=\"rank-tol\" placeholder=\"1e-9\"><input id=\"map-u-count\" max=\"401\">\n\
+               const GROUPS = ['basePoint.radial'];";
     let files = vec![("old.js".to_owned(), old.to_owned())];
     let found = occurrences(&files, &retyped_facts(&d));
-    for what in ["packed field det", "packed field directMax0", "packed field planarNorm", "status 3", "rank tolerance"]
-    {
+    for what in [
+        "packed field det",
+        "packed field directMax0",
+        "packed field planarNorm",
+        "status 3",
+        "rank tolerance",
+        "budget group basePoint.radial",
+    ] {
         assert!(found.iter().any(|f| f.contains(what)), "the scan misses {what}: {found:?}");
     }
     assert_eq!(count_bounds(old).len(), 3, "{:?}", count_bounds(old));

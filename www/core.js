@@ -1,7 +1,8 @@
 //! Core calls: loads the wasm module, runs requests on the main thread
 //! (`call`), holds the core's `describe` facts (`facts`), and runs sweeps
-//! (`sweeper`) and specification checks with their Monte-Carlo
-//! (`specifier`) each in a module worker of its own. The only module
+//! (`sweeper`), specification checks with their Monte-Carlo
+//! (`specifier`) and error budgets (`budgeter`) each in a module worker of
+//! its own. The only module
 //! besides draw.js and worker.js that touches the wasm exports.
 
 import init, * as wasm from './pkg/psp3.js';
@@ -156,3 +157,6 @@ export const sweeper = new Runner('sweep');
 
 /** The worker of the Specification panel (its Monte-Carlo runs there). */
 export const specifier = new Runner('specification');
+
+/** The worker of the Error budget panel. */
+export const budgeter = new Runner('budget');

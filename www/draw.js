@@ -1,5 +1,5 @@
 //! The one place that calls the wasm drawing exports (draw_heatmap_packed,
-//! heatmap_cell, draw_robot, draw_series, draw_histogram). If their names or options
+//! heatmap_cell, draw_robot, draw_series, draw_histogram, draw_budget_bars). If their names or options
 //! change, fix them here.
 //! Drawing runs on the main thread: plotters lays out text through the
 //! window's canvas, which a worker does not have.
@@ -111,4 +111,13 @@ export function series(canvas, trajectory, { quantity }) {
 export function histogram(canvas, specification, { component }) {
   const pixelRatio = fitCanvas(canvas);
   return exported('draw_histogram')(canvas, specification, { component, pixelRatio });
+}
+
+/**
+ * Draw the ranked contributions of the error sources to pose component
+ * `component` of a budget result; returns the core's BarsFrame.
+ */
+export function budgetBars(canvas, budget, { component }) {
+  const pixelRatio = fitCanvas(canvas);
+  return exported('draw_budget_bars')(canvas, budget, { component, pixelRatio });
 }

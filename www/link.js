@@ -1,19 +1,21 @@
 //! The link: the page's state in the URL hash (`#state=<analysis request
-//! JSON>&map=<map controls JSON>&spec=<Specification panel JSON>&embed`),
+//! JSON>&map=<map controls JSON>&spec=<Specification panel JSON>&budget=<Error
+//! budget panel JSON>&embed`),
 //! read at load and on hashchange, written (debounced) after every
 //! analysis and every change of the map or the spec.
 
 import { Reader } from './form.js';
 import { mapLinkPart } from './map.js';
 import { specLinkPart } from './spec.js';
+import { budgetLinkPart } from './budget.js';
 import { state } from './state.js';
 
 /**
- * Parse the location hash: `#state=<analysis request JSON>&map=<JSON>&spec=<JSON>&embed`.
+ * Parse the location hash: `#state=<analysis request JSON>&map=<JSON>&spec=<JSON>&budget=<JSON>&embed`.
  * Never throws; whatever it cannot read becomes a problem message.
  */
 export function parseLink() {
-  const out = { embed: false, state: null, map: null, spec: null, problems: [] };
+  const out = { embed: false, state: null, map: null, spec: null, budget: null, problems: [] };
   const search = new URLSearchParams(location.search);
   if (search.has('embed')) out.embed = true;
   const raw = location.hash.replace(/^#/, '');
@@ -31,7 +33,7 @@ export function parseLink() {
       continue;
     }
     if (key === 'embed') out.embed = true;
-    else if (key === 'state' || key === 'map' || key === 'spec') {
+    else if (key === 'state' || key === 'map' || key === 'spec' || key === 'budget') {
       try {
         const parsed = JSON.parse(value);
         if (!parsed || typeof parsed !== 'object' || Array.isArray(parsed)) throw new Error('not an object');
@@ -41,7 +43,7 @@ export function parseLink() {
       }
     } else unknown += 1;
   }
-  if (unknown) out.problems.push('the link has parts this page does not understand (expected #state=…&map=…&spec=…&embed)');
+  if (unknown) out.problems.push('the link has parts this page does not understand (expected #state=…&map=…&spec=…&budget=…&embed)');
   return out;
 }
 
@@ -66,6 +68,8 @@ export function flushHash() {
   if (map) parts.push(`map=${encodeURIComponent(JSON.stringify(map))}`);
   const spec = specLinkPart();
   if (spec) parts.push(`spec=${encodeURIComponent(JSON.stringify(spec))}`);
+  const budget = budgetLinkPart();
+  if (budget) parts.push(`budget=${encodeURIComponent(JSON.stringify(budget))}`);
   if (state.embed) parts.push('embed');
   const hash = `#${parts.join('&')}`;
   if (location.hash !== hash) history.replaceState(null, '', hash);

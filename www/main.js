@@ -1,5 +1,6 @@
 //! The page's boot: loads the wasm core and its describe facts, wires the
-//! controls to the modules (form, results, spec, map, trajectory, link), runs
+//! controls to the modules (form, results, spec, budget, map, trajectory,
+//! link), runs
 //! the analysis of the form, and applies a link's state. No numerics live
 //! in the page: every number shown comes from the core, converted to mm
 //! and degrees by units.js; drawing goes through draw.js.
@@ -13,6 +14,7 @@ import { reportError, showNotice } from './marks.js';
 import { renderAnalysis, drawRobot } from './results.js';
 import * as map from './map.js';
 import * as spec from './spec.js';
+import * as budget from './budget.js';
 import * as traj from './trajectory.js';
 import { parseLink, writeHash, flushHash } from './link.js';
 import { state } from './state.js';
@@ -70,6 +72,7 @@ function showAnalysis(res, req) {
   // while this thread renders.
   map.maybeSweep();
   spec.maybeSpec();
+  budget.maybeBudget();
   renderAnalysis(res);
   const s = res.singularity;
   setAnalysisStatus(s.singular.length ? 'singular' : s.nearSingular ? 'near-singular' : 'ok', s.singular.length || s.nearSingular ? 'warn' : 'ok');
@@ -138,6 +141,7 @@ function applyState(link) {
   map.setupMapAxes(res.mode, { keepCounts: true });
   map.applyMapLink(link.map, res.mode);
   spec.applySpecLink(link.spec);
+  budget.applyBudgetLink(link.budget);
   traj.setupTrajectory(res.mode, res.inputs);
   state.sweepKey = '';
   state.trajectoryKey = '';
@@ -191,7 +195,7 @@ function wire() {
   });
   $('reset').addEventListener('click', () => {
     history.replaceState(null, '', state.embed ? '#embed' : location.pathname + location.search);
-    applyState({ embed: state.embed, state: null, map: null, spec: null, problems: [] });
+    applyState({ embed: state.embed, state: null, map: null, spec: null, budget: null, problems: [] });
   });
   $('notice-close').addEventListener('click', () => {
     $('notice').hidden = true;
@@ -215,6 +219,8 @@ function wire() {
   specInputs.addEventListener('submit', (e) => e.preventDefault());
   const onSpec = () => {
     spec.maybeSpec();
+    // The budget is compared with the spec, and a synthesis fits it.
+    budget.maybeBudget();
     // The sweep carries the spec (when the core's sweep takes one) and
     // the accuracy is the map's threshold.
     map.maybeSweep();
@@ -223,6 +229,18 @@ function wire() {
   specInputs.addEventListener('input', onSpec);
   specInputs.addEventListener('change', onSpec);
   $('spec-hist-component').addEventListener('change', () => { spec.chooseHistogram(); writeHash(); });
+
+  const budgetInputs = $('budget-inputs');
+  budgetInputs.addEventListener('submit', (e) => e.preventDefault());
+  const onBudget = () => {
+    budget.maybeBudget();
+    // The map's sweeps carry the tolerances (the budget's fields).
+    map.maybeSweep();
+    writeHash();
+  };
+  budgetInputs.addEventListener('input', onBudget);
+  budgetInputs.addEventListener('change', onBudget);
+  $('budget-component').addEventListener('change', () => { budget.chooseComponent(); writeHash(); });
   $('map-run').addEventListener('click', () => map.maybeSweep({ now: true }));
   $('map-cancel').addEventListener('click', () => sweeper.cancel());
   $('map-canvas').addEventListener('mousemove', map.mapHover);
@@ -255,9 +273,10 @@ function wire() {
       if (!sweeper.busy) map.drawMap();
       traj.drawTrajectory();
       spec.drawHistogram();
+      budget.drawBars();
     });
   };
-  draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas', 'spec-hist'].map($), redraw);
+  draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas', 'spec-hist', 'budget-bars'].map($), redraw);
   matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', redraw);
 
   window.addEventListener('hashchange', () => {
@@ -290,6 +309,7 @@ async function boot() {
     U.configure(loadFacts());
     map.setupLimitsAndLegend();
     spec.labelSpec();
+    budget.labelBudget();
     state.booted = true;
     applyState(link);
   } catch (err) {

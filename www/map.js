@@ -2,8 +2,10 @@
 //! current form, the sweep in the worker, the heatmap, the hover read-out
 //! and click (through the core's hit test), the extremes, the status
 //! legend and the exports. Fields, statuses and limits come from the
-//! core's describe facts. The Specification panel's spec goes with the
-//! sweep, and its actuator accuracy is the pass/fail threshold.
+//! core's describe facts. The Specification panel's spec and the Error
+//! budget panel's tolerances go with the sweep (the budget's fields; a
+//! dominant-source field is drawn as a categorical map, its hover naming
+//! the group), and the actuator accuracy is the pass/fail threshold.
 
 import * as draw from './draw.js';
 import { h, fill, byId as $, table, download } from './dom.js';
@@ -12,6 +14,7 @@ import { facts, fieldInfo, statusMeaning, defaultFixedIndex, sweeper } from './c
 import { readForm, readBase, setField, currentMode } from './form.js';
 import { reportError } from './marks.js';
 import * as spec from './spec.js';
+import * as budget from './budget.js';
 import { state } from './state.js';
 import * as U from './units.js';
 
@@ -93,7 +96,7 @@ export function readSweepRequest(r) {
     poseTolerance: a.poseTolerance,
   };
   if (a.branch) task.branch = a.branch;
-  Object.assign(task, spec.sweepPart());
+  Object.assign(task, spec.sweepPart(), budget.sweepPart());
   return { geometry: base.geometry, limits: base.limits, task: { sweep: task } };
 }
 
@@ -289,9 +292,16 @@ export function mapHover(event) {
     `${U.symbol(nu)} = ${U.show(nu, s.uValues[c.iu])} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, s.vValues[c.iv])} ${U.unitOf(nv).unit}`,
     h('br'),
     h('strong', { text: `${label}: ` }),
-    h('span', { id: 'map-hover-value', text: value == null ? '—' : `${U.showIn({ factor: frame.valueFactor }, value)} ${frame.valueUnit}` }),
+    h('span', { id: 'map-hover-value', text: shownValue(frame, value) }),
     ' ',
     h('span', { class: 'hint', id: 'map-hover-status', dataset: { code: String(code) }, text: `(${statusMeaning(code)})` }));
+}
+
+/** A cell's value as the map shows it: a category's name (a categorical map), else in the colour bar's unit. */
+function shownValue(frame, value) {
+  if (value == null) return '—';
+  if (Array.isArray(frame.categories)) return frame.categories[value] ?? String(value);
+  return `${U.showIn({ factor: frame.valueFactor }, value)} ${frame.valueUnit}`;
 }
 
 /** Move the form's inputs to the clicked cell and run `analyse`. */

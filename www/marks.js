@@ -33,15 +33,19 @@ function normalizePath(path) {
 }
 
 /**
- * Map paths of sweep, trajectory and specification requests onto the
- * analysis form, and a sweep's spec onto the Specification panel.
+ * Map paths of sweep, trajectory, specification and budget requests onto
+ * the analysis form, a sweep's (or a budget's) spec onto the Specification
+ * panel and a sweep's budget onto the Error budget panel.
  */
 function translatePath(path, scope) {
-  const spec = /^task\.(sweep|specification)\.(poseSpec|weights)(.*)$/;
+  const spec = /^task\.(sweep|specification|budget)\.(poseSpec|weights)(.*)$/;
   const s = path.match(spec);
   if (s) return `task.specification.${s[2]}${s[3]}`;
   const shared = /^task\.(sweep|trajectory)\.(mode|branch|modeMatrix|actuatorTolerance|poseTolerance)(.*)$/;
-  const m = path.match(shared) ?? path.match(/^task\.(specification)\.(mode|inputs|branch)(.*)$/);
+  const m = path.match(shared) ?? path.match(/^task\.(specification|budget)\.(mode|inputs|branch)(.*)$/);
+  // A sweep's budget is the Error budget panel's.
+  const b = path.match(/^task\.sweep\.budget\.(tolerances|free)(.*)$/);
+  if (b) return `task.budget.${b[1]}${b[2]}`;
   if (m) return `task.analysis.${m[2]}${m[3]}`;
   if (scope === 'sweep' && path.startsWith('task.sweep.fixedValue')) {
     return `task.analysis.inputs[${Number($('map-fixed').value) || 0}]`;

@@ -12,6 +12,8 @@ export const state = {
   lastSweepMs: null, // how long the last sweep took, for the typing debounce
   spec: null, // last SpecificationResult
   specKey: '', // JSON of the request it answers (or that is running)
+  budget: null, // last BudgetResult
+  budgetKey: '', // JSON of the request it answers (or that is running)
   sweepTakesSpec: false, // whether the core's sweep answers a spec (its meta has `guarantee`)
   trajectory: null,
   trajectoryKey: '',

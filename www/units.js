@@ -125,6 +125,8 @@ export function fieldUnit(field, mode, pair) {
       return unitOf('length');
     case 'actuatorProduct':
       return productOf(['length', 'length', 'length']);
+    case 'component':
+      return unitOf(toleranceKind(variableNames()[field.index]));
     default:
       return NONE;
   }

@@ -1,6 +1,6 @@
-//! Module worker for workspace sweeps and specification checks: loads its
-//! own copy of the wasm module and answers {id, request} with {id,
-//! progress} once it starts, then for a sweep {id, progress: {fraction}}
+//! Module worker for workspace sweeps, specification checks and error
+//! budgets: loads its own copy of the wasm module and answers {id,
+//! request} with {id, progress} once it starts, then for a sweep {id, progress: {fraction}}
 //! after each grid row (from the core) and {id, packed: {meta, status,
 //! values}} with the typed arrays transferred, for any other request {id,
 //! response}, or {id, error: {field, message}}. The page cancels a run by
@@ -22,7 +22,7 @@ self.onmessage = async (event) => {
   self.postMessage({ id, progress: { started: Date.now() } });
   try {
     if (!request?.task?.sweep) {
-      // A specification check (its Monte-Carlo) or any other task.
+      // A specification check, an error budget (their Monte-Carlo) or any other task.
       self.postMessage({ id, response: run(request) });
       return;
     }

@@ -401,7 +401,7 @@ const linkParts = (page) => page.evaluate(() => {
     const m = location.hash.match(new RegExp(`${k}=([^&]*)`));
     return m ? JSON.parse(decodeURIComponent(m[1])) : null;
   };
-  return { state: part('state'), map: part('map'), spec: part('spec') };
+  return { state: part('state'), map: part('map'), spec: part('spec'), budget: part('budget') };
 });
 
 /** Pixels of one exact colour on a canvas. */
@@ -506,6 +506,100 @@ test('the map shows pass/fail at the actuator accuracy, and the guaranteed-toler
   await page.uncheck('#map-passfail');
   assert.ok((await colours(page, '#map-canvas')) >= 5, 'the guaranteed-tolerance field is blank');
   assert.match(await page.textContent('#map-extremes'), /guaranteed tolerance/);
+});
+
+test('error budget panel: the core\'s budget at this pose, its ranking drawn, a synthesis and the dominant-source map', async () => {
+  const { page } = main;
+  const d = await facts(page);
+  const groups = d.budget.groups;
+  await page.$eval('#budget', (e) => e.scrollIntoView());
+  // The panel lists describe's groups, in its units of small errors.
+  assert.equal(await page.$$eval('#budget-groups input[type="number"]', (n) => n.length), groups.length);
+  assert.match(await page.textContent('#budget-groups'), new RegExp(groups[1].label));
+  // 10 µm on every length group, 5 arcsec on every angle group.
+  const typed = (g) => (g.kind === 'angle' ? 5 : 10);
+  for (const [i, g] of groups.entries()) await page.fill(`#budget-tol-${i}`, String(typed(g)));
+  await page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
+  await page.waitForFunction((n) => {
+    const m = location.hash.match(/budget=([^&]*)/);
+    return m && JSON.parse(decodeURIComponent(m[1])).tolerances.length === n;
+  }, groups.length, { timeout: TIMEOUT });
+  const { state: st, spec, budget } = await linkParts(page);
+  for (const t of budget.tolerances) {
+    const g = groups.find((x) => x.name === t.name);
+    const si = typed(g) / d.specification.units[g.kind].factor;
+    assert.ok(Math.abs(t.tolerance / si - 1) < 1e-12, `${t.name}: ${t.tolerance} m/rad, want ${si}`);
+  }
+  // The same budget straight through the wasm module's JSON api.
+  const run = (st, spec, budget, free) => page.evaluate(async ([st, spec, budget, free]) => {
+    const a = st.task.analysis;
+    const task = { mode: a.mode, inputs: a.inputs, tolerances: budget.tolerances };
+    if (a.branch) task.branch = a.branch;
+    if (spec) Object.assign(task, { poseSpec: spec.poseSpec, exact: budget.exact });
+    if (free) task.free = free;
+    const core = await import('./pkg/psp3.js');
+    return JSON.parse(core.run_json(JSON.stringify({ geometry: st.geometry, limits: st.limits, task: { budget: task } }))).budget;
+  }, [st, spec, budget, free]);
+  const expected = await run(st, spec, budget, null);
+  for (const c of expected.components) {
+    const u = d.specification.units[d.variables.find((v) => v.name === c.name).kind];
+    for (const [id, want] of [[`#budget-worst-${c.name}`, c.worst], [`#budget-stat-${c.name}`, c.statistical]]) {
+      const [value, unit] = (await page.textContent(id)).trim().split(' ');
+      assert.equal(unit, u.shown);
+      const si = Number(value) / u.factor;
+      assert.ok(Math.abs(si - want) <= 1e-5 * Math.abs(want) + 1e-15, `${id}: page ${si}, core ${want}`);
+    }
+    const dominant = c.dominant ? groups.find((g) => g.name === c.dominant).label : '—';
+    assert.equal((await page.textContent(`#budget-dominant-${c.name}`)).trim(), dominant);
+  }
+  // The ranking of the first constrained component, drawn by the core.
+  const first = expected.components.find((c) => c.spec != null)?.name ?? expected.mode[0];
+  assert.equal(await page.inputValue('#budget-component'), first);
+  assert.equal(await page.getAttribute('#budget-bars', 'data-drawn'), 'bars');
+  assert.ok((await colours(page, '#budget-bars')) >= 4, 'bar chart canvas is blank');
+  await page.selectOption('#budget-component', 'x');
+  assert.ok((await colours(page, '#budget-bars')) >= 4, 'δx bar chart is blank');
+  // Every group free: the synthesis sizes them to the spec, as the core does.
+  for (const i of groups.keys()) await page.check(`#budget-free-${i}`);
+  await page.waitForSelector('#budget-scale-0', { timeout: TIMEOUT });
+  await page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
+  const sized = await run(st, spec, budget, groups.map((g) => g.name));
+  const s = sized.synthesis.worstCase;
+  assert.ok(s.scale > 0, `s = ${s.scale}`);
+  const shown = Number((await page.textContent('#budget-scale-0')).trim());
+  assert.ok(Math.abs(shown / s.scale - 1) < 1e-3, `scale: page ${shown}, core ${s.scale}`);
+  const k = groups.findIndex((g) => g.kind === 'length');
+  const [value] = (await page.textContent(`#budget-synth-${k}`)).trim().split(' ');
+  const want = s.tolerances.find((t) => t.name === groups[k].name).tolerance[0];
+  assert.ok(Math.abs(Number(value) / d.specification.units.length.factor / want - 1) < 1e-5, `${groups[k].name}: ${value} vs ${want} m`);
+  for (const i of groups.keys()) await page.uncheck(`#budget-free-${i}`);
+  // The map carries the tolerances: its dominant source per cell, as
+  // categories named by the core's group labels.
+  const dom = d.fields.find((f) => f.unit === 'group' && f.index === 0);
+  await page.selectOption('#map-field', dom.name);
+  await page.click('#map-run');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.ok((await colours(page, '#map-canvas')) >= 4, 'the dominant-source map is blank');
+  const box = await canvasBox(page, '#map-canvas');
+  const f = await page.$eval('#map-canvas', (c) => JSON.parse(c.dataset.frame));
+  const ratio = box.w / (await page.$eval('#map-canvas', (c) => c.width));
+  await page.mouse.move(box.x + ((f.left + f.right) / 2) * ratio, box.y + ((f.top + f.bottom) / 2) * ratio);
+  const labels = groups.map((g) => g.label);
+  await page.waitForFunction((labels) => labels.includes(document.querySelector('#map-hover-value')?.textContent), labels, { timeout: TIMEOUT });
+  await page.selectOption('#map-field', 'det');
+  // A bad tolerance is marked at its field.
+  await page.fill('#budget-tol-0', '-1');
+  await page.waitForSelector('#budget-tol-0[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
+  await page.fill('#budget-tol-0', String(typed(groups[0])));
+  await page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
+  // The link brings the budget back.
+  await page.waitForFunction(() => !location.hash.includes('free'), null, { timeout: TIMEOUT });
+  const again = await open(base + (await page.evaluate(() => location.hash)));
+  await again.page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.equal(await again.page.textContent('#budget-worst-x'), await page.textContent('#budget-worst-x'));
+  assert.equal(await again.page.inputValue('#budget-component'), 'x');
+  assert.deepEqual(again.log.errors, []);
+  await again.page.close();
 });
 
 test('no console errors on the main page', async () => {
