@@ -244,7 +244,7 @@ function renderExtremes(s) {
   }));
 }
 
-/** The rows of a sweep's spec answer: the guaranteed tolerance over the map and the coverage. */
+/** The rows of a sweep's spec and budget answers: the guaranteed tolerance, the budget's maximax and synthesis over the map, and the coverage. */
 function specRows(meta, at) {
   const rows = [];
   const acc = U.toleranceKind('length');
@@ -256,6 +256,17 @@ function specRows(meta, at) {
     const r = g.min?.refined;
     if (r && typeof r.value === 'number') rows.push(['refined between cells', small(r.value), at(r)]);
     if (g.failure) rows.push(['region', g.failure, '']);
+  }
+  const b = meta.budget;
+  if (b) {
+    const names = U.variableNames();
+    const smallOf = (k, si) => `${U.show(U.toleranceKind(names[k]), si)} ${U.unitOf(U.toleranceKind(names[k])).unit}`;
+    b.maximax.forEach((e, k) => e && rows.push([`budget: max worst δ${U.symbol(names[k])}`, smallOf(k, e.value), at(e)]));
+    const w = b.synthesis?.worstCase;
+    if (w) {
+      const binding = w.binding ? ` (binding δ${U.symbol(w.binding)})` : '';
+      rows.push(['synthesis scale over the map', w.scale == null ? 'unbounded' : `${U.fmt(w.scale, { digits: 4 })}${w.feasible ? '' : ', infeasible'}${binding}`, at(w.at)]);
+    }
   }
   const c = meta.coverage;
   if (c) {
