@@ -75,10 +75,16 @@ fn retyped_facts(d: &Value) -> Vec<(String, String)> {
             facts.push((format!("the packed field {name}"), spelling));
         }
     }
-    // The budget's groups: the page lists them from describe.
+    // The budget's groups: the page lists them from describe. (A name that
+    // is also a field's unit kind, `actuator`, is the page's to switch on.)
+    let kinds: Vec<&str> = d["fields"].as_array().unwrap().iter().filter_map(|f| f["unit"].as_str()).collect();
     for g in d["budget"]["groups"].as_array().unwrap() {
         let (name, label) = (g["name"].as_str().unwrap(), g["label"].as_str().unwrap());
-        for spelling in [format!("'{name}'"), format!("\"{name}\""), format!("'{label}'"), format!("\"{label}\"")] {
+        let mut spellings = vec![format!("'{label}'"), format!("\"{label}\"")];
+        if !kinds.contains(&name) {
+            spellings.extend([format!("'{name}'"), format!("\"{name}\"")]);
+        }
+        for spelling in spellings {
             facts.push((format!("the budget group {name}"), spelling));
         }
     }
