@@ -1,7 +1,8 @@
 //! The wasm draw functions on a real canvas in headless Chromium
 //! (`wasm_bindgen_test_configure!(run_in_browser)`; scripts/test.sh runs it
 //! through chromedriver): a heatmap of a real sweep, the robot and a
-//! trajectory plot leave pixels of several colours, `heatmap_cell` finds
+//! trajectory plot leave pixels of several colours, so do an error
+//! budget's bars and a packed sweep's dominant-source map, `heatmap_cell` finds
 //! the cell under a pixel, and bad options are JSON errors that name the
 //! option.
 
@@ -103,4 +104,41 @@ fn heatmap_cell_finds_the_cell_under_a_pixel() {
     let err = psp3::wasm::heatmap_cell(js(r#"{"left": "x"}"#), 0.0, 0.0).unwrap_err();
     let text = js_sys::Reflect::get(&JsValue::from(err), &"message".into()).unwrap().as_string().unwrap();
     assert!(text.contains("frame"), "{text}");
+}
+
+#[wasm_bindgen_test]
+fn budget_bars_and_the_dominant_source_map_are_drawn() {
+    let budget = response(
+        r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0.01, 0, 0.2],
+            "tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "basePoint.tangential", "tolerance": 1e-5},
+                           {"name": "tool.x", "tolerance": 5e-6}], "poseSpec": {"x": 1e-5}, "exact": false}}}"#,
+    );
+    let c = canvas(600, 400);
+    let frame = psp3::wasm::draw_budget_bars(c.clone(), budget.clone(), js(r#"{"component": "x"}"#)).unwrap();
+    let order = js_sys::Reflect::get(&frame, &"order".into()).unwrap();
+    assert!(js_sys::Array::from(&order).length() >= 2, "the δx ranking has its sources");
+    assert!(colours(&c) >= 5, "only {} colours", colours(&c));
+    // A component the budget does not have names the option.
+    let err = psp3::wasm::draw_budget_bars(canvas(200, 200), budget, js(r#"{"component": "q"}"#)).unwrap_err();
+    let text = js_sys::Reflect::get(&JsValue::from(err), &"message".into()).unwrap().as_string().unwrap();
+    assert!(text.contains("component"), "{text}");
+
+    // A packed sweep with a budget: its dominant source per cell as
+    // categories named by the core's group labels.
+    let request = js(r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+        "u": {"min": -0.03, "max": 0.03, "count": 9}, "v": {"min": -0.03, "max": 0.03, "count": 9},
+        "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "tool.x", "tolerance": 5e-5}]}}}}"#);
+    let packed = psp3::wasm::run_sweep_packed(request, &js_sys::Function::new_no_args("")).unwrap();
+    let c = canvas(640, 480);
+    let frame = psp3::wasm::draw_heatmap_packed(c.clone(), packed, js(r#"{"field": "dominantX"}"#)).unwrap();
+    let categories = js_sys::Array::from(&js_sys::Reflect::get(&frame, &"categories".into()).unwrap());
+    let describe = response(r#"{"task": {"describe": {}}}"#);
+    let groups = js_sys::Reflect::get(&js_sys::Reflect::get(&describe, &"describe".into()).unwrap(), &"budget".into())
+        .and_then(|b| js_sys::Reflect::get(&b, &"groups".into()))
+        .unwrap();
+    let groups = js_sys::Array::from(&groups);
+    assert_eq!(categories.length(), groups.length());
+    let label = |k: u32| js_sys::Reflect::get(&groups.get(k), &"label".into()).unwrap().as_string().unwrap();
+    assert_eq!(categories.get(0).as_string().unwrap(), label(0));
+    assert!(colours(&c) >= 4, "only {} colours", colours(&c));
 }
