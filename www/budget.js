@@ -5,7 +5,8 @@
 //! component the worst-case and statistical error beside the
 //! Specification panel's spec, the dominant group, the ranked
 //! contributions as a bar chart the core draws, and — with groups marked
-//! free and a spec — the tolerance synthesis and its exact checks. The
+//! free and a spec — the tolerance synthesis and its exact checks, and on
+//! request a Monte-Carlo over every source on the built machine. The
 //! same tolerances go with the map's sweeps (`sweepPart`).
 
 import * as draw from './draw.js';
@@ -79,6 +80,7 @@ function readBudgetRequest(r) {
   const a = base.task.analysis;
   const task = { mode: a.mode, inputs: a.inputs, tolerances };
   if (a.branch) task.branch = a.branch;
+  if ($('budget-mc').checked) task.monteCarlo = {};
   const ps = poseSpec();
   if (ps) {
     task.poseSpec = ps;
@@ -125,7 +127,7 @@ function runBudget() {
       state.budgetKey = '';
       status.textContent = HINT;
       panel.dataset.state = 'idle';
-      for (const id of ['budget-components', 'budget-synthesis', 'budget-exact-out']) fill($(id));
+      for (const id of ['budget-components', 'budget-synthesis', 'budget-exact-out', 'budget-mc-out']) fill($(id));
     }
     return;
   }
@@ -223,12 +225,34 @@ function renderExact(res) {
     table({ head: ['', 'linear', 'exact', 'exact / linear', 'within spec'], rows, className: 'grid' }));
 }
 
+function renderMonteCarlo(res) {
+  const mc = res.monteCarlo;
+  if (!mc) {
+    fill($('budget-mc-out'));
+    return;
+  }
+  const rows = mc.components.map((c) => [
+    { text: `δ${U.symbol(c.name)}`, th: true },
+    small(c.name, c.mean), small(c.name, c.std), { text: small(c.name, c.q99), id: `budget-mc-q99-${c.name}` },
+    c.outside == null ? '—' : `${fmt(100 * c.outside, { digits: 3 })} %`,
+  ]);
+  fill($('budget-mc-out'),
+    h('h3', {}, 'Monte-Carlo ', h('small', { text: '(every source in its box, the built machine solved exactly)' })),
+    table({
+      head: ['', 'mean', 'std', '99 %', 'outside the spec'],
+      rows,
+      className: 'grid',
+      caption: `${mc.samples} samples, ${mc.distribution}, seed ${mc.seed}${mc.failedSolves ? `, ${mc.failedSolves} failed solves` : ''}`,
+    }));
+}
+
 let componentChosen = false; // whether the user picked the chart's component
 
 function render(res) {
   renderComponents(res);
   renderSynthesis(res);
   renderExact(res);
+  renderMonteCarlo(res);
   if (!componentChosen) {
     const first = res.components.find((c) => c.spec != null)?.name ?? res.mode[0];
     $('budget-component').value = first;
@@ -260,7 +284,7 @@ export function budgetLinkPart() {
   const r = new Reader();
   const { tolerances, free } = readTolerances(r);
   if (!tolerances.length || r.problems.length) return null;
-  const out = { tolerances, exact: $('budget-exact').checked, component: $('budget-component').value };
+  const out = { tolerances, exact: $('budget-exact').checked, monteCarlo: $('budget-mc').checked, component: $('budget-component').value };
   if (free.length) out.free = free;
   return out;
 }
@@ -281,6 +305,7 @@ export function applyBudgetLink(part) {
   }
   if (Array.isArray(part.free)) for (const name of part.free) if (index(name) >= 0) $(`budget-free-${index(name)}`).checked = true;
   if (typeof part.exact === 'boolean') $('budget-exact').checked = part.exact;
+  if (typeof part.monteCarlo === 'boolean') $('budget-mc').checked = part.monteCarlo;
   if (U.variableNames().includes(part.component)) {
     $('budget-component').value = part.component;
     componentChosen = true;

@@ -573,6 +573,12 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   const want = s.tolerances.find((t) => t.name === groups[k].name).tolerance[0];
   assert.ok(Math.abs(Number(value) / d.specification.units.length.factor / want - 1) < 1e-5, `${groups[k].name}: ${value} vs ${want} m`);
   for (const i of groups.keys()) await page.uncheck(`#budget-free-${i}`);
+  // A Monte-Carlo over every source, in the worker.
+  await page.check('#budget-mc');
+  await page.waitForSelector('#budget-mc-q99-z', { timeout: TIMEOUT });
+  assert.match(await page.textContent('#budget-mc-out'), /samples/);
+  await page.uncheck('#budget-mc');
+  await page.waitForFunction(() => !document.querySelector('#budget-mc-q99-z'), null, { timeout: TIMEOUT });
   // The map carries the tolerances: its dominant source per cell, as
   // categories named by the core's group labels.
   const dom = d.fields.find((f) => f.unit === 'group' && f.index === 0);
