@@ -139,6 +139,49 @@ fn malformed_requests_name_the_field() {
         ),
         (r#"{"task": {"analysis": {"mode": ["z","alpha","beta"]}}}"#, "task.analysis", "missing field `inputs`"),
         (r#"{"geometry": {"a": -1}, "task": {"modes": {}}}"#, "geometry.a", "> 0"),
+        (
+            r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0,0,0.2],
+                "tolerances": [{"name": "basePoint.sideways", "tolerance": 1e-5}]}}}"#,
+            "task.budget.tolerances[0].name",
+            "unknown error-source group `basePoint.sideways` (groups: actuator, basePoint.radial",
+        ),
+        (
+            r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0,0,0.2],
+                "tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "basePoint.radial", "tolerance": [1e-5, -1e-6, 0]}]}}}"#,
+            "task.budget.tolerances[1].tolerance[1]",
+            "from 0 to 0.0181 m, got -0.000001",
+        ),
+        (
+            r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0,0,0.2],
+                "tolerances": [{"name": "tool.x", "tolerance": [1e-5, 1e-5, 1e-5]}]}}}"#,
+            "task.budget.tolerances[0].tolerance",
+            "the tool's groups take one half-width",
+        ),
+        (
+            r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0,0,0.2],
+                "tolerances": [{"name": "tool.x", "tolerance": 1e-5}, {"name": "tool.x", "tolerance": 2e-5}]}}}"#,
+            "task.budget.tolerances[1].name",
+            "given twice",
+        ),
+        (
+            r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0,0,0.2],
+                "tolerances": [{"name": "tool.x", "tolerance": 1e-5}], "free": ["tool.x"]}}}"#,
+            "task.budget.free",
+            "needs a poseSpec",
+        ),
+        (
+            r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0,0,0.2], "poseSpec": {"x": 1e-5},
+                "tolerances": [{"name": "tool.x", "tolerance": 1e-5}], "free": ["tool.y"]}}}"#,
+            "task.budget.free",
+            "no free group has a tolerance above 0",
+        ),
+        (
+            r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+                "u": {"min": -0.01, "max": 0.01, "count": 3}, "v": {"min": -0.01, "max": 0.01, "count": 3},
+                "budget": {"tolerances": [{"name": "branchDirection.tilt", "tolerance": 0.2}]}}}}"#,
+            "task.sweep.budget.tolerances[0].tolerance",
+            "from 0 to 0.1 rad, got 0.2",
+        ),
         (r#"{"geometry": {"legAngles": [0, 0, 2]}, "task": {"modes": {}}}"#, "geometry.legAngles", "coincide"),
         (r#"{"limits": {"stroke": [0.4, 0.1]}, "task": {"modes": {}}}"#, "limits.stroke", "q_min < q_max"),
         (
@@ -278,6 +321,13 @@ fn cli_prints_the_response_and_fails_with_a_json_error() {
 
     let out = Command::new(bin).arg("--frobnicate").output().unwrap();
     assert_eq!(out.status.code(), Some(2));
+
+    // A budget as a table: the golden's 1 mm tool offset along x_T moves x
+    // by 1 mm (R = I at home), the tool's x may be 2 mm for ±2 mm.
+    let out = Command::new(bin).arg("--table").arg(data("budget.request.json")).output().unwrap();
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("tool offset, x_T") && text.contains("1000.000 µm  100.0 %"), "{text}");
+    assert!(text.contains("synthesis (worst case): scale 2.0000"), "{text}");
 }
 
 #[test]
