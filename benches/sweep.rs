@@ -12,6 +12,23 @@ use std::time::Instant;
 use nalgebra::Vector3;
 use psp3::model::{sweep, Axis, CellSpec, Geometry, Guarantee, Limits, Mode, Plane, PoseSpec, PoseVar, Refinement};
 
+/// The paper's per-cell work on `g` in `mode`: 1 mm actuators, 10 µm
+/// pose tolerances, no guarantee, no budget.
+fn plain_spec<'a>(g: &'a Geometry, limits: &'a Limits, mode: Mode) -> CellSpec<'a> {
+    CellSpec {
+        geometry: g,
+        limits,
+        mode,
+        branch: None,
+        pose_rates: true,
+        actuator_tolerance: Vector3::repeat(1e-3),
+        pose_tolerance: Vector3::repeat(1e-5),
+        singular_tolerance: 1e-9,
+        guarantee: None,
+        budget: None,
+    }
+}
+
 fn best_of<T>(runs: usize, mut f: impl FnMut() -> T) -> f64 {
     (0..runs)
         .map(|_| {
@@ -42,18 +59,7 @@ fn main() {
     println!("sweep of {n}×{n} = {} cells, z = 0.2 m, best of 5 runs, one thread", n * n);
     for (name, h, mode, r) in cases {
         let g = Geometry::fum(h);
-        let spec = CellSpec {
-            geometry: &g,
-            limits: &limits,
-            mode,
-            branch: None,
-            pose_rates: true,
-            actuator_tolerance: Vector3::repeat(1e-3),
-            pose_tolerance: Vector3::repeat(1e-5),
-            singular_tolerance: 1e-9,
-            guarantee: None,
-            budget: None,
-        };
+        let spec = plain_spec(&g, &limits, mode);
         let axis = Axis { min: -r, max: r, count: n };
         let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
         // The guaranteed tolerance of issue 10: ±10 µm on x, y, z (XYZ) or
@@ -153,18 +159,7 @@ fn budget(wanted: &dyn Fn(&str) -> bool) {
     .filter(|c| wanted(c.0))
     {
         let g = Geometry::fum(h);
-        let base = CellSpec {
-            geometry: &g,
-            limits: &limits,
-            mode,
-            branch: None,
-            pose_rates: true,
-            actuator_tolerance: Vector3::repeat(1e-3),
-            pose_tolerance: Vector3::repeat(1e-5),
-            singular_tolerance: 1e-9,
-            guarantee: None,
-            budget: None,
-        };
+        let base = plain_spec(&g, &limits, mode);
         let with = CellSpec { budget: Some(&budget), ..base };
         let axis = Axis { min: -r, max: r, count: n };
         let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };

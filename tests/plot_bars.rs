@@ -4,6 +4,8 @@
 //! each labelled with its source and its value in µm or arc-seconds, and
 //! the spec and the totals as vertical lines at their values.
 
+mod common;
+use common::{attr, hex, vertical_lines};
 use plotters::prelude::*;
 use psp3::{
     draw_bars, BarsData, BarsFrame, BarsKind, BarsOptions, PlotBackend, BAR_RGB, SPEC_RGB, STATISTICAL_RGB, TOTAL_RGB,
@@ -41,17 +43,6 @@ fn svg(data: &BarsData, options: &BarsOptions) -> (String, BarsFrame) {
     (s, frame)
 }
 
-fn hex(c: [u8; 3]) -> String {
-    format!("#{:02X}{:02X}{:02X}", c[0], c[1], c[2])
-}
-
-/// The value of attribute `name` in an SVG element's text.
-fn attr(element: &str, name: &str) -> f64 {
-    let key = format!(" {name}=\"");
-    let at = element.find(&key).unwrap_or_else(|| panic!("no {name} in {element}")) + key.len();
-    element[at..].split('"').next().unwrap().parse().unwrap()
-}
-
 /// (x, y, width, height) of the filled rectangles of colour `c`.
 fn rects(svg: &str, c: [u8; 3]) -> Vec<[f64; 4]> {
     let fill = format!("fill=\"{}\"", hex(c));
@@ -77,28 +68,6 @@ fn y_of(svg: &str, t: &str) -> f64 {
     let found: Vec<_> = texts(svg).into_iter().filter(|(_, _, s)| s == t).collect();
     assert_eq!(found.len(), 1, "text {t:?}: {found:?}");
     found[0].1
-}
-
-/// The x pixel of every vertical line (a two-point polyline) of colour `c`.
-fn vertical_lines(svg: &str, c: [u8; 3]) -> Vec<f64> {
-    let stroke = format!("stroke=\"{}\"", hex(c));
-    svg.split('<')
-        .filter(|e| e.starts_with("polyline") && e.contains(&stroke))
-        .filter_map(|e| {
-            let at = e.find("points=\"").unwrap() + "points=\"".len();
-            let pts: Vec<(f64, f64)> = e[at..]
-                .split('"')
-                .next()
-                .unwrap()
-                .split_whitespace()
-                .map(|p| {
-                    let (x, y) = p.split_once(',').unwrap();
-                    (x.parse().unwrap(), y.parse().unwrap())
-                })
-                .collect();
-            (pts.len() == 2 && pts[0].0 == pts[1].0 && pts[0].1 != pts[1].1).then_some(pts[0].0)
-        })
-        .collect()
 }
 
 /// The pixel column of shown value `x`.

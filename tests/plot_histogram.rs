@@ -4,6 +4,8 @@
 //! vertical lines at their values, and the axes are labelled in µm or
 //! arc-seconds (″).
 
+mod common;
+use common::{attr, hex, vertical_lines};
 use plotters::prelude::*;
 use psp3::{
     draw_histogram, HistogramData, HistogramFrame, HistogramOptions, PlotBackend, PlotError, BAR_RGB, LINEAR_RGB,
@@ -52,45 +54,12 @@ fn svg(data: &HistogramData, options: &HistogramOptions) -> (String, Result<Opti
     (s, out)
 }
 
-fn hex(c: [u8; 3]) -> String {
-    format!("#{:02X}{:02X}{:02X}", c[0], c[1], c[2])
-}
-
-/// The value of attribute `name` in an SVG element's text.
-fn attr(element: &str, name: &str) -> f64 {
-    let key = format!(" {name}=\"");
-    let at = element.find(&key).unwrap_or_else(|| panic!("no {name} in {element}")) + key.len();
-    element[at..].split('"').next().unwrap().parse().unwrap()
-}
-
 /// (x, y, width, height) of the filled rectangles of colour `c`.
 fn rects(svg: &str, c: [u8; 3]) -> Vec<[f64; 4]> {
     let fill = format!("fill=\"{}\"", hex(c));
     svg.split('<')
         .filter(|e| e.starts_with("rect") && e.contains(&fill))
         .map(|e| [attr(e, "x"), attr(e, "y"), attr(e, "width"), attr(e, "height")])
-        .collect()
-}
-
-/// The x pixel of every vertical line (a two-point polyline) of colour `c`.
-fn vertical_lines(svg: &str, c: [u8; 3]) -> Vec<f64> {
-    let stroke = format!("stroke=\"{}\"", hex(c));
-    svg.split('<')
-        .filter(|e| e.starts_with("polyline") && e.contains(&stroke))
-        .filter_map(|e| {
-            let at = e.find("points=\"").unwrap() + "points=\"".len();
-            let pts: Vec<(f64, f64)> = e[at..]
-                .split('"')
-                .next()
-                .unwrap()
-                .split_whitespace()
-                .map(|p| {
-                    let (x, y) = p.split_once(',').unwrap();
-                    (x.parse().unwrap(), y.parse().unwrap())
-                })
-                .collect();
-            (pts.len() == 2 && pts[0].0 == pts[1].0 && pts[0].1 != pts[1].1).then_some(pts[0].0)
-        })
         .collect()
 }
 

@@ -27,3 +27,37 @@ pub(crate) fn issue9_geometry(h: f64) -> Geometry {
 pub(crate) fn vee(m: &Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) / 2.0
 }
+
+/// An SVG colour attribute for `c`: `#RRGGBB`.
+pub(crate) fn hex(c: [u8; 3]) -> String {
+    format!("#{:02X}{:02X}{:02X}", c[0], c[1], c[2])
+}
+
+/// The value of attribute `name` in an SVG element's text.
+pub(crate) fn attr(element: &str, name: &str) -> f64 {
+    let key = format!(" {name}=\"");
+    let at = element.find(&key).unwrap_or_else(|| panic!("no {name} in {element}")) + key.len();
+    element[at..].split('"').next().unwrap().parse().unwrap()
+}
+
+/// The x pixel of every vertical line (a two-point polyline) of colour `c`.
+pub(crate) fn vertical_lines(svg: &str, c: [u8; 3]) -> Vec<f64> {
+    let stroke = format!("stroke=\"{}\"", hex(c));
+    svg.split('<')
+        .filter(|e| e.starts_with("polyline") && e.contains(&stroke))
+        .filter_map(|e| {
+            let at = e.find("points=\"").unwrap() + "points=\"".len();
+            let pts: Vec<(f64, f64)> = e[at..]
+                .split('"')
+                .next()
+                .unwrap()
+                .split_whitespace()
+                .map(|p| {
+                    let (x, y) = p.split_once(',').unwrap();
+                    (x.parse().unwrap(), y.parse().unwrap())
+                })
+                .collect();
+            (pts.len() == 2 && pts[0].0 == pts[1].0 && pts[0].1 != pts[1].1).then_some(pts[0].0)
+        })
+        .collect()
+}
