@@ -71,9 +71,7 @@ type State = (Configuration, Coords, Coords);
 /// The three solved samples k−1, k, k+1 (warm-started from each other).
 fn triple(case: &Case, samples: &[PathSample], k: usize) -> [State; 3] {
     let pts = solve(&case.g, case.mode, &samples[k - 1..=k + 1], case.branch);
-    std::array::from_fn(|i| {
-        pts[i].state.clone().unwrap_or_else(|e| panic!("{} at sample {}: {e}", case.name, k - 1 + i))
-    })
+    std::array::from_fn(|i| pts[i].solved().unwrap_or_else(|e| panic!("{} at sample {}: {e}", case.name, k - 1 + i)))
 }
 
 /// Indices away from the ends (where the cycloidal law is at rest).
@@ -115,7 +113,7 @@ fn whole_trajectories_solve_continuously() {
         let dt = s[1].t - s[0].t;
         let mut prev: Option<(Configuration, Coords)> = None;
         for (k, p) in pts.iter().enumerate() {
-            let (c, r, _) = p.state.as_ref().unwrap_or_else(|e| panic!("{} sample {k}: {e}", case.name));
+            let (c, r, _) = &p.solved().unwrap_or_else(|e| panic!("{} sample {k}: {e}", case.name));
             for (i, v) in case.mode.vars().iter().enumerate() {
                 assert!((c.pose.get(*v) - p.sample.x[i]).abs() < 1e-12, "{} sample {k}", case.name);
             }
@@ -238,7 +236,7 @@ fn vertical_translation_by_hand() {
         for samples in [exact, raw] {
             for p in solve(&g, Mode::ZAB, &samples, None) {
                 let t = p.sample.t;
-                let (c, r, a) = p.state.unwrap();
+                let (c, r, a) = p.solved().unwrap();
                 assert!((c.q - Vector3::repeat(z(t) - g.h())).amax() < 1e-12, "q = {}", c.q);
                 for i in 0..3 {
                     assert!((r[i] - 0.02 * t).abs() < 1e-10, "q̇_{i} = {}", r[i]);

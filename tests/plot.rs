@@ -6,9 +6,9 @@ use std::collections::HashSet;
 
 use plotters::prelude::*;
 use psp3::api::{
-    AnalysisResult, AxisInput, ConfigurationOut, DirectSensitivityOut, Extreme, InverseSensitivityOut, JacobiansOut,
-    ModeMatrixKind, ModeMatrixOut, PoseOut, RobotEcho, RobotPointsOut, SensitivityOut, SingularityOut, SweepMeta,
-    SweepResult, TrajectoryResult,
+    AnalysisResult, AnalysisStatusOut, AxisInput, ConditioningOut, ConfigurationOut, DirectSensitivityOut, Extreme,
+    InverseSensitivityOut, JacobiansOut, ModeMatrixKind, ModeMatrixOut, PoseOut, RobotEcho, RobotPointsOut,
+    SensitivityOut, SingularityOut, SweepMeta, SweepResult, TrajectoryResult,
 };
 use psp3::{
     draw_heatmap, draw_robot, draw_series, field_value, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotBackend,
@@ -552,6 +552,15 @@ fn analysis_result(mode: [&str; 3], direct: bool) -> AnalysisResult {
                 ball_rotation: None,
             },
         },
+        status: AnalysisStatusOut {
+            code: "ok".into(),
+            conditioning: ConditioningOut {
+                grade: "wellConditioned".into(),
+                kappa: Some(1.5),
+                nearest: "modeIks".into(),
+            },
+            rates_undefined: false,
+        },
         statics: None,
         velocity: None,
         acceleration: None,
@@ -622,6 +631,7 @@ fn trajectory_result() -> TrajectoryResult {
         mode: ["z".into(), "alpha".into(), "beta".into()],
         times: times.clone(),
         failures: vec![None; n],
+        conditioning: vec![Some("wellConditioned".into()); n],
         in_workspace: vec![true; n],
         inputs: [
             times.iter().map(|t| 0.25 + 0.01 * t).collect(),

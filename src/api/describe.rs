@@ -42,6 +42,8 @@ pub struct DescribeResult {
     pub specification: SpecificationInfo,
     /// The error sources of a budget (`budget` task, a sweep's `budget`).
     pub budget: super::budget_response::BudgetInfo,
+    /// An analysis's statuses, conditioning grades and limits.
+    pub analysis: super::analysis_response::AnalysisInfo,
 }
 
 /// Facts of the `specification` task.
@@ -439,6 +441,7 @@ pub(crate) fn describe() -> DescribeResult {
         },
         specification: specification(),
         budget: super::task::budget::budget_info(),
+        analysis: super::task::analysis::analysis_info(),
     }
 }
 

@@ -10,7 +10,7 @@ use super::defaults::{
     DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, HALF_WIDTH_RANGE, MAX_GRID, MAX_LENGTH,
     MAX_TOLERANCE, WEIGHT_RANGE,
 };
-use super::error::ApiError;
+use super::error::{ApiError, Bound};
 use super::request::{
     AxisInput, DeviationInput, GeometryInput, GroupToleranceInput, GroupValue, LimitsInput, PoseSpecInput,
 };
@@ -108,6 +108,53 @@ pub(crate) fn branch(field: &str, name: Option<&str>) -> Result<Option<Branch>, 
     }
 }
 
+/// The unit of a validated number: its kind for [`Bound::unit`] and its SI
+/// label for the message.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct Unit {
+    /// A key of `describe.units`, optionally per second, or `time`, `plain`.
+    pub(crate) kind: &'static str,
+    /// The SI label in messages (`m/s`).
+    pub(crate) si: &'static str,
+}
+
+impl Unit {
+    /// Metres.
+    pub(crate) const LENGTH: Unit = Unit { kind: "length", si: "m" };
+    /// Radians.
+    pub(crate) const ANGLE: Unit = Unit { kind: "angle", si: "rad" };
+    /// Newtons.
+    pub(crate) const FORCE: Unit = Unit { kind: "force", si: "N" };
+    /// Newton-metres.
+    pub(crate) const MOMENT: Unit = Unit { kind: "moment", si: "N·m" };
+    /// Seconds.
+    pub(crate) const TIME: Unit = Unit { kind: "time", si: "s" };
+    /// A plain number.
+    pub(crate) const PLAIN: Unit = Unit { kind: "plain", si: "" };
+
+    /// The unit of pose variable `var`, per second to the power `per_s`
+    /// (0, 1 or 2).
+    pub(crate) fn of(var: PoseVar, per_s: usize) -> Unit {
+        const UNITS: [[Unit; 3]; 2] = [
+            [Unit::LENGTH, Unit { kind: "length/s", si: "m/s" }, Unit { kind: "length/s²", si: "m/s²" }],
+            [Unit::ANGLE, Unit { kind: "angle/s", si: "rad/s" }, Unit { kind: "angle/s²", si: "rad/s²" }],
+        ];
+        UNITS[usize::from(var.is_angle())][per_s]
+    }
+
+    /// The units of a mode's three inputs, per second to the power `per_s`.
+    pub(crate) fn of_mode(mode: Mode, per_s: usize) -> [Unit; 3] {
+        mode.vars().map(|v| Unit::of(v, per_s))
+    }
+
+    /// The bound of `value` against `[min, max]` in this unit.
+    /// `inclusive`: whether `[min, max]` themselves are allowed.
+    fn bound(self, value: f64, min: Option<f64>, max: Option<f64>, inclusive: [bool; 2]) -> Bound {
+        let [min_inclusive, max_inclusive] = inclusive;
+        Bound { value, min, max, min_inclusive, max_inclusive, unit: self.kind.to_owned() }
+    }
+}
+
 /// One value of pose variable `var`: finite; a length within ±
 /// [`MAX_LENGTH`], an angle within ±90° (the moving star cannot tilt or
 /// turn that far).
@@ -117,14 +164,19 @@ pub(crate) fn pose_value(field: &str, var: PoseVar, x: f64) -> Result<f64, ApiEr
         if x.abs() < FRAC_PI_2 {
             return Ok(x);
         }
-        Err(ApiError::new(
+        Err(ApiError::out_of_range(
             field,
             format!("{name} = {x} rad is beyond ±90° (±π/2 rad); the moving star cannot tilt that far"),
+            Unit::ANGLE.bound(x, Some(-FRAC_PI_2), Some(FRAC_PI_2), [false; 2]),
         ))
     } else if x.abs() <= MAX_LENGTH {
         Ok(x)
     } else {
-        Err(ApiError::new(field, format!("{name} = {x} m is beyond ±{MAX_LENGTH} m")))
+        Err(ApiError::out_of_range(
+            field,
+            format!("{name} = {x} m is beyond ±{MAX_LENGTH} m"),
+            Unit::LENGTH.bound(x, Some(-MAX_LENGTH), Some(MAX_LENGTH), [true; 2]),
+        ))
     }
 }
 
@@ -136,54 +188,73 @@ pub(crate) fn inputs(field: &str, mode: Mode, x: &[f64; 3]) -> Result<[f64; 3], 
     Ok(*x)
 }
 
-/// One number within [-max, max] (`unit` for the message).
-pub(crate) fn bounded(field: &str, x: f64, max: f64, unit: &str) -> Result<f64, ApiError> {
+/// One number within [-max, max] in `unit`.
+pub(crate) fn bounded(field: &str, x: f64, max: f64, unit: Unit) -> Result<f64, ApiError> {
     if x.abs() <= max {
         Ok(x)
     } else {
-        Err(ApiError::new(field, format!("must be a number within ±{max} {unit}, got {x}")))
+        Err(ApiError::out_of_range(
+            field,
+            format!("must be a number within ±{max} {}, got {x}", unit.si),
+            unit.bound(x, Some(-max), Some(max), [true; 2]),
+        ))
     }
 }
 
-/// Every entry within [-max, max], checked by [`bounded`].
+/// Every entry within [-max, max] in its unit, checked by [`bounded`].
 pub(crate) fn bounded_all<const N: usize>(
     field: &str,
     v: &[f64; N],
     max: f64,
-    unit: &str,
+    units: [Unit; N],
 ) -> Result<[f64; N], ApiError> {
     for (k, &x) in v.iter().enumerate() {
-        bounded(&format!("{field}[{k}]"), x, max, unit)?;
+        bounded(&format!("{field}[{k}]"), x, max, units[k])?;
     }
     Ok(*v)
 }
 
-/// One number in (0, max] (`unit` for the message).
-pub(crate) fn positive(field: &str, x: f64, max: f64, unit: &str) -> Result<f64, ApiError> {
+/// One number in (0, max] in `unit`.
+pub(crate) fn positive(field: &str, x: f64, max: f64, unit: Unit) -> Result<f64, ApiError> {
     if x > 0.0 && x <= max {
         Ok(x)
     } else {
-        Err(ApiError::new(field, format!("must be > 0 and ≤ {max} {unit}, got {x}")))
+        Err(ApiError::out_of_range(
+            field,
+            format!("must be > 0 and ≤ {max} {}, got {x}", unit.si),
+            unit.bound(x, Some(0.0), Some(max), [false, true]),
+        ))
     }
 }
 
-/// One number in [min, max] (`unit` for the message).
-pub(crate) fn within(field: &str, x: f64, [min, max]: [f64; 2], unit: &str) -> Result<f64, ApiError> {
+/// One number in [min, max] in `unit`.
+pub(crate) fn within(field: &str, x: f64, [min, max]: [f64; 2], unit: Unit) -> Result<f64, ApiError> {
     if (min..=max).contains(&x) {
         Ok(x)
     } else {
-        Err(ApiError::new(field, format!("must be from {min} to {max} {unit}, got {x}")))
+        Err(ApiError::out_of_range(
+            field,
+            format!("must be from {min} to {max} {}, got {x}", unit.si),
+            unit.bound(x, Some(min), Some(max), [true; 2]),
+        ))
     }
 }
 
-/// Error bounds, each in (0, [`MAX_TOLERANCE`]], defaulting to `default`.
-pub(crate) fn tolerance(field: &str, v: Option<[f64; 3]>, default: f64) -> Result<Vector3<f64>, ApiError> {
+/// Error bounds, each in (0, [`MAX_TOLERANCE`]] in its unit, defaulting to
+/// `default`.
+pub(crate) fn tolerance(
+    field: &str,
+    v: Option<[f64; 3]>,
+    default: f64,
+    units: [Unit; 3],
+) -> Result<Vector3<f64>, ApiError> {
     let t = v.unwrap_or([default; 3]);
     for (k, &x) in t.iter().enumerate() {
         if !(x > 0.0 && x <= MAX_TOLERANCE) {
-            return Err(ApiError::new(
+            return Err(ApiError::out_of_range(
                 format!("{field}[{k}]"),
-                format!("a tolerance must be > 0 and ≤ {MAX_TOLERANCE} (m or rad), got {x}"),
+                format!("a tolerance must be > 0 and ≤ {MAX_TOLERANCE} {}, got {x}", units[k].si),
+                units[k].bound(x, Some(0.0), Some(MAX_TOLERANCE), [false, true]),
             ));
         }
     }
@@ -193,13 +264,13 @@ pub(crate) fn tolerance(field: &str, v: Option<[f64; 3]>, default: f64) -> Resul
 /// The actuator error bounds δq of task `task` (`task.analysis` …), at
 /// `{task}.actuatorTolerance`, the paper's 1 mm when omitted.
 pub(crate) fn actuator_tolerance(task: &str, v: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
-    tolerance(&format!("{task}.actuatorTolerance"), v, DEFAULT_ACTUATOR_TOLERANCE)
+    tolerance(&format!("{task}.actuatorTolerance"), v, DEFAULT_ACTUATOR_TOLERANCE, [Unit::LENGTH; 3])
 }
 
-/// The pose error bounds per input of task `task`, at
+/// The pose error bounds per input of `mode` of task `task`, at
 /// `{task}.poseTolerance`, the paper's 1e-5 when omitted.
-pub(crate) fn pose_tolerance(task: &str, v: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
-    tolerance(&format!("{task}.poseTolerance"), v, DEFAULT_POSE_TOLERANCE)
+pub(crate) fn pose_tolerance(task: &str, mode: Mode, v: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
+    tolerance(&format!("{task}.poseTolerance"), v, DEFAULT_POSE_TOLERANCE, Unit::of_mode(mode, 0))
 }
 
 /// A relative singular-value tolerance in (0, 1), defaulting to `default`.
@@ -207,7 +278,11 @@ pub(crate) fn rank_tolerance(field: &str, v: Option<f64>, default: f64) -> Resul
     match v {
         None => Ok(default),
         Some(x) if x > 0.0 && x < 1.0 => Ok(x),
-        Some(x) => Err(ApiError::new(field, format!("need a relative tolerance in (0, 1), got {x}"))),
+        Some(x) => Err(ApiError::out_of_range(
+            field,
+            format!("need a relative tolerance in (0, 1), got {x}"),
+            Unit::PLAIN.bound(x, Some(0.0), Some(1.0), [false; 2]),
+        )),
     }
 }
 
@@ -245,8 +320,7 @@ pub(crate) fn pose_spec(task: &str, p: &PoseSpecInput) -> Result<PoseSpec, ApiEr
     let half_widths = p.to_array();
     for (v, t) in PoseVar::ALL.iter().zip(half_widths) {
         if let Some(t) = t {
-            let unit = if v.is_angle() { "rad" } else { "m" };
-            within(&format!("{field}.{}", v.name()), t, HALF_WIDTH_RANGE, unit)?;
+            within(&format!("{field}.{}", v.name()), t, HALF_WIDTH_RANGE, Unit::of(*v, 0))?;
         }
     }
     PoseSpec::new(half_widths).map_err(|e| ApiError::from_core(&field, e))
@@ -257,7 +331,7 @@ pub(crate) fn pose_spec(task: &str, p: &PoseSpecInput) -> Result<PoseSpec, ApiEr
 pub(crate) fn weights(task: &str, w: Option<[f64; 3]>) -> Result<Vector3<f64>, ApiError> {
     let w = w.unwrap_or([DEFAULT_WEIGHT; 3]);
     for (k, &x) in w.iter().enumerate() {
-        within(&format!("{task}.weights[{k}]"), x, WEIGHT_RANGE, "(relative)")?;
+        within(&format!("{task}.weights[{k}]"), x, WEIGHT_RANGE, Unit::PLAIN)?;
     }
     Ok(Vector3::from(w))
 }

@@ -17,6 +17,23 @@ pub enum Error {
         /// What is wrong and what is allowed.
         reason: String,
     },
+    /// A geometry or limit parameter is a number out of its range.
+    #[error("{field}: {reason}")]
+    OutOfRange {
+        /// The parameter (`a`, `h`, `legAngles`, `maxTilt` …).
+        field: &'static str,
+        /// The value given (m or rad).
+        value: f64,
+        /// The allowed range (m or rad); `open` says whether its ends are
+        /// excluded.
+        range: [f64; 2],
+        /// `[lower, upper]` end excluded.
+        open: [bool; 2],
+        /// The value is an angle (rad), else a length (m).
+        angle: bool,
+        /// What is wrong and what is allowed.
+        reason: String,
+    },
     /// A sweep grid is not usable (too few values, too many cells).
     #[error("{axis}: {reason}")]
     InvalidGrid {
@@ -64,6 +81,15 @@ pub enum Error {
         component: &'static str,
         /// What is wrong and what is allowed.
         reason: String,
+    },
+    /// Rates are not given: the rate system is singular or near-singular
+    /// (at or next to an IKS of the mode, or a direct singularity for
+    /// actuator rates).
+    #[error("rates are not given here: the pose is {grade} (at or next to a singularity)")]
+    RatesUndefined {
+        /// The name of the pose's conditioning grade, one for which
+        /// `Conditioning::rates_given` is false.
+        grade: &'static str,
     },
     /// A matrix needed for the answer is singular.
     #[error("{what} is singular here (|det| = {det:.3e}, relative tolerance {tolerance:.1e})")]

@@ -76,15 +76,22 @@ impl Geometry {
     pub fn new(a: f64, leg_angles: [f64; 3], branch_angles: [f64; 3], h: f64) -> Result<Geometry, Error> {
         let [a_min, a_max] = BASE_RADIUS_RANGE;
         if !(a >= a_min && a <= a_max) {
-            return Err(invalid(
+            return Err(out_of_range(
                 "a",
+                a,
+                ([a_min, a_max], [false, false], false),
                 format!("base radius must be > 0, a length from {a_min} m to {a_max} m; got {a}"),
             ));
         }
         check_angles("legAngles", &leg_angles)?;
         check_angles("branchAngles", &branch_angles)?;
         if !h.is_finite() || h.abs() >= 10.0 * a {
-            return Err(invalid("h", format!("tool length must be finite with |h| < 10 a = {} m, got {h}", 10.0 * a)));
+            return Err(out_of_range(
+                "h",
+                h,
+                ([-10.0 * a, 10.0 * a], [true, true], false),
+                format!("tool length must be finite with |h| < 10 a = {} m, got {h}", 10.0 * a),
+            ));
         }
         let same = |x: f64, y: f64| wrap(x - y).abs() < 1e-12;
         let symmetric_layout =
@@ -124,8 +131,10 @@ impl Geometry {
             if !(x.is_finite() && x.abs() <= limit) {
                 let leg = super::parts::source_leg(3 + p).map(|i| format!(" of leg {}", i + 1)).unwrap_or_default();
                 let unit = if g.angle { "rad" } else { "m" };
-                return Err(invalid(
+                return Err(out_of_range(
                     "deviations",
+                    x,
+                    ([-limit, limit], [false, false], g.angle),
                     format!("{}{leg} must be finite and at most {limit} {unit} in size, got {x}", g.name),
                 ));
             }
@@ -252,9 +261,25 @@ pub(crate) fn invalid(field: &'static str, reason: String) -> Error {
     Error::InvalidGeometry { field, reason }
 }
 
+/// A parameter `field` = `value` outside `(range, open ends, is an angle)`.
+pub(crate) fn out_of_range(
+    field: &'static str,
+    value: f64,
+    bounds: ([f64; 2], [bool; 2], bool),
+    reason: String,
+) -> Error {
+    let (range, open, angle) = bounds;
+    Error::OutOfRange { field, value, range, open, angle, reason }
+}
+
 fn check_angles(field: &'static str, angles: &[f64; 3]) -> Result<(), Error> {
     if let Some(t) = angles.iter().find(|t| !t.is_finite() || t.abs() > 4.0 * PI) {
-        return Err(invalid(field, format!("angles must be finite radians within ±4π, got {t}")));
+        return Err(out_of_range(
+            field,
+            *t,
+            ([-4.0 * PI, 4.0 * PI], [false, false], true),
+            format!("angles must be finite radians within ±4π, got {t}"),
+        ));
     }
     for i in 0..3 {
         for j in i + 1..3 {
@@ -293,7 +318,7 @@ mod tests {
     #[test]
     fn rejects_bad_geometry_by_name() {
         let bad = |r: Result<Geometry, Error>, f: &str| match r {
-            Err(Error::InvalidGeometry { field, .. }) => assert_eq!(field, f),
+            Err(Error::InvalidGeometry { field, .. } | Error::OutOfRange { field, .. }) => assert_eq!(field, f),
             other => panic!("expected an error on {f}, got {other:?}"),
         };
         bad(Geometry::new(0.0, FUM_LEG_ANGLES, FUM_LEG_ANGLES, 0.0), "a");

@@ -8,7 +8,7 @@ use nalgebra::Vector3;
 
 use super::closure::Configuration;
 use super::error::Error;
-use super::geometry::invalid;
+use super::geometry::{invalid, out_of_range};
 
 /// Workspace limits (MODEL.md §9). Build with [`Limits::new`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -45,7 +45,14 @@ impl Limits {
         let max_tilt = match max_tilt {
             None => f64::INFINITY,
             Some(t) if t.is_finite() && t > 0.0 && t <= PI / 2.0 => t,
-            Some(t) => return Err(invalid("maxTilt", format!("need a cone angle in (0, π/2] rad, got {t}"))),
+            Some(t) => {
+                return Err(out_of_range(
+                    "maxTilt",
+                    t,
+                    ([0.0, PI / 2.0], [true, false], true),
+                    format!("need a cone angle in (0, π/2] rad, got {t}"),
+                ))
+            }
         };
         Ok(Limits { stroke, branch_length, max_tilt })
     }
@@ -97,6 +104,9 @@ pub enum LimitKind {
 }
 
 impl LimitKind {
+    /// Every limit, in the order [`violations`] lists them.
+    pub const ALL: [LimitKind; 3] = [LimitKind::Stroke, LimitKind::BranchLength, LimitKind::Tilt];
+
     /// JSON name: `stroke`, `branchLength`, `tilt`.
     pub fn name(self) -> &'static str {
         match self {
@@ -104,6 +114,11 @@ impl LimitKind {
             LimitKind::BranchLength => "branchLength",
             LimitKind::Tilt => "tilt",
         }
+    }
+
+    /// True for the tilt cone (an angle, rad); the others are lengths (m).
+    pub fn is_angle(self) -> bool {
+        self == LimitKind::Tilt
     }
 }
 
@@ -118,6 +133,22 @@ pub struct Violation {
     pub value: f64,
     /// Allowed range (may be infinite).
     pub range: [f64; 2],
+}
+
+impl Violation {
+    /// How far the value lies beyond the range (m or rad, > 0): below the
+    /// lower bound by `range[0] − value`, above the upper by
+    /// `value − range[1]`; +∞ for a value that is not a number.
+    pub fn excess(&self) -> f64 {
+        let [lo, hi] = self.range;
+        if self.value < lo {
+            lo - self.value
+        } else if self.value > hi {
+            self.value - hi
+        } else {
+            f64::INFINITY
+        }
+    }
 }
 
 /// Angle between the rod axis z_B and the MS normal m = R z_B: acos(cos α cos β).
@@ -187,7 +218,7 @@ mod tests {
         ));
         assert!(matches!(
             Limits::new([0.0, 0.4], [0.0, 1.0], Some(2.0)),
-            Err(Error::InvalidGeometry { field: "maxTilt", .. })
+            Err(Error::OutOfRange { field: "maxTilt", .. })
         ));
     }
 

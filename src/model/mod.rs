@@ -10,7 +10,7 @@
 //!
 //! branch → error → pose → parts → geometry → closure → limits → numeric → mode →
 //! closed_form → solver → continuation → route → jacobian → fast →
-//! inverse → classify → motion → singularity → sensitivity → tolerance →
+//! inverse → classify → motion → singularity → status → sensitivity → tolerance →
 //! budget → exact → workspace → trajectory.
 
 mod branch;
@@ -35,6 +35,7 @@ mod route;
 mod sensitivity;
 mod singularity;
 mod solver;
+mod status;
 mod tolerance;
 mod trajectory;
 mod workspace;
@@ -71,7 +72,7 @@ pub use motion::{
     coordinate_accelerations, coordinate_rates, direct_acceleration, direct_velocity, twist_dot_from_accelerations,
     twist_from_rates,
 };
-pub use numeric::{is_singular, rank, DEFAULT_TOLERANCE};
+pub use numeric::{condition, is_singular, rank, Conditioning, DEFAULT_TOLERANCE, ILL_CONDITIONED, NEAR_FACTOR};
 pub use parts::{
     group_sources, source_group, source_leg, Deviations, Group, SourceVector, ACTUATOR_DIRECTION, BASE_POINT,
     BRANCH_DIRECTION, BRANCH_OFFSET, GROUPS, JOINT_OFFSET, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL,
@@ -82,8 +83,9 @@ pub use sensitivity::{
     box_max, box_vertices, box_volume, direct_sensitivity, inverse_sensitivity, planar_norm, vertex, DirectSensitivity,
     InverseSensitivity,
 };
-pub use singularity::{SingularityReport, NEAR_FACTOR};
+pub use singularity::SingularityReport;
 pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
+pub use status::{Nearest, PoseStatus};
 pub use tolerance::{
     fit_scale, inscribed, zonotope_extent, Guarantee, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE,
     UNIFORM_SIGMA_PER_TOLERANCE,

@@ -15,7 +15,8 @@ use super::pose::{euler_rate_matrix, euler_rate_matrix_dot};
 
 /// Solves the 9×9 rate system, or `None` when `j` is singular by the rule
 /// of [`is_singular`](crate::model::is_singular) at its default tolerance (the solution
-/// would be noise amplified by 1/σ_min).
+/// would be noise amplified by 1/σ_min). Whether rates are *given* at a
+/// pose is the caller's rule, [`Conditioning::rates_given`](crate::model::Conditioning::rates_given).
 fn solve_regular(j: SMatrix<f64, 9, 9>, rhs: &SVector<f64, 9>) -> Option<SVector<f64, 9>> {
     if is_singular(&j, DEFAULT_TOLERANCE) {
         return None;

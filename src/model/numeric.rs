@@ -65,6 +65,134 @@ pub fn rank<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, tol: f64) ->
     count_above(&singular_values(&equilibrated(m)), tol)
 }
 
+/// How much looser than the singularity tolerance τ "near a singularity"
+/// is: a matrix whose condition number exceeds 1/(`NEAR_FACTOR` τ) (10⁶
+/// with the default τ) is [`Conditioning::NearSingular`].
+pub const NEAR_FACTOR: f64 = 1e3;
+
+/// Above this scaled condition number a regular matrix is
+/// [`Conditioning::IllConditioned`]: its gains differ by more than ten
+/// times between directions.
+pub const ILL_CONDITIONED: f64 = 10.0;
+
+/// How far a matrix is from singular, graded by its condition number κ =
+/// σ_max/σ_min **in homogeneous units**: the caller makes every row (or
+/// column) the same unit first — psp3 multiplies the rows of angle inputs
+/// (rad/m) by the characteristic length, the base radius a, which makes
+/// them m/m like the rows of length inputs (the characteristic-length
+/// homogenisation of Angeles) — so κ does not depend on the units shown,
+/// nor on the robot's size, yet keeps the spread of gains between rows of
+/// one unit (which scaling every row to unit length, as the rank rule
+/// does, would hide: near the XYZ centre at h = 0 the ẋ and ẏ rows shrink
+/// together). With the relative tolerance τ:
+///
+/// | grade             | κ                          | what it means |
+/// |-------------------|----------------------------|---------------|
+/// | `wellConditioned` | ≤ [`ILL_CONDITIONED`] (10) | errors and rates within ten times of each other in every direction |
+/// | `illConditioned`  | > 10                       | the gains differ by more than κ between directions; the actuator rates for an input rate grow as 1/σ_min |
+/// | `nearSingular`    | > 1/(`NEAR_FACTOR` τ) (10⁶) | next to a singularity: first-order figures hold only in a tiny neighbourhood; rates are not given |
+/// | `singular`        | ≥ 1/τ (10⁹), or singular by the rank rule | at a singularity (numerically) |
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Conditioning {
+    /// κ ≤ [`ILL_CONDITIONED`].
+    WellConditioned,
+    /// [`ILL_CONDITIONED`] < κ ≤ 1/([`NEAR_FACTOR`] τ).
+    IllConditioned,
+    /// 1/([`NEAR_FACTOR`] τ) < κ < 1/τ.
+    NearSingular,
+    /// κ ≥ 1/τ or rank-deficient by [`is_singular`].
+    Singular,
+}
+
+impl Conditioning {
+    /// Every grade, best first.
+    pub const ALL: [Conditioning; 4] = [
+        Conditioning::WellConditioned,
+        Conditioning::IllConditioned,
+        Conditioning::NearSingular,
+        Conditioning::Singular,
+    ];
+
+    /// The grade of condition number `kappa` (of a matrix in homogeneous
+    /// units, see [`condition`]) at relative tolerance `tol`; `rank_singular`:
+    /// the matrix is singular by the rank rule.
+    pub fn of(kappa: f64, rank_singular: bool, tol: f64) -> Conditioning {
+        if rank_singular || kappa.is_nan() || kappa * tol >= 1.0 {
+            Conditioning::Singular
+        } else if kappa * NEAR_FACTOR * tol > 1.0 {
+            Conditioning::NearSingular
+        } else if kappa > ILL_CONDITIONED {
+            Conditioning::IllConditioned
+        } else {
+            Conditioning::WellConditioned
+        }
+    }
+
+    /// The grade's name in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Conditioning::WellConditioned => "wellConditioned",
+            Conditioning::IllConditioned => "illConditioned",
+            Conditioning::NearSingular => "nearSingular",
+            Conditioning::Singular => "singular",
+        }
+    }
+
+    /// What the grade means, in one sentence (with the default τ).
+    pub fn meaning(self) -> &'static str {
+        match self {
+            Conditioning::WellConditioned => {
+                "condition number at most 10: errors and rates are within ten times of each other in every direction"
+            }
+            Conditioning::IllConditioned => {
+                "condition number above 10: errors and rates are amplified unevenly, by more than that between directions; the actuator rates needed for an input rate grow as 1/σ_min"
+            }
+            Conditioning::NearSingular => {
+                "condition number above 10⁶: next to a singularity; first-order errors hold only in a tiny neighbourhood, and rates are not given"
+            }
+            Conditioning::Singular => {
+                "at a singularity (condition number at least 10⁹, or rank-deficient by the rank rule); rates are not given"
+            }
+        }
+    }
+
+    /// The condition number above which this grade begins (`None` for the
+    /// best grade), at relative tolerance `tol`.
+    pub fn above(self, tol: f64) -> Option<f64> {
+        match self {
+            Conditioning::WellConditioned => None,
+            Conditioning::IllConditioned => Some(ILL_CONDITIONED),
+            Conditioning::NearSingular => Some(1.0 / (NEAR_FACTOR * tol)),
+            Conditioning::Singular => Some(1.0 / tol),
+        }
+    }
+
+    /// Whether rates are given at this grade: below [`Conditioning::NearSingular`].
+    /// The one rule for an analysis and a trajectory alike: closer to a
+    /// singularity the rates are those of a pose numerically at it (a hair
+    /// off the singular set they grow without bound).
+    pub fn rates_given(self) -> bool {
+        self < Conditioning::NearSingular
+    }
+}
+
+/// The condition number σ_max/σ_min of `m` as it is (+∞ for a singular or
+/// non-finite matrix); the caller puts `m` in homogeneous units first (see
+/// [`Conditioning`]). Not on a sweep's per-cell path.
+pub fn condition<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 {
+    if !m.iter().all(|x| x.is_finite()) {
+        return f64::INFINITY;
+    }
+    let sv = singular_values(m);
+    let max = sv.iter().copied().fold(0.0, f64::max);
+    let min = sv.iter().copied().fold(f64::INFINITY, f64::min);
+    if min > 0.0 {
+        max / min
+    } else {
+        f64::INFINITY
+    }
+}
+
 /// True when the square matrix `m` is singular at relative tolerance `tol`
 /// by the rule of [`rank`] (its rank is below its size), or holds a
 /// non-finite entry.

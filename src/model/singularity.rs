@@ -6,11 +6,10 @@
 
 use nalgebra::{Matrix3, Matrix6};
 
+use super::geometry::Geometry;
 use super::jacobian::Jacobians;
-use super::numeric::{is_singular, rank, singular_values};
-
-/// How much looser than the singularity tolerance "near a singularity" is.
-pub const NEAR_FACTOR: f64 = 1e3;
+use super::mode::Mode;
+use super::numeric::{condition, is_singular, rank, singular_values, Conditioning};
 
 /// Distances to every kind of singularity at one configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -27,14 +26,28 @@ pub struct SingularityReport {
     pub det_jfijm: f64,
     /// JFIJM is singular (or undefined).
     pub jfijm_singular: bool,
+    /// JFIJM's grade ([`Conditioning`]) at the tolerance (singular when
+    /// undefined).
+    pub jfijm_conditioning: Conditioning,
+    /// JFIJM's condition number in homogeneous units (its ω columns, in m,
+    /// divided by a), +∞ when singular or undefined.
+    pub jfijm_kappa: f64,
     /// Singular values of JFIJM, largest first (zeros when undefined).
     pub sigma_jfijm: [f64; 6],
     /// det of the mode matrix: zero at an IKS of the mode.
     pub det_mode: f64,
-    /// The mode matrix is singular (an IKS of the mode).
+    /// The mode matrix is singular (an IKS of the mode): by the rank rule
+    /// or with a condition number (homogeneous units) at least 1/τ — the
+    /// grade [`Conditioning::Singular`]. (A sweep's cell status applies
+    /// the rank rule alone, on its fast path; the two differ only in a
+    /// set thinner than 1/τ of the workspace around the singular set.)
     pub mode_singular: bool,
-    /// The mode matrix is singular at [`NEAR_FACTOR`] × the tolerance.
-    pub mode_near_singular: bool,
+    /// The mode matrix's grade ([`Conditioning`]) at the tolerance.
+    pub mode_conditioning: Conditioning,
+    /// The mode matrix's condition number in homogeneous units (the rows
+    /// of angle inputs, in rad/m, multiplied by a), +∞ when singular: the
+    /// number [`Conditioning`] grades.
+    pub mode_kappa: f64,
     /// Singular values of the mode matrix, largest first.
     pub sigma_mode: [f64; 3],
 }
@@ -45,35 +58,56 @@ fn sorted<const N: usize>(mut v: [f64; N]) -> [f64; N] {
 }
 
 impl SingularityReport {
-    /// The report for `j` and mode matrix `mode` (`None`: direct singular).
-    pub fn new(j: &Jacobians, mode: Option<&Matrix3<f64>>, tolerance: f64) -> SingularityReport {
+    /// The report for `j` and the mode matrix `m` of `mode` (`None`:
+    /// direct singular) on geometry `g` (whose base radius a is the
+    /// characteristic length of the condition numbers).
+    pub fn new(g: &Geometry, j: &Jacobians, m: Option<&Matrix3<f64>>, mode: Mode, tolerance: f64) -> SingularityReport {
         let jf = j.jfijm.unwrap_or_else(Matrix6::zeros);
         let sv_jf = singular_values(&jf);
-        let m = mode.copied().unwrap_or_else(Matrix3::zeros);
+        let m = m.copied().unwrap_or_else(Matrix3::zeros);
         let svm = singular_values(&m);
+        let a = g.a();
+        let mut m_h = m;
+        for (k, v) in mode.vars().iter().enumerate() {
+            if v.is_angle() {
+                m_h.row_mut(k).scale_mut(a);
+            }
+        }
+        let mut jf_h = jf;
+        for c in 3..6 {
+            jf_h.column_mut(c).unscale_mut(a);
+        }
+        let (mode_kappa, jfijm_kappa) = (condition(&m_h), condition(&jf_h));
+        let mode_conditioning = Conditioning::of(mode_kappa, is_singular(&m, tolerance), tolerance);
+        let jfijm_singular = is_singular(&jf, tolerance);
         SingularityReport {
             tolerance,
             det_jac: j.jac.determinant(),
             rank_jms: rank(&j.jms, tolerance),
             rank_jc: rank(&j.jc, tolerance),
             det_jfijm: jf.determinant(),
-            jfijm_singular: is_singular(&jf, tolerance),
+            jfijm_singular,
+            jfijm_conditioning: Conditioning::of(jfijm_kappa, jfijm_singular, tolerance),
+            jfijm_kappa,
             sigma_jfijm: sorted(std::array::from_fn(|k| sv_jf[k])),
             det_mode: m.determinant(),
-            mode_singular: is_singular(&m, tolerance),
-            mode_near_singular: is_singular(&m, NEAR_FACTOR * tolerance),
+            mode_singular: mode_conditioning == Conditioning::Singular,
+            mode_conditioning,
+            mode_kappa,
             sigma_mode: sorted([svm[0], svm[1], svm[2]]),
         }
     }
 
-    /// Condition number σ_max/σ_min of JFIJM (`None`: singular).
+    /// JFIJM's condition number in homogeneous units, [`Self::jfijm_kappa`]
+    /// (`None`: singular, i.e. graded [`Conditioning::Singular`]).
     pub fn cond_jfijm(&self) -> Option<f64> {
-        (!self.jfijm_singular).then(|| self.sigma_jfijm[0] / self.sigma_jfijm[5])
+        (self.jfijm_conditioning < Conditioning::Singular).then_some(self.jfijm_kappa)
     }
 
-    /// Condition number of the mode matrix (`None` at an IKS of the mode).
+    /// The mode matrix's condition number in homogeneous units,
+    /// [`Self::mode_kappa`] (`None` when graded [`Conditioning::Singular`]).
     pub fn cond_mode(&self) -> Option<f64> {
-        (!self.mode_singular).then(|| self.sigma_mode[0] / self.sigma_mode[2])
+        (self.mode_conditioning < Conditioning::Singular).then_some(self.mode_kappa)
     }
 
     /// True at an inverse-kinematic singularity (z_B · m = 0 on a leg):
@@ -97,10 +131,10 @@ impl SingularityReport {
         self.mode_singular
     }
 
-    /// Close to an IKS of the mode: the mode matrix is singular at
-    /// [`NEAR_FACTOR`] times the tolerance (with the default 1e-9: its
-    /// scaled condition number above 10⁶).
+    /// Close to an IKS of the mode: the mode matrix's grade is
+    /// [`Conditioning::NearSingular`] or worse (with the default τ = 1e-9:
+    /// its condition number in homogeneous units above 10⁶).
     pub fn near_singular(&self) -> bool {
-        self.mode_near_singular
+        self.mode_conditioning >= Conditioning::NearSingular
     }
 }

@@ -8,8 +8,11 @@ use super::closure::{Configuration, Coords};
 use super::error::Error;
 use super::geometry::Geometry;
 use super::inverse::{solve_branch, solve_near};
+use super::jacobian::{mode_matrix, Jacobians};
 use super::mode::Mode;
 use super::motion::{coordinate_accelerations, coordinate_rates};
+use super::numeric::{Conditioning, DEFAULT_TOLERANCE};
+use super::singularity::SingularityReport;
 
 /// A path in the space of the mode inputs.
 #[derive(Debug, Clone, PartialEq)]
@@ -160,9 +163,27 @@ fn finite_difference_samples(times: &[f64], inputs: &[[f64; 3]]) -> Vec<PathSamp
 pub struct TrajectoryPoint {
     /// The path sample.
     pub sample: PathSample,
-    /// Configuration, coordinate rates and accelerations (12-vectors
-    /// ordered q, pose, b), or why this sample could not be solved.
-    pub state: Result<(Configuration, Coords, Coords), Error>,
+    /// The configuration, or why this sample could not be solved.
+    pub state: Result<Configuration, Error>,
+    /// Coordinate rates and accelerations (12-vectors ordered q, pose, b),
+    /// or why there are none: an unsolved sample, or a rate system at or
+    /// next to an IKS of the mode (the rule of
+    /// [`coordinate_rates`], the same as an analysis's).
+    pub motion: Result<(Coords, Coords), Error>,
+    /// The pose's conditioning grade, as an analysis grades it (the worse
+    /// of the pose-rate mode matrix and JFIJM, at the default tolerance:
+    /// [`SingularityReport::conditioning`]); `None` where unsolved.
+    pub conditioning: Option<Conditioning>,
+}
+
+impl TrajectoryPoint {
+    /// The configuration with its coordinate rates and accelerations, or
+    /// why not all of them are given.
+    pub fn solved(&self) -> Result<(Configuration, Coords, Coords), Error> {
+        let c = self.state.clone()?;
+        let (r, a) = self.motion.clone()?;
+        Ok((c, r, a))
+    }
 }
 
 /// Solves the inverse position, velocity and acceleration along the path;
@@ -174,21 +195,36 @@ pub fn solve_path(g: &Geometry, mode: Mode, samples: &[PathSample], branch: Opti
     samples
         .iter()
         .map(|s| {
-            let solved = match prev {
+            let state = match prev {
                 Some(c) => solve_near(g, mode, s.x, &c)
                     .map(|r| r.config)
                     .or_else(|_| solve_branch(g, mode, s.x, branch).map(|r| r.solved.config)),
                 None => solve_branch(g, mode, s.x, branch).map(|r| r.solved.config),
             };
-            let state = solved.and_then(|c| {
-                prev = Some(c);
-                let singular =
-                    || Error::Singular { what: "the mode's 9×9 rate system (an IKS)", det: 0.0, tolerance: 0.0 };
-                let rates = coordinate_rates(g, &c, known, s.dx).ok_or_else(singular)?;
-                let acc = coordinate_accelerations(g, &c, &rates, known, s.ddx).ok_or_else(singular)?;
-                Ok((c, rates, acc))
-            });
-            TrajectoryPoint { sample: *s, state }
+            let (motion, conditioning) = match &state {
+                Ok(c) => {
+                    prev = Some(*c);
+                    let grade = conditioning(g, c, mode);
+                    let undefined = || Error::RatesUndefined { grade: grade.name() };
+                    let motion = grade
+                        .rates_given()
+                        .then(|| coordinate_rates(g, c, known, s.dx))
+                        .flatten()
+                        .and_then(|rates| Some((rates, coordinate_accelerations(g, c, &rates, known, s.ddx)?)))
+                        .ok_or_else(undefined);
+                    (motion, Some(grade))
+                }
+                Err(e) => (Err(e.clone()), None),
+            };
+            TrajectoryPoint { sample: *s, state, motion, conditioning }
         })
         .collect()
+}
+
+/// The conditioning grade an analysis gives `c` with the default mode
+/// matrix (pose rates) and tolerance.
+fn conditioning(g: &Geometry, c: &Configuration, mode: Mode) -> Conditioning {
+    let j = Jacobians::new(g, c);
+    let m = j.jdjm.as_ref().and_then(|jd| mode_matrix(jd, c, mode, true));
+    SingularityReport::new(g, &j, m.as_ref(), mode, DEFAULT_TOLERANCE).conditioning().0
 }

@@ -35,7 +35,7 @@ fn start() {
 
 /// A `JsError` whose message is the JSON text of `{field, message}`.
 fn error(field: &str, message: &str) -> JsError {
-    api_error(&ApiError { field: field.to_owned(), message: message.to_owned() })
+    api_error(&ApiError::new(field, message))
 }
 
 fn api_error(e: &ApiError) -> JsError {

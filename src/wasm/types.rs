@@ -89,7 +89,11 @@ export interface ModesResult {
   modes: { variables: [string, string, string]; name: string; feasible: boolean; rank: number; reason: string }[];
 }
 export interface PoseOut { x: number; y: number; z: number; alpha: number; beta: number; gamma: number }
-export interface Violation { limit: string; leg: number; value: number; min: number | null; max: number | null }
+/** A limit a solution violates; value, min, max and excess in SI of `unit`. */
+export interface Violation {
+  limit: string; leg: number; value: number; min: number | null; max: number | null;
+  excess: number; unit: "length" | "angle";
+}
 export interface ConfigurationOut {
   branch: string; pose: PoseOut; q: Vec3; b: Vec3; residual: number; iterations: number;
   inWorkspace: boolean; violations: Violation[];
@@ -120,7 +124,14 @@ export interface RobotPointsOut {
   normal: Vec3; branches: [Vec3, Vec3, Vec3];
 }
 type Vec6 = [number, number, number, number, number, number];
+/** The pose's status: `code` is a name of DescribeResult.analysis.statuses,
+ *  `conditioning.grade` one of DescribeResult.analysis.conditioning. */
+export interface AnalysisStatus {
+  code: string; conditioning: { grade: string; kappa: number | null; nearest: "modeIks" | "direct" };
+  ratesUndefined: boolean;
+}
 export interface AnalysisResult {
+  status: AnalysisStatus;
   robot: RobotEcho; mode: [string, string, string]; inputs: Vec3; solutions: ConfigurationOut[];
   points: RobotPointsOut; chosen: number; jacobians: JacobiansOut; singularity: SingularityOut;
   sensitivity: { direct: DirectSensitivityOut | null; inverse: InverseSensitivityOut };
@@ -133,7 +144,7 @@ export interface ForwardResult { robot: RobotEcho; configuration: ConfigurationO
 type Series = (number | null)[];
 export interface TrajectoryResult {
   robot: RobotEcho; mode: [string, string, string]; times: number[];
-  failures: (string | null)[]; inWorkspace: boolean[]; inputs: [number[], number[], number[]];
+  failures: (string | null)[]; conditioning: (string | null)[]; inWorkspace: boolean[]; inputs: [number[], number[], number[]];
   q: [Series, Series, Series]; pose: [Series, Series, Series, Series, Series, Series];
   b: [Series, Series, Series]; qDot: [Series, Series, Series]; qDdot: [Series, Series, Series];
   poseRates: [Series, Series, Series, Series, Series, Series];
@@ -241,6 +252,11 @@ export interface FieldInfo {
 export interface UnitInfo { si: string; shown: string; factor: number }
 export interface DescribeResult {
   statuses: StatusInfo[]; fields: FieldInfo[];
+  analysis: {
+    statuses: { name: string; meaning: string }[];
+    conditioning: { name: string; meaning: string; above: number | null }[];
+    limits: { name: string; unit: "length" | "angle" }[];
+  };
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
   units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
   limits: { maxGrid: number; maxCells: number; maxSamples: number; firstOrderRatio: number };
@@ -266,7 +282,13 @@ export interface DescribeResult {
   };
 }
 /** The message of every error thrown by this module, as JSON text. */
-export interface ApiError { field: string; message: string }
+export interface ApiError { field: string; message: string; bound?: ErrorBound }
+/** The numbers of an out-of-range error, in SI of `unit` (a key of
+ *  DescribeResult.units, optionally "/s" or "/s²", or "time" or "plain"). */
+export interface ErrorBound {
+  value: number; min: number | null; max: number | null; minInclusive: boolean; maxInclusive: boolean;
+  unit: string;
+}
 
 /** Which sweep grid to show (DescribeResult.fields' names). dominant*:
  *  a categorical map of the budget's groups. */

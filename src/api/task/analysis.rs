@@ -8,15 +8,18 @@ use super::super::defaults::{DEFAULT_RANK_TOLERANCE, MAX_ACCELERATION, MAX_RATE,
 use super::super::error::ApiError;
 use super::super::request::{AnalysisTask, ModeMatrixKind};
 use super::super::response::*;
-use super::super::validate;
-use super::{arr3, configuration_out, echo, mode_names, planar_pair, rows};
+use super::super::validate::{self, Unit};
+use super::{arr3, configuration_out, echo, finite, mode_names, planar_pair, rows};
 use crate::model::{
     actuator_forces, coordinate_accelerations, coordinate_rates, direct_sensitivity, inverse_sensitivity, mode_matrix,
-    mode_row_names, solve_all, twist_dot_from_accelerations, twist_from_rates, Branch, Configuration, Geometry,
-    Jacobians, LegVectors, Limits, Mode, SingularityReport,
+    mode_row_names, solve_all, twist_dot_from_accelerations, twist_from_rates, violations, Branch, Conditioning,
+    Configuration, Geometry, Jacobians, LegVectors, LimitKind, Limits, Mode, PoseStatus, SingularityReport,
 };
 
 const F: &str = "task.analysis";
+
+/// The units of a wrench's six components (forces, then moments).
+const WRENCH_UNITS: [Unit; 6] = [Unit::FORCE, Unit::FORCE, Unit::FORCE, Unit::MOMENT, Unit::MOMENT, Unit::MOMENT];
 
 /// A validated analysis request.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,18 +44,19 @@ impl Analysis {
     /// The first field at fault, under `task.analysis`.
     pub(crate) fn validate(t: &AnalysisTask, g: &Geometry) -> Result<Analysis, ApiError> {
         let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
-        let rates =
-            t.input_rates.map(|r| validate::bounded_all(&format!("{F}.inputRates"), &r, MAX_RATE, "m/s or rad/s"));
-        let accelerations = t
-            .input_accelerations
-            .map(|a| validate::bounded_all(&format!("{F}.inputAccelerations"), &a, MAX_ACCELERATION, "m/s² or rad/s²"));
+        let rates = t
+            .input_rates
+            .map(|r| validate::bounded_all(&format!("{F}.inputRates"), &r, MAX_RATE, Unit::of_mode(mode, 1)));
+        let accelerations = t.input_accelerations.map(|a| {
+            validate::bounded_all(&format!("{F}.inputAccelerations"), &a, MAX_ACCELERATION, Unit::of_mode(mode, 2))
+        });
         let a = Analysis {
             mode,
             inputs: validate::inputs(&format!("{F}.inputs"), mode, &t.inputs)?,
             branch: validate::branch(&format!("{F}.branch"), t.branch.as_deref())?,
             pose_rates: t.mode_matrix.unwrap_or_default() == ModeMatrixKind::PoseRates,
             actuator_tolerance: validate::actuator_tolerance(F, t.actuator_tolerance)?,
-            pose_tolerance: validate::pose_tolerance(F, t.pose_tolerance)?,
+            pose_tolerance: validate::pose_tolerance(F, mode, t.pose_tolerance)?,
             rank_tolerance: validate::rank_tolerance(
                 &format!("{F}.rankTolerance"),
                 t.rank_tolerance,
@@ -60,7 +64,7 @@ impl Analysis {
             )?,
             wrench: t
                 .wrench
-                .map(|w| validate::bounded_all(&format!("{F}.wrench"), &w, MAX_WRENCH, "N or N·m").map(Vector6::from))
+                .map(|w| validate::bounded_all(&format!("{F}.wrench"), &w, MAX_WRENCH, WRENCH_UNITS).map(Vector6::from))
                 .transpose()?,
             rates: rates.transpose()?,
             accelerations: accelerations.transpose()?,
@@ -75,8 +79,8 @@ impl Analysis {
     ///
     /// # Errors
     /// `task.analysis.inputs` when no solution exists, `…branch` when the
-    /// named one does not, `…wrench`, `…inputRates`,
-    /// `…inputAccelerations` when a singularity leaves them without an answer.
+    /// named one does not, `…wrench` at a direct singularity. Rates at or
+    /// next to a singularity are no error: `status.ratesUndefined` says so.
     pub(crate) fn run(&self, g: &Geometry, l: &Limits) -> Result<AnalysisResult, ApiError> {
         let mode = self.mode;
         let all = solve_all(g, mode, self.inputs).map_err(|e| ApiError::new(format!("{F}.inputs"), e.to_string()))?;
@@ -94,7 +98,7 @@ impl Analysis {
         let j = Jacobians::new(g, &c);
         let m = j.jdjm.as_ref().and_then(|jd| mode_matrix(jd, &c, mode, self.pose_rates));
         let other = j.jdjm.as_ref().and_then(|jd| mode_matrix(jd, &c, mode, !self.pose_rates));
-        let report = SingularityReport::new(&j, m.as_ref(), self.rank_tolerance);
+        let report = SingularityReport::new(g, &j, m.as_ref(), mode, self.rank_tolerance);
         let m_inv = m.filter(|_| !report.mode_iks()).and_then(|m| m.try_inverse());
 
         let statics = match (&self.wrench, &j.jdjm) {
@@ -104,7 +108,18 @@ impl Analysis {
             }
             _ => None,
         };
-        let (velocity, acceleration) = self.motion(g, &c)?;
+        let (grade, nearest, kappa) = report.conditioning();
+        let (velocity, acceleration) = if grade.rates_given() { self.motion(g, &c) } else { (None, None) };
+        let rates_undefined = self.rates.is_some() && velocity.is_none();
+        let status = AnalysisStatusOut {
+            code: PoseStatus::of(&violations(l, &c), grade).name().into(),
+            conditioning: ConditioningOut {
+                grade: grade.name().into(),
+                kappa: finite(kappa).filter(|_| grade < Conditioning::Singular),
+                nearest: nearest.name().into(),
+            },
+            rates_undefined,
+        };
         let kind = if self.pose_rates { ModeMatrixKind::PoseRates } else { ModeMatrixKind::Twist };
         Ok(AnalysisResult {
             robot: echo(g, l),
@@ -132,6 +147,7 @@ impl Analysis {
                 },
             },
             singularity: singularity_out(&report, self.rank_tolerance),
+            status,
             sensitivity: self.sensitivity(m.as_ref(), m_inv.as_ref()),
             statics,
             velocity,
@@ -168,20 +184,13 @@ impl Analysis {
         SensitivityOut { direct, inverse }
     }
 
-    /// Velocities and accelerations at `c`, when asked for.
-    fn motion(
-        &self,
-        g: &Geometry,
-        c: &Configuration,
-    ) -> Result<(Option<VelocityOut>, Option<AccelerationOut>), ApiError> {
-        let Some(input_rates) = self.rates else { return Ok((None, None)) };
+    /// Velocities and accelerations at `c`, when asked for (the caller
+    /// asks only where [`Conditioning::rates_given`], the rule a trajectory
+    /// follows too); `None` where the rate system is singular.
+    fn motion(&self, g: &Geometry, c: &Configuration) -> (Option<VelocityOut>, Option<AccelerationOut>) {
+        let Some(input_rates) = self.rates else { return (None, None) };
         let known = self.mode.known_coords();
-        let r = coordinate_rates(g, c, known, input_rates).ok_or_else(|| {
-            ApiError::new(
-                format!("{F}.inputRates"),
-                "the rates are undefined at an inverse-kinematics singularity of this mode",
-            )
-        })?;
+        let Some(r) = coordinate_rates(g, c, known, input_rates) else { return (None, None) };
         let velocity = VelocityOut {
             input_rates,
             q_dot: [r[0], r[1], r[2]],
@@ -189,13 +198,10 @@ impl Analysis {
             pose_rates: [r[3], r[4], r[5], r[6], r[7], r[8]],
             b_dot: [r[9], r[10], r[11]],
         };
-        let Some(input_accelerations) = self.accelerations else { return Ok((Some(velocity), None)) };
-        let acc = coordinate_accelerations(g, c, &r, known, input_accelerations).ok_or_else(|| {
-            ApiError::new(
-                format!("{F}.inputAccelerations"),
-                "undefined at an inverse-kinematics singularity of this mode",
-            )
-        })?;
+        let Some(input_accelerations) = self.accelerations else { return (Some(velocity), None) };
+        let Some(acc) = coordinate_accelerations(g, c, &r, known, input_accelerations) else {
+            return (None, None);
+        };
         let acceleration = AccelerationOut {
             input_accelerations,
             q_ddot: [acc[0], acc[1], acc[2]],
@@ -203,7 +209,7 @@ impl Analysis {
             pose_accelerations: [acc[3], acc[4], acc[5], acc[6], acc[7], acc[8]],
             b_ddot: [acc[9], acc[10], acc[11]],
         };
-        Ok((Some(velocity), Some(acceleration)))
+        (Some(velocity), Some(acceleration))
     }
 }
 
@@ -249,4 +255,33 @@ fn points(g: &Geometry, c: &Configuration) -> RobotPointsOut {
 
 fn vertices(v: &[Vector3<f64>; 8]) -> Vec<[f64; 3]> {
     v.iter().map(arr3).collect()
+}
+
+/// The facts of `describe.analysis`, from their homes in the core.
+pub(crate) fn analysis_info() -> AnalysisInfo {
+    let named = |name: &str, meaning: &str| NameMeaning { name: name.into(), meaning: meaning.into() };
+    AnalysisInfo {
+        statuses: PoseStatus::ALL.iter().map(|s| named(s.name(), s.meaning())).collect(),
+        conditioning: Conditioning::ALL
+            .iter()
+            .map(|g| GradeInfo {
+                name: g.name().into(),
+                meaning: g.meaning().into(),
+                above: g.above(DEFAULT_RANK_TOLERANCE),
+            })
+            .collect(),
+        limits: LimitKind::ALL
+            .iter()
+            .map(|k| LimitInfo { name: k.name().into(), unit: limit_unit(*k).into() })
+            .collect(),
+    }
+}
+
+/// The kind of a limit's values: a key of `describe.units`.
+pub(crate) fn limit_unit(k: LimitKind) -> &'static str {
+    if k.is_angle() {
+        "angle"
+    } else {
+        "length"
+    }
 }

@@ -25,7 +25,7 @@ impl TryFrom<&ForwardTask> for Forward {
     /// `q` within ±[`MAX_LENGTH`]; each entry of `initialPose` a value of
     /// its pose variable (`validate::pose_value`).
     fn try_from(t: &ForwardTask) -> Result<Forward, ApiError> {
-        let q = validate::bounded_all(&format!("{F}.q"), &t.q, MAX_LENGTH, "m")?;
+        let q = validate::bounded_all(&format!("{F}.q"), &t.q, MAX_LENGTH, [validate::Unit::LENGTH; 3])?;
         let start = match &t.initial_pose {
             Some(p) => {
                 for (k, var) in PoseVar::ALL.into_iter().enumerate() {

@@ -101,6 +101,8 @@ pub(crate) fn configuration_out(g: &Geometry, l: &Limits, s: &Solution) -> Confi
             value: v.value,
             min: finite(v.range[0]),
             max: finite(v.range[1]),
+            excess: v.excess(),
+            unit: analysis::limit_unit(v.kind).into(),
         })
         .collect();
     let p = c.pose.to_array();

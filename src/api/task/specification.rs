@@ -52,7 +52,9 @@ impl Specification {
         let spec = validate::pose_spec(F, &t.pose_spec)?;
         let weights = validate::weights(F, t.weights)?;
         let given = match t.actuator_tolerance {
-            Some(v) => Some(validate::tolerance(&format!("{F}.actuatorTolerance"), Some(v), 0.0)?),
+            Some(v) => {
+                Some(validate::tolerance(&format!("{F}.actuatorTolerance"), Some(v), 0.0, [validate::Unit::LENGTH; 3])?)
+            }
             None => None,
         };
         let monte_carlo = t.monte_carlo.map(|m| monte_carlo_options(F, &m)).transpose()?;

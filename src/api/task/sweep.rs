@@ -80,7 +80,7 @@ impl Sweep {
             branch: validate::branch(&format!("{F}.branch"), t.branch.as_deref())?,
             pose_rates: t.mode_matrix.unwrap_or_default() == ModeMatrixKind::PoseRates,
             actuator_tolerance: validate::actuator_tolerance(F, t.actuator_tolerance)?,
-            pose_tolerance: validate::pose_tolerance(F, t.pose_tolerance)?,
+            pose_tolerance: validate::pose_tolerance(F, mode, t.pose_tolerance)?,
             refine: Refinement {
                 boundary: t.refine_boundary.unwrap_or(true),
                 extremes: t.refine_extremes.unwrap_or(true),

@@ -7,7 +7,7 @@ use super::super::defaults::{
 use super::super::error::ApiError;
 use super::super::request::{PathInput, Timing as TimingInput, TrajectoryTask};
 use super::super::response::TrajectoryResult;
-use super::super::validate;
+use super::super::validate::{self, Unit};
 use super::{echo, finite, mode_names};
 use crate::model::{
     sample_path, solve_path, violations, Branch, Geometry, InputPath as Path, Limits, Mode, PathSample,
@@ -37,7 +37,7 @@ impl Trajectory {
         let mode = validate::mode(&format!("{F}.mode"), &t.mode, g)?;
         let p = path(&t.path, mode)?;
         let duration =
-            validate::within(&format!("{F}.duration"), t.duration.unwrap_or(DEFAULT_DURATION), TIME_RANGE, "s")?;
+            validate::within(&format!("{F}.duration"), t.duration.unwrap_or(DEFAULT_DURATION), TIME_RANGE, Unit::TIME)?;
         let n = t.samples.unwrap_or(DEFAULT_SAMPLES);
         if !(2..=MAX_SAMPLES).contains(&n) {
             return Err(ApiError::new(format!("{F}.samples"), format!("need 2 to {MAX_SAMPLES} samples, got {n}")));
@@ -67,6 +67,7 @@ impl Trajectory {
             mode: mode_names(self.mode),
             times: points.iter().map(|p| p.sample.t).collect(),
             failures: vec![None; len],
+            conditioning: vec![None; len],
             in_workspace: vec![false; len],
             inputs: std::array::from_fn(|i| points.iter().map(|p| p.sample.x[i]).collect()),
             q: empty3(),
@@ -78,22 +79,33 @@ impl Trajectory {
             pose_accelerations: empty6(),
         };
         for (k, p) in points.iter().enumerate() {
-            match &p.state {
-                Err(e) => out.failures[k] = Some(e.to_string()),
-                Ok((c, r, a)) => {
-                    out.in_workspace[k] = violations(l, c).is_empty();
-                    let x = c.coords();
-                    for i in 0..3 {
-                        out.q[i][k] = finite(x[i]);
-                        out.b[i][k] = finite(x[9 + i]);
-                        out.q_dot[i][k] = finite(r[i]);
-                        out.q_ddot[i][k] = finite(a[i]);
-                    }
-                    for i in 0..6 {
-                        out.pose[i][k] = finite(x[3 + i]);
-                        out.pose_rates[i][k] = finite(r[3 + i]);
-                        out.pose_accelerations[i][k] = finite(a[3 + i]);
-                    }
+            out.conditioning[k] = p.conditioning.map(|c| c.name().to_owned());
+            let c = match (&p.state, &p.motion) {
+                (Err(e), _) | (Ok(_), Err(e)) => {
+                    out.failures[k] = Some(e.to_string());
+                    p.state.as_ref().ok()
+                }
+                (Ok(c), Ok(_)) => Some(c),
+            };
+            if let Some(c) = c {
+                out.in_workspace[k] = violations(l, c).is_empty();
+                let x = c.coords();
+                for i in 0..3 {
+                    out.q[i][k] = finite(x[i]);
+                    out.b[i][k] = finite(x[9 + i]);
+                }
+                for i in 0..6 {
+                    out.pose[i][k] = finite(x[3 + i]);
+                }
+            }
+            if let Ok((r, a)) = &p.motion {
+                for i in 0..3 {
+                    out.q_dot[i][k] = finite(r[i]);
+                    out.q_ddot[i][k] = finite(a[i]);
+                }
+                for i in 0..6 {
+                    out.pose_rates[i][k] = finite(r[3 + i]);
+                    out.pose_accelerations[i][k] = finite(a[3 + i]);
                 }
             }
         }
@@ -114,8 +126,23 @@ fn path(p: &PathInput, mode: Mode) -> Result<Path, ApiError> {
         }
         Ok(a)
     };
+    // A circle's radius is in the unit of its plane's two inputs (mixed:
+    // plain); a helix's pitch in that of the third input, per turn.
+    let axes_of = |a: Option<[usize; 2]>| a.filter(|a| a[0] < 3 && a[1] < 3 && a[0] != a[1]).unwrap_or([0, 1]);
+    let plane_unit = |a: Option<[usize; 2]>| {
+        let [u, v] = axes_of(a).map(|k| Unit::of(mode.vars()[k], 0));
+        if u == v {
+            u
+        } else {
+            Unit::PLAIN
+        }
+    };
+    let pitch_unit = |a: Option<[usize; 2]>| {
+        let [u, v] = axes_of(a);
+        Unit::of(mode.vars()[3 - u - v], 0)
+    };
     let turns = |kind: &str, t: Option<f64>| {
-        validate::positive(&format!("{f}.{kind}.turns"), t.unwrap_or(DEFAULT_TURNS), MAX_TURNS, "turns")
+        validate::positive(&format!("{f}.{kind}.turns"), t.unwrap_or(DEFAULT_TURNS), MAX_TURNS, Unit::PLAIN)
     };
     let centre = |kind: &str, c: &[f64; 3]| validate::inputs(&format!("{f}.{kind}.center"), mode, c);
     Ok(match p {
@@ -125,16 +152,16 @@ fn path(p: &PathInput, mode: Mode) -> Result<Path, ApiError> {
         },
         PathInput::Circle { center, radius, axes: a, turns: n } => Path::Circle {
             center: centre("circle", center)?,
-            radius: validate::positive(&format!("{f}.circle.radius"), *radius, MAX_LENGTH, "m or rad")?,
+            radius: validate::positive(&format!("{f}.circle.radius"), *radius, MAX_LENGTH, plane_unit(*a))?,
             axes: axes("circle", *a)?,
             turns: turns("circle", *n)?,
             pitch: 0.0,
         },
         PathInput::Helix { center, radius, axes: a, pitch, turns: n } => Path::Circle {
             center: centre("helix", center)?,
-            radius: validate::positive(&format!("{f}.helix.radius"), *radius, MAX_LENGTH, "m or rad")?,
+            radius: validate::positive(&format!("{f}.helix.radius"), *radius, MAX_LENGTH, plane_unit(*a))?,
             axes: axes("helix", *a)?,
-            pitch: validate::bounded(&format!("{f}.helix.pitch"), *pitch, MAX_LENGTH, "m or rad per turn")?,
+            pitch: validate::bounded(&format!("{f}.helix.pitch"), *pitch, MAX_LENGTH, pitch_unit(*a))?,
             turns: turns("helix", *n)?,
         },
         PathInput::Samples { times, inputs } => {
@@ -152,7 +179,7 @@ fn path(p: &PathInput, mode: Mode) -> Result<Path, ApiError> {
                 ));
             }
             for (k, &t) in times.iter().enumerate() {
-                validate::bounded(&format!("{f}.times[{k}]"), t, TIME_RANGE[1], "s")?;
+                validate::bounded(&format!("{f}.times[{k}]"), t, TIME_RANGE[1], Unit::TIME)?;
             }
             for (k, w) in times.windows(2).enumerate() {
                 let increasing = w[1] - w[0] >= TIME_RANGE[0];
