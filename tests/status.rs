@@ -203,4 +203,15 @@ fn errors_carry_their_bound_as_numbers() {
     let e = psp3::run_json(r#"{"geometry": {"legAngles": [0.0, 2.0, 100.0]}, "task": {"modes": {}}}"#).unwrap_err();
     assert!(e.field.starts_with("geometry.legAngles"), "{e}");
     assert_eq!(e.bound.as_ref().expect("a bound").unit, "angle");
+
+    // A budget tolerance in an angle group: the bound is in radians, with
+    // the angle kind, so the page can say it in its angle unit.
+    let e = psp3::run_json(
+        r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0, 0, 0.2],
+            "tolerances": [{"name": "actuatorDirection.radial", "tolerance": -1e-3}]}}}"#,
+    )
+    .unwrap_err();
+    assert_eq!(e.field, "task.budget.tolerances[0].tolerance", "{e}");
+    let b = e.bound.as_ref().expect("a bound");
+    assert_eq!((b.value, b.min, b.unit.as_str()), (-1e-3, Some(0.0), "angle"));
 }

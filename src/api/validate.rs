@@ -353,12 +353,12 @@ pub(crate) fn guarantee(
 /// The largest tolerance of group `g` (an index into [`GROUPS`]) on `robot`:
 /// [`MAX_TOLERANCE`] for the actuators, [`MAX_DEVIATION`] for the parts
 /// (lengths as a fraction of a), with its unit.
-pub(crate) fn group_limit(g: usize, robot: &Geometry) -> (f64, &'static str) {
+pub(crate) fn group_limit(g: usize, robot: &Geometry) -> (f64, Unit) {
     let [length, angle] = MAX_DEVIATION;
     match (g, GROUPS[g].angle) {
-        (0, _) => (MAX_TOLERANCE, "m"),
-        (_, true) => (angle, "rad"),
-        (_, false) => (length * robot.a(), "m"),
+        (0, _) => (MAX_TOLERANCE, Unit::LENGTH),
+        (_, true) => (angle, Unit::ANGLE),
+        (_, false) => (length * robot.a(), Unit::LENGTH),
     }
 }
 
@@ -398,7 +398,11 @@ pub(crate) fn budget(
         for (k, x) in values.iter().enumerate() {
             let at = if matches!(value, GroupValue::PerLeg(_)) { format!("{f}[{k}]") } else { f.clone() };
             if !(x.is_finite() && *x >= 0.0 && *x <= max) {
-                return Err(ApiError::new(at, format!("a tolerance must be from 0 to {max} {unit}, got {x}")));
+                return Err(ApiError::out_of_range(
+                    at,
+                    format!("a tolerance must be from 0 to {max} {}, got {x}", unit.si),
+                    unit.bound(*x, Some(0.0), Some(max), [true; 2]),
+                ));
             }
         }
         for p in group_sources(g) {
