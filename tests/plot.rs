@@ -284,8 +284,12 @@ fn maximax_and_pose_markers_are_where_the_frame_says() {
     let (buf, frame) = bitmap((W, H), false, |root| draw_heatmap(root, &sweep, &options).unwrap());
     let (px, py) = frame.pixel_of(-0.02, 0.015);
     assert_eq!(pixel(&buf, px.round() as i32, py.round() as i32), EXTREME_RGB);
+    // The pose marker is an outline: its centre shows the cell, its ring
+    // is POSE_RGB.
     let (px, py) = frame.pixel_of(0.01, -0.005);
-    assert_eq!(pixel(&buf, px.round() as i32, py.round() as i32), POSE_RGB);
+    let (px, py) = (px.round() as i32, py.round() as i32);
+    assert_ne!(pixel(&buf, px, py), POSE_RGB);
+    assert!(near(&buf, (px, py), 8, POSE_RGB));
     // Not in a cell far from both.
     let c = centre_of(&frame, 4, 1);
     assert!(!near(&buf, c, 3, EXTREME_RGB));
@@ -594,7 +598,7 @@ fn robot_with_angles_uses_the_inset_only() {
     let red = buf.chunks(3).filter(|p| *p == [220, 20, 60]).count();
     assert!(red > 20, "inset box");
     let (s, _) = svg(|root| draw_robot(root, &zab, &RobotView::default()));
-    assert!(s.contains("δα [deg]") && s.contains("δz [mm]") && s.contains("Zαβ"));
+    assert!(s.contains("δα [°]") && s.contains("δz [mm]") && s.contains("Zαβ"));
 
     let singular = analysis(["x", "y", "z"], false);
     let (s, r) = svg(|root| draw_robot(root, &singular, &RobotView::default()));
@@ -660,12 +664,12 @@ fn series_break_at_nulls_and_label_units() {
     let (s, r) = svg(|root| draw_series(root, &traj, &SeriesOptions::new(SeriesQuantity::Parasitic)));
     r.unwrap();
     // Zαβ: the parasitic variables are x, y (mm) and γ (deg, right axis).
-    assert!(s.contains("angles [deg]") && s.contains("γ (right)") && s.contains("\nx\n"));
+    assert!(s.contains("angles [°]") && s.contains("γ (right)") && s.contains("\nx\n"));
     assert!(!s.contains("\nα\n"));
 
     let (s, r) = svg(|root| draw_series(root, &traj, &SeriesOptions::new(SeriesQuantity::PoseRates)));
     r.unwrap();
-    assert!(s.contains("lengths [mm/s]") && s.contains("angles [deg/s]"));
+    assert!(s.contains("lengths [mm/s]") && s.contains("angles [°/s]"));
 
     let (s, r) = svg(|root| draw_series(root, &traj, &SeriesOptions::new(SeriesQuantity::B)));
     r.unwrap();
@@ -754,7 +758,7 @@ fn real_zab_sweep_labels_angles_in_degrees() {
     assert_eq!(sweep.axis_names, ["alpha".to_owned(), "beta".to_owned()]);
     let (s, frame) = svg(|root| draw_heatmap(root, &sweep, &HeatmapOptions::new(HeatmapField::PlanarNorm)).unwrap());
     assert!((frame.u_factor - 180.0 / std::f64::consts::PI).abs() < 1e-12);
-    for label in ["α [deg]", "β [deg]", "max |(δα, δβ)| [deg]", "Zαβ, z = 250 mm"] {
+    for label in ["α [°]", "β [°]", "max |(δα, δβ)| [°]", "Zαβ, z = 250 mm"] {
         assert!(s.contains(label), "missing {label:?}");
     }
 }

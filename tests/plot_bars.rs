@@ -161,7 +161,7 @@ fn angles_are_in_arcsec_and_lines_are_optional() {
                     {"label": "base point, tangential", "contribution": 2.0 * arcsec}]
     }))
     .unwrap();
-    let (s, f) = svg(&data, &BarsOptions { pixel_ratio: 2.0 });
+    let (s, f) = svg(&data, &BarsOptions { pixel_ratio: 2.0, ..BarsOptions::default() });
     assert!((f.factor - 648_000.0 / std::f64::consts::PI).abs() < 1e-6);
     for text in ["4 ″", "2 ″", "γ at the home pose", "contribution to δγ [″]"] {
         assert!(s.contains(text), "missing {text:?}");
@@ -210,7 +210,7 @@ fn a_real_budget_draws_its_ranking_for_the_component_asked() {
     let mut s = String::new();
     let frame = {
         let root = PlotBackend::vector(SVGBackend::with_string(&mut s, (W, 2 * H))).into_drawing_area();
-        let options = psp3::BudgetBarsOptions { component: "x".into(), pixel_ratio: 1.0 };
+        let options = psp3::BudgetBarsOptions { component: "x".into(), pixel_ratio: 1.0, units: Default::default() };
         let frame = psp3::draw_budget_bars(&root, &data, &options).unwrap();
         root.present().unwrap();
         frame
@@ -231,7 +231,7 @@ fn a_real_budget_draws_its_ranking_for_the_component_asked() {
     assert!((lines[0] - column(&frame, worst)).abs() <= 1.0);
     assert!((vertical_lines(&s, SPEC_RGB)[0] - column(&frame, 10.0)).abs() <= 1.0);
     // A component the result does not have is an error.
-    let bad = psp3::BudgetBarsOptions { component: "q1".into(), pixel_ratio: 1.0 };
+    let bad = psp3::BudgetBarsOptions { component: "q1".into(), pixel_ratio: 1.0, units: Default::default() };
     let mut sink = String::new();
     let root = PlotBackend::vector(SVGBackend::with_string(&mut sink, (W, H))).into_drawing_area();
     assert!(matches!(psp3::draw_budget_bars(&root, &data, &bad), Err(psp3::PlotError::InvalidOption(_))));

@@ -140,10 +140,16 @@ fn the_legend_names_the_categories_that_occur() {
 
 #[test]
 fn pose_marker_and_bad_values() {
-    let options =
-        CategoricalOptions { marks: Marks { pose: Some([0.005, 0.0]), ..Marks::default() }, pixel_ratio: 1.0 };
+    let options = CategoricalOptions {
+        marks: Marks { pose: Some([0.005, 0.0]), ..Marks::default() },
+        ..CategoricalOptions::default()
+    };
     let (buf, frame) = bitmap(&sweep(), &field(), &options);
-    assert_eq!(pixel(&buf, centre_of(&frame, 2, 1)), POSE_RGB);
+    // The marker is an outline: the centre keeps the cell's colour, the
+    // ring around it is POSE_RGB.
+    let (x, y) = centre_of(&frame, 2, 1);
+    assert_ne!(pixel(&buf, (x, y)), POSE_RGB);
+    assert!((-8..=8).any(|d| pixel(&buf, (x + d, y - 6)) == POSE_RGB || pixel(&buf, (x + d, y + 6)) == POSE_RGB));
     // Not an index of a name, or the wrong number of cells: errors.
     for bad in [4.0, 0.5, -1.0] {
         let mut f = field();
@@ -163,13 +169,14 @@ fn pose_marker_and_bad_values() {
 #[test]
 fn the_continuous_heatmap_keeps_its_layout() {
     // The shared layout still leaves the colour bar's room for a
-    // continuous field.
+    // continuous field: at least its narrowest, 56 px (strip, ticks'
+    // gap, description), beyond the plot's 8 px margin.
     let (mut buf, sweep) = (vec![0_u8; (W * H * 3) as usize], sweep());
     let frame = {
         let root = PlotBackend::without_text(BitMapBackend::with_buffer(&mut buf, (W, H))).into_drawing_area();
         draw_heatmap(&root, &sweep, &HeatmapOptions::new(HeatmapField::Det)).unwrap()
     };
-    assert!(frame.right < W as i32 - 100, "right = {}", frame.right);
+    assert!(frame.right < W as i32 - 64, "right = {}", frame.right);
     assert_eq!(frame.value_label, "det");
 }
 

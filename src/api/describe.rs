@@ -15,6 +15,7 @@ use super::defaults::{
 };
 use super::packed::PACKED_FIELDS;
 use super::task::specification::PAPER_INDEX_NOTE;
+use super::units::{unit, Quantity, UnitInfo};
 use crate::model::{CellStatus, BRANCH_NAMES, MAX_CELLS, OTHER_PREFIX};
 use crate::model::{Distribution, Mode, PoseVar, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE};
 
@@ -140,8 +141,10 @@ pub struct StatusInfo {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub enum FieldUnit {
-    /// A plain number (det of the mode matrix, in the SI units it has).
-    None,
+    /// The SI unit of det of the sweep mode's mode matrix: the product of
+    /// the mode's inputs' SI units over m³ (`rad²/m²` for Zαβ, `1` for
+    /// XYZ; [`mode_det_unit`](super::units::mode_det_unit)).
+    ModeDet,
     /// The unit of the mode's input `index` (m or rad).
     Input,
     /// The unit the two inputs of the sweep's `planarPair` share; SI when
@@ -191,18 +194,6 @@ pub struct VariableInfo {
     pub symbol: String,
     /// `length` or `angle`, a key of [`Units`].
     pub kind: String,
-}
-
-/// One kind of quantity: shown value = SI value × `factor`, in `shown`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "camelCase")]
-pub struct UnitInfo {
-    /// The SI unit, as JSON carries it (`m`).
-    pub si: String,
-    /// The unit the page shows (`mm`).
-    pub shown: String,
-    /// SI → shown.
-    pub factor: f64,
 }
 
 /// The display units per kind.
@@ -277,14 +268,14 @@ pub struct BranchesInfo {
 }
 
 /// The facts of a packed field name, or `None` for a name it does not know.
-fn field_info(name: &str) -> Option<FieldInfo> {
+pub(crate) fn field_info(name: &str) -> Option<FieldInfo> {
     if let Some(f) = budget_field_info(name) {
         return Some(f);
     }
     let key = name.trim_end_matches(|c: char| c.is_ascii_digit());
     let index = name[key.len()..].parse::<usize>().ok();
     let (label, unit, meaning) = match key {
-        "det" => ("det of the mode matrix", FieldUnit::None, "determinant of the 3×3 mode matrix (0 at an IKS)"),
+        "det" => ("det of the mode matrix", FieldUnit::ModeDet, "determinant of the 3×3 mode matrix (0 at an IKS)"),
         "directMax" => (
             "direct max error",
             FieldUnit::Input,
@@ -378,10 +369,6 @@ fn budget_field_info(name: &str) -> Option<FieldInfo> {
     })
 }
 
-fn unit(si: &str, shown: &str, factor: f64) -> UnitInfo {
-    UnitInfo { si: si.to_owned(), shown: shown.to_owned(), factor }
-}
-
 fn names(mode: Mode) -> [String; 3] {
     mode.vars().map(|v| v.name().to_owned())
 }
@@ -410,10 +397,10 @@ pub(crate) fn describe() -> DescribeResult {
             })
             .collect(),
         units: Units {
-            length: unit("m", "mm", 1e3),
-            angle: unit("rad", "°", 180.0 / std::f64::consts::PI),
-            force: unit("N", "N", 1.0),
-            moment: unit("N·m", "N·m", 1.0),
+            length: unit(Quantity::Length, Quantity::Length.default_unit()),
+            angle: unit(Quantity::Angle, Quantity::Angle.default_unit()),
+            force: unit(Quantity::Force, Quantity::Force.default_unit()),
+            moment: unit(Quantity::Moment, Quantity::Moment.default_unit()),
         },
         limits: LimitsInfo {
             max_grid: MAX_GRID,
@@ -451,7 +438,10 @@ fn specification() -> SpecificationInfo {
     };
     SpecificationInfo {
         components: PoseVar::ALL.iter().map(|v| v.name().to_owned()).collect(),
-        units: SpecUnits { length: unit("m", "µm", 1e6), angle: unit("rad", "″", 648_000.0 / std::f64::consts::PI) },
+        units: SpecUnits {
+            length: unit(Quantity::Length, Quantity::Length.small_unit()),
+            angle: unit(Quantity::Angle, Quantity::Angle.small_unit()),
+        },
         distributions: Distribution::ALL
             .iter()
             .map(|&d| DistributionInfo { name: d.name().to_owned(), meaning: meaning(d) })
@@ -528,7 +518,7 @@ mod tests {
         let unit = |name: &str| d.fields.iter().find(|f| f.name == name).unwrap().unit;
         assert_eq!(unit("directMax2"), FieldUnit::Input);
         assert_eq!(unit("inverseMax0"), FieldUnit::Actuator);
-        assert_eq!(unit("det"), FieldUnit::None);
+        assert_eq!(unit("det"), FieldUnit::ModeDet);
     }
 
     #[test]
@@ -565,6 +555,12 @@ mod tests {
         // 1 rad = 57.2958°, 1 m = 1000 mm.
         assert!((d.units.angle.factor - 57.295_779_513).abs() < 1e-8);
         assert_eq!(d.units.length.factor, 1000.0);
+        let choices = |u: &UnitInfo| u.choices.iter().map(|c| c.shown.clone()).collect::<Vec<_>>();
+        assert_eq!(choices(&d.units.length), ["mm", "µm"]);
+        assert_eq!(choices(&d.units.angle), ["°", "′", "″", "mrad"]);
+        assert_eq!((d.units.angle.shown.as_str(), d.specification.units.angle.shown.as_str()), ("°", "″"));
+        // 1″ = 1°/3600.
+        assert!((d.units.angle.choices[2].factor / d.units.angle.factor - 3600.0).abs() < 1e-9);
         let kinds: Vec<&str> = d.variables.iter().map(|v| v.kind.as_str()).collect();
         assert_eq!(kinds, ["length", "length", "length", "angle", "angle", "angle"]);
         assert_eq!(d.variables[3].symbol, "α");

@@ -13,13 +13,16 @@ mod response;
 mod run;
 mod spec_response;
 mod task;
+pub mod units;
 mod validate;
 
 pub use budget_response::*;
 pub use defaults::{MAX_GRID, MAX_SAMPLES};
+#[cfg(target_arch = "wasm32")]
+pub(crate) use describe::field_info;
 pub use describe::{
-    BranchesInfo, DefaultsInfo, DescribeResult, FieldInfo, FieldUnit, LimitsInfo, ModeFixedIndex, StatusInfo, UnitInfo,
-    Units, VariableInfo,
+    BranchesInfo, DefaultsInfo, DescribeResult, FieldInfo, FieldUnit, LimitsInfo, ModeFixedIndex, StatusInfo, Units,
+    VariableInfo,
 };
 pub use error::ApiError;
 pub use json_path::{from_json, JsonError};
@@ -28,3 +31,4 @@ pub use request::*;
 pub use response::*;
 pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress};
 pub use spec_response::*;
+pub use units::{UnitChoice, UnitInfo};

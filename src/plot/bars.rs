@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 use serde::{Deserialize, Serialize};
 
-use super::units::{self, kind_of, symbol, Kind, Unit};
+use super::units::{self, kind_of, symbol, DisplayUnits, Kind};
 use super::{centred_note, draw_legend, legend_height, rgb, PlotError, Scale, Swatch, BAR_RGB, SPEC_RGB};
 
 /// Colour of the worst-case total's line.
@@ -84,11 +84,15 @@ pub struct BarsOptions {
     /// Device pixels per CSS pixel (default 1).
     #[serde(default = "super::one")]
     pub pixel_ratio: f64,
+    /// Display units per kind (`{"length": "µm", "angle": "″"}`, names of
+    /// `describe`'s `units.*.choices`); default: the plot's defaults.
+    #[serde(default)]
+    pub units: DisplayUnits,
 }
 
 impl Default for BarsOptions {
     fn default() -> Self {
-        BarsOptions { pixel_ratio: 1.0 }
+        BarsOptions { pixel_ratio: 1.0, units: DisplayUnits::default() }
     }
 }
 
@@ -111,6 +115,10 @@ pub struct BudgetBarsOptions {
     /// Device pixels per CSS pixel (default 1).
     #[serde(default = "super::one")]
     pub pixel_ratio: f64,
+    /// Display units per kind (`{"length": "µm", "angle": "″"}`, names of
+    /// `describe`'s `units.*.choices`); default: the plot's defaults.
+    #[serde(default)]
+    pub units: DisplayUnits,
 }
 
 /// Where [`draw_bars`] drew: the plot area's pixels, the shown value at
@@ -183,7 +191,7 @@ pub fn draw_bars<DB: DrawingBackend>(
         Some(BarsKind::Angle) => Kind::Angle,
         None => kind_of(&data.name),
     };
-    let unit = Unit::fine(kind);
+    let unit = options.units.fine(kind);
     let sym = symbol(&data.name);
     let title = data.title.clone().unwrap_or_else(|| format!("Error budget of δ{sym}"));
     let (spec, total, statistical) = (finite(data.spec), finite(data.total), finite(data.statistical));
@@ -336,5 +344,5 @@ pub fn draw_budget_bars<DB: DrawingBackend>(
         data.components.iter().find(|c| c.name == name).ok_or_else(|| {
             PlotError::InvalidOption(format!("component {name:?} is not a pose component of the budget"))
         })?;
-    draw_bars(area, component, &BarsOptions { pixel_ratio: options.pixel_ratio })
+    draw_bars(area, component, &BarsOptions { pixel_ratio: options.pixel_ratio, units: options.units })
 }

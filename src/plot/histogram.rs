@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::units::{self, kind_of, symbol, Unit};
+use super::units::{self, kind_of, symbol, DisplayUnits};
 use super::{centred_note, draw_legend, legend_height, rgb, PlotError, Scale, Swatch};
 
 /// Fill of the histogram's bars.
@@ -111,12 +111,16 @@ pub struct HistogramOptions {
     /// Device pixels per CSS pixel (default 1).
     #[serde(default = "super::one")]
     pub pixel_ratio: f64,
+    /// Display units per kind (`{"length": "µm", "angle": "″"}`, names of
+    /// `describe`'s `units.*.choices`); default: the plot's defaults.
+    #[serde(default)]
+    pub units: DisplayUnits,
 }
 
 impl HistogramOptions {
     /// `component` at pixel ratio 1.
     pub fn new(component: &str) -> Self {
-        HistogramOptions { component: component.to_owned(), pixel_ratio: 1.0 }
+        HistogramOptions { component: component.to_owned(), pixel_ratio: 1.0, units: DisplayUnits::default() }
     }
 }
 
@@ -173,7 +177,7 @@ pub fn draw_histogram<DB: DrawingBackend>(
         None => data.guaranteed.components[k].linear,
     }
     .filter(|l| l.is_finite());
-    let unit = Unit::fine(kind_of(name));
+    let unit = options.units.fine(kind_of(name));
     let sym = symbol(name);
     area.fill(&WHITE)?;
     let Some((mc, comp)) =

@@ -7,7 +7,7 @@
 //! ([`HeatmapData`] of a sweep, [`RobotData`] of an analysis, [`SeriesData`]
 //! of a trajectory: each converts from the response type and deserialises
 //! from its JSON) and does no numerics beyond unit conversion (m → mm,
-//! rad → deg, [`units`]) and colour mapping. The page passes a canvas backend, the tests and the CLI an SVG
+//! rad → °, [`units`]) and colour mapping. The page passes a canvas backend, the tests and the CLI an SVG
 //! or bitmap backend, each wrapped in a [`PlotBackend`] that says what the
 //! backend cannot do well (see there).
 //!
@@ -27,6 +27,8 @@ mod robot3d;
 mod series;
 mod units;
 
+pub use units::DisplayUnits;
+
 #[cfg(target_arch = "wasm32")]
 pub(crate) use backend::font_px;
 pub use backend::{BlitHook, PlotBackend};
@@ -35,9 +37,10 @@ pub use bars::{
     STATISTICAL_RGB, TOTAL_RGB,
 };
 pub use heatmap::{
-    draw_categorical_heatmap, draw_heatmap, field_value, CategoricalField, CategoricalOptions, HeatmapData,
-    HeatmapField, HeatmapOptions, Marks, PlotFrame, CATEGORY_RGB, DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB,
-    NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB, UNREACHABLE_RGB,
+    draw_categorical_heatmap, draw_heatmap, field_value, CategoricalField, CategoricalOptions, CellReadout,
+    ColourRange, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotFrame, ValueRange, CATEGORY_RGB,
+    DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB,
+    UNREACHABLE_RGB,
 };
 pub use histogram::{
     draw_histogram, HistogramBins, HistogramComponent, HistogramData, HistogramExact, HistogramFrame,
@@ -224,14 +227,31 @@ pub(crate) fn draw_extreme_marker<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The current-pose marker: a [`POSE_RGB`] square with a black border.
+/// The current-pose marker: an outline, so the cell under it (a singular
+/// one too) stays visible: a hollow square ring of [`POSE_RGB`] between two
+/// black borders, 16 CSS px across with a 7 px window, and four short black
+/// crosshair ticks outside it.
 pub(crate) fn draw_pose_marker<DB: DrawingBackend>(
     area: &DrawingArea<DB, plotters::coord::Shift>,
     at: (i32, i32),
     s: Scale,
 ) -> Result<(), PlotError> {
-    let (a, b) = (s.ipx(6.0), s.ipx(4.5));
-    area.draw(&Rectangle::new([(at.0 - a, at.1 - a), (at.0 + a, at.1 + a)], BLACK.filled()))?;
-    area.draw(&Rectangle::new([(at.0 - b, at.1 - b), (at.0 + b, at.1 + b)], rgb(POSE_RGB).filled()))?;
+    let (a, t, ring, tick) = (s.ipx(8.0), s.ipx(1.0), s.ipx(2.0), s.ipx(4.0));
+    let square = |d: i32, c: RGBColor| {
+        let r = a - d;
+        Rectangle::new([(at.0 - r, at.1 - r), (at.0 + r, at.1 + r)], c.stroke_width(1))
+    };
+    for d in 0..2 * t + ring {
+        let c = if (t..t + ring).contains(&d) { rgb(POSE_RGB) } else { BLACK };
+        area.draw(&square(d, c))?;
+    }
+    for k in 0..t {
+        let o = k - t / 2;
+        for (dx, dy) in [(1_i32, 0_i32), (-1, 0), (0, 1), (0, -1)] {
+            let from = (at.0 + dx * a + dy.abs() * o, at.1 + dy * a + dx.abs() * o);
+            let to = (from.0 + dx * tick, from.1 + dy * tick);
+            area.draw(&PathElement::new(vec![from, to], BLACK.stroke_width(1)))?;
+        }
+    }
     Ok(())
 }

@@ -154,7 +154,7 @@ fn norm(a: P3) -> f64 {
 /// Robot point (m, {B}) → chart point (mm): plotters' y axis is up, so
 /// chart (x, y, z) = robot (X, Z, Y).
 fn chart_point(p: P3) -> (f64, f64, f64) {
-    let mm = Unit::mm();
+    let mm = Unit::of(Kind::Length);
     (mm.show(p[0]), mm.show(p[2]), mm.show(p[1]))
 }
 
@@ -267,7 +267,7 @@ pub fn draw_robot<DB: DrawingBackend>(
     let (lo, hi): (Vec<f64>, Vec<f64>) = (lo.collect(), hi.collect());
     let half = (0..3).map(|k| (hi[k] - lo[k]) / 2.0).fold(0.0, f64::max).max(1e-3) * 1.08;
     let mid = |k: usize| (lo[k] + hi[k]) / 2.0;
-    let mm = Unit::mm();
+    let mm = Unit::of(Kind::Length);
     let range = |k: usize| mm.show(mid(k) - half)..mm.show(mid(k) + half);
 
     let chosen = data.chosen.as_ref();

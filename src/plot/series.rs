@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::units::{self, kind_of, symbol, Kind, Unit};
+use super::units::{self, kind_of, symbol, DisplayUnits, Kind, Unit};
 use super::{draw_legend, legend_height, PlotError, Scale, Swatch};
 use crate::api::TrajectoryResult;
 
@@ -103,12 +103,16 @@ pub struct SeriesOptions {
     /// Device pixels per CSS pixel (default 1).
     #[serde(default = "super::one")]
     pub pixel_ratio: f64,
+    /// Display units per kind (`{"length": "µm", "angle": "″"}`, names of
+    /// `describe`'s `units.*.choices`); default: the plot's defaults.
+    #[serde(default)]
+    pub units: DisplayUnits,
 }
 
 impl SeriesOptions {
     /// `quantity` at pixel ratio 1.
     pub fn new(quantity: SeriesQuantity) -> Self {
-        SeriesOptions { quantity, pixel_ratio: 1.0 }
+        SeriesOptions { quantity, pixel_ratio: 1.0, units: DisplayUnits::default() }
     }
 }
 
@@ -241,9 +245,10 @@ pub fn draw_series<DB: DrawingBackend>(
     let dual = has(Kind::Length) && has(Kind::Angle);
     let left_kind = if has(Kind::Length) || !has(Kind::Angle) { Kind::Length } else { Kind::Angle };
     let on_right = |l: &Line| dual && l.kind == Kind::Angle;
-    let unit_of = |l: &Line| Unit::of(l.kind).per_time(order);
-    let left_unit = Unit::of(left_kind).per_time(order);
-    let right_unit = Unit::of(Kind::Angle).per_time(order);
+    let units = options.units;
+    let unit_of = |l: &Line| units.of(l.kind).per_time(order);
+    let left_unit = units.of(left_kind).per_time(order);
+    let right_unit = units.of(Kind::Angle).per_time(order);
 
     let shown = |right: bool| {
         lines.iter().filter(move |l| on_right(l) == right).flat_map(move |l| {
@@ -368,7 +373,7 @@ mod tests {
     fn nulls_break_runs() {
         let t = [0.0, 1.0, 2.0, 3.0, 4.0, 5.0];
         let v = [Some(1e-3), Some(2e-3), None, Some(4e-3), None, None];
-        let r = runs(&t, &v, &Unit::mm());
+        let r = runs(&t, &v, &Unit::of(Kind::Length));
         assert_eq!(r, vec![vec![(0.0, 1.0), (1.0, 2.0)], vec![(3.0, 4.0)]]);
     }
 

@@ -268,7 +268,12 @@ fn unpack(
 
 /// The grid cell under pixel (`px`, `py`) of a heatmap drawn with `frame`
 /// (what [`draw_heatmap`] returned), by [`PlotFrame::cell_at`]: the same
-/// rule the raster is drawn by. `null` outside the grid.
+/// rule the raster is drawn by; `null` outside the grid. With `sweep`, the
+/// data the map was drawn from (the `PackedSweep`, or the `SweepResult` or
+/// `{sweep}` response), the read-out has the cell's status, its meaning
+/// and the drawn field's value in the map's units
+/// ([`PlotFrame::readout_at`]), so the hover says what the colour bar
+/// says.
 ///
 /// # Errors
 ///
@@ -278,12 +283,51 @@ pub fn heatmap_cell(
     #[wasm_bindgen(unchecked_param_type = "PlotFrame")] frame: JsValue,
     px: f64,
     py: f64,
+    #[wasm_bindgen(unchecked_optional_param_type = "PackedSweep | SweepResult | { sweep: SweepResult }")]
+    sweep: JsValue,
 ) -> Result<JsValue, JsError> {
     let frame: PlotFrame = from_js(&frame, "frame")?;
-    match (frame.cell_at(px, py), frame.index_at(px, py)) {
-        (Some((iu, iv)), Some(index)) => to_js(&serde_json::json!({ "iu": iu, "iv": iv, "index": index })),
-        _ => Ok(JsValue::NULL),
+    let readout = if sweep.is_object() {
+        let inner = get(&sweep, "sweep").filter(JsValue::is_object).unwrap_or(sweep);
+        frame.readout_at(px, py, |i| cell_of(&inner, frame.field.as_deref(), i))
+    } else {
+        frame.readout_at(px, py, |_| None)
+    };
+    match readout {
+        Some(r) => to_js(&r),
+        None => Ok(JsValue::NULL),
     }
+}
+
+/// `object[key]`, if it is neither `undefined` nor `null`.
+fn get(object: &JsValue, key: &str) -> Option<JsValue> {
+    js_sys::Reflect::get(object, &JsValue::from_str(key)).ok().filter(|v| !v.is_undefined() && !v.is_null())
+}
+
+/// Cell `i`'s status and SI value of `field` in a packed sweep
+/// (`{meta, status, values}`) or a `SweepResult` (the field at describe's
+/// key path); `None` without a status.
+fn cell_of(sweep: &JsValue, field: Option<&str>, i: usize) -> Option<(u8, Option<f64>)> {
+    let at = |array: &JsValue, k: usize| js_sys::Reflect::get_u32(array, k as u32).ok().and_then(|v| v.as_f64());
+    let status_array = get(sweep, "status")?;
+    let status = at(&status_array, i)?;
+    let value = field.and_then(|name| match get(sweep, "values") {
+        Some(values) => {
+            let k = PACKED_FIELDS.iter().position(|n| *n == name)?;
+            let cells = js_sys::Reflect::get(&status_array, &JsValue::from_str("length")).ok()?.as_f64()? as usize;
+            at(&values, k * cells + i)
+        }
+        None => {
+            let info = crate::api::field_info(name)?;
+            let grid = info.key.split('.').try_fold(sweep.clone(), |o, k| get(&o, k))?;
+            let grid = match info.index {
+                Some(k) => js_sys::Reflect::get_u32(&grid, k as u32).ok()?,
+                None => grid,
+            };
+            at(&grid, i)
+        }
+    });
+    Some((status as u8, value))
 }
 
 /// Draws the robot of an analysis on `canvas`.

@@ -233,12 +233,15 @@ export interface MonteCarloOut {
 export interface PackedSweep { meta: SweepResult; status: Uint8Array; values: Float64Array }
 export interface StatusInfo { code: number; name: string; meaning: string; reachable: boolean }
 export type FieldUnit =
-  | "none" | "input" | "planarPair" | "inputProduct" | "actuator" | "actuatorProduct"
+  | "modeDet" | "input" | "planarPair" | "inputProduct" | "actuator" | "actuatorProduct"
   | "component" | "group" | "scale";
 export interface FieldInfo {
   name: string; key: string; index: number | null; label: string; unit: FieldUnit; meaning: string;
 }
-export interface UnitInfo { si: string; shown: string; factor: number }
+/** A display unit: shown = SI × factor. Its `shown` is its name in a plot's `units` option. */
+export interface UnitChoice { shown: string; factor: number }
+/** A kind's default unit (shown, factor) and every unit it may be shown in (choices). */
+export interface UnitInfo { si: string; shown: string; factor: number; choices: UnitChoice[] }
 export interface DescribeResult {
   statuses: StatusInfo[]; fields: FieldInfo[];
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
@@ -295,7 +298,15 @@ export interface HeatmapOptions {
   /** Set the canvas backing store to CSS size × devicePixelRatio and pass
    *  devicePixelRatio here: fonts and lines scale by it. Default 1. */
   pixelRatio?: number;
+  units?: DisplayUnits;
+  /** Colour scale over every reachable value (full, default) or from their
+   *  2nd to 98th percentile (robust; clipped ends marked on the bar). */
+  range?: "full" | "robust";
 }
+/** A display unit per kind, by the names of DescribeResult.units.*.choices;
+ *  a kind given is used for every quantity of that kind in the plot, one left
+ *  out keeps the plot's defaults (coordinates mm, °; small errors µm, ″). */
+export interface DisplayUnits { length?: "mm" | "µm"; angle?: "°" | "′" | "″" | "mrad" }
 /** Returned by draw_heatmap. Pixels are canvas backing-store pixels
  *  (event.offsetX * devicePixelRatio). Plot area: columns left..right,
   *  rows top..bottom (inclusive); heatmap_cell finds the cell under a pixel:
@@ -311,9 +322,22 @@ export interface PlotFrame {
   valueFactor: number; valueUnit: string; valueLabel: string;
   /** A categorical map (dominant*): category k's name; a cell's value is k. */
   categories?: string[];
+  /** The drawn field's name; absent for a caller's own categorical map. */
+  field?: HeatmapField;
+  /** Every reachable value equal: one colour, no extreme marked (it has no place). */
+  constant: boolean;
+  /** Shown units (values, not log10); null without a colour bar. */
+  colourRange: { min: number; max: number; log: boolean; clippedLow: boolean; clippedHigh: boolean } | null;
 }
-/** A grid cell of heatmap_cell: index = iv * u.count + iu. */
-export interface HeatmapCell { iu: number; iv: number; index: number }
+/** heatmap_cell(frame, px, py, sweep?): index = iv * u.count + iu; u, v the
+ *  cell's grid values in frame.uUnit / vUnit. With the sweep the map was drawn
+ *  from: status (DescribeResult.statuses), its meaning (reason), the value in
+ *  frame.valueUnit (null: none) and a hover line (text). */
+export interface HeatmapCell {
+  iu: number; iv: number; index: number; u: number; v: number;
+  status?: number; statusName?: string; reachable?: boolean; reason?: string;
+  value: number | null; category?: string; text: string;
+}
 export interface RobotView {
   /** rad, default 0.6 */ yaw?: number;
   /** rad, default 0.35 */ pitch?: number;
@@ -325,10 +349,10 @@ export interface RobotView {
 }
 export type SeriesQuantity =
   | "inputs" | "q" | "pose" | "parasitic" | "b" | "qDot" | "qDdot" | "poseRates" | "poseAccelerations";
-export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number }
-export interface HistogramOptions { component: PoseVariable; pixelRatio?: number }
+export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number; units?: DisplayUnits }
+export interface HistogramOptions { component: PoseVariable; pixelRatio?: number; units?: DisplayUnits }
 /** draw_histogram's plot area (canvas pixels), shown x at its edges, count at its top; shown = SI × factor. */
-export interface BudgetBarsOptions { component: PoseVariable; pixelRatio?: number }
+export interface BudgetBarsOptions { component: PoseVariable; pixelRatio?: number; units?: DisplayUnits }
 /** draw_budget_bars' plot area (canvas pixels), shown value at its left and
  *  right edges (shown = SI × factor, in unit), and the ranking's indices
  *  top to bottom. */

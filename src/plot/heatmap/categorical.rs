@@ -6,7 +6,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::super::units::symbol;
+use super::super::units::{symbol, DisplayUnits};
 use super::super::{PlotError, Scale, Swatch};
 use super::colour::cell_colour;
 use super::{draw_cells, ColourBar, HeatmapData, HeatmapField, HeatmapOptions, Marks, Paint, PlotFrame, NO_VALUE_RGB};
@@ -63,11 +63,14 @@ pub struct CategoricalOptions {
     /// Device pixels per CSS pixel (default 1).
     #[serde(default = "super::super::one")]
     pub pixel_ratio: f64,
+    /// Display units of the axes (default mm, °).
+    #[serde(default)]
+    pub units: DisplayUnits,
 }
 
 impl Default for CategoricalOptions {
     fn default() -> Self {
-        CategoricalOptions { marks: Marks::default(), pixel_ratio: 1.0 }
+        CategoricalOptions { marks: Marks::default(), pixel_ratio: 1.0, units: DisplayUnits::default() }
     }
 }
 
@@ -142,8 +145,11 @@ pub fn draw_categorical_heatmap<DB: DrawingBackend>(
         bar: ColourBar::None,
         value: (1.0, String::new(), field.title.clone()),
         categories: Some(field.names.clone()),
+        field: None,
+        constant: false,
+        colour_range: None,
     };
-    draw_cells(area, sweep, paint, &options.marks, s)
+    draw_cells(area, sweep, paint, &options.marks, &options.units, s)
 }
 
 /// The heatmap of `dominant{X…Gamma}` (pose component `k`): the sweep's
@@ -168,12 +174,10 @@ pub(super) fn draw_dominant<DB: DrawingBackend>(
     let label = |name: &String| GROUPS.iter().find(|g| g.name == name).map_or_else(|| name.clone(), |g| g.label.into());
     let names = sweep.budget.as_ref().map(|b| b.groups.iter().map(label).collect()).unwrap_or_default();
     let field = CategoricalField { title: format!("Dominant error source of δ{}", symbol(var.name())), names, values };
-    draw_categorical_heatmap(
-        area,
-        sweep,
-        &field,
-        &CategoricalOptions { marks: options.marks, pixel_ratio: options.pixel_ratio },
-    )
+    let options = CategoricalOptions { marks: options.marks, pixel_ratio: options.pixel_ratio, units: options.units };
+    let mut frame = draw_categorical_heatmap(area, sweep, &field, &options)?;
+    frame.field = Some(HeatmapField::Dominant(k).name());
+    Ok(frame)
 }
 
 #[cfg(test)]

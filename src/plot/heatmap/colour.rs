@@ -13,7 +13,8 @@ pub const DIRECT_SINGULAR_RGB: [u8; 3] = [190, 0, 190];
 pub const NO_VALUE_RGB: [u8; 3] = [96, 96, 96];
 /// Fill of the maximax/minimax marker (a circle with a white ring).
 pub const EXTREME_RGB: [u8; 3] = [255, 40, 40];
-/// Fill of the current-pose marker (a square with a black border).
+/// Colour of the current-pose marker's ring (a hollow square between black
+/// borders, so the cell under it stays visible).
 pub const POSE_RGB: [u8; 3] = [255, 255, 255];
 
 /// Colour of a cell whose value reaches the threshold (pass/fail view).
@@ -88,38 +89,103 @@ pub(super) enum ColourScale {
     Linear { lo: f64, hi: f64 },
     /// log10 range lo..hi.
     Log { lo: f64, hi: f64 },
+    /// One value: every cell one colour (the bar's axis is padded about it).
+    Flat { value: f64, diverging: bool },
+}
+
+/// A fitted colour scale and what it leaves out.
+#[derive(Debug, Clone, Copy)]
+pub(super) struct Fit {
+    /// The scale.
+    pub(super) scale: ColourScale,
+    /// Some value lies below the scale's lowest end (robust range).
+    pub(super) clipped_low: bool,
+    /// Some value lies above its highest end.
+    pub(super) clipped_high: bool,
+}
+
+/// The common value of `values` (SI) if they are all equal to within a
+/// relative 1e-12 or an absolute 1e-300, and there is at least one finite
+/// value; non-finite values are ignored.
+pub(super) fn constant_value(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for x in values.filter(|x| x.is_finite()) {
+        lo = lo.min(x);
+        hi = hi.max(x);
+    }
+    if !lo.is_finite() {
+        return None;
+    }
+    let spread = hi - lo;
+    (spread <= 1e-300 || spread <= 1e-12 * lo.abs().max(hi.abs())).then_some(lo + spread / 2.0)
+}
+
+/// The p-quantile (0 ≤ p ≤ 1) of `sorted` (ascending, not empty): linear
+/// interpolation between order statistics at h = (n − 1) p.
+pub(super) fn quantile(sorted: &[f64], p: f64) -> f64 {
+    let h = (sorted.len() - 1) as f64 * p.clamp(0.0, 1.0);
+    let i = h.floor() as usize;
+    match sorted.get(i + 1) {
+        Some(next) => sorted[i] + (h - i as f64) * (next - sorted[i]),
+        None => sorted[i],
+    }
+}
+
+/// The lower and upper robust ends: the 2nd and 98th percentiles.
+const ROBUST: (f64, f64) = (0.02, 0.98);
+
+/// `lo..hi` if it is a range, else padded about `lo` (by 10 % of it, or 1
+/// at zero).
+fn padded(lo: f64, hi: f64) -> (f64, f64) {
+    if hi > lo {
+        (lo, hi)
+    } else {
+        let pad = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
+        (lo - pad, hi + pad)
+    }
 }
 
 impl ColourScale {
-    /// Fits a scale to the values; `None` if there is no finite value.
-    pub(super) fn fit(values: impl Iterator<Item = f64>, diverging: bool, log: bool) -> Option<Self> {
-        let values: Vec<f64> = values.filter(|x| x.is_finite()).collect();
+    /// Fits a scale to the values (shown units); `None` if there is no
+    /// finite value. `robust`: the ends are the 2nd and 98th percentiles
+    /// (see [`ValueRange::Robust`](super::ValueRange::Robust)).
+    pub(super) fn fit(values: impl Iterator<Item = f64>, diverging: bool, log: bool, robust: bool) -> Option<Fit> {
+        let mut values: Vec<f64> = values.filter(|x| x.is_finite()).collect();
         if values.is_empty() {
             return None;
         }
+        values.sort_by(f64::total_cmp);
+        let (min, max) = (values[0], values[values.len() - 1]);
+        let ends = |sorted: &[f64]| {
+            if robust {
+                (quantile(sorted, ROBUST.0), quantile(sorted, ROBUST.1))
+            } else {
+                (sorted[0], sorted[sorted.len() - 1])
+            }
+        };
         if diverging {
-            let m = values.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
-            return Some(ColourScale::Diverging { m: if m > 0.0 { m } else { 1.0 } });
+            let mut abs: Vec<f64> = values.iter().map(|x| x.abs()).collect();
+            abs.sort_by(f64::total_cmp);
+            let m = ends(&abs).1;
+            let m = if m > 0.0 { m } else { 1.0 };
+            return Some(Fit { scale: ColourScale::Diverging { m }, clipped_low: min < -m, clipped_high: max > m });
         }
         if log {
-            let pos = values.iter().copied().filter(|x| *x > 0.0);
-            let lo = pos.clone().fold(f64::INFINITY, f64::min);
-            let hi = pos.fold(f64::NEG_INFINITY, f64::max);
-            if lo.is_finite() && hi.is_finite() {
-                let (lo, hi) = (lo.log10(), hi.log10());
+            let logs: Vec<f64> = values.iter().filter(|x| **x > 0.0).map(|x| x.log10()).collect();
+            if !logs.is_empty() {
+                let (lo, hi) = ends(&logs);
                 let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) };
-                return Some(ColourScale::Log { lo, hi });
+                let (lmin, lmax) = (logs[0], logs[logs.len() - 1]);
+                return Some(Fit {
+                    scale: ColourScale::Log { lo, hi },
+                    clipped_low: lmin < lo,
+                    clipped_high: lmax > hi,
+                });
             }
         }
-        let lo = values.iter().copied().fold(f64::INFINITY, f64::min);
-        let hi = values.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-        let (lo, hi) = if hi > lo {
-            (lo, hi)
-        } else {
-            let pad = if lo == 0.0 { 1.0 } else { lo.abs() * 0.1 };
-            (lo - pad, hi + pad)
-        };
-        Some(ColourScale::Linear { lo, hi })
+        let (lo, hi) = ends(&values);
+        let (lo, hi) = padded(lo, hi);
+        Some(Fit { scale: ColourScale::Linear { lo, hi }, clipped_low: min < lo, clipped_high: max > hi })
     }
 
     /// The colour-bar axis range (log10 of the value for a log scale).
@@ -127,6 +193,7 @@ impl ColourScale {
         match *self {
             ColourScale::Diverging { m } => (-m, m),
             ColourScale::Linear { lo, hi } | ColourScale::Log { lo, hi } => (lo, hi),
+            ColourScale::Flat { value, .. } => padded(value, value),
         }
     }
 
@@ -134,8 +201,10 @@ impl ColourScale {
     pub(super) fn colour_at_axis(&self, y: f64) -> [u8; 3] {
         let (lo, hi) = self.axis();
         let t = (y - lo) / (hi - lo);
-        match self {
+        match *self {
             ColourScale::Diverging { .. } => ramp(&DIVERGING, t),
+            ColourScale::Flat { value, diverging: true } => ramp(&DIVERGING, 0.5 + 0.25 * value.signum()),
+            ColourScale::Flat { .. } => ramp(&VIRIDIS, 0.5),
             _ => ramp(&VIRIDIS, t),
         }
     }
@@ -153,6 +222,15 @@ impl ColourScale {
 
     pub(super) fn is_log(&self) -> bool {
         matches!(self, ColourScale::Log { .. })
+    }
+
+    /// The range in shown values (not log10): (lowest, highest).
+    pub(super) fn value_range(&self) -> (f64, f64) {
+        match *self {
+            ColourScale::Log { lo, hi } => (10_f64.powf(lo), 10_f64.powf(hi)),
+            ColourScale::Flat { value, .. } => (value, value),
+            _ => self.axis(),
+        }
     }
 }
 
@@ -182,9 +260,23 @@ mod tests {
 
     #[test]
     fn zero_range_scale_is_padded() {
-        let s = ColourScale::fit([2.0, 2.0].into_iter(), false, false);
+        let s = ColourScale::fit([2.0, 2.0].into_iter(), false, false, false).map(|f| f.scale);
         let Some(ColourScale::Linear { lo, hi }) = s else { panic!("{s:?}") };
         assert!(lo < 2.0 && hi > 2.0);
-        assert!(ColourScale::fit(std::iter::empty(), false, false).is_none());
+        assert!(ColourScale::fit(std::iter::empty(), false, false, false).is_none());
+    }
+
+    #[test]
+    fn quantiles_and_constants_by_hand() {
+        // 0, 1, …, 10: h = 10 p, so q(0.02) = 0.2 and q(0.98) = 9.8.
+        let xs: Vec<f64> = (0..=10).map(f64::from).collect();
+        assert!((quantile(&xs, 0.02) - 0.2).abs() < 1e-12);
+        assert!((quantile(&xs, 0.98) - 9.8).abs() < 1e-12);
+        assert_eq!((quantile(&xs, 0.0), quantile(&xs, 1.0), quantile(&[3.0], 0.5)), (0.0, 10.0, 3.0));
+        let c = constant_value([1e-3, 1e-3 * (1.0 + 1e-13), f64::NAN].into_iter()).unwrap();
+        assert!((c / 1e-3 - 1.0).abs() < 1e-12);
+        assert_eq!(constant_value([1e-3, 1.001e-3].into_iter()), None);
+        assert_eq!(constant_value([0.0, 1e-301].into_iter()), Some(5e-302));
+        assert_eq!(constant_value(std::iter::empty()), None);
     }
 }

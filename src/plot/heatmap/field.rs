@@ -3,11 +3,12 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::super::units::{self, kind_of, symbol, Kind, Unit};
+use super::super::units::{kind_of, symbol, DisplayUnits, Kind, Unit};
 use super::super::PlotError;
 use super::HeatmapData;
+use crate::api::units::mode_det_unit;
 use crate::api::{Extreme, PACKED_FIELDS};
-use crate::model::PoseVar;
+use crate::model::{Mode, PoseVar};
 
 /// Which sweep grid a heatmap shows. In JSON one of the names of
 /// [`PACKED_FIELDS`]: `"det"`, `"directMax0"`..`"directMax2"`,
@@ -17,12 +18,12 @@ use crate::model::PoseVar;
 pub enum HeatmapField {
     /// det of the mode matrix (diverging colours, zero = IKS locus).
     Det,
-    /// `directMax[k]`: max |error| of input k (mm or deg).
+    /// `directMax[k]`: max |error| of input k (mm or °).
     DirectMax(usize),
     /// `planarNorm`: max norm of the planar pair's errors (the inputs other
     /// than z: (δx, δy) for XYZ, (δα, δβ) for Zαβ).
     PlanarNorm,
-    /// `directVolume` (mm³, or mm·deg² etc. for modes with angles).
+    /// `directVolume` (mm³, or mm·°² etc. for modes with angles).
     DirectVolume,
     /// `inverseMax[k]`: max |δq_k| in µm.
     InverseMax(usize),
@@ -145,7 +146,8 @@ pub(super) struct FieldInfo<'a> {
     pub(super) quantity: String,
     /// Longer name for the title.
     pub(super) title: String,
-    /// The shown unit of its values.
+    /// The shown unit of its values (never unlabelled: a plain number is
+    /// `1`).
     pub(super) unit: Unit,
     /// Diverging colours about zero (det) rather than a sequential ramp.
     pub(super) diverging: bool,
@@ -153,13 +155,21 @@ pub(super) struct FieldInfo<'a> {
     pub(super) extreme: Option<(Extreme, &'static str)>,
 }
 
-/// What [`FieldInfo`] says about `field` of `sweep`.
+/// What [`FieldInfo`] says about `field` of `sweep`, its values shown in
+/// `units`: coordinates-like fields (direct errors, their volume) in
+/// [`DisplayUnits::of`], small errors (inverse errors, s*, budgets) in
+/// [`DisplayUnits::fine`], det in its SI unit ([`mode_det_unit`]), scales
+/// as plain numbers (`1`).
 ///
 /// # Errors
 ///
 /// [`PlotError::InvalidOption`] for a `directMax`/`inverseMax` index above
-/// 2.
-pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<FieldInfo<'_>, PlotError> {
+/// 2; [`PlotError::Data`] for det of a sweep whose `mode` is not a mode.
+pub(super) fn describe<'a>(
+    sweep: &'a HeatmapData,
+    field: HeatmapField,
+    units: &DisplayUnits,
+) -> Result<FieldInfo<'a>, PlotError> {
     let grid = sweep.grid(field)?;
     let kinds: Vec<Kind> = sweep.mode.iter().map(|v| kind_of(v)).collect();
     let sym = |k: usize| symbol(&sweep.mode[k]).to_owned();
@@ -173,18 +183,18 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
     };
     Ok(match field {
         HeatmapField::Det => {
-            let n = kinds.iter().filter(|k| **k == Kind::Angle).count();
-            let unit = if n == 0 {
-                Unit::raw("")
-            } else {
-                let p = units::power(n);
-                Unit::raw(&format!("rad{p}/m{p}"))
-            };
+            let vars = sweep.mode.clone().map(|n| PoseVar::from_name(&n));
+            let mode = match vars {
+                [Some(a), Some(b), Some(c)] => Mode::new([a, b, c]).ok(),
+                _ => None,
+            }
+            .ok_or_else(|| PlotError::Data(format!("mode {:?} is not a mode", sweep.mode)))?;
+            let unit = Unit::raw(&mode_det_unit(mode));
             FieldInfo { diverging: true, ..info("det".into(), "det of the mode matrix".into(), unit) }
         }
         HeatmapField::DirectMax(k) => FieldInfo {
             extreme: sweep.maximax[k].map(|e| (e, "maximax")),
-            ..info(format!("max |δ{}|", sym(k)), format!("Direct sensitivity: max |δ{}|", sym(k)), Unit::of(kinds[k]))
+            ..info(format!("max |δ{}|", sym(k)), format!("Direct sensitivity: max |δ{}|", sym(k)), units.of(kinds[k]))
         },
         HeatmapField::PlanarNorm => {
             // The planar pair: the two inputs other than z (the first two
@@ -194,25 +204,29 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
                 None => vec![0, 1],
             };
             let (a, b) = (pair[0], pair[1]);
-            let unit = if kinds[a] == kinds[b] { Unit::of(kinds[a]) } else { Unit::raw("m, rad") };
+            let unit = if kinds[a] == kinds[b] { units.of(kinds[a]) } else { Unit::raw("m, rad") };
             FieldInfo {
                 extreme: sweep.maximax_planar_norm.map(|e| (e, "maximax")),
                 ..info(format!("max |(δ{}, δ{})|", sym(a), sym(b)), "Direct sensitivity: planar norm".into(), unit)
             }
         }
         HeatmapField::DirectVolume => {
-            info("volume".into(), "Direct sensitivity: error volume".into(), Unit::product_of(&kinds))
+            info("volume".into(), "Direct sensitivity: error volume".into(), units.product_of(&kinds))
         }
         HeatmapField::InverseMax(k) => FieldInfo {
             extreme: sweep.minimax[k].map(|e| (e, "minimax")),
-            ..info(format!("max |δq{}|", k + 1), format!("Inverse sensitivity: max |δq{}|", k + 1), Unit::um())
+            ..info(
+                format!("max |δq{}|", k + 1),
+                format!("Inverse sensitivity: max |δq{}|", k + 1),
+                units.fine(Kind::Length),
+            )
         },
         HeatmapField::InverseVolume => {
-            info("volume".into(), "Inverse sensitivity: error volume".into(), Unit::um().pow(3))
+            info("volume".into(), "Inverse sensitivity: error volume".into(), units.fine(Kind::Length).pow(3))
         }
         HeatmapField::Guaranteed => FieldInfo {
             extreme: sweep.guarantee.as_ref().and_then(|g| g.min).map(|e| (e, "minimum")),
-            ..info("s*".into(), "Guaranteed actuator tolerance s* (first order)".into(), Unit::um())
+            ..info("s*".into(), "Guaranteed actuator tolerance s* (first order)".into(), units.fine(Kind::Length))
         },
         HeatmapField::BudgetWorst(k) | HeatmapField::BudgetStatistical(k) => {
             let var = PoseVar::ALL
@@ -221,7 +235,7 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
             let worst = matches!(field, HeatmapField::BudgetWorst(_));
             let extreme =
                 sweep.budget.as_ref().and_then(|b| if worst { b.maximax[k] } else { b.maximax_statistical[k] });
-            let unit = Unit::fine(kind_of(var.name()));
+            let unit = units.fine(kind_of(var.name()));
             let (what, quantity) = if worst { ("worst case", "max") } else { ("statistical 3σ", "3σ") };
             FieldInfo {
                 extreme: extreme.map(|e| (e, "maximax")),
@@ -247,7 +261,7 @@ pub(super) fn describe(sweep: &HeatmapData, field: HeatmapField) -> Result<Field
             });
             FieldInfo {
                 extreme: at.map(|e| (e, "minimum")),
-                ..info("s".into(), format!("Tolerance synthesis: scale of the free tolerances{stat}"), Unit::raw(""))
+                ..info("s".into(), format!("Tolerance synthesis: scale of the free tolerances{stat}"), Unit::raw("1"))
             }
         }
     })

@@ -3,9 +3,11 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::super::units::{Kind, Unit};
+use super::super::units::{self, symbol, Kind, Unit};
 use super::super::PlotError;
+use super::{HeatmapData, HeatmapField};
 use crate::api::AxisInput;
+use crate::model::CellStatus;
 
 /// Where the cells landed: maps backend pixels to (u, v) and grid cells.
 ///
@@ -90,6 +92,75 @@ pub struct PlotFrame {
     /// index into it. Absent for a continuous field.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub categories: Option<Vec<String>>,
+    /// The drawn field's packed name (`directMax0`); absent for a
+    /// categorical map of the caller's own values.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub field: Option<String>,
+    /// Every reachable cell with a value has the same value (to within a
+    /// relative 1e-12 or an absolute 1e-300): the map is one colour and no
+    /// extreme is marked, since no place is more extreme than another.
+    #[serde(default)]
+    pub constant: bool,
+    /// The colour scale's range in shown units; `null` without a colour
+    /// bar (no data, pass/fail, a categorical map).
+    #[serde(default)]
+    pub colour_range: Option<ColourRange>,
+}
+
+/// The range a heatmap's colours span, in shown units (the values, not
+/// their log10, on a log scale).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct ColourRange {
+    /// The value of the lowest colour.
+    pub min: f64,
+    /// The value of the highest colour.
+    pub max: f64,
+    /// A log10 colour scale.
+    pub log: bool,
+    /// Some value lies below `min` and has `min`'s colour (robust range).
+    pub clipped_low: bool,
+    /// Some value lies above `max` and has `max`'s colour.
+    pub clipped_high: bool,
+}
+
+/// What a hover reads of a heatmap cell ([`PlotFrame::readout_at`]):
+/// where it is and, given the sweep, its status and value, in the units
+/// the map was drawn in.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub struct CellReadout {
+    /// Column of the cell.
+    pub iu: usize,
+    /// Row of the cell.
+    pub iv: usize,
+    /// `iv · u.count + iu`.
+    pub index: usize,
+    /// The cell's u grid value, shown (in the frame's `uUnit`).
+    pub u: f64,
+    /// The cell's v grid value, shown (in `vUnit`).
+    pub v: f64,
+    /// The cell's status code (`describe`'s `statuses`), with the sweep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub status: Option<u8>,
+    /// The status's name (`noSolution`), with the sweep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub status_name: Option<String>,
+    /// Whether the status carries metrics, with the sweep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reachable: Option<bool>,
+    /// What the status means, the core's words, with the sweep.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reason: Option<String>,
+    /// The field's value, shown (in `valueUnit`); `null` where the cell
+    /// has none or without the sweep.
+    pub value: Option<f64>,
+    /// A categorical map's category name of the cell.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub category: Option<String>,
+    /// One line for a hover: `x = 10 mm, y = -5 mm: max |δx| = 2 mm`, with
+    /// the status's meaning for a cell that is not regular.
+    pub text: String,
 }
 
 impl PlotFrame {
@@ -140,6 +211,86 @@ impl PlotFrame {
     pub fn index_at(&self, px: f64, py: f64) -> Option<usize> {
         let (iu, iv) = self.cell_at(px, py)?;
         Some(iv * self.u.count + iu)
+    }
+
+    /// What a hover reads at pixel (`px`, `py`): the cell, its grid
+    /// values and, when `lookup` gives the cell's status code and SI value
+    /// (of the field this frame drew) by its flat index, the status with
+    /// its meaning and the value in the units the map shows, so the hover
+    /// says what the colour bar says. `None` outside the grid.
+    pub fn readout_at(
+        &self,
+        px: f64,
+        py: f64,
+        lookup: impl FnOnce(usize) -> Option<(u8, Option<f64>)>,
+    ) -> Option<CellReadout> {
+        let (iu, iv) = self.cell_at(px, py)?;
+        let index = iv * self.u.count + iu;
+        let (u, v) = (axis_value(&self.u, iu) * self.u_factor, axis_value(&self.v, iv) * self.v_factor);
+        let with = |unit: &str| if unit.is_empty() { String::new() } else { format!(" {unit}") };
+        let mut text = format!(
+            "{} = {}{}, {} = {}{}",
+            symbol(&self.u_name),
+            units::tick(u),
+            with(&self.u_unit),
+            symbol(&self.v_name),
+            units::tick(v),
+            with(&self.v_unit)
+        );
+        let mut out = CellReadout {
+            iu,
+            iv,
+            index,
+            u,
+            v,
+            status: None,
+            status_name: None,
+            reachable: None,
+            reason: None,
+            value: None,
+            category: None,
+            text: String::new(),
+        };
+        if let Some((code, si)) = lookup(index) {
+            let status = CellStatus::ALL.get(usize::from(code)).copied();
+            let value = si.filter(|x| x.is_finite()).map(|x| x * self.value_factor);
+            let category = match (&self.categories, value) {
+                (Some(names), Some(k)) if k >= 0.0 && k.fract() == 0.0 => names.get(k as usize).cloned(),
+                _ => None,
+            };
+            let mut parts = Vec::new();
+            match (&category, value) {
+                (Some(c), _) => parts.push(format!("{}: {c}", self.value_label)),
+                (None, Some(x)) => {
+                    parts.push(format!("{} = {}{}", self.value_label, units::tick(x), with(&self.value_unit)))
+                }
+                (None, None) if code == 0 => parts.push(format!("{}: no value", self.value_label)),
+                _ => {}
+            }
+            if code != 0 {
+                parts.push(status.map_or_else(|| format!("status {code}"), |s| s.meaning().to_owned()));
+            }
+            text = format!("{text}: {}", parts.join("; "));
+            out.status = Some(code);
+            out.status_name = status.map(|s| s.name().to_owned());
+            out.reachable = Some(status.is_some_and(|s| s.reachable()));
+            out.reason = status.map(|s| s.meaning().to_owned());
+            out.value = value;
+            out.category = category;
+        }
+        out.text = text;
+        Some(out)
+    }
+
+    /// [`PlotFrame::readout_at`] with the status and value read from
+    /// `sweep` (the data the map was drawn from; its `field`).
+    pub fn readout(&self, sweep: &HeatmapData, px: f64, py: f64) -> Option<CellReadout> {
+        let field = self.field.as_deref().and_then(HeatmapField::from_name);
+        self.readout_at(px, py, |i| {
+            let status = *sweep.status.get(i)?;
+            let value = field.and_then(|f| sweep.grid(f).ok()).and_then(|g| g.get(i).copied().flatten());
+            Some((status, value))
+        })
     }
 
     /// `iu` of the cells in pixel column `px`.
@@ -227,6 +378,9 @@ mod tests {
             value_unit: String::new(),
             value_label: "det".into(),
             categories: None,
+            field: None,
+            constant: false,
+            colour_range: None,
         }
     }
 

@@ -15,6 +15,7 @@ use plotters::backend::RGBPixel;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
+mod bar;
 mod categorical;
 mod colour;
 mod contour;
@@ -31,14 +32,17 @@ pub use colour::{
 };
 pub use data::{field_value, HeatmapData};
 pub use field::HeatmapField;
-pub use frame::PlotFrame;
-pub use options::{HeatmapOptions, Marks};
+pub use frame::{CellReadout, ColourRange, PlotFrame};
+pub use options::{HeatmapOptions, Marks, ValueRange};
 
-use super::units::{self, kind_of, symbol, Unit};
+use plotters::style::text_anchor::{HPos, Pos, VPos};
+
+use super::units::{self, kind_of, symbol, DisplayUnits};
 use super::{
     centred_note, draw_extreme_marker, draw_legend, draw_pose_marker, legend_height, rgb, PlotError, Scale, Swatch,
 };
-use colour::{cell_colour, pass_fail_colour, unreachable, ColourScale};
+use bar::{bar_ticks, bar_width, description, draw_colour_bar};
+use colour::{cell_colour, constant_value, pass_fail_colour, unreachable, ColourScale, Fit};
 use contour::{det_contour, level_contour};
 use field::{describe, FieldInfo};
 use frame::edges;
@@ -47,8 +51,6 @@ use crate::api::Extreme;
 
 /// Width of the y label area in CSS pixels.
 const LEFT_LABELS: f64 = 70.0;
-/// Width of the colour bar and its labels in CSS pixels.
-const BAR_WIDTH: f64 = 120.0;
 
 /// Blits an RGB image (`w × h`, computed per pixel) at the top-left of
 /// `area`.
@@ -78,20 +80,32 @@ fn blit<DB: DrawingBackend>(
 /// Draws a heatmap of `options.field` over the sweep's (u, v) grid and
 /// returns where the cells are.
 ///
-/// Fills `area` white (after checking the data), then lays out: title on top; the cells (u to the right, v up, axes in mm or
-/// deg after `sweep.axisNames`); a colour bar on the right whose label
-/// names the quantity and its unit (mm or deg for direct errors after the
-/// input's kind, µm and µm³ for inverse errors, `rad^n/m^n` for det); a
-/// legend row at the bottom for the categories that occur. Cell colours:
-/// status 2..=5 [`UNREACHABLE_RGB`], status 1 [`SINGULAR_RGB`], status 6
-/// [`DIRECT_SINGULAR_RGB`], a `null` value in a status-0 cell
-/// [`NO_VALUE_RGB`], else the colour scale
-/// (blue–white–red about 0 for det, viridis otherwise). The det = 0
+/// Fills `area` white (after checking the data), then lays out: the title
+/// on top (wrapped onto more lines, and smaller, when the canvas is too
+/// narrow for it); the cells (u to the right, v up, axes in
+/// `options.units` after `sweep.axisNames`, as many ticks as the width and
+/// height hold); a colour bar on the right whose label names the quantity
+/// and its unit (every field states one: mm or ° for direct errors after
+/// the input's kind, µm and µm³ for inverse errors by default, the
+/// chosen units with `options.units`, the SI unit of
+/// [`mode_det_unit`](crate::api::units::mode_det_unit) for det, `1` for a
+/// plain number); a legend row at the bottom for the categories that
+/// occur. Cell colours: status 2..=5 [`UNREACHABLE_RGB`], status 1
+/// [`SINGULAR_RGB`], status 6 [`DIRECT_SINGULAR_RGB`], a `null` value in a
+/// status-0 cell [`NO_VALUE_RGB`], else the colour scale (blue–white–red
+/// about 0 for det, viridis otherwise) over the reachable cells' values,
+/// their full range or with `range: robust` their 2nd to 98th percentile
+/// (the clipped ends marked on the bar). A constant field (every
+/// reachable value equal to within a relative 1e-12 or an absolute
+/// 1e-300) is one colour, its bar says `constant: <value> <unit>`, no
+/// extreme is marked and the frame's `constant` is true. A log scale's
+/// ticks are decades (and 2·, 5·10^k over few decades). The det = 0
 /// contour is drawn in [`SINGULAR_RGB`] whatever the field. With
 /// `marks.threshold` the contour field = threshold is drawn in
 /// [`THRESHOLD_RGB`], and with `passFail` too the cells with a value are
 /// [`PASS_RGB`] (at least the threshold) or [`FAIL_RGB`] (below), the
-/// legend says which, and the colour bar is left out.
+/// legend says which, and the colour bar is left out. The pose marker is
+/// an outline, so the cell under it (a singular one too) shows its colour.
 ///
 /// # Errors
 ///
@@ -107,20 +121,30 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         return draw_dominant(area, sweep, k, options);
     }
     let s = Scale::new(options.pixel_ratio);
-    let info = describe(sweep, options.field)?;
+    let info = describe(sweep, options.field, &options.units)?;
     let n = sweep.cell_count(info.grid)?;
 
-    let reachable = |i: usize| sweep.status[i] <= 1;
-    let scale = ColourScale::fit(
-        (0..n).filter(|&i| reachable(i)).filter_map(|i| info.grid[i].map(|x| info.unit.show(x))),
-        info.diverging,
-        options.log_scale,
-    );
+    let reachable = |i: &usize| sweep.status[*i] <= 1;
+    let values = || (0..n).filter(reachable).filter_map(|i| info.grid[i]);
+    let constant = constant_value(values());
+    let fit = match constant {
+        Some(c) => Some(Fit {
+            scale: ColourScale::Flat { value: info.unit.show(c), diverging: info.diverging },
+            clipped_low: false,
+            clipped_high: false,
+        }),
+        None => ColourScale::fit(
+            values().map(|x| info.unit.show(x)),
+            info.diverging,
+            options.log_scale,
+            options.range == ValueRange::Robust,
+        ),
+    };
 
     let threshold = options.marks.threshold.filter(|t| t.is_finite());
     let pass_fail = threshold.filter(|_| options.pass_fail);
     let level = threshold.map(|t| level_contour(sweep, info.grid, t)).unwrap_or_default();
-    let unit_suffix = if info.unit.label.is_empty() { String::new() } else { format!(" {}", info.unit.label) };
+    let unit_suffix = info.unit.suffix();
     let mut legend: Vec<(Swatch, String)> = Vec::new();
     if let Some(t) = pass_fail {
         let t = units::tick(info.unit.show(t));
@@ -134,16 +158,23 @@ pub fn draw_heatmap<DB: DrawingBackend>(
             format!("{} = {}{unit_suffix}", info.quantity, units::tick(info.unit.show(t))),
         ));
     }
-    let extreme = info.extreme.filter(|_| options.marks.extreme).map(|(e, name)| {
+    // A constant field has no place of its own: no extreme is marked.
+    let extreme = info.extreme.filter(|_| options.marks.extreme && constant.is_none()).map(|(e, name)| {
         let value = units::tick(info.unit.show(e.value));
         (e, format!("{name} {value}{unit_suffix}"))
     });
     let colours: Vec<[u8; 3]> = (0..n)
         .map(|i| match pass_fail {
             Some(t) => pass_fail_colour(sweep.status[i], info.grid[i], t),
-            None => cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), scale.as_ref()),
+            None => {
+                cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), fit.as_ref().map(|f| &f.scale))
+            }
         })
         .collect();
+    let colour_range = fit.filter(|_| pass_fail.is_none()).map(|f| {
+        let (min, max) = f.scale.value_range();
+        ColourRange { min, max, log: f.scale.is_log(), clipped_low: f.clipped_low, clipped_high: f.clipped_high }
+    });
     let paint = Paint {
         title: info.title.clone(),
         colours,
@@ -151,11 +182,14 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         no_value: (0..n).any(|i| sweep.status[i] == 0 && info.grid[i].filter(|x| x.is_finite()).is_none()),
         level,
         extreme,
-        bar: if pass_fail.is_some() { ColourBar::Blank } else { ColourBar::Scale(scale, &info) },
+        bar: ColourBar::Scale { fit, info: &info, drawn: pass_fail.is_none() },
         value: (info.unit.factor, info.unit.label.clone(), info.quantity.clone()),
         categories: None,
+        field: Some(options.field.name()),
+        constant: constant.is_some(),
+        colour_range,
     };
-    draw_cells(area, sweep, paint, &options.marks, s)
+    draw_cells(area, sweep, paint, &options.marks, &options.units, s)
 }
 
 /// What a heatmap's cells show: their colours (one per cell), what
@@ -179,34 +213,82 @@ struct Paint<'a> {
     value: (f64, String, String),
     /// The [`PlotFrame`]'s category names (a categorical field).
     categories: Option<Vec<String>>,
+    /// The [`PlotFrame`]'s field name.
+    field: Option<String>,
+    /// The [`PlotFrame`]'s `constant`.
+    constant: bool,
+    /// The [`PlotFrame`]'s colour range.
+    colour_range: Option<ColourRange>,
 }
 
 /// The right-hand side of a heatmap.
 enum ColourBar<'a> {
-    /// A colour bar of this scale ("no data" without one).
-    Scale(Option<ColourScale>, &'a FieldInfo<'a>),
-    /// The bar's room, left blank (the legend explains the colours).
-    Blank,
+    /// A colour bar of this fit ("no data" without one); not `drawn`, its
+    /// room is left blank (the legend explains the colours), so the plot
+    /// area stays where it was.
+    Scale { fit: Option<Fit>, info: &'a FieldInfo<'a>, drawn: bool },
     /// No bar: the cells take the width but for a margin for the last
     /// tick label.
     None,
 }
 
+/// The title in lines that fit `width` device pixels, and their font size
+/// (CSS px): whole at 16 px if it fits; else split before the parenthesis
+/// and wrapped at spaces; at 13 px if a line still does not fit.
+fn title_lines<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    title: &str,
+    width: u32,
+    s: Scale,
+) -> Result<(Vec<String>, f64), PlotError> {
+    let fits = |text: &str, size: f64| -> Result<bool, PlotError> {
+        Ok(area.estimate_text_size(text, &s.font(size))?.0 <= width)
+    };
+    if fits(title, 16.0)? {
+        return Ok((vec![title.to_owned()], 16.0));
+    }
+    let parts: Vec<&str> = match title.find(" (") {
+        Some(k) => vec![&title[..k], &title[k + 1..]],
+        None => vec![title],
+    };
+    for size in [16.0, 13.0, 11.0] {
+        let mut lines: Vec<String> = Vec::new();
+        for part in &parts {
+            let mut line = String::new();
+            for word in part.split(' ') {
+                let candidate = if line.is_empty() { word.to_owned() } else { format!("{line} {word}") };
+                if line.is_empty() || fits(&candidate, size)? {
+                    line = candidate;
+                } else {
+                    lines.push(std::mem::replace(&mut line, word.to_owned()));
+                }
+            }
+            lines.push(line);
+        }
+        let all_fit = lines.iter().map(|l| fits(l, size)).collect::<Result<Vec<_>, _>>()?.iter().all(|b| *b);
+        if all_fit || size == 11.0 {
+            return Ok((lines, size));
+        }
+    }
+    Ok((vec![title.to_owned()], 11.0))
+}
+
 /// Lays out and draws a heatmap whose cells `paint` colours: the title,
 /// the raster, the det = 0 contour (if `marks.contour`), the threshold
-/// contour, the extreme and pose markers, the axes, the colour bar and the
-/// legend (`paint`'s entries, the statuses that occur, "no value", the
-/// extreme, the pose). Fills `area` white.
+/// contour, the extreme and pose markers, the axes (in `units`), the
+/// colour bar and the legend (`paint`'s entries, the statuses that occur,
+/// "no value", the extreme, the pose). Fills `area` white.
 fn draw_cells<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     sweep: &HeatmapData,
     paint: Paint<'_>,
     marks: &Marks,
+    units: &DisplayUnits,
     s: Scale,
 ) -> Result<PlotFrame, PlotError> {
     let n = paint.colours.len();
     let (u_kind, v_kind) = (kind_of(&sweep.axis_names[0]), kind_of(&sweep.axis_names[1]));
-    let (uu, vu) = (Unit::of(u_kind), Unit::of(v_kind));
+    let (uu, vu) = (units.of(u_kind), units.of(v_kind));
     let (u_left, u_right) = edges(&sweep.u, u_kind)?;
     let (v_bottom, v_top) = edges(&sweep.v, v_kind)?;
     let segments = if marks.contour { det_contour(sweep) } else { Vec::new() };
@@ -233,27 +315,48 @@ fn draw_cells<DB: DrawingBackend>(
 
     area.fill(&WHITE)?;
     let (w, h) = area.dim_in_pixel();
-    let legend_x = s.ipx(LEFT_LABELS + 8.0);
+    let legend_x = if w > s.px(560.0) { s.ipx(LEFT_LABELS + 8.0) } else { s.ipx(8.0) };
     let legend_h = legend_height(area, &legend, legend_x, s)?;
     let (upper, legend_area) = area.split_vertically(h.saturating_sub(legend_h));
-    let bar_w = s.px(if matches!(paint.bar, ColourBar::None) { 16.0 } else { BAR_WIDTH });
-    let (chart_area, bar_area) = upper.split_horizontally(w.saturating_sub(bar_w));
 
     let fixed_name = sweep.mode.get(sweep.fixed_index).map(String::as_str).unwrap_or("?");
-    let fixed_unit = Unit::of(kind_of(fixed_name));
+    let fixed_unit = units.of(kind_of(fixed_name));
     let title = format!(
         "{} ({}, {} = {}{})",
         paint.title,
         units::mode_name(&sweep.mode),
         symbol(fixed_name),
         units::tick(fixed_unit.show(sweep.fixed_value)),
-        if fixed_unit.label.is_empty() { String::new() } else { format!(" {}", fixed_unit.label) },
+        fixed_unit.suffix(),
     );
+    let (lines, title_size) = title_lines(area, &title, w.saturating_sub(s.px(16.0)), s)?;
+    let line_h = s.px(title_size * 1.3);
+    let title_h = line_h * lines.len() as u32 + s.px(6.0);
+    let (title_area, body) = upper.split_vertically(title_h);
+    let title_font = s.font(title_size).pos(Pos::new(HPos::Center, VPos::Top));
+    for (k, line) in lines.iter().enumerate() {
+        let y = s.ipx(4.0) + (k as u32 * line_h) as i32;
+        title_area.draw(&Text::new(line.clone(), (w as i32 / 2, y), title_font.clone()))?;
+    }
+
+    // The bar's ticks and width, for the plot height the chart will get.
+    let (margin, x_labels_h) = (s.px(8.0), s.px(46.0));
+    let plot_h = f64::from(body.dim_in_pixel().1.saturating_sub(2 * margin + x_labels_h));
+    let (ticks, bar_w) = match &paint.bar {
+        ColourBar::Scale { fit: Some(fit), .. } => {
+            let ticks = bar_ticks(fit, plot_h, s);
+            let bar_w = bar_width(area, &ticks, s)?;
+            (ticks, bar_w)
+        }
+        ColourBar::Scale { fit: None, .. } => (Vec::new(), s.px(70.0)),
+        ColourBar::None => (Vec::new(), s.px(16.0)),
+    };
+    let (chart_area, bar_area) = body.split_horizontally(w.saturating_sub(bar_w));
+    let left_labels = s.px(if w > s.px(560.0) { LEFT_LABELS } else { LEFT_LABELS - 14.0 });
     let mut chart = ChartBuilder::on(&chart_area)
-        .caption(title, s.font(16.0))
-        .margin(s.px(8.0))
-        .x_label_area_size(s.px(46.0))
-        .y_label_area_size(s.px(LEFT_LABELS))
+        .margin(margin)
+        .x_label_area_size(x_labels_h)
+        .y_label_area_size(left_labels)
         .build_cartesian_2d(uu.show(u_left)..uu.show(u_right), vu.show(v_bottom)..vu.show(v_top))?;
 
     let (xr, yr) = chart.plotting_area().get_pixel_range();
@@ -279,6 +382,9 @@ fn draw_cells<DB: DrawingBackend>(
         value_unit,
         value_label,
         categories: paint.categories,
+        field: paint.field,
+        constant: paint.constant,
+        colour_range: paint.colour_range,
     };
 
     // Cells: one blit.
@@ -323,71 +429,27 @@ fn draw_cells<DB: DrawingBackend>(
 
     let u_desc = format!("{}{}", symbol(&sweep.axis_names[0]), uu.bracket());
     let v_desc = format!("{}{}", symbol(&sweep.axis_names[1]), vu.bracket());
-    let fmt = |x: &f64| units::tick(*x);
+    let (u_span, v_span) = (uu.show(u_right) - uu.show(u_left), vu.show(v_top) - vu.show(v_bottom));
+    let (u_fmt, v_fmt) = (|x: &f64| units::axis_tick(*x, u_span), |x: &f64| units::axis_tick(*x, v_span));
+    // As many ticks as fit: one per 64 CSS px across, one per 36 up.
+    let count = |pixels: usize, per: f64| ((pixels as f64 / f64::from(s.px(per))) as usize).clamp(2, 7);
     chart
         .configure_mesh()
         .disable_mesh()
         .x_desc(u_desc)
         .y_desc(v_desc)
-        .x_labels(7)
-        .y_labels(7)
-        .x_label_formatter(&fmt)
-        .y_label_formatter(&fmt)
+        .x_labels(count(pw, 64.0))
+        .y_labels(count(ph, 36.0))
+        .x_label_formatter(&u_fmt)
+        .y_label_formatter(&v_fmt)
         .label_style(s.font(12.0))
         .axis_desc_style(s.font(13.0))
         .draw()?;
 
-    if let ColourBar::Scale(scale, info) = &paint.bar {
-        draw_colour_bar(&bar_area, &frame, scale.as_ref(), info, s)?;
+    if let ColourBar::Scale { fit, info, drawn: true } = &paint.bar {
+        let text = description(fit.as_ref(), &info.quantity, &info.unit);
+        draw_colour_bar(&bar_area, &frame, fit.as_ref(), &ticks, &text, s)?;
     }
     draw_legend(&legend_area, &legend, legend_x, s)?;
     Ok(frame)
-}
-
-fn draw_colour_bar<DB: DrawingBackend>(
-    bar_area: &DrawingArea<DB, Shift>,
-    frame: &PlotFrame,
-    scale: Option<&ColourScale>,
-    info: &FieldInfo<'_>,
-    s: Scale,
-) -> Result<(), PlotError> {
-    let Some(scale) = scale else {
-        return centred_note(bar_area, "no data", s);
-    };
-    let (bx, by) = bar_area.get_pixel_range();
-    let top = u32::try_from(frame.top - by.start).unwrap_or(0);
-    let bottom = u32::try_from(by.end - 1 - frame.bottom).unwrap_or(0);
-    let (lo, hi) = scale.axis();
-    let mut bar = ChartBuilder::on(bar_area)
-        .margin_top(top)
-        .margin_bottom(bottom)
-        .margin_left(s.px(8.0))
-        .margin_right(s.px(2.0))
-        .set_label_area_size(LabelAreaPosition::Right, s.px(84.0).min(bx.len() as u32 / 2 + 1))
-        .build_cartesian_2d(0.0..1.0, lo..hi)?;
-    let (pr, yr) = bar.plotting_area().get_pixel_range();
-    let (w, h) = (pr.len(), yr.len());
-    blit(&bar.plotting_area().strip_coord_spec(), (w, h), |_, j| {
-        let t = if h > 1 { j as f64 / (h - 1) as f64 } else { 0.0 };
-        Some(scale.colour_at_axis(hi + t * (lo - hi)))
-    })?;
-    let label = format!("{}{}{}", if scale.is_log() { "log scale: " } else { "" }, info.quantity, info.unit.bracket());
-    let log = scale.is_log();
-    let fmt = move |y: &f64| {
-        if log {
-            units::tick(10_f64.powf(*y))
-        } else {
-            units::tick(*y)
-        }
-    };
-    bar.configure_mesh()
-        .disable_mesh()
-        .disable_x_axis()
-        .y_labels(6)
-        .y_label_formatter(&fmt)
-        .y_desc(label)
-        .label_style(s.font(12.0))
-        .axis_desc_style(s.font(13.0))
-        .draw()?;
-    Ok(())
 }

@@ -2,7 +2,25 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::super::units::DisplayUnits;
 use super::HeatmapField;
+
+/// Which values the colour scale spans.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase")]
+pub enum ValueRange {
+    /// From the smallest to the largest value of the reachable cells.
+    #[default]
+    Full,
+    /// From the 2nd to the 98th percentile of the reachable cells' finite
+    /// values (linear interpolation between order statistics: the
+    /// p-quantile of n sorted values x₀ ≤ … ≤ xₙ₋₁ is x_⌊h⌋ + (h − ⌊h⌋)
+    /// (x_⌊h⌋₊₁ − x_⌊h⌋) at h = (n − 1) p), taken of log10 of the positive
+    /// values on a log scale and of |det| (symmetric) for det. Cells beyond
+    /// an end take its colour; an end that clips a value is marked on the
+    /// colour bar (a triangle and a `≤` / `≥` label).
+    Robust,
+}
 
 /// What to draw over the cells.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -29,8 +47,8 @@ impl Default for Marks {
 
 /// Options of [`draw_heatmap`](super::draw_heatmap). In JSON:
 /// `{"field": ..., "marks": {...}, "logScale": false, "passFail": false,
-/// "pixelRatio": 1}`;
-/// all but `field` optional.
+/// "pixelRatio": 1, "units": {"length": "µm", "angle": "″"}, "range":
+/// "full"}`; all but `field` optional.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields)]
 pub struct HeatmapOptions {
@@ -54,11 +72,27 @@ pub struct HeatmapOptions {
     /// looks the same as at ratio 1, only sharper. Default 1.
     #[serde(default = "super::super::one")]
     pub pixel_ratio: f64,
+    /// Display units (default: axes in mm and °, each field in its own
+    /// default; see [`DisplayUnits`]).
+    #[serde(default)]
+    pub units: DisplayUnits,
+    /// The colour scale's range: `full` (default) or `robust`.
+    #[serde(default)]
+    pub range: ValueRange,
 }
 
 impl HeatmapOptions {
-    /// `field` with the default marks, linear colours, pixel ratio 1.
+    /// `field` with the default marks, linear colours over the full range,
+    /// pixel ratio 1, default units.
     pub fn new(field: HeatmapField) -> Self {
-        HeatmapOptions { field, marks: Marks::default(), log_scale: false, pass_fail: false, pixel_ratio: 1.0 }
+        HeatmapOptions {
+            field,
+            marks: Marks::default(),
+            log_scale: false,
+            pass_fail: false,
+            pixel_ratio: 1.0,
+            units: DisplayUnits::default(),
+            range: ValueRange::Full,
+        }
     }
 }
