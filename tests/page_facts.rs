@@ -16,6 +16,9 @@
 //!    or in the declarations fails here. The declarations are parsed by a
 //!    small reader of the TypeScript subset they use (interfaces, aliases,
 //!    unions, tuples, arrays, object literals).
+//! 3. The plot types the page reads (`PlotFrame`, `HeatmapCell`) declare
+//!    the keys of a drawn heatmap's frame and hover read-out, and
+//!    `DisplayUnits` names describe's unit choices.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -460,4 +463,57 @@ fn typescript_requests_declare_the_keys_of_the_goldens() {
         );
     }
     assert!(ts.contains(".task.describe"), "ApiRequest lacks the describe task");
+}
+
+/// Key paths of `value` serialised, as [`json_keys`] writes them.
+fn keys_of(value: &impl serde::Serialize) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    json_keys(&serde_json::to_value(value).unwrap(), "", &mut out);
+    out
+}
+
+/// The plot types the page reads declare what the plots return: the
+/// `PlotFrame` of a drawn heatmap (a continuous field and a categorical
+/// one, which between them have every key) and the `HeatmapCell` read-out
+/// of a hover over it; and `DisplayUnits` names exactly describe's unit
+/// choices.
+#[test]
+fn typescript_plot_frames_have_the_keys_drawn() {
+    use plotters::prelude::*;
+    use psp3::{draw_heatmap, HeatmapData, HeatmapField, HeatmapOptions, PlotBackend};
+
+    let decls = declarations();
+    let request = read(&root().join("tests/data/api/sweep.request.json"));
+    let live: Value = serde_json::from_str(&psp3::run_json(&request).unwrap()).unwrap();
+    let sweep: HeatmapData = serde_json::from_value(live["sweep"].clone()).unwrap();
+    let (mut frames, mut cells) = (BTreeSet::new(), BTreeSet::new());
+    for field in [HeatmapField::DirectMax(0), HeatmapField::Dominant(2)] {
+        let mut sink = String::new();
+        let root = PlotBackend::vector(SVGBackend::with_string(&mut sink, (480, 360))).into_drawing_area();
+        let frame = draw_heatmap(&root, &sweep, &HeatmapOptions::new(field)).unwrap();
+        frames.extend(keys_of(&frame));
+        let (px, py) = frame.pixel_of(0.0, 0.0);
+        cells.extend(keys_of(&frame.readout(&sweep, px, py).unwrap()));
+    }
+    assert_eq!(frames, declared(&decls, "PlotFrame", ""), "PlotFrame: keys differ from a drawn heatmap's");
+    assert_eq!(cells, declared(&decls, "HeatmapCell", ""), "HeatmapCell: keys differ from a hover's read-out");
+
+    let src = read(&root().join("src/wasm/types.rs"));
+    let decl = src.split("export interface DisplayUnits {").nth(1).expect("DisplayUnits").split('}').next().unwrap();
+    let d = describe();
+    for kind in ["length", "angle"] {
+        let names: Vec<&str> = decl
+            .split(&format!("{kind}?:"))
+            .nth(1)
+            .unwrap_or_else(|| panic!("DisplayUnits.{kind}"))
+            .split(';')
+            .next()
+            .unwrap()
+            .split('|')
+            .map(|n| n.trim().trim_matches('"'))
+            .collect();
+        let choices: Vec<&str> =
+            d["units"][kind]["choices"].as_array().unwrap().iter().map(|c| c["shown"].as_str().unwrap()).collect();
+        assert_eq!(names, choices, "DisplayUnits.{kind} and describe.units.{kind}.choices");
+    }
 }

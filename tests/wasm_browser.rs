@@ -80,6 +80,17 @@ fn bad_options_name_the_option() {
     let text = js_sys::Reflect::get(&message, &"message".into()).unwrap().as_string().unwrap();
     let e: serde_json::Value = serde_json::from_str(&text).unwrap();
     assert!(e["field"].as_str().unwrap().starts_with("options"), "{text}");
+    // An unknown display unit names its key and the accepted names.
+    let bad = js(r#"{"field": "det", "units": {"angle": "deg"}}"#);
+    let sweep = response(
+        r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
+            "u": {"min": -0.3, "max": 0.3, "count": 5}, "v": {"min": -0.3, "max": 0.3, "count": 5}}}}"#,
+    );
+    let err = psp3::wasm::draw_heatmap(canvas(200, 200), sweep, bad).unwrap_err();
+    let text = js_sys::Reflect::get(&JsValue::from(err), &"message".into()).unwrap().as_string().unwrap();
+    let e: serde_json::Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(e["field"], "options.units.angle", "{text}");
+    assert!(e["message"].as_str().unwrap().contains("°, ′, ″, mrad"), "{text}");
 }
 
 #[wasm_bindgen_test]
@@ -94,14 +105,38 @@ fn heatmap_cell_finds_the_cell_under_a_pixel() {
     // The pixel of (u, v) = (0.02, −0.02), by the frame's linear maps.
     let px = get("left") + (0.02 - get("uLeft")) / (get("uRight") - get("uLeft")) * (get("right") - get("left"));
     let py = get("top") + (-0.02 - get("vTop")) / (get("vBottom") - get("vTop")) * (get("bottom") - get("top"));
-    let cell = psp3::wasm::heatmap_cell(frame.clone(), px, py).unwrap();
+    let cell = psp3::wasm::heatmap_cell(frame.clone(), px, py, JsValue::UNDEFINED).unwrap();
     let at = |k: &str| js_sys::Reflect::get(&cell, &k.into()).unwrap().as_f64().unwrap();
     // iu = (0.02 + 0.04) / 0.02 = 3, iv = 0, index = 0 · 5 + 3.
     assert_eq!((at("iu"), at("iv"), at("index")), (3.0, 0.0, 3.0));
+    // The cell's grid values in mm: (20, −20).
+    assert!((at("u") - 20.0).abs() < 1e-9 && (at("v") + 20.0).abs() < 1e-9, "{} {}", at("u"), at("v"));
     // Far outside the plot area: no cell.
-    assert!(psp3::wasm::heatmap_cell(frame.clone(), -50.0, -50.0).unwrap().is_null());
+    assert!(psp3::wasm::heatmap_cell(frame.clone(), -50.0, -50.0, JsValue::UNDEFINED).unwrap().is_null());
+
+    // With the sweep: the status, its meaning as describe states it, and
+    // directMax[0] of cell 3 in mm.
+    let request = r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+            "u": {"min": -0.04, "max": 0.04, "count": 5}, "v": {"min": -0.02, "max": 0.02, "count": 3}}}}"#;
+    let json: serde_json::Value = serde_json::from_str(&psp3::run_json(request).unwrap()).unwrap();
+    let describe: serde_json::Value =
+        serde_json::from_str(&psp3::run_json(r#"{"task": {"describe": {}}}"#).unwrap()).unwrap();
+    let sweep = response(request);
+    let frame = psp3::wasm::draw_heatmap(canvas(400, 300), sweep.clone(), js(r#"{"field": "directMax0"}"#)).unwrap();
+    let cell = psp3::wasm::heatmap_cell(frame.clone(), px, py, sweep).unwrap();
+    let cell: serde_json::Value =
+        serde_json::from_str(&js_sys::JSON::stringify(&cell).unwrap().as_string().unwrap()).unwrap();
+    let status = json["sweep"]["status"][3].as_u64().unwrap();
+    assert_eq!(cell["status"], status);
+    assert_eq!(cell["reason"], describe["describe"]["statuses"][status as usize]["meaning"]);
+    match json["sweep"]["directMax"][0][3].as_f64() {
+        Some(si) => assert!((cell["value"].as_f64().unwrap() - si * 1e3).abs() <= 1e-9 * si.abs() * 1e3, "{cell}"),
+        None => assert!(cell["value"].is_null(), "{cell}"),
+    }
+    assert!(cell["text"].as_str().unwrap().starts_with("x = 20 mm, y = -20 mm"), "{cell}");
+
     // Not a frame: an error naming it.
-    let err = psp3::wasm::heatmap_cell(js(r#"{"left": "x"}"#), 0.0, 0.0).unwrap_err();
+    let err = psp3::wasm::heatmap_cell(js(r#"{"left": "x"}"#), 0.0, 0.0, JsValue::UNDEFINED).unwrap_err();
     let text = js_sys::Reflect::get(&JsValue::from(err), &"message".into()).unwrap().as_string().unwrap();
     assert!(text.contains("frame"), "{text}");
 }
