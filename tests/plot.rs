@@ -663,13 +663,19 @@ fn series_break_at_nulls_and_label_units() {
 
     let (s, r) = svg(|root| draw_series(root, &traj, &SeriesOptions::new(SeriesQuantity::Parasitic)));
     r.unwrap();
-    // Zαβ: the parasitic variables are x, y (mm) and γ (deg, right axis).
+    // Zαβ: the parasitic variables are x, y (mm) and γ (°, right axis).
     assert!(s.contains("angles [°]") && s.contains("γ (right)") && s.contains("\nx\n"));
     assert!(!s.contains("\nα\n"));
 
     let (s, r) = svg(|root| draw_series(root, &traj, &SeriesOptions::new(SeriesQuantity::PoseRates)));
     r.unwrap();
     assert!(s.contains("lengths [mm/s]") && s.contains("angles [°/s]"));
+    // Chosen units relabel both axes.
+    let units = psp3::DisplayUnits::named("µm", "mrad").unwrap();
+    let o = SeriesOptions { units, ..SeriesOptions::new(SeriesQuantity::PoseRates) };
+    let (s, r) = svg(|root| draw_series(root, &traj, &o));
+    r.unwrap();
+    assert!(s.contains("lengths [µm/s]") && s.contains("angles [mrad/s]"));
 
     let (s, r) = svg(|root| draw_series(root, &traj, &SeriesOptions::new(SeriesQuantity::B)));
     r.unwrap();

@@ -236,3 +236,29 @@ fn a_real_budget_draws_its_ranking_for_the_component_asked() {
     let root = PlotBackend::vector(SVGBackend::with_string(&mut sink, (W, H))).into_drawing_area();
     assert!(matches!(psp3::draw_budget_bars(&root, &data, &bad), Err(psp3::PlotError::InvalidOption(_))));
 }
+
+#[test]
+fn chosen_units_relabel_the_bars() {
+    // 30″ and 12″ in arc-minutes: 0.5′ and 0.2′ (60″ a minute).
+    let arcsec = std::f64::consts::PI / 648_000.0;
+    let data: BarsData = serde_json::from_value(serde_json::json!({
+        "name": "gamma",
+        "ranking": [{"label": "branch direction, in-plane", "contribution": 30.0 * arcsec},
+                    {"label": "base point, tangential", "contribution": 12.0 * arcsec}]
+    }))
+    .unwrap();
+    let units = psp3::DisplayUnits::named("µm", "′").unwrap();
+    let (s, f) = svg(&data, &BarsOptions { units, ..BarsOptions::default() });
+    assert!((f.factor - 10_800.0 / std::f64::consts::PI).abs() < 1e-9);
+    for text in ["0.5 ′", "0.2 ′", "contribution to δγ [′]"] {
+        assert!(s.contains(text), "missing {text:?}");
+    }
+    // δx in mm: 12 µm worst case is 0.012 mm.
+    let data: BarsData = serde_json::from_value(component()).unwrap();
+    let units = psp3::DisplayUnits::named("mm", "″").unwrap();
+    let (s, f) = svg(&data, &BarsOptions { units, ..BarsOptions::default() });
+    assert_eq!(f.factor, 1e3);
+    for text in ["worst case 0.012 mm", "contribution to δx [mm]"] {
+        assert!(s.contains(text), "missing {text:?}");
+    }
+}

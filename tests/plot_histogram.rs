@@ -137,3 +137,22 @@ fn without_a_run_a_note_and_a_wrong_component_is_an_error() {
     assert_eq!((o.component.as_str(), o.pixel_ratio), ("beta", 2.0));
     assert!(serde_json::from_str::<HistogramOptions>(r#"{"componnet": "z"}"#).is_err());
 }
+
+#[test]
+fn chosen_units_relabel_the_histogram() {
+    // z in mm: the spec ±10 µm is ±0.01 mm, the factor 1e3; α in
+    // arc-minutes: the spec ±5″ is ±5/60 = 0.08333′.
+    let mm = psp3::DisplayUnits::named("mm", "′").unwrap();
+    let (s, frame) = svg(&result(), &HistogramOptions { units: mm, ..HistogramOptions::new("z") });
+    assert_eq!(frame.unwrap().unwrap().factor, 1e3);
+    for label in ["δz [mm]", "spec ±0.01 mm", "linear bound ±0.008 mm"] {
+        assert!(s.contains(label), "missing {label:?}");
+    }
+    let (s, frame) = svg(&result(), &HistogramOptions { units: mm, ..HistogramOptions::new("alpha") });
+    assert!((frame.unwrap().unwrap().factor - 10_800.0 / std::f64::consts::PI).abs() < 1e-9);
+    for label in ["δα [′]", "spec ±0.08333 ′"] {
+        assert!(s.contains(label), "missing {label:?}");
+    }
+    let o: HistogramOptions = serde_json::from_str(r#"{"component": "z", "units": {"length": "mm"}}"#).unwrap();
+    assert_eq!((o.units.length.map(|u| u.name), o.units.angle), (Some("mm"), None));
+}
