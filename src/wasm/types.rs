@@ -351,7 +351,6 @@ export type SeriesQuantity =
   | "inputs" | "q" | "pose" | "parasitic" | "b" | "qDot" | "qDdot" | "poseRates" | "poseAccelerations";
 export interface SeriesOptions { quantity: SeriesQuantity; pixelRatio?: number; units?: DisplayUnits }
 export interface HistogramOptions { component: PoseVariable; pixelRatio?: number; units?: DisplayUnits }
-/** draw_histogram's plot area (canvas pixels), shown x at its edges, count at its top; shown = SI × factor. */
 export interface BudgetBarsOptions { component: PoseVariable; pixelRatio?: number; units?: DisplayUnits }
 /** draw_budget_bars' plot area (canvas pixels), shown value at its left and
  *  right edges (shown = SI × factor, in unit), and the ranking's indices
@@ -360,5 +359,6 @@ export interface BarsFrame {
   left: number; right: number; top: number; bottom: number; xLeft: number; xRight: number;
   factor: number; unit: string; order: number[];
 }
+/** draw_histogram's plot area (canvas pixels), shown x at its edges, count at its top; shown = SI × factor. */
 export interface HistogramFrame { left: number; right: number; top: number; bottom: number; xLeft: number; xRight: number; yTop: number; factor: number }
 "#;
