@@ -8,6 +8,7 @@ use super::super::defaults::{DEFAULT_RANK_TOLERANCE, MAX_ACCELERATION, MAX_RATE,
 use super::super::error::ApiError;
 use super::super::request::{AnalysisTask, ModeMatrixKind};
 use super::super::response::*;
+use super::super::units::Quantity;
 use super::super::validate::{self, Unit};
 use super::{arr3, configuration_out, echo, finite, mode_names, planar_pair, rows};
 use crate::model::{
@@ -279,9 +280,5 @@ pub(crate) fn analysis_info() -> AnalysisInfo {
 
 /// The kind of a limit's values: a key of `describe.units`.
 pub(crate) fn limit_unit(k: LimitKind) -> &'static str {
-    if k.is_angle() {
-        "angle"
-    } else {
-        "length"
-    }
+    if k.is_angle() { Quantity::Angle } else { Quantity::Length }.name()
 }
