@@ -257,7 +257,7 @@ pub fn draw_bars<DB: DrawingBackend>(
         .x_label_area_size(s.px(40.0))
         .y_label_area_size(label_area)
         .build_cartesian_2d(x0..x1, 0.0..(n.max(1) as f64))?;
-    let fmt = |x: &f64| units::tick(*x);
+    let fmt = |x: &f64| units::axis_tick(*x, x1 - x0);
     chart
         .configure_mesh()
         .disable_y_mesh()

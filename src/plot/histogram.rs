@@ -227,14 +227,14 @@ pub fn draw_histogram<DB: DrawingBackend>(
         .x_label_area_size(s.px(40.0))
         .y_label_area_size(s.px(64.0))
         .build_cartesian_2d(x0..x1, 0.0..top)?;
-    let fmt = |x: &f64| units::tick(*x);
+    let (x_fmt, y_fmt) = (|x: &f64| units::axis_tick(*x, x1 - x0), |y: &f64| units::axis_tick(*y, top));
     chart
         .configure_mesh()
         .disable_x_mesh()
         .x_desc(format!("δ{sym}{}", unit.bracket()))
         .y_desc("samples")
-        .x_label_formatter(&fmt)
-        .y_label_formatter(&fmt)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
         .label_style(s.font(12.0))
         .axis_desc_style(s.font(13.0))
         .light_line_style(RGBColor(240, 240, 240))

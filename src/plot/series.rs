@@ -300,7 +300,11 @@ pub fn draw_series<DB: DrawingBackend>(
         .right_y_label_area_size(if dual { s.px(64.0) } else { 0 })
         .build_cartesian_2d(t0..t1, y0..y1)?
         .set_secondary_coord(t0..t1, r0..r1);
-    let fmt = |x: &f64| units::tick(*x);
+    let (t_fmt, y_fmt, r_fmt) = (
+        |x: &f64| units::axis_tick(*x, t1 - t0),
+        |x: &f64| units::axis_tick(*x, y1 - y0),
+        |x: &f64| units::axis_tick(*x, r1 - r0),
+    );
     // Legs' quantities are named after the leg variable; mixed pose
     // variables after their kind.
     let legs_name = match options.quantity {
@@ -319,8 +323,8 @@ pub fn draw_series<DB: DrawingBackend>(
         .configure_mesh()
         .x_desc("t [s]")
         .y_desc(format!("{quantity}{}", left_unit.bracket()))
-        .x_label_formatter(&fmt)
-        .y_label_formatter(&fmt)
+        .x_label_formatter(&t_fmt)
+        .y_label_formatter(&y_fmt)
         .label_style(s.font(12.0))
         .axis_desc_style(s.font(13.0))
         .light_line_style(RGBColor(235, 235, 235))
@@ -330,7 +334,7 @@ pub fn draw_series<DB: DrawingBackend>(
         chart
             .configure_secondary_axes()
             .y_desc(format!("angles{}", right_unit.bracket()))
-            .y_label_formatter(&fmt)
+            .y_label_formatter(&r_fmt)
             .label_style(s.font(12.0))
             .axis_desc_style(s.font(13.0))
             .draw()?;
