@@ -13,7 +13,7 @@ use std::process::{Command, Stdio};
 
 use serde_json::Value;
 
-const KINDS: [&str; 6] = ["modes", "analysis", "forward", "trajectory", "sweep", "budget"];
+const KINDS: [&str; 7] = ["modes", "analysis", "forward", "trajectory", "sweep", "budget", "design"];
 
 fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("tests/data/api").join(name)

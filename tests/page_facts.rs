@@ -421,7 +421,7 @@ fn declared(decls: &BTreeMap<String, Ty>, name: &str, prefix: &str) -> BTreeSet<
         .collect()
 }
 
-const KINDS: [&str; 6] = ["modes", "analysis", "forward", "trajectory", "sweep", "budget"];
+const KINDS: [&str; 7] = ["modes", "analysis", "forward", "trajectory", "sweep", "budget", "design"];
 
 #[test]
 fn typescript_responses_have_the_keys_of_the_goldens() {

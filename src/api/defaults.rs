@@ -21,6 +21,11 @@ pub const DEFAULT_TURNS: f64 = 1.0;
 pub const MAX_SAMPLES: usize = 100_001;
 /// Largest number of values on one sweep axis.
 pub const MAX_GRID: usize = 1000;
+/// Largest number of values on one design-chart axis.
+pub const MAX_DESIGN_GRID: usize = 101;
+/// Largest number of workspace cells a design chart sweeps in all
+/// (designs × cells per design): 10⁸, about a minute natively.
+pub const MAX_DESIGN_CELLS: usize = 100_000_000;
 /// Range of a pose spec's half-widths, m or rad: a picometre (or 10⁻¹²
 /// rad) keeps s* and the boxes built from it well above underflow.
 pub const HALF_WIDTH_RANGE: [f64; 2] = [1e-12, MAX_TOLERANCE];

@@ -45,6 +45,8 @@ pub struct DescribeResult {
     pub budget: super::budget_response::BudgetInfo,
     /// An analysis's statuses, conditioning grades and limits.
     pub analysis: super::analysis_response::AnalysisInfo,
+    /// The `design` task's parameters and size limits.
+    pub design: super::design_response::DesignInfo,
 }
 
 /// Facts of the `specification` task.
@@ -429,6 +431,7 @@ pub(crate) fn describe() -> DescribeResult {
         specification: specification(),
         budget: super::task::budget::budget_info(),
         analysis: super::task::analysis::analysis_info(),
+        design: super::task::design::design_info(),
     }
 }
 

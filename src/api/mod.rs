@@ -5,6 +5,7 @@ mod analysis_response;
 mod budget_response;
 pub mod defaults;
 mod describe;
+mod design_response;
 mod error;
 mod finite;
 mod json_path;
@@ -25,6 +26,7 @@ pub use describe::{
     BranchesInfo, DefaultsInfo, DescribeResult, FieldInfo, FieldUnit, LimitsInfo, ModeFixedIndex, StatusInfo, Units,
     VariableInfo,
 };
+pub use design_response::*;
 pub use error::ApiError;
 pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};

@@ -85,6 +85,9 @@ pub enum Task {
     Budget(BudgetTask),
     /// What a client needs to show the answers: `{"describe": {}}`.
     Describe {},
+    /// A chart over two design parameters: a sweep per design and its
+    /// workspace indices.
+    Design(Box<DesignTask>),
 }
 
 /// Which 3×3 mode matrix to use (MODEL.md §4).
@@ -224,6 +227,36 @@ pub struct AxisInput {
     pub max: f64,
     /// Number of grid values (≥ 2).
     pub count: usize,
+}
+
+/// One axis of a design chart: a design or limit parameter and its values.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct DesignAxisInput {
+    /// `a`, `h`, `legAngles[i]`, `branchAngles[i]`, `stroke[1]` or
+    /// `maxTilt` (`describe.design.parameters`), m or rad.
+    pub parameter: String,
+    /// First value.
+    pub min: f64,
+    /// Last value.
+    pub max: f64,
+    /// Number of values (≥ 2).
+    pub count: usize,
+}
+
+/// A design chart: the request's robot with two parameters on a grid, each
+/// design swept as `sweep` says.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct DesignTask {
+    /// The first parameter (the chart's horizontal axis).
+    pub u: DesignAxisInput,
+    /// The second parameter (vertical).
+    pub v: DesignAxisInput,
+    /// The workspace sweep of every design, as the `sweep` task takes it
+    /// (`refineBoundary` and `refineExtremes` default to false here, and
+    /// the exact checks are not run).
+    pub sweep: SweepTask,
 }
 
 /// A sweep over a workspace plane: two inputs vary, one is fixed.

@@ -29,6 +29,8 @@ pub enum Response {
     Budget(Box<super::budget_response::BudgetResult>),
     /// Status codes, sweep fields, limits and defaults.
     Describe(Box<super::describe::DescribeResult>),
+    /// A design chart.
+    Design(Box<super::design_response::DesignResult>),
 }
 
 /// The geometry and limits actually used (defaults filled in).

@@ -7,6 +7,7 @@ use super::request::{Request, Task};
 use super::response::Response;
 use super::task::analysis::Analysis;
 use super::task::budget::BudgetAtPose;
+use super::task::design::Design;
 use super::task::forward::Forward;
 use super::task::modes;
 use super::task::specification::Specification;
@@ -81,6 +82,7 @@ fn answer(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, 
         Task::Sweep(t) => Response::Sweep(Box::new(Sweep::validate(t, &g)?.run(&g, &l, progress)?)),
         Task::Specification(t) => Response::Specification(Box::new(Specification::validate(t, &g)?.run(&g, &l)?)),
         Task::Budget(t) => Response::Budget(Box::new(BudgetAtPose::validate(t, &g)?.run(&g, &l)?)),
+        Task::Design(t) => Response::Design(Box::new(Design::validate(t, &g)?.run(&g, &l, progress))),
     })
 }
 

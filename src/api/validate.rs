@@ -7,17 +7,19 @@ use std::f64::consts::FRAC_PI_2;
 use nalgebra::Vector3;
 
 use super::defaults::{
-    DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, HALF_WIDTH_RANGE, MAX_GRID, MAX_LENGTH,
-    MAX_TOLERANCE, WEIGHT_RANGE,
+    DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, HALF_WIDTH_RANGE, MAX_DESIGN_GRID, MAX_GRID,
+    MAX_LENGTH, MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::error::{ApiError, Bound};
 use super::request::{
-    AxisInput, DeviationInput, GeometryInput, GroupToleranceInput, GroupValue, LimitsInput, PoseSpecInput,
+    AxisInput, DesignAxisInput, DeviationInput, GeometryInput, GroupToleranceInput, GroupValue, LimitsInput,
+    PoseSpecInput,
 };
 use super::units::Quantity;
 use crate::model::{
-    classify_all, group_sources, source_leg, Axis, Branch, Budget, Deviations, Geometry, Guarantee, Limits, Mode,
-    ModeClass, PoseSpec, PoseVar, SourceVector, Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS, MAX_DEVIATION, SOURCE_COUNT,
+    classify_all, group_sources, source_leg, Axis, Branch, Budget, DesignAxis, DesignParameter, Deviations, Geometry,
+    Guarantee, Limits, Mode, ModeClass, PoseSpec, PoseVar, SourceVector, Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS,
+    MAX_ANGLE, MAX_DEVIATION, SOURCE_COUNT,
 };
 
 /// The geometry, FUM defaults filled in, built with its deviations
@@ -332,6 +334,33 @@ pub(crate) fn axis(field: &str, var: PoseVar, a: &AxisInput) -> Result<Axis, Api
         ));
     }
     Ok(Axis { min: a.min, max: a.max, count: a.count })
+}
+
+/// One axis of a design chart: a parameter [`DesignParameter::parse`]
+/// knows, min < max within ±[`MAX_LENGTH`] (lengths) or ±[`MAX_ANGLE`]
+/// (angles), 2 to [`MAX_DESIGN_GRID`] values. Whether each value makes a
+/// robot is the design's own answer, not a request error.
+pub(crate) fn design_axis(field: &str, a: &DesignAxisInput) -> Result<DesignAxis, ApiError> {
+    let parameter = DesignParameter::parse(&a.parameter).ok_or_else(|| {
+        let names: Vec<String> = DesignParameter::ALL.iter().map(|p| p.name()).collect();
+        ApiError::new(
+            format!("{field}.parameter"),
+            format!("unknown design parameter `{}` (parameters: {})", a.parameter, names.join(", ")),
+        )
+    })?;
+    let (range, unit) = if parameter.is_angle() { (MAX_ANGLE, Unit::ANGLE) } else { (MAX_LENGTH, Unit::LENGTH) };
+    within(&format!("{field}.min"), a.min, [-range, range], unit)?;
+    within(&format!("{field}.max"), a.max, [-range, range], unit)?;
+    if a.min >= a.max {
+        return Err(ApiError::new(field, format!("need min < max, got [{}, {}]", a.min, a.max)));
+    }
+    if !(2..=MAX_DESIGN_GRID).contains(&a.count) {
+        return Err(ApiError::new(
+            format!("{field}.count"),
+            format!("need 2 to {MAX_DESIGN_GRID} values, got {}", a.count),
+        ));
+    }
+    Ok(DesignAxis { parameter, axis: Axis { min: a.min, max: a.max, count: a.count } })
 }
 
 /// An index into the three mode inputs.

@@ -60,6 +60,9 @@ pub const FUM_LEG_ANGLES: [f64; 3] = [0.0, 2.0 * PI / 3.0, 4.0 * PI / 3.0];
 /// machine is meant.
 pub const BASE_RADIUS_RANGE: [f64; 2] = [1e-3, 100.0];
 
+/// Largest |leg or branch angle| accepted, rad (±4π: two turns either way).
+pub const MAX_ANGLE: f64 = 4.0 * PI;
+
 /// Smallest angular separation between two legs (or two branches) accepted.
 const MIN_SEPARATION: f64 = 1e-3;
 
@@ -273,11 +276,11 @@ pub(crate) fn out_of_range(
 }
 
 fn check_angles(field: &'static str, angles: &[f64; 3]) -> Result<(), Error> {
-    if let Some(t) = angles.iter().find(|t| !t.is_finite() || t.abs() > 4.0 * PI) {
+    if let Some(t) = angles.iter().find(|t| !t.is_finite() || t.abs() > MAX_ANGLE) {
         return Err(out_of_range(
             field,
             *t,
-            ([-4.0 * PI, 4.0 * PI], [false, false], true),
+            ([-MAX_ANGLE, MAX_ANGLE], [false, false], true),
             format!("angles must be finite radians within ±4π, got {t}"),
         ));
     }

@@ -11,7 +11,7 @@
 //! branch → error → pose → parts → geometry → closure → limits → numeric → mode →
 //! closed_form → solver → continuation → route → jacobian → fast →
 //! inverse → classify → motion → singularity → status → sensitivity → tolerance →
-//! budget → exact → workspace → trajectory.
+//! budget → exact → workspace → design → trajectory.
 
 mod branch;
 mod budget;
@@ -19,6 +19,7 @@ mod classify;
 mod closed_form;
 mod closure;
 mod continuation;
+mod design;
 mod error;
 mod exact;
 mod fast;
@@ -55,12 +56,13 @@ pub use closure::{
     leg_parameter_jacobian, parameter_jacobian, residual as loop_residual, residual_norm, ClosureJacobian,
     Configuration, Coord, Coords,
 };
+pub use design::{design_chart, DesignAxis, DesignIndices, DesignParameter, DesignRow};
 pub use error::Error;
 pub use exact::{
     exact_error, exact_worst, linear_map, monte_carlo, monte_carlo_sources, ComponentStats, Distribution, ExactWorst,
     Histogram, MonteCarlo, MonteCarloOptions, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE,
 };
-pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES, MAX_DEVIATION};
+pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES, MAX_ANGLE, MAX_DEVIATION};
 pub use inverse::{flat_pose, forward, solve_all, solve_branch, solve_near, Solution};
 pub use jacobian::{
     actuator_forces, jac_jms_jc, jdjm, jfijm, mode_matrix, mode_row_names, mode_rows, pose_jacobian, Jacobians,

@@ -28,7 +28,8 @@ export type Task =
   | { sweep: SweepTask }
   | { specification: SpecificationTask }
   | { budget: BudgetTask }
-  | { describe: {} };
+  | { describe: {} }
+  | { design: DesignTask };
 export interface AnalysisTask {
   mode: PoseVariable[]; inputs: Vec3; branch?: string; modeMatrix?: ModeMatrixKind;
   actuatorTolerance?: Vec3; poseTolerance?: Vec3;
@@ -52,6 +53,10 @@ export interface SweepTask {
   poseSpec?: PoseSpec; weights?: Vec3; requireReachable?: boolean; exactChecks?: boolean;
   budget?: BudgetInput;
 }
+/** A design chart: two parameters (DescribeResult.design.parameters),
+ *  m or rad, and the sweep of every design. */
+export interface DesignAxisInput { parameter: string; min: number; max: number; count: number }
+export interface DesignTask { u: DesignAxisInput; v: DesignAxisInput; sweep: SweepTask }
 /** Half-width of a group of DescribeResult.budget.groups (m or rad by its
  *  kind): one for every leg, or one per leg; groups not named are 0. */
 export interface GroupToleranceInput { name: string; tolerance: number | Vec3 }
@@ -77,7 +82,18 @@ export interface SpecificationTask {
 export type ApiResponse =
   | { modes: ModesResult } | { analysis: AnalysisResult } | { forward: ForwardResult }
   | { trajectory: TrajectoryResult } | { sweep: SweepResult } | { describe: DescribeResult }
-  | { specification: SpecificationResult } | { budget: BudgetResult };
+  | { specification: SpecificationResult } | { budget: BudgetResult } | { design: DesignResult };
+/** One design's workspace indices (SI), or its `error`; u fastest. */
+export interface DesignRowOut {
+  u: number; v: number; error: string | null; cells: number; reachable: number;
+  reachableFraction: number | null; maximax: [number | null, number | null, number | null];
+  minimax: [number | null, number | null, number | null]; guaranteedTolerance: Vec3 | null;
+  binding: string | null; minAbsDet: number | null;
+}
+export interface DesignResult {
+  robot: RobotEcho; mode: [string, string, string]; parameters: [string, string];
+  units: ["length" | "angle", "length" | "angle"]; u: number[]; v: number[]; designs: DesignRowOut[];
+}
 export interface RobotEcho {
   a: number; legAngles: Vec3; branchAngles: Vec3; h: number; stroke: [number, number];
   branchLength: [number, number | null]; maxTilt: number | null; deviations: DeviationInput[];
@@ -260,6 +276,7 @@ export interface DescribeResult {
     conditioning: { name: string; meaning: string; above: number | null }[];
     limits: { name: string; unit: "length" | "angle" }[];
   };
+  design: { parameters: { name: string; kind: "length" | "angle" }[]; maxGrid: number; maxCells: number };
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
   units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
   limits: { maxGrid: number; maxCells: number; maxSamples: number; firstOrderRatio: number };

@@ -4,6 +4,7 @@
 
 pub(crate) mod analysis;
 pub(crate) mod budget;
+pub(crate) mod design;
 pub(crate) mod forward;
 pub(crate) mod modes;
 pub(crate) mod specification;

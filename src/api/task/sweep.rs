@@ -92,17 +92,9 @@ impl Sweep {
         })
     }
 
-    /// Runs the sweep: its small part and the core's per-cell arrays.
-    ///
-    /// # Errors
-    /// `task.sweep.u` / `task.sweep.v` when the core refuses the grid.
-    fn parts(
-        &self,
-        g: &Geometry,
-        l: &Limits,
-        progress: &mut dyn FnMut(f64),
-    ) -> Result<(SweepMeta, model::Sweep), ApiError> {
-        let spec = CellSpec {
+    /// What every cell of this sweep computes, on robot `g` within `l`.
+    pub(crate) fn cell_spec<'a>(&'a self, g: &'a Geometry, l: &'a Limits) -> CellSpec<'a> {
+        CellSpec {
             geometry: g,
             limits: l,
             mode: self.mode,
@@ -113,7 +105,35 @@ impl Sweep {
             singular_tolerance: DEFAULT_RANK_TOLERANCE,
             guarantee: self.guarantee,
             budget: self.budget.as_ref(),
-        };
+        }
+    }
+
+    /// The swept plane.
+    pub(crate) fn plane(&self) -> Plane {
+        self.plane
+    }
+
+    /// The mode.
+    pub(crate) fn mode(&self) -> Mode {
+        self.mode
+    }
+
+    /// The guarantee asked for, if any.
+    pub(crate) fn guarantee(&self) -> Option<Guarantee> {
+        self.guarantee
+    }
+
+    /// Runs the sweep: its small part and the core's per-cell arrays.
+    ///
+    /// # Errors
+    /// `task.sweep.u` / `task.sweep.v` when the core refuses the grid.
+    fn parts(
+        &self,
+        g: &Geometry,
+        l: &Limits,
+        progress: &mut dyn FnMut(f64),
+    ) -> Result<(SweepMeta, model::Sweep), ApiError> {
+        let spec = self.cell_spec(g, l);
         let s =
             sweep_with_progress(&spec, &self.plane, self.refine, progress).map_err(|e| ApiError::from_core(F, e))?;
         let ext = |o: Objective| {

@@ -1,0 +1,126 @@
+//! The `design` task: a chart over two design or limit parameters, a
+//! workspace sweep per design (`model::design_chart`), and each design's
+//! workspace indices.
+
+use super::super::defaults::MAX_DESIGN_CELLS;
+use super::super::design_response::{DesignInfo, DesignParameterInfo, DesignResult, DesignRowOut};
+use super::super::error::ApiError;
+use super::super::request::DesignTask;
+use super::super::units::Quantity;
+use super::super::validate;
+use super::sweep::Sweep;
+use super::{arr3, echo, mode_names};
+use crate::model::{design_chart, DesignAxis, DesignParameter, Geometry, Limits, Refinement};
+
+const F: &str = "task.design";
+
+/// A validated design chart.
+#[derive(Debug, Clone, PartialEq)]
+pub(crate) struct Design {
+    axes: [DesignAxis; 2],
+    sweep: Sweep,
+    refine: Refinement,
+}
+
+impl Design {
+    /// Checks `t` against the base robot `g`: two different parameters,
+    /// the sweep as the `sweep` task checks it, at most
+    /// [`MAX_DESIGN_CELLS`] cells in all.
+    ///
+    /// # Errors
+    /// The first field at fault, under `task.design`.
+    pub(crate) fn validate(t: &DesignTask, g: &Geometry) -> Result<Design, ApiError> {
+        let u = validate::design_axis(&format!("{F}.u"), &t.u)?;
+        let v = validate::design_axis(&format!("{F}.v"), &t.v)?;
+        if u.parameter == v.parameter {
+            return Err(ApiError::new(format!("{F}.v.parameter"), "the two axes must vary different parameters"));
+        }
+        let sweep = Sweep::validate(&t.sweep, g)
+            .map_err(|e| ApiError { field: e.field.replacen("task.sweep", &format!("{F}.sweep"), 1), ..e })?;
+        let plane = sweep.plane();
+        let cells = u.axis.count * v.axis.count * plane.u.count * plane.v.count;
+        if cells > MAX_DESIGN_CELLS {
+            return Err(ApiError::new(
+                F,
+                format!("{cells} cells in all (designs × cells per design); at most {MAX_DESIGN_CELLS}"),
+            ));
+        }
+        let refine = Refinement {
+            boundary: t.sweep.refine_boundary.unwrap_or(false),
+            extremes: t.sweep.refine_extremes.unwrap_or(false),
+        };
+        Ok(Design { axes: [u, v], sweep, refine })
+    }
+
+    /// The chart, `progress` called with the fraction of designs done.
+    pub(crate) fn run(&self, g: &Geometry, l: &Limits, progress: &mut dyn FnMut(f64)) -> DesignResult {
+        let base = self.sweep.cell_spec(g, l);
+        let rows = design_chart(&base, self.axes, &self.sweep.plane(), self.refine, progress);
+        let weights = self.sweep.guarantee().map(|gu| gu.weights);
+        let designs = rows
+            .iter()
+            .map(|r| {
+                let [u, v] = r.at;
+                match &r.indices {
+                    Ok(d) => DesignRowOut {
+                        u,
+                        v,
+                        error: None,
+                        cells: d.cells,
+                        reachable: d.reachable,
+                        reachable_fraction: Some(d.reachable_fraction()),
+                        maximax: d.maximax.map(|e| e.map(|e| e.value)),
+                        minimax: d.minimax.map(|e| e.map(|e| e.value)),
+                        guaranteed_tolerance: d
+                            .guaranteed
+                            .zip(weights)
+                            .filter(|((e, _), _)| e.value.is_finite())
+                            .map(|((e, _), w)| arr3(&(w * e.value))),
+                        binding: d.guaranteed.and_then(|(_, b)| b).map(|b| b.name().into()),
+                        min_abs_det: d.min_abs_det,
+                    },
+                    Err(e) => DesignRowOut {
+                        u,
+                        v,
+                        error: Some(e.to_string()),
+                        cells: 0,
+                        reachable: 0,
+                        reachable_fraction: None,
+                        maximax: [None; 3],
+                        minimax: [None; 3],
+                        guaranteed_tolerance: None,
+                        binding: None,
+                        min_abs_det: None,
+                    },
+                }
+            })
+            .collect();
+        let values = |a: &DesignAxis| (0..a.axis.count).map(|k| a.axis.value(k)).collect();
+        DesignResult {
+            robot: echo(g, l),
+            mode: mode_names(self.sweep.mode()),
+            parameters: self.axes.map(|a| a.parameter.name()),
+            units: self.axes.map(|a| kind(a.parameter).into()),
+            u: values(&self.axes[0]),
+            v: values(&self.axes[1]),
+            designs,
+        }
+    }
+}
+
+/// The kind of a parameter's values: a key of `describe.units`.
+fn kind(p: DesignParameter) -> &'static str {
+    if p.is_angle() { Quantity::Angle } else { Quantity::Length }.name()
+}
+
+/// The facts of `describe.design`.
+pub(crate) fn design_info() -> DesignInfo {
+    DesignInfo {
+        parameters: DesignParameter::ALL
+            .iter()
+            .map(|&p| DesignParameterInfo { name: p.name(), kind: kind(p).into() })
+            .collect(),
+        max_grid: super::super::defaults::MAX_DESIGN_GRID,
+        max_cells: MAX_DESIGN_CELLS,
+    }
+}

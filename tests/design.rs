@@ -1,0 +1,116 @@
+//! The `design` task (issue 13): every design row equals a separate sweep
+//! of that design, the guaranteed tolerance at the home pose against a
+//! hand derivation, designs that are not robots are rows with a reason,
+//! and bad requests name their field.
+
+use serde_json::{json, Value};
+
+fn respond(request: &Value) -> Value {
+    let text = psp3::run_json(&request.to_string()).unwrap_or_else(|e| panic!("{request}: {e}"));
+    serde_json::from_str(&text).unwrap()
+}
+
+/// Zαβ at z = 200 mm over α, β ∈ ±`half` rad (`n` × `n`), with a tilt spec
+/// of `t` rad on α and β.
+fn sweep_task(half: f64, n: usize, t: f64) -> Value {
+    json!({"mode": ["z", "alpha", "beta"], "fixedValue": 0.2,
+           "u": {"min": -half, "max": half, "count": n}, "v": {"min": -half, "max": half, "count": n},
+           "poseSpec": {"alpha": t, "beta": t}, "refineBoundary": false, "refineExtremes": false,
+           "exactChecks": false})
+}
+
+fn design_request(u: (&str, f64, f64), v: (&str, f64, f64), sweep: Value) -> Value {
+    json!({"task": {"design": {
+        "u": {"parameter": u.0, "min": u.1, "max": u.2, "count": 2},
+        "v": {"parameter": v.0, "min": v.1, "max": v.2, "count": 2},
+        "sweep": sweep}}})
+}
+
+#[test]
+fn every_row_is_the_sweep_of_its_design() {
+    let sweep = sweep_task(0.6, 15, 1e-4);
+    let d = respond(&design_request(("h", 0.0, 0.08), ("a", 0.15, 0.25), sweep.clone()));
+    let rows = d["design"]["designs"].as_array().unwrap();
+    assert_eq!(rows.len(), 4);
+    for (k, row) in rows.iter().enumerate() {
+        // u fastest: k = iv · 2 + iu.
+        let (h, a) = ([0.0, 0.08][k % 2], [0.15, 0.25][k / 2]);
+        assert_eq!((row["u"].as_f64().unwrap(), row["v"].as_f64().unwrap()), (h, a));
+        let s = respond(&json!({"geometry": {"a": a, "h": h}, "task": {"sweep": sweep}}));
+        let s = &s["sweep"];
+        assert_eq!(row["cells"], s["coverage"]["cells"], "design {k}");
+        assert_eq!(row["reachable"], s["coverage"]["reachable"], "design {k}");
+        for i in 0..3 {
+            assert_eq!(row["maximax"][i], s["maximax"][i]["value"], "design {k} maximax {i}");
+            assert_eq!(row["minimax"][i], s["minimax"][i]["value"], "design {k} minimax {i}");
+        }
+        assert_eq!(row["guaranteedTolerance"], s["guarantee"]["actuatorTolerance"], "design {k}");
+        assert_eq!(row["binding"], s["guarantee"]["binding"], "design {k}");
+        assert!(row["error"].is_null());
+        assert!(row["maximax"][1].is_number() && row["guaranteedTolerance"][0].is_number(), "design {k}: {row}");
+    }
+}
+
+#[test]
+fn the_guaranteed_tolerance_at_home_grows_with_the_base_radius_as_derived_by_hand() {
+    // At the flat pose (h any), q_i = z + a (α s_i − β c_i) to first order
+    // (θ = 0°, 120°, 240°), so β = −Σ c_i q_i / (3a/2): the worst |δβ| over
+    // the box |δq_i| ≤ δ is (1 + ½ + ½) δ / (3a/2) = 4δ / (3a), and α's
+    // (Σ |s_i| = √3) is smaller. A spec |δβ| ≤ t therefore needs δ* = 3ta/4,
+    // binding on β. The region is a hair around the home pose.
+    let t = 1e-4;
+    let d = respond(&design_request(("a", 0.1, 0.2), ("h", 0.0, 0.05), sweep_task(1e-9, 2, t)));
+    for row in d["design"]["designs"].as_array().unwrap() {
+        let a = row["u"].as_f64().unwrap();
+        let want = 0.75 * t * a;
+        for i in 0..3 {
+            let got = row["guaranteedTolerance"][i].as_f64().unwrap();
+            assert!((got / want - 1.0).abs() < 1e-6, "a = {a}: {got} vs {want}");
+        }
+        assert_eq!(row["binding"], "beta");
+        assert_eq!(row["reachableFraction"], 1.0);
+    }
+}
+
+#[test]
+fn a_design_that_is_not_a_robot_is_a_row_with_its_reason() {
+    let d = respond(&design_request(("a", 0.0005, 0.2), ("h", 0.0, 0.05), sweep_task(0.3, 5, 1e-4)));
+    let rows = d["design"]["designs"].as_array().unwrap();
+    for row in rows {
+        let a = row["u"].as_f64().unwrap();
+        if a < 1e-3 {
+            let why = row["error"].as_str().expect("a reason");
+            assert!(why.contains("base radius"), "{why}");
+            assert!(row["reachableFraction"].is_null() && row["maximax"][0].is_null());
+        } else {
+            assert!(row["error"].is_null(), "{}", row["error"]);
+            assert!(row["reachable"].as_u64().unwrap() > 0);
+        }
+    }
+    // The parameters' kinds, for the page's units.
+    assert_eq!(d["design"]["parameters"], json!(["a", "h"]));
+    assert_eq!(d["design"]["units"], json!(["length", "length"]));
+}
+
+#[test]
+fn bad_design_requests_name_the_field() {
+    let sweep = sweep_task(0.3, 5, 1e-4);
+    let error = |r: Value| psp3::run_json(&r.to_string()).unwrap_err();
+    let e = error(design_request(("radius", 0.1, 0.2), ("h", 0.0, 0.05), sweep.clone()));
+    assert_eq!(e.field, "task.design.u.parameter", "{e}");
+    assert!(e.message.contains("legAngles[1]"), "{e}");
+    let e = error(design_request(("h", 0.0, 0.05), ("h", 0.0, 0.1), sweep.clone()));
+    assert_eq!(e.field, "task.design.v.parameter", "{e}");
+    let e = error(design_request(("legAngles[1]", 2.0, 100.0), ("h", 0.0, 0.05), sweep.clone()));
+    assert_eq!(e.field, "task.design.u.max", "{e}");
+    assert_eq!(e.bound.as_ref().unwrap().unit, "angle");
+    let mut bad_sweep = sweep.clone();
+    bad_sweep["u"]["count"] = json!(1);
+    let e = error(design_request(("a", 0.1, 0.2), ("h", 0.0, 0.05), bad_sweep));
+    assert_eq!(e.field, "task.design.sweep.u.count", "{e}");
+    let mut big = design_request(("a", 0.1, 0.2), ("h", 0.0, 0.05), sweep_task(0.3, 1000, 1e-4));
+    big["task"]["design"]["u"]["count"] = json!(101);
+    big["task"]["design"]["v"]["count"] = json!(101);
+    let e = error(big);
+    assert_eq!(e.field, "task.design", "{e}");
+}
