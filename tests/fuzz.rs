@@ -225,7 +225,7 @@ fn task() -> impl Strategy<Value = Value> {
 
 /// Requests that succeed, every optional number given: the templates of
 /// [`sane_requests_with_a_hostile_number`].
-const SANE: [&str; 9] = [
+const SANE: [&str; 10] = [
     r#"{"geometry": {"a": 0.181, "legAngles": [0, 2.0944, 4.1888], "branchAngles": [0.1, 2.1, 4.2], "h": 0.01},
         "limits": {"stroke": [0.0, 0.4], "branchLength": [0.0, 0.5], "maxTilt": 1.2},
         "task": {"analysis": {"mode": ["z", "alpha", "beta"], "inputs": [0.2, 0.1, -0.05],
@@ -251,6 +251,10 @@ const SANE: [&str; 9] = [
     r#"{"geometry": {"h": 0.08}, "task": {"specification": {"mode": ["x", "y", "z"], "inputs": [0.0214, 0.037, 0.2],
             "poseSpec": {"x": 1e-5, "y": 2e-5, "z": 1e-5, "alpha": 1e-4, "beta": 1e-4, "gamma": 1e-4},
             "weights": [1, 2, 1], "monteCarlo": {"samples": 20, "seed": 5, "bins": 7}}}}"#,
+    r#"{"task": {"design": {"u": {"parameter": "h", "min": 0.0, "max": 0.08, "count": 2},
+            "v": {"parameter": "legAngles[1]", "min": 1.9, "max": 2.3, "count": 2},
+            "sweep": {"mode": ["x", "y", "z"], "fixedValue": 0.2, "u": {"min": -0.02, "max": 0.02, "count": 3},
+                      "v": {"min": -0.02, "max": 0.02, "count": 3}, "poseSpec": {"x": 1e-5}}}}}"#,
 ];
 
 /// The numbers of `v` but the sizes and indices (`count`, the number
