@@ -26,6 +26,7 @@ fn plain_spec<'a>(g: &'a Geometry, limits: &'a Limits, mode: Mode) -> CellSpec<'
         singular_tolerance: 1e-9,
         guarantee: None,
         budget: None,
+        conditioning: false,
     }
 }
 

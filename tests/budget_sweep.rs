@@ -50,6 +50,7 @@ fn cell_spec<'a>(g: &'a Geometry, l: &'a Limits, mode: Mode, b: Option<&'a Budge
         singular_tolerance: 1e-9,
         guarantee: None,
         budget: b,
+        conditioning: false,
     }
 }
 

@@ -73,6 +73,52 @@ fn the_guaranteed_tolerance_at_home_grows_with_the_base_radius_as_derived_by_han
 }
 
 #[test]
+fn the_conditioning_index_of_flat_poses_is_one_over_root_two_for_every_design() {
+    // At a flat pose (h any) ∂q/∂(z, α/a, β/a) has orthogonal columns of
+    // squared norms 3, 3/2, 3/2 (tests/status.rs): κ = √2 whatever a, so
+    // the mean of 1/κ over a region of flat poses (z varies, α = 0, β a
+    // hair) is 1/√2.
+    let sweep = json!({"mode": ["z", "alpha", "beta"], "fixedIndex": 1, "fixedValue": 0.0,
+                       "u": {"min": 0.1, "max": 0.3, "count": 3}, "v": {"min": -1e-9, "max": 1e-9, "count": 2}});
+    let d = respond(&design_request(("a", 0.12, 0.3), ("h", 0.0, 0.05), sweep));
+    for row in d["design"]["designs"].as_array().unwrap() {
+        let gci = row["conditioningIndex"].as_f64().unwrap();
+        assert!((gci - 0.5f64.sqrt()).abs() < 1e-9, "{row}");
+    }
+}
+
+#[test]
+fn the_conditioning_index_is_the_mean_of_one_over_kappa_of_the_analyses() {
+    // An independent route: an analysis at every cell's pose (the generic
+    // singularity report, not the sweep's closed-form cells), 1/condMode
+    // averaged over the poses within the workspace (0 where singular).
+    let (n, half) = (5, 0.4);
+    let sweep = json!({"mode": ["z", "alpha", "beta"], "fixedValue": 0.2,
+                       "u": {"min": -half, "max": half, "count": n}, "v": {"min": -half, "max": half, "count": n}});
+    let d = respond(&design_request(("h", 0.0, 0.06), ("a", 0.181, 0.2), sweep));
+    let row = &d["design"]["designs"][1];
+    let (h, a) = (row["u"].as_f64().unwrap(), row["v"].as_f64().unwrap());
+    assert_eq!((h, a), (0.06, 0.181));
+    let (mut sum, mut count) = (0.0, 0);
+    for iv in 0..n {
+        for iu in 0..n {
+            let at = |k: usize| -half + 2.0 * half * k as f64 / (n - 1) as f64;
+            let r = respond(&json!({"geometry": {"a": a, "h": h},
+                "task": {"analysis": {"mode": ["z", "alpha", "beta"], "inputs": [0.2, at(iu), at(iv)]}}}));
+            let an = &r["analysis"];
+            if an["solutions"][an["chosen"].as_u64().unwrap() as usize]["inWorkspace"] == true {
+                sum += an["singularity"]["condMode"].as_f64().map_or(0.0, |k| 1.0 / k);
+                count += 1;
+            }
+        }
+    }
+    assert_eq!(row["reachable"], count);
+    let gci = row["conditioningIndex"].as_f64().unwrap();
+    assert!((gci - sum / count as f64).abs() < 1e-9, "{gci} vs {}", sum / count as f64);
+    assert!(gci < 0.5f64.sqrt(), "tilted poses are worse conditioned than the flat one");
+}
+
+#[test]
 fn a_design_that_is_not_a_robot_is_a_row_with_its_reason() {
     let d = respond(&design_request(("a", 0.0005, 0.2), ("h", 0.0, 0.05), sweep_task(0.3, 5, 1e-4)));
     let rows = d["design"]["designs"].as_array().unwrap();

@@ -35,6 +35,7 @@ fn cells<'a>(g: &'a Geometry, limits: &'a Limits, mode: Mode, guarantee: Guarant
         singular_tolerance: 1e-9,
         guarantee: Some(guarantee),
         budget: None,
+        conditioning: false,
     }
 }
 

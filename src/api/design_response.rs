@@ -54,6 +54,10 @@ pub struct DesignRowOut {
     pub binding: Option<String>,
     /// The smallest |det| of the mode matrix over the reachable cells.
     pub min_abs_det: Option<f64>,
+    /// The global conditioning index (Gosselin & Angeles): the mean of
+    /// 1/κ over the reachable cells, κ as `status.conditioning.kappa` of
+    /// an analysis (0 at an IKS); 0 to 1, larger is better.
+    pub conditioning_index: Option<f64>,
 }
 
 /// What `describe.design` says: the parameters a chart may vary.

@@ -130,6 +130,9 @@ pub struct DesignIndices {
     pub guaranteed: Option<(Extreme, Option<PoseVar>)>,
     /// The smallest |det| of the mode matrix over the reachable cells.
     pub min_abs_det: Option<f64>,
+    /// The global conditioning index: the mean of 1/κ over the reachable
+    /// cells ([`global_conditioning_index`]).
+    pub conditioning_index: Option<f64>,
 }
 
 impl DesignIndices {
@@ -150,6 +153,7 @@ impl DesignIndices {
             minimax: [0, 1, 2].map(|k| s.extreme(Objective::InverseMax(k))),
             guaranteed: s.extreme(Objective::Guaranteed).map(|e| (e, s.guaranteed_binding)),
             min_abs_det,
+            conditioning_index: global_conditioning_index(s),
         }
     }
 
@@ -157,6 +161,27 @@ impl DesignIndices {
     pub fn reachable_fraction(&self) -> f64 {
         self.reachable as f64 / self.cells as f64
     }
+}
+
+/// The global conditioning index of sweep `s` (Gosselin & Angeles 1991):
+/// the mean over its reachable cells of 1/κ, κ the mode matrix's condition
+/// number in homogeneous units (`CellMetrics::kappa`; 1/κ = 0 at an IKS),
+/// between 0 (singular everywhere) and 1 (isotropic everywhere). Gosselin
+/// and Angeles integrate over the workspace; on a regular grid the mean is
+/// that integral's rectangle rule. (They take κ in a weighted Frobenius
+/// norm; psp3 has one condition number, the 2-norm one its statuses grade.)
+/// `None` without a reachable cell or without κ (a sweep not asked for it).
+pub fn global_conditioning_index(s: &Sweep) -> Option<f64> {
+    if s.kappa.len() != s.status.len() {
+        return None;
+    }
+    let (sum, n) = s
+        .status
+        .iter()
+        .zip(&s.kappa)
+        .filter(|(c, _)| c.reachable())
+        .fold((0.0, 0usize), |(sum, n), (_, k)| (sum + 1.0 / k, n + 1));
+    (n > 0).then(|| sum / n as f64)
 }
 
 /// One design of a chart.
@@ -186,7 +211,7 @@ pub fn design_chart(
         for iu in 0..u.axis.count {
             let at = [u.axis.value(iu), v.axis.value(iv)];
             let indices = design(base, [u.parameter, v.parameter], at).and_then(|(g, l)| {
-                let spec = CellSpec { geometry: &g, limits: &l, ..*base };
+                let spec = CellSpec { geometry: &g, limits: &l, conditioning: true, ..*base };
                 sweep(&spec, plane, refine).map(|s| DesignIndices::of(&s))
             });
             rows.push(DesignRow { at, indices });

@@ -180,6 +180,20 @@ pub fn mode_rows(full: &Matrix6x3, mode: Mode) -> Matrix3<f64> {
     Matrix3::from_fn(|r, k| full[(vars[r].index(), k)])
 }
 
+/// The mode matrix `m` of `mode` in homogeneous units: its angle-input
+/// rows (rad/m) multiplied by the characteristic length `a` (the base
+/// radius), so every row is m/m — what psp3's condition numbers are taken
+/// of ([`Conditioning`](super::numeric::Conditioning)).
+pub fn homogeneous_mode_matrix(m: &Matrix3<f64>, mode: Mode, a: f64) -> Matrix3<f64> {
+    let mut h = *m;
+    for (k, v) in mode.vars().iter().enumerate() {
+        if v.is_angle() {
+            h.row_mut(k).scale_mut(a);
+        }
+    }
+    h
+}
+
 /// The 3×3 mode matrix from JDJM.
 ///
 /// `pose_rates = true`: ∂(inputs)/∂q, the inputs' rows of

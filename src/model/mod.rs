@@ -56,7 +56,7 @@ pub use closure::{
     leg_parameter_jacobian, parameter_jacobian, residual as loop_residual, residual_norm, ClosureJacobian,
     Configuration, Coord, Coords,
 };
-pub use design::{design_chart, DesignAxis, DesignIndices, DesignParameter, DesignRow};
+pub use design::{design_chart, global_conditioning_index, DesignAxis, DesignIndices, DesignParameter, DesignRow};
 pub use error::Error;
 pub use exact::{
     exact_error, exact_worst, linear_map, monte_carlo, monte_carlo_sources, ComponentStats, Distribution, ExactWorst,
@@ -65,8 +65,8 @@ pub use exact::{
 pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES, MAX_ANGLE, MAX_DEVIATION};
 pub use inverse::{flat_pose, forward, solve_all, solve_branch, solve_near, Solution};
 pub use jacobian::{
-    actuator_forces, jac_jms_jc, jdjm, jfijm, mode_matrix, mode_row_names, mode_rows, pose_jacobian, Jacobians,
-    LegVectors, Matrix3x6, Matrix6x3, Matrix9, Matrix9x3,
+    actuator_forces, homogeneous_mode_matrix, jac_jms_jc, jdjm, jfijm, mode_matrix, mode_row_names, mode_rows,
+    pose_jacobian, Jacobians, LegVectors, Matrix3x6, Matrix6x3, Matrix9, Matrix9x3,
 };
 pub use limits::{first_violation, tilt, violations, LimitKind, Limits, Violation};
 pub use mode::Mode;

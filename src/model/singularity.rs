@@ -7,7 +7,7 @@
 use nalgebra::{Matrix3, Matrix6};
 
 use super::geometry::Geometry;
-use super::jacobian::Jacobians;
+use super::jacobian::{homogeneous_mode_matrix, Jacobians};
 use super::mode::Mode;
 use super::numeric::{condition, is_singular, rank, singular_values, Conditioning};
 
@@ -67,12 +67,7 @@ impl SingularityReport {
         let m = m.copied().unwrap_or_else(Matrix3::zeros);
         let svm = singular_values(&m);
         let a = g.a();
-        let mut m_h = m;
-        for (k, v) in mode.vars().iter().enumerate() {
-            if v.is_angle() {
-                m_h.row_mut(k).scale_mut(a);
-            }
-        }
+        let m_h = homogeneous_mode_matrix(&m, mode, a);
         let mut jf_h = jf;
         for c in 3..6 {
             jf_h.column_mut(c).unscale_mut(a);

@@ -78,6 +78,7 @@ impl Design {
                             .map(|((e, _), w)| arr3(&(w * e.value))),
                         binding: d.guaranteed.and_then(|(_, b)| b).map(|b| b.name().into()),
                         min_abs_det: d.min_abs_det,
+                        conditioning_index: d.conditioning_index,
                     },
                     Err(e) => DesignRowOut {
                         u,
@@ -91,6 +92,7 @@ impl Design {
                         guaranteed_tolerance: None,
                         binding: None,
                         min_abs_det: None,
+                        conditioning_index: None,
                     },
                 }
             })

@@ -105,6 +105,7 @@ impl Sweep {
             singular_tolerance: DEFAULT_RANK_TOLERANCE,
             guarantee: self.guarantee,
             budget: self.budget.as_ref(),
+            conditioning: false,
         }
     }
 

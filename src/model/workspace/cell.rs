@@ -13,10 +13,12 @@ use crate::model::closure::Configuration;
 use crate::model::fast::{kernel, xyz_tilt, FoldTable};
 use crate::model::geometry::Geometry;
 use crate::model::inverse::solve_branch;
-use crate::model::jacobian::{jdjm, mode_matrix, mode_rows, pose_jacobian, LegVectors, Matrix6x3};
+use crate::model::jacobian::{
+    homogeneous_mode_matrix, jdjm, mode_matrix, mode_rows, pose_jacobian, LegVectors, Matrix6x3,
+};
 use crate::model::limits::{first_violation, LimitKind, Limits};
 use crate::model::mode::Mode;
-use crate::model::numeric::is_singular;
+use crate::model::numeric::{condition, is_singular};
 use crate::model::pose::PoseVar;
 use crate::model::route::{continued_branches, default_branch, route, Route};
 use crate::model::sensitivity::{box_max, box_volume, planar_norm};
@@ -124,6 +126,9 @@ pub struct CellSpec<'a> {
     /// The error budget of every source (MODEL.md §12) and its synthesis,
     /// if one is asked for.
     pub budget: Option<&'a Budget>,
+    /// Whether each cell computes κ, the mode matrix's condition number in
+    /// homogeneous units (an SVD per cell: asked for by design charts).
+    pub conditioning: bool,
 }
 
 /// Metrics of one cell (NaN where undefined).
@@ -150,6 +155,10 @@ pub struct CellMetrics {
     pub guaranteed: f64,
     /// The pose component that binds s*.
     pub binding: Option<PoseVar>,
+    /// κ of the mode matrix in homogeneous units
+    /// ([`homogeneous_mode_matrix`], +∞ at an IKS; NaN unless
+    /// [`CellSpec::conditioning`]).
+    pub kappa: f64,
     /// The error budget (with a budget in the spec and a regular loop
     /// system at fixed actuators).
     pub budget: Option<BudgetCell>,
@@ -168,6 +177,7 @@ impl CellMetrics {
             inverse_volume: f64::NAN,
             guaranteed: f64::NAN,
             binding: None,
+            kappa: f64::NAN,
             budget: None,
         }
     }
@@ -242,6 +252,9 @@ pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>, pose: Option<&Matrix6x3>) 
     if let (Some(g), Some(p)) = (&spec.guarantee, pose) {
         let s = g.at(p);
         (out.guaranteed, out.binding) = (s.scale, s.binding);
+    }
+    if spec.conditioning {
+        out.kappa = condition(&homogeneous_mode_matrix(m, spec.mode, spec.geometry.a()));
     }
     out
 }

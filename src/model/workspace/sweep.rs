@@ -55,6 +55,9 @@ pub struct Sweep {
     /// The guaranteed tolerance's scale s* per cell (NaN without a
     /// guarantee or a value, `+∞` where unbounded).
     pub guaranteed: Vec<f64>,
+    /// κ per cell ([`CellMetrics::kappa`](super::cell::CellMetrics::kappa); empty unless
+    /// [`CellSpec::conditioning`]).
+    pub kappa: Vec<f64>,
     /// The minimum of s* over the reachable cells.
     pub guaranteed_min: Option<Extreme>,
     /// The component that binds at [`Sweep::guaranteed_min`].
@@ -123,6 +126,7 @@ fn sweep_by(
         maximax_planar_norm: None,
         minimax: [None; 3],
         guaranteed: if spec.guarantee.is_some() { nan() } else { Vec::new() },
+        kappa: if spec.conditioning { nan() } else { Vec::new() },
         guaranteed_min: None,
         guaranteed_binding: None,
         refined: [None; 8],
@@ -167,6 +171,9 @@ fn sweep_by(
             }
             if let Some(g) = s.guaranteed.get_mut(k) {
                 *g = m.guaranteed;
+            }
+            if let Some(x) = s.kappa.get_mut(k) {
+                *x = m.kappa;
             }
             s.consider(&m, u, v);
             if let Some(b) = &mut s.budget {
@@ -237,6 +244,7 @@ mod tests {
                 singular_tolerance: 1e-9,
                 guarantee: None,
                 budget: None,
+                conditioning: false,
             };
             let fast = FastCells::new(&spec).expect("the fast route serves this spec");
             let fixed = mode.position(PoseVar::Z).unwrap();
@@ -287,6 +295,7 @@ mod tests {
                 singular_tolerance: 1e-9,
                 guarantee: None,
                 budget: None,
+                conditioning: false,
             };
             let axis = Axis { min: -range, max: range * 0.93, count: 13 };
             let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
@@ -332,6 +341,7 @@ mod tests {
             singular_tolerance: 1e-9,
             guarantee: None,
             budget: None,
+            conditioning: false,
         };
         let fast = FastCells::new(&spec).unwrap();
         let (mut inside, mut outside) = (0, 0);
