@@ -18,6 +18,7 @@ import { reportError, clearMarks } from './marks.js';
 import * as spec from './spec.js';
 import { state } from './state.js';
 import * as U from './units.js';
+import * as controls from './controls.js';
 
 const fmt = U.fmt;
 const HINT = 'Type a tolerance to see each part\u2019s share of the pose error.';
@@ -256,6 +257,7 @@ function render(res) {
   if (!componentChosen) {
     const first = res.components.find((c) => c.spec != null)?.name ?? res.mode[0];
     $('budget-component').value = first;
+    controls.markDefault('budget-component');
   }
   drawBars();
 }
@@ -263,6 +265,7 @@ function render(res) {
 /** The user chose the chart's component: keep it. */
 export function chooseComponent() {
   componentChosen = true;
+  controls.markChosen('budget-component');
   drawBars();
 }
 
@@ -295,7 +298,10 @@ export function applyBudgetLink(part) {
     $(`budget-tol-${i}`).value = '';
     $(`budget-free-${i}`).checked = false;
   });
-  if (!part || typeof part !== 'object') return;
+  if (!part || typeof part !== 'object') {
+    componentChosen = false;
+    return;
+  }
   const index = (name) => groups().findIndex((g) => g.name === name);
   if (Array.isArray(part.tolerances)) {
     for (const t of part.tolerances) {
@@ -308,7 +314,7 @@ export function applyBudgetLink(part) {
   if (typeof part.monteCarlo === 'boolean') $('budget-mc').checked = part.monteCarlo;
   if (U.variableNames().includes(part.component)) {
     $('budget-component').value = part.component;
-    componentChosen = true;
+    chooseComponent();
   }
   state.budgetKey = '';
 }

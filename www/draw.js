@@ -89,6 +89,27 @@ export function cellAt(frame, canvas, event) {
   return exported('heatmap_cell')(frame, px, py);
 }
 
+/**
+ * Where grid cell (iu, iv) of a heatmap lies on its canvas, in CSS
+ * pixels from the canvas's top left: `{left, top, width, height}`. The
+ * inverse of the core's cell rule (PlotFrame::cell_at, documented in
+ * pkg/psp3.d.ts): the plot area `left..right` holds `u.count` equal
+ * columns, u drawn rightwards when `u.min ≤ u.max`; rows likewise, v
+ * upwards. For the page's cell cursor.
+ */
+export function cellBox(frame, canvas, iu, iv) {
+  const nu = frame.u.count;
+  const nv = frame.v.count;
+  const j = frame.u.min <= frame.u.max ? iu : nu - 1 - iu;
+  const k = frame.v.min <= frame.v.max ? nv - 1 - iv : iv;
+  const cw = (frame.right - frame.left) / nu;
+  const ch = (frame.bottom - frame.top) / nv;
+  const box = cssBox(canvas);
+  const sx = box.width / canvas.width;
+  const sy = box.height / canvas.height;
+  return { left: (frame.left + j * cw) * sx, top: (frame.top + k * ch) * sy, width: cw * sx, height: ch * sy };
+}
+
 /** Draw the robot at an analysis result; yaw and pitch in rad; errorScale null = auto. */
 export function robot(canvas, analysis, { yaw, pitch, errorScale }) {
   const pixelRatio = fitCanvas(canvas);

@@ -6,6 +6,7 @@ import { h, fill, byId as $, table } from './dom.js';
 import { call } from './core.js';
 import { clearMarks, markElement } from './marks.js';
 import * as U from './units.js';
+import * as controls from './controls.js';
 
 /** The page's start: mode Zαβ at z = 200 mm, a 10 N downward load. */
 export const HOME = { mode: ['z', 'alpha', 'beta'], inputs: [0.2, 0, 0], wrench: [0, 0, -10, 0, 0, 0] };
@@ -226,9 +227,16 @@ function selectMode(mode) {
 /** Show the tolerances the core used in fields left empty. */
 export function fillEmptyTolerances(res) {
   const tq = res.sensitivity.direct?.actuatorTolerance;
-  if (tq && [0, 1, 2].every((i) => $(`tol-q-${i}`).value === '')) tq.forEach((v, i) => setField(`tol-q-${i}`, 'length', v));
+  const ids = (p) => [0, 1, 2].map((i) => `${p}-${i}`);
+  if (tq && ids('tol-q').every((id) => $(id).value === '')) {
+    tq.forEach((v, i) => setField(`tol-q-${i}`, 'length', v));
+    controls.markDefault(ids('tol-q'));
+  }
   const tx = res.sensitivity.inverse.poseTolerance;
-  if ([0, 1, 2].every((i) => $(`tol-x-${i}`).value === '')) tx.forEach((v, i) => setField(`tol-x-${i}`, res.mode[i], v));
+  if (ids('tol-x').every((id) => $(id).value === '')) {
+    tx.forEach((v, i) => setField(`tol-x-${i}`, res.mode[i], v));
+    controls.markDefault(ids('tol-x'));
+  }
 }
 
 /** Fill the whole form from an analysis result (the core's echo) and its request. */

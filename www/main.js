@@ -16,7 +16,8 @@ import * as map from './map.js';
 import * as spec from './spec.js';
 import * as budget from './budget.js';
 import * as traj from './trajectory.js';
-import { parseLink, writeHash, flushHash } from './link.js';
+import { parseLink, writeHash, flushHash, commit, navigated } from './link.js';
+import * as controls from './controls.js';
 import { state } from './state.js';
 import * as U from './units.js';
 
@@ -74,8 +75,11 @@ function showAnalysis(res, req) {
   spec.maybeSpec();
   budget.maybeBudget();
   renderAnalysis(res);
+  map.showCell();
   const s = res.singularity;
   setAnalysisStatus(s.singular.length ? 'singular' : s.nearSingular ? 'near-singular' : 'ok', s.singular.length || s.nearSingular ? 'warn' : 'ok');
+  // The trajectory is around the pose until the user moves it.
+  traj.followPose(res.mode, res.inputs);
   writeHash();
   traj.maybeTrajectory();
 }
@@ -106,57 +110,70 @@ function homeRequest() {
   return { task: { analysis: { mode, inputs, wrench } } };
 }
 
-/** Load a state (from a link or the home pose): the core validates it. */
+/** The page at the home pose: every control at its default (remembered by controls.js). */
+function applyHome() {
+  const req = homeRequest();
+  form.loadModes({}, {});
+  const res = call(req, 'analysis');
+  controls.restoreHome();
+  form.fillFromAnalysis(res, req);
+  labelAll(res.mode);
+  map.setupMapAxes(res.mode, { keepCounts: true });
+  spec.applySpecLink(null);
+  budget.applyBudgetLink(null);
+  traj.setupTrajectory(res.mode, res.inputs);
+  controls.captureHome();
+  return { req, res };
+}
+
+/**
+ * Load a state (from a link or the home pose): the page starts at home,
+ * then takes an older link's request JSON (the core validates it) or the
+ * link's controls.
+ */
 function applyState(link) {
   $('notice').hidden = true;
   const problems = [...link.problems];
-  let req = null;
-  let res = null;
+  let { req, res } = applyHome();
+  let fellBack = false;
   if (link.state) {
     const s = link.state;
     if (!s.task || typeof s.task !== 'object' || !s.task.analysis || typeof s.task.analysis !== 'object') {
       problems.push('the link\'s state is not an analysis request ({"task": {"analysis": …}})');
+      fellBack = true;
     } else {
       try {
         form.loadModes(s.geometry ?? {}, s.limits ?? {});
         res = call(s, 'analysis');
         req = s;
+        form.fillFromAnalysis(res, req);
+        labelAll(res.mode);
+        map.setupMapAxes(res.mode, { keepCounts: true });
+        traj.setupTrajectory(res.mode, res.inputs);
       } catch (err) {
         const { field, message } = describe(err);
         problems.push(`the link's state is invalid${field ? ` at ${field}` : ''}: ${message}`);
+        form.loadModes({}, {});
+        fellBack = true;
       }
     }
   }
-  const home = !res;
-  if (home) {
-    req = homeRequest();
-    form.loadModes({}, {});
-    res = call(req, 'analysis');
-  }
-  if (problems.length) {
-    showNotice(`This link could not be used as it is: ${problems.join('; ')}.${home ? ' Showing the home pose instead.' : ''}`);
-  }
-  form.fillFromAnalysis(res, req);
-  labelAll(res.mode);
-  map.setupMapAxes(res.mode, { keepCounts: true });
   map.applyMapLink(link.map, res.mode);
-  spec.applySpecLink(link.spec);
-  budget.applyBudgetLink(link.budget);
-  traj.setupTrajectory(res.mode, res.inputs);
+  if (link.spec) spec.applySpecLink(link.spec);
+  if (link.budget) budget.applyBudgetLink(link.budget);
+  if (link.controls.length) applyControls(link.controls, problems, res);
+  if (problems.length) {
+    showNotice(`This link could not be used as it is: ${problems.join('; ')}.${fellBack ? ' Showing the home pose instead.' : ''}`);
+  }
   state.sweepKey = '';
   state.trajectoryKey = '';
   // Run again from the filled form, so that what we keep is the form's request.
-  if (!runAnalysis()) showAnalysis(res, req);
+  if (!runAnalysis() && !link.controls.length) showAnalysis(res, req);
 }
 
-// ------------------------------------------------------------------ boot --
-
-function onModeChange() {
-  const mode = form.currentMode();
+/** What a mode change resets (the robot stays where the inputs put it). */
+function setupMode(mode) {
   labelAll(mode);
-  const conf = state.analysis?.solutions[state.analysis.chosen];
-  // Keep the robot where it is: the new inputs are the current pose's values.
-  if (conf) mode.forEach((v, i) => form.setField(`input-${i}`, v, conf.pose[v]));
   // Pose tolerances have the units of the inputs: let the core's defaults in.
   for (let i = 0; i < 3; i++) $(`tol-x-${i}`).value = '';
   $('branch').value = '';
@@ -165,20 +182,79 @@ function onModeChange() {
     $(`acc-${i}`).value = '';
   }
   map.setupMapAxes(mode);
+}
+
+/**
+ * Set the controls a link names, in the order the page derives its
+ * defaults: geometry (the modes list), the mode, the analysis form, the
+ * map's fixed input (its axes), the trajectory (around the inputs), the
+ * rest. The analysis after it validates the values.
+ */
+function applyControls(list, problems, res) {
+  const values = new Map(list);
+  const done = new Set();
+  const set = (id) => {
+    if (!values.has(id) || done.has(id)) return false;
+    done.add(id);
+    const el = document.getElementById(id);
+    if (!el || !(el instanceof HTMLInputElement || el instanceof HTMLSelectElement)) {
+      problems.push(`the link names a control this page does not have (“${id}”)`);
+      return false;
+    }
+    if (!controls.write(el, values.get(id))) {
+      problems.push(`the link's “${id}” is not one of its choices`);
+      return false;
+    }
+    return true;
+  };
+  const ids = list.map(([id]) => id);
+  const inForm = (id) => document.getElementById(id)?.closest('#inputs');
+  const geometry = ids.filter((id) => /^(geo-|lim-)/.test(id));
+  if (geometry.map(set).some(Boolean)) {
+    const base = form.readBase();
+    if (base) form.loadModes(base.geometry, base.limits);
+  }
+  if (values.has('mode') && values.get('mode') !== $('mode').value && set('mode')) setupMode(form.currentMode());
+  ids.filter(inForm).forEach(set);
+  if (set('map-fixed')) map.setupMapAxes(form.currentMode(), { fixed: Number($('map-fixed').value) });
+  const inputs = form.readBase()?.task.analysis.inputs ?? res.inputs;
+  traj.setupTrajectory(form.currentMode(), inputs);
+  ids.forEach(set);
+  form.syncTolSame();
+  form.syncBranchAngles();
+  traj.syncTrajectoryKind();
+  if (ids.some((id) => /^traj-(center|start|end)-/.test(id))) traj.movedByUser();
+  if (values.has('spec-hist-component')) spec.chooseHistogram();
+  if (values.has('budget-component')) budget.chooseComponent();
+}
+
+// ------------------------------------------------------------------ boot --
+
+function onModeChange() {
+  const mode = form.currentMode();
+  const conf = state.analysis?.solutions[state.analysis.chosen];
+  // Keep the robot where it is: the new inputs are the current pose's values.
+  if (conf) mode.forEach((v, i) => form.setField(`input-${i}`, v, conf.pose[v]));
+  setupMode(mode);
   const inputs = conf ? mode.map((v) => conf.pose[v]) : [0, 0, 0];
   traj.setupTrajectory(mode, inputs);
+  commit();
   runAnalysis();
 }
+
+/** A number field in the middle of typing (`-`, `1e`): not a value yet. */
+const typing = (e) => e.type === 'input' && !e.judged && e.target.validity?.badInput === true;
 
 function wire() {
   const inputs = $('inputs');
   inputs.addEventListener('submit', (e) => e.preventDefault());
   inputs.addEventListener('input', (e) => {
-    if (e.target.id === 'mode') return;
+    if (e.target.id === 'mode' || typing(e)) return;
     // An analysis takes well under a millisecond: follow every keystroke.
     scheduleAnalysis(0);
   });
   inputs.addEventListener('change', (e) => {
+    commit();
     if (e.target.id === 'mode') onModeChange();
     else if (e.target.id === 'tol-same') {
       form.syncTolSame();
@@ -194,8 +270,9 @@ function wire() {
     } else scheduleAnalysis(0);
   });
   $('reset').addEventListener('click', () => {
-    history.replaceState(null, '', state.embed ? '#embed' : location.pathname + location.search);
-    applyState({ embed: state.embed, state: null, map: null, spec: null, budget: null, problems: [] });
+    // A committed change: Back brings the state before the reset back.
+    commit();
+    applyState({ embed: state.embed, state: null, map: null, spec: null, budget: null, controls: [], problems: [] });
   });
   $('notice-close').addEventListener('click', () => {
     $('notice').hidden = true;
@@ -204,20 +281,27 @@ function wire() {
   for (const id of ['view-yaw', 'view-pitch', 'view-error']) $(id).addEventListener('input', drawRobot);
 
   const mapInputs = ['map-u-min', 'map-u-max', 'map-u-count', 'map-v-min', 'map-v-max', 'map-v-count'];
-  for (const id of mapInputs) $(id).addEventListener('input', () => { map.maybeSweep(); writeHash(); });
+  for (const id of mapInputs) {
+    $(id).addEventListener('input', (e) => {
+      if (typing(e)) return;
+      map.maybeSweep();
+      writeHash();
+    });
+  }
   $('map-fixed').addEventListener('change', () => {
     map.setupMapAxes(form.currentMode(), { fixed: Number($('map-fixed').value) });
     map.maybeSweep();
     writeHash();
   });
   $('map-field').addEventListener('change', () => { map.drawMap(); writeHash(); });
-  $('map-extreme').addEventListener('change', map.drawMap);
-  $('map-log').addEventListener('change', map.drawMap);
+  $('map-extreme').addEventListener('change', () => { map.drawMap(); writeHash(); });
+  $('map-log').addEventListener('change', () => { map.drawMap(); writeHash(); });
   $('map-passfail').addEventListener('change', () => { map.drawMap(); writeHash(); });
 
   const specInputs = $('spec-inputs');
   specInputs.addEventListener('submit', (e) => e.preventDefault());
-  const onSpec = () => {
+  const onSpec = (e) => {
+    if (typing(e)) return;
     spec.maybeSpec();
     // The budget is compared with the spec, and a synthesis fits it.
     budget.maybeBudget();
@@ -232,7 +316,8 @@ function wire() {
 
   const budgetInputs = $('budget-inputs');
   budgetInputs.addEventListener('submit', (e) => e.preventDefault());
-  const onBudget = () => {
+  const onBudget = (e) => {
+    if (typing(e)) return;
     budget.maybeBudget();
     // The map's sweeps carry the tolerances (the budget's fields).
     map.maybeSweep();
@@ -243,8 +328,17 @@ function wire() {
   $('budget-component').addEventListener('change', () => { budget.chooseComponent(); writeHash(); });
   $('map-run').addEventListener('click', () => map.maybeSweep({ now: true }));
   $('map-cancel').addEventListener('click', () => sweeper.cancel());
-  $('map-canvas').addEventListener('mousemove', map.mapHover);
-  $('map-canvas').addEventListener('click', (e) => map.mapClick(e, runAnalysis));
+  const moveRobot = () => {
+    commit();
+    runAnalysis();
+  };
+  // A finger's touch reads the cell too (a tap then clicks it).
+  $('map-canvas').addEventListener('pointermove', map.mapHover);
+  $('map-canvas').addEventListener('pointerdown', map.mapHover);
+  $('map-canvas').addEventListener('click', (e) => map.mapClick(e, moveRobot));
+  $('map-canvas').addEventListener('keydown', (e) => map.mapKey(e, moveRobot));
+  $('map-canvas').addEventListener('focus', map.showCursor);
+  $('map-canvas').addEventListener('blur', map.hideCursor);
   $('map-png').addEventListener('click', map.exportPng);
   $('map-csv').addEventListener('click', map.exportCsv);
   $('export-json').addEventListener('click', exportJson);
@@ -256,12 +350,24 @@ function wire() {
   });
 
   $('trajectory').addEventListener('input', (e) => {
-    if (e.target.id === 'traj-quantity') return;
+    if (e.target.id === 'traj-quantity' || typing(e)) return;
+    if (/^traj-(center|start|end)-/.test(e.target.id)) traj.movedByUser();
     traj.maybeTrajectory();
+    writeHash();
   });
-  $('traj-kind').addEventListener('change', traj.syncTrajectoryKind);
-  $('traj-axes').addEventListener('change', traj.syncTrajectoryUnits);
-  $('traj-quantity').addEventListener('change', traj.drawTrajectory);
+  $('traj-kind').addEventListener('change', () => { traj.syncTrajectoryKind(); writeHash(); });
+  $('traj-axes').addEventListener('change', () => { traj.syncTrajectoryUnits(); writeHash(); });
+  $('traj-quantity').addEventListener('change', () => { traj.drawTrajectory(); writeHash(); });
+  $('traj-timing').addEventListener('change', writeHash);
+  for (const id of ['view-yaw', 'view-pitch', 'view-error']) $(id).addEventListener('change', writeHash);
+
+  // A number left half typed (`-`) is judged when the user leaves it.
+  document.addEventListener('focusout', (e) => {
+    if (e.target.validity?.badInput !== true) return;
+    const judged = new Event('input', { bubbles: true });
+    judged.judged = true;
+    e.target.dispatchEvent(judged);
+  });
   $('traj-run').addEventListener('click', () => traj.maybeTrajectory({ now: true }));
 
   // Redraw at the new size (and devicePixelRatio) when a canvas is resized.
@@ -279,11 +385,16 @@ function wire() {
   draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas', 'spec-hist', 'budget-bars'].map($), redraw);
   matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', redraw);
 
-  window.addEventListener('hashchange', () => {
+  // Back, Forward, or an address edited by hand: show the state it names.
+  const onNavigate = () => {
+    if (!state.booted || !navigated()) return;
     const link = parseLink();
     setEmbed(link.embed);
     applyState(link);
-  });
+    flushHash();
+  };
+  window.addEventListener('popstate', onNavigate);
+  window.addEventListener('hashchange', onNavigate);
 }
 
 function setEmbed(on) {
@@ -312,6 +423,8 @@ async function boot() {
     budget.labelBudget();
     state.booted = true;
     applyState(link);
+    // The entry the page opened on holds its first state: later pose changes are new entries.
+    flushHash();
   } catch (err) {
     setAnalysisStatus('error', 'error');
     showNotice(`The calculator could not start: ${describe(err).message}`);

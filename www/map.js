@@ -17,6 +17,7 @@ import * as spec from './spec.js';
 import * as budget from './budget.js';
 import { state } from './state.js';
 import * as U from './units.js';
+import * as controls from './controls.js';
 
 /** The label of a sweep field for `mode`, naming its variable. */
 function fieldLabel(f, mode) {
@@ -70,6 +71,7 @@ export function setupMapAxes(mode, { fixed = defaultFixedIndex(mode) ?? 0, keepC
     $(`map-${axis}-max`).value = String(hi);
     if (!keepCounts || !$(`map-${axis}-count`).value) $(`map-${axis}-count`).value = '61';
   });
+  controls.markDefault('map-fixed', ['u', 'v'].flatMap((a) => [`map-${a}-min`, `map-${a}-max`]));
 }
 
 /** The sweep request of the current form and map controls (SI), or null. */
@@ -158,6 +160,7 @@ function startSweep(req, key) {
     })
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
+      s.request = req.task.sweep;
       state.sweep = s;
       // The core's sweep takes a spec once its answer has a place for it.
       const learned = s.packed.meta.guarantee !== undefined && !state.sweepTakesSpec;
@@ -220,6 +223,8 @@ export function drawMap() {
     $('map-canvas').dataset.frame = JSON.stringify({ left: f.left, right: f.right, top: f.top, bottom: f.bottom, uLeft: f.uLeft, uRight: f.uRight, vTop: f.vTop, vBottom: f.vBottom, valueFactor: f.valueFactor });
     $('map-png').disabled = false;
     $('map-csv').disabled = false;
+    if (document.activeElement === $('map-canvas')) showCursor();
+    else showCell();
   } catch (err) {
     $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
     $('map-status').classList.add('error');
@@ -227,20 +232,54 @@ export function drawMap() {
   renderExtremes(s);
 }
 
+/** The tolerances a sweep assumed (its request's, else the core's defaults), SI. */
+function sweepTolerances(s) {
+  const d = facts().defaults;
+  const t = s.request ?? {};
+  return {
+    actuator: t.actuatorTolerance ?? [0, 1, 2].map(() => d.actuatorTolerance),
+    pose: t.poseTolerance ?? [0, 1, 2].map(() => d.poseTolerance),
+  };
+}
+
+/**
+ * The extremes over the map, each in plain words with the tolerance it
+ * assumes (the actuator box for the maximax, the pose box for the paper's
+ * minimax) and over which cells.
+ */
 function renderExtremes(s) {
   const [nu, nv] = s.axisNames;
   const at = (e) => (e ? `at ${U.symbol(nu)} = ${U.show(nu, e.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, e.v)} ${U.unitOf(nv).unit}` : '');
+  const tol = sweepTolerances(s);
+  const len = U.unitOf('length').unit;
+  const same = tol.actuator.every((t) => t === tol.actuator[0]);
+  const box = same ? `±${U.show('length', tol.actuator[0])} ${len}` : `±(${tol.actuator.map((t) => U.show('length', t)).join(', ')}) ${len}`;
+  const over = `over ${s.reachableCount} reachable of ${s.status.length} cells`;
+  const maximax = (what) => `maximax of ${what} ${over}, under the actuator box ${box} (the paper's Algorithm 1)`;
+  const poseBox = s.mode.map((v, k) => `δ${U.symbol(v)} ${U.show(v, tol.pose[k])} ${U.unitOf(v).unit}`).join(', ');
+  const minimax = (what) => `minimax of ${what} ${over}, for the pose box ±(${poseBox}) (the paper's Algorithm 2; not a guarantee)`;
   const rows = [];
-  s.maximax.forEach((e, k) => rows.push([`maximax δ${U.symbol(s.mode[k])}`, e ? `${U.show(s.mode[k], e.value)} ${U.unitOf(s.mode[k]).unit}` : '—', at(e)]));
+  s.maximax.forEach((e, k) => {
+    const d = `|δ${U.symbol(s.mode[k])}|`;
+    rows.push([`Largest pose error ${d} if the actuators err`, maximax(d), e ? `${U.show(s.mode[k], e.value)} ${U.unitOf(s.mode[k]).unit}` : '—', at(e)]);
+  });
   const pu = U.pairUnit(s.planarPair);
   const pn = s.maximaxPlanarNorm;
-  rows.push(['maximax planar norm', pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', at(pn)]);
-  s.minimax.forEach((e, i) => rows.push([`minimax δq${i + 1}`, e ? `${U.show('length', e.value)} ${U.unitOf('length').unit}` : '—', at(e)]));
-  rows.push(...specRows(s.packed.meta, at));
+  const planar = `‖(δ${U.symbol(s.planarPair[0])}, δ${U.symbol(s.planarPair[1])})‖`;
+  rows.push([`Largest planar error ${planar} if the actuators err`, maximax(planar), pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', at(pn)]);
+  s.minimax.forEach((e, i) => {
+    const d = `|δq${i + 1}|`;
+    rows.push([`Actuator ${i + 1} accuracy the pose box needs (the smallest over the map of the largest ${d})`, minimax(d), e ? `${U.show('length', e.value)} ${len}` : '—', at(e)]);
+  });
+  rows.push(...specRows(s.packed.meta, at).map(([a, b, c]) => [a, '', b, c]));
+  const fixed = s.mode[s.fixedIndex];
   fill($('map-extremes'), table({
-    rows: rows.map(([a, b, c]) => [{ text: a, th: true }, { text: '', node: h('span', {}, h('span', { class: 'value', text: b }), c ? h('small', { class: 'where', text: c }) : null) }]),
+    rows: rows.map(([what, assumes, value, where]) => [
+      { text: '', th: true, node: h('span', {}, what, assumes ? h('small', { class: 'assumes', text: assumes }) : null) },
+      { text: '', node: h('span', {}, h('span', { class: 'value', text: value }), where ? h('small', { class: 'where', text: where }) : null) },
+    ]),
     className: 'kv extremes',
-    caption: `Over the map (${U.symbol(s.mode[s.fixedIndex])} = ${U.show(s.mode[s.fixedIndex], s.fixedValue)} ${U.unitOf(s.mode[s.fixedIndex]).unit})`,
+    caption: `Extremes over the ${s.reachableCount} reachable cells of ${s.status.length} (${U.symbol(fixed)} = ${U.show(fixed, s.fixedValue)} ${U.unitOf(fixed).unit})`,
   }));
 }
 
@@ -283,15 +322,16 @@ function hit(event) {
   return draw.cellAt(state.sweepFrame, $('map-canvas'), event);
 }
 
-/** Show the value under the mouse, in the units the map's colour bar uses. */
-export function mapHover(event) {
+const HOVER_HINT = 'Hover over the map (or focus it and use the arrow keys) to read a value; click (tap, Enter) to move the robot there.';
+
+/** Show the value of cell `c` ({iu, iv, index}), in the units the map's colour bar uses. */
+function readout(c) {
   const s = state.sweep;
   const frame = state.sweepFrame;
   const out = $('map-hover');
   if (!s || !frame) return;
-  const c = hit(event);
   if (!c) {
-    out.textContent = 'Hover over the map to read a value; click to move the robot there.';
+    out.textContent = HOVER_HINT;
     return;
   }
   const [nu, nv] = s.axisNames;
@@ -308,6 +348,13 @@ export function mapHover(event) {
     h('span', { class: 'hint', id: 'map-hover-status', dataset: { code: String(code) }, text: `(${statusMeaning(code)})` }));
 }
 
+/** Show the value under the mouse (or a finger), in the units the map's colour bar uses. */
+export function mapHover(event) {
+  const c = hit(event);
+  if (c) cursor = c;
+  readout(c);
+}
+
 /** A cell's value as the map shows it: a category's name (a categorical map), else in the colour bar's unit. */
 function shownValue(frame, value) {
   if (value == null) return '—';
@@ -315,17 +362,113 @@ function shownValue(frame, value) {
   return `${U.showIn({ factor: frame.valueFactor }, value)} ${frame.valueUnit}`;
 }
 
-/** Move the form's inputs to the clicked cell and run `analyse`. */
-export function mapClick(event, analyse) {
+let cursor = null; // the keyboard's cell {iu, iv, index}, or the last one hovered
+let selected = null; // the cell the robot was moved to {iu, iv, index}, for the summary
+
+/** Move the form's inputs to cell `c` of the sweep and run `analyse`. */
+function moveTo(c, analyse) {
   const s = state.sweep;
-  const c = hit(event);
-  if (!c) return;
   const idx = [0, 1, 2].filter((i) => i !== s.fixedIndex);
   if (currentMode().join(',') !== s.mode.join(',')) return;
   setField(`input-${idx[0]}`, s.mode[idx[0]], s.uValues[c.iu]);
   setField(`input-${idx[1]}`, s.mode[idx[1]], s.vValues[c.iv]);
   setField(`input-${s.fixedIndex}`, s.mode[s.fixedIndex], s.fixedValue);
+  selected = { ...c, sweep: s };
   analyse();
+}
+
+/** Move the form's inputs to the clicked (tapped) cell and run `analyse`. */
+export function mapClick(event, analyse) {
+  const c = hit(event);
+  if (!c) return;
+  cursor = c;
+  moveTo(c, analyse);
+}
+
+/** The cell {iu, iv, index} of grid indices (iu, iv), clamped to the grid. */
+function cellOf(iu, iv) {
+  const s = state.sweep;
+  const cu = Math.min(Math.max(iu, 0), s.u.count - 1);
+  const cv = Math.min(Math.max(iv, 0), s.v.count - 1);
+  return { iu: cu, iv: cv, index: cv * s.u.count + cu };
+}
+
+/**
+ * The map read by keyboard: the arrow keys move a cell cursor (with
+ * Shift ten cells), Home/End go to the row's ends, Enter or Space moves
+ * the robot to the cursor's cell.
+ */
+export function mapKey(event, analyse) {
+  const s = state.sweep;
+  if (!s || !state.sweepFrame) return;
+  const step = event.shiftKey ? 10 : 1;
+  // Arrows move on the screen: right is the direction u is drawn in, up is v's.
+  const du = s.u.min <= s.u.max ? 1 : -1;
+  const dv = s.v.min <= s.v.max ? 1 : -1;
+  const c = cursor ?? cellOf(Math.floor(s.u.count / 2), Math.floor(s.v.count / 2));
+  const moves = {
+    ArrowRight: [du * step, 0], ArrowLeft: [-du * step, 0], ArrowUp: [0, dv * step], ArrowDown: [0, -dv * step],
+    Home: [-s.u.count * du, 0], End: [s.u.count * du, 0],
+  };
+  if (event.key in moves) {
+    const [mu, mv] = moves[event.key];
+    cursor = cellOf(c.iu + mu, c.iv + mv);
+  } else if (event.key === 'Enter' || event.key === ' ') {
+    cursor = c;
+    moveTo(c, analyse);
+  } else return;
+  event.preventDefault();
+  showCursor();
+}
+
+/** Draw the keyboard's cell cursor on the map, and read its cell. */
+export function showCursor() {
+  const s = state.sweep;
+  const box = $('map-cursor');
+  if (!s || !state.sweepFrame) {
+    box.hidden = true;
+    return;
+  }
+  cursor = cursor ? cellOf(cursor.iu, cursor.iv) : cellOf(Math.floor(s.u.count / 2), Math.floor(s.v.count / 2));
+  const r = draw.cellBox(state.sweepFrame, $('map-canvas'), cursor.iu, cursor.iv);
+  Object.assign(box.style, { left: `${r.left}px`, top: `${r.top}px`, width: `${r.width}px`, height: `${r.height}px` });
+  box.hidden = false;
+  readout(cursor);
+  showCell(cursor);
+}
+
+/** Hide the cell cursor (the map lost the focus). */
+export function hideCursor() {
+  $('map-cursor').hidden = true;
+}
+
+/**
+ * The summary at the map of a cell (the cursor's, else the one the robot
+ * was moved to): where it is, its status, and its direct and inverse
+ * figures from the sweep.
+ */
+export function showCell(c = null) {
+  const s = state.sweep;
+  const out = $('map-cell');
+  const cell = c ?? (selected && selected.sweep === s ? selected : null);
+  if (!s || !cell) {
+    out.hidden = true;
+    return;
+  }
+  const [nu, nv] = s.axisNames;
+  const code = s.status[cell.index];
+  const shown = (f) => {
+    const v = cellValue(s.cells[f.name][cell.index]);
+    const u = U.fieldUnit(f, s.mode, s.planarPair);
+    return v == null ? '—' : `${U.showIn(u, v)} ${u.unit}`.trim();
+  };
+  const picked = facts().fields.filter((f, k) => k === 0 || (f.index !== null && (f.unit === 'input' || f.unit === 'actuator')));
+  fill(out,
+    h('p', {}, h('strong', { text: `${c ? 'Cursor' : 'Robot moved to'} ${U.symbol(nu)} = ${U.show(nu, s.uValues[cell.iu])} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, s.vValues[cell.iv])} ${U.unitOf(nv).unit}` }),
+      ' ', h('span', { id: 'map-cell-status', dataset: { code: String(code) }, class: facts().statuses[code]?.reachable ? 'ok' : 'bad', text: statusMeaning(code) })),
+    table({ rows: picked.map((f) => [{ text: fieldLabel(f, s.mode), th: true }, { text: shown(f) }]), className: 'kv cell-summary' }),
+    c ? h('p', { class: 'hint', text: 'Enter moves the robot here.' }) : null);
+  out.hidden = false;
 }
 
 /** The CSV column of a field: its key, variable and SI unit. */

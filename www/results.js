@@ -193,23 +193,30 @@ function matrixFigure(name, description, m, rowNames, colNames) {
     fill(fig, caption, h('p', { class: 'bad', text: 'undefined here (singular)' }));
     return fig;
   }
-  const rows = m.map((r, i) => [cell(rowNames?.[i] ?? String(i + 1), { th: true }), ...r.map((x) => cell(fmt(x, { digits: 5, zero: 1e-12 }), { title: String(x) }))]);
+  const rowLabels = m.map((_, i) => rowNames?.[i] ?? String(i + 1));
+  const colLabels = colNames ?? m[0].map((_, j) => String(j + 1));
+  const rows = m.map((r, i) => [cell(rowLabels[i], { th: true }), ...r.map((x) => cell(fmt(x, { digits: 5, zero: 1e-12 }), { title: String(x) }))]);
   const tsv = m.map((r) => r.map((x) => String(x)).join('\t')).join('\n');
+  // With "copy with labels": a header row of the columns' names, each row led by its name.
+  const labelled = [['', ...colLabels].join('\t'), ...m.map((r, i) => [rowLabels[i], ...r.map((x) => String(x))].join('\t'))].join('\n');
+  const label = `copy ${name}`;
   const button = h('button', {
     type: 'button',
     class: 'copy secondary',
     text: 'copy',
-    title: 'copy as tab-separated text (full precision, SI)',
+    title: `copy ${name} as tab-separated text (full precision, SI)`,
+    attrs: { 'aria-label': label },
     on: {
       click: async () => {
-        const ok = await copyText(tsv);
+        const ok = await copyText($('copy-labels').checked ? labelled : tsv);
         button.textContent = ok ? 'copied' : 'copy failed';
         setTimeout(() => (button.textContent = 'copy'), 1500);
       },
     },
   });
   button.dataset.tsv = tsv;
-  fill(fig, h('div', { class: 'matrix-head' }, caption, button), h('div', { class: 'scroll' }, table({ head: ['', ...(colNames ?? m[0].map((_, j) => String(j + 1)))], rows, className: 'grid numbers' })));
+  button.dataset.tsvLabelled = labelled;
+  fill(fig, h('div', { class: 'matrix-head' }, caption, button), h('div', { class: 'scroll' }, table({ head: ['', ...colLabels], rows, className: 'grid numbers' })));
   return fig;
 }
 

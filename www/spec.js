@@ -16,6 +16,7 @@ import { Reader, readForm, readBase, setField } from './form.js';
 import { reportError, clearMarks } from './marks.js';
 import { state } from './state.js';
 import * as U from './units.js';
+import * as controls from './controls.js';
 
 const fmt = U.fmt;
 /** The units key of an actuator accuracy (a small length). */
@@ -259,6 +260,7 @@ function render(res) {
   if (!histChosen) {
     const first = res.guaranteed.binding ?? res.guaranteed.components.find((c) => c.spec != null)?.name;
     if (first) $('spec-hist-component').value = first;
+    controls.markDefault('spec-hist-component');
   }
   drawHistogram();
 }
@@ -266,6 +268,7 @@ function render(res) {
 /** The user chose the histogram's component: keep it. */
 export function chooseHistogram() {
   histChosen = true;
+  controls.markChosen('spec-hist-component');
   drawHistogram();
 }
 
@@ -301,7 +304,10 @@ export function specLinkPart() {
 /** Fill the panel from a link's part (the core validates the values when it checks them). */
 export function applySpecLink(spec) {
   for (const el of $('spec-inputs').querySelectorAll('input[type="number"]')) el.value = '';
-  if (!spec || typeof spec !== 'object') return;
+  if (!spec || typeof spec !== 'object') {
+    histChosen = false;
+    return;
+  }
   const isNum = (x) => typeof x === 'number' && Number.isFinite(x);
   const ps = spec.poseSpec && typeof spec.poseSpec === 'object' ? spec.poseSpec : {};
   for (const v of U.variableNames()) if (isNum(ps[v])) setField(`spec-${v}`, U.toleranceKind(v), ps[v]);
@@ -315,7 +321,7 @@ export function applySpecLink(spec) {
   if ([...sel.options].some((o) => o.value === spec.distribution)) sel.value = spec.distribution;
   if (U.variableNames().includes(spec.histogram)) {
     $('spec-hist-component').value = spec.histogram;
-    histChosen = true;
+    chooseHistogram();
   }
   state.specKey = '';
 }

@@ -5,11 +5,12 @@
 import * as draw from './draw.js';
 import { h, fill, byId as $ } from './dom.js';
 import { describe } from './errors.js';
-import { call, defaultFixedIndex } from './core.js';
+import { call, defaultFixedIndex, facts } from './core.js';
 import { readForm, readBase, setField, currentMode } from './form.js';
 import { reportError } from './marks.js';
 import { state } from './state.js';
 import * as U from './units.js';
+import * as controls from './controls.js';
 
 let trajTimer = 0;
 
@@ -36,6 +37,31 @@ export function syncTrajectoryUnits() {
   fill($('traj-pitch-unit'), h('small', { text: `${U.unitOf(mode[third]).unit}/turn` }));
 }
 
+let moved = false; // whether the user moved the path (its centre, start or end)
+
+/** The user moved the path: it no longer follows the pose. */
+export function movedByUser() {
+  moved = true;
+}
+
+/** The path's default size: radius (display units of the first turning axis). */
+function defaultRadius(mode) {
+  const [a] = trajectoryAxes();
+  return U.kindOf(mode[a]) === 'length' ? 20 : 10;
+}
+
+/** Put the path around `inputs` (SI): the centre, a line's start there and its end a radius along the turning axes. */
+function placeAround(mode, inputs) {
+  const axes = trajectoryAxes();
+  const radius = defaultRadius(mode);
+  for (let i = 0; i < 3; i++) {
+    setField(`traj-center-${i}`, mode[i], inputs[i]);
+    setField(`traj-start-${i}`, mode[i], inputs[i]);
+    $(`traj-end-${i}`).value = String(Number((U.toDisplay(mode[i], inputs[i]) + (axes.includes(i) ? radius : 0)).toPrecision(12)));
+  }
+  controls.markDefault([0, 1, 2].flatMap((i) => [`traj-center-${i}`, `traj-start-${i}`, `traj-end-${i}`]));
+}
+
 /** Trajectory defaults around the current inputs (the page's choice, display units). */
 export function setupTrajectory(mode, inputs) {
   const pairs = [[0, 1], [0, 2], [1, 2]];
@@ -43,19 +69,24 @@ export function setupTrajectory(mode, inputs) {
   const fixed = defaultFixedIndex(mode) ?? 2;
   const axes = pairs.find((p) => !p.includes(fixed));
   $('traj-axes').value = axes.join(',');
-  const radius = U.kindOf(mode[axes[0]]) === 'length' ? 20 : 10;
   const third = [0, 1, 2].find((i) => !axes.includes(i));
-  for (let i = 0; i < 3; i++) {
-    setField(`traj-center-${i}`, mode[i], inputs[i]);
-    setField(`traj-start-${i}`, mode[i], inputs[i]);
-    $(`traj-end-${i}`).value = String(Number((U.toDisplay(mode[i], inputs[i]) + (axes.includes(i) ? radius : 0)).toPrecision(12)));
-  }
-  $('traj-radius').value = String(radius);
-  $('traj-turns').value = '1';
+  moved = false;
+  placeAround(mode, inputs);
+  $('traj-radius').value = String(defaultRadius(mode));
+  // The core's defaults for what the request may leave out.
+  const d = facts().defaults;
+  $('traj-turns').value = String(d.turns);
   $('traj-pitch').value = U.kindOf(mode[third]) === 'length' ? '20' : '5';
-  if (!$('traj-duration').value) $('traj-duration').value = '2';
-  if (!$('traj-samples').value) $('traj-samples').value = '101';
+  if (!$('traj-duration').value) $('traj-duration').value = String(d.duration);
+  if (!$('traj-samples').value) $('traj-samples').value = String(d.samples);
+  controls.markDefault('traj-axes', 'traj-radius', 'traj-turns', 'traj-pitch');
   syncTrajectoryKind();
+}
+
+/** Keep the path around the pose (SI inputs of `mode`) until the user moves it. */
+export function followPose(mode, inputs) {
+  if (moved || currentMode().join(',') !== mode.join(',')) return;
+  placeAround(mode, inputs);
 }
 
 /** The trajectory request of the current form (SI), or null. */

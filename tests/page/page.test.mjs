@@ -237,11 +237,8 @@ test('hovering the map reads the value the core has for the cell under the mouse
   assert.match(await page.textContent('#map-hover'), /α = -12 °, β = 16 °/);
   // The same sweep straight from the core's JSON API: the value of cell
   // (iu, iv) = (21, 42) and its status meaning.
-  const hash = await page.evaluate(() => location.hash);
-  const expected = await page.evaluate(async ([hash, iu, iv]) => {
-    const part = (k) => JSON.parse(decodeURIComponent(hash.match(new RegExp(`${k}=([^&]*)`))[1]));
-    const st = part('state');
-    const m = part('map');
+  const { state: st, map: m } = await linkParts(page);
+  const expected = await page.evaluate(async ([st, m, iu, iv]) => {
     const a = st.task.analysis;
     const core = await import('./pkg/psp3.js');
     const sweep = core.run({ geometry: st.geometry, limits: st.limits, task: { sweep: {
@@ -251,7 +248,7 @@ test('hovering the map reads the value the core has for the cell under the mouse
     const d = core.run({ task: { describe: {} } }).describe;
     const i = iv * sweep.u.count + iu;
     return { value: sweep.directMax[1][i], meaning: d.statuses[sweep.status[i]].meaning };
-  }, [hash, 21, 42]);
+  }, [st, m, 21, 42]);
   assert.equal(await page.textContent('#map-hover-status'), `(${expected.meaning})`);
   // Shown in the colour bar's unit (the plot's PlotFrame): compare in SI.
   const frame = await page.evaluate(() => JSON.parse(document.querySelector('#map-canvas').dataset.frame));
@@ -312,11 +309,11 @@ test('actuator tolerance drives the direct sensitivity', async () => {
   now.forEach((v, k) => near(v, 2 * before[k], `direct max error ${k} at 2 mm`));
   near(await num(page, '#direct-planar'), 2 * beforePlanar, 'planar norm at 2 mm');
   near(await num(page, '#direct-volume'), 8 * beforeVolume, 'error-box volume at 2 mm');
-  // The link now carries the new tolerance: 2 mm = 0.002 m for all legs
-  // (written 250 ms after the last change).
-  await page.waitForFunction(() => location.hash.includes(encodeURIComponent('[0.002,0.002,0.002]')), null, { timeout: TIMEOUT });
+  // The link now carries the new tolerance, as typed (written 250 ms
+  // after the last change); the request holds 2 mm = 0.002 m for all legs.
+  await page.waitForFunction(() => location.hash.includes('tol-q-0=2'), null, { timeout: TIMEOUT });
   const hash = await page.evaluate(() => location.hash);
-  const state = JSON.parse(decodeURIComponent(hash.match(/state=([^&]*)/)[1]));
+  const { state } = await linkParts(page);
   assert.deepEqual(state.task.analysis.actuatorTolerance, [0.002, 0.002, 0.002]);
   const again = await open(base + hash);
   assert.equal(await again.page.inputValue('#tol-q-0'), '2');
@@ -366,6 +363,9 @@ test('clicking the heatmap moves the robot to that cell', async () => {
   assert.equal(await page.inputValue('#input-0'), '200');
   await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
   assert.ok(Math.abs((await num(page, '#pose-alpha')) - 20) < 1e-6);
+  // The cell's summary is shown at the map, beside where the click was.
+  assert.equal(await page.isVisible('#map-cell'), true);
+  assert.match(await page.textContent('#map-cell'), /Robot moved to α = 20 °, β = -8 °/);
 });
 
 test('panels out of view are drawn when scrolled to, with the latest numbers', async () => {
@@ -395,14 +395,19 @@ test('panels out of view are drawn when scrolled to, with the latest numbers', a
   await page.waitForFunction((old) => [...document.querySelectorAll('figure.matrix button.copy')].map((x) => x.dataset.tsv).join('|') === old, before, { timeout: TIMEOUT });
 });
 
-/** The page's current state (the link's parts), read from the hash. */
-const linkParts = (page) => page.evaluate(() => {
-  const part = (k) => {
-    const m = location.hash.match(new RegExp(`${k}=([^&]*)`));
-    return m ? JSON.parse(decodeURIComponent(m[1])) : null;
-  };
-  return { state: part('state'), map: part('map'), spec: part('spec'), budget: part('budget') };
-});
+/** The page's current state as request JSON (SI): the analysis request and the map's, spec's and budget's parts (link.js). */
+const linkParts = (page) => page.evaluate(async () => JSON.parse(JSON.stringify((await import('./link.js')).parts())));
+
+/** Wait until `pred(linkParts)` holds. */
+async function waitParts(page, pred, what) {
+  const end = Date.now() + TIMEOUT;
+  for (;;) {
+    const p = await linkParts(page);
+    if (pred(p)) return p;
+    if (Date.now() > end) throw new Error(`timed out waiting for ${what}: ${JSON.stringify(p).slice(0, 400)}`);
+    await page.waitForTimeout(100);
+  }
+}
 
 /** Pixels of one exact colour on a canvas. */
 const countColour = (page, sel, rgb) => page.$eval(sel, (c, rgb) => {
@@ -420,8 +425,8 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   // The paper's index needs a half-width on each of the mode's inputs.
   await page.fill('#spec-beta', '5');
   await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
-  await page.waitForFunction(() => decodeURIComponent(location.hash).includes('"poseSpec":{"z"') && decodeURIComponent(location.hash).includes('"beta"'), null, { timeout: TIMEOUT });
-  const { state: st, spec } = await linkParts(page);
+  await page.waitForFunction(() => location.hash.includes('spec-z=10') && location.hash.includes('spec-beta=5'), null, { timeout: TIMEOUT });
+  const { state: st, spec } = await waitParts(page, (p) => p.spec?.poseSpec?.z && p.spec.poseSpec.beta, 'the spec');
   const d = await facts(page);
   // ±10 µm and ±5 arcsec in SI, by describe's factors.
   assert.ok(Math.abs(spec.poseSpec.z / (10 / d.specification.units.length.factor) - 1) < 1e-12, JSON.stringify(spec));
@@ -455,7 +460,7 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   await page.selectOption('#spec-hist-component', 'alpha');
   assert.ok((await colours(page, '#spec-hist')) >= 4, 'α histogram is blank');
   // The link brings the spec back.
-  await page.waitForFunction(() => location.hash.includes(encodeURIComponent('"histogram":"alpha"')), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => location.hash.includes('spec-hist-component=alpha'), null, { timeout: TIMEOUT });
   const again = await open(base + (await page.evaluate(() => location.hash)));
   await again.page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
   assert.equal(await again.page.inputValue('#spec-z'), '10');
@@ -497,7 +502,7 @@ test('the map shows pass/fail at the actuator accuracy, and the guaranteed-toler
     return;
   }
   // The sweep carries the spec, and the field of s* is drawn.
-  await page.waitForFunction(() => location.hash.includes('spec='), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => location.hash.includes('spec-accuracy=20'), null, { timeout: TIMEOUT });
   await page.selectOption('#map-field', field.name);
   await page.click('#map-run');
   await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
@@ -520,11 +525,8 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   const typed = (g) => (g.kind === 'angle' ? 5 : 10);
   for (const [i, g] of groups.entries()) await page.fill(`#budget-tol-${i}`, String(typed(g)));
   await page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
-  await page.waitForFunction((n) => {
-    const m = location.hash.match(/budget=([^&]*)/);
-    return m && JSON.parse(decodeURIComponent(m[1])).tolerances.length === n;
-  }, groups.length, { timeout: TIMEOUT });
-  const { state: st, spec, budget } = await linkParts(page);
+  await page.waitForFunction((n) => location.hash.includes(`budget-tol-${n - 1}=`), groups.length, { timeout: TIMEOUT });
+  const { state: st, spec, budget } = await waitParts(page, (p) => p.budget?.tolerances.length === groups.length, 'the budget');
   for (const t of budget.tolerances) {
     const g = groups.find((x) => x.name === t.name);
     const si = typed(g) / d.specification.units[g.kind].factor;
@@ -599,7 +601,7 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   await page.fill('#budget-tol-0', String(typed(groups[0])));
   await page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
   // The link brings the budget back.
-  await page.waitForFunction(() => !location.hash.includes('free'), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => !location.hash.includes('budget-free'), null, { timeout: TIMEOUT });
   const again = await open(base + (await page.evaluate(() => location.hash)));
   await again.page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
   assert.equal(await again.page.textContent('#budget-worst-x'), await page.textContent('#budget-worst-x'));
@@ -608,11 +610,304 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   await again.page.close();
 });
 
+test('a minus sign typed alone is not an error yet; the number it starts is', async () => {
+  const { page } = main;
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  await page.click('#input-1');
+  await page.keyboard.press('Control+A');
+  await page.keyboard.type('-');
+  await page.waitForTimeout(400);
+  assert.equal(await page.$$eval('#inputs .field-error', (n) => n.length), 0, 'a lone minus sign is marked');
+  assert.doesNotMatch(await page.textContent('#form-status'), /number/);
+  assert.equal(await page.getAttribute('#results', 'data-state'), 'ready');
+  assert.equal(await page.$eval('#results', (r) => r.classList.contains('stale')), false, 'the results were greyed');
+  await page.keyboard.type('5');
+  await page.waitForFunction(() => Math.abs(parseFloat(document.querySelector('#pose-alpha').textContent) + 5) < 1e-9, null, { timeout: TIMEOUT });
+  // Left half typed, it is judged: not a number.
+  await page.keyboard.press('Control+A');
+  await page.keyboard.type('-');
+  await page.keyboard.press('Tab');
+  await page.waitForSelector('#input-1[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
+  await page.fill('#input-1', '0');
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  assert.equal(await page.$$eval('#inputs .field-error', (n) => n.length), 0);
+});
+
+test('the map can be read by keyboard: arrows move a cell cursor, Enter moves the robot there', async () => {
+  const { page } = main;
+  await page.selectOption('#map-field', 'det');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await page.focus('#map-canvas');
+  await page.keyboard.press('ArrowRight');
+  assert.equal(await page.isVisible('#map-cursor'), true, 'no visible cursor');
+  const where = async () => {
+    const m = (await page.textContent('#map-hover')).match(/α = (-?[\d.]+) °, β = (-?[\d.]+) °/);
+    assert.ok(m, await page.textContent('#map-hover'));
+    return [Number(m[1]), Number(m[2])];
+  };
+  const first = await where();
+  const box1 = await page.$eval('#map-cursor', (b) => b.getBoundingClientRect().x);
+  await page.keyboard.press('ArrowRight');
+  const second = await where();
+  assert.ok(second[0] > first[0] && second[1] === first[1], `ArrowRight: ${first} → ${second}`);
+  assert.ok((await page.$eval('#map-cursor', (b) => b.getBoundingClientRect().x)) > box1, 'the cursor did not move right');
+  await page.keyboard.press('ArrowUp');
+  const third = await where();
+  assert.ok(third[1] > second[1] && third[0] === second[0], `ArrowUp: ${second} → ${third}`);
+  assert.match(await page.textContent('#map-cell'), /Cursor/);
+  await page.keyboard.press('Enter');
+  // The readout shows 6 digits, the field 12.
+  await page.waitForFunction((a) => Math.abs(Number(document.querySelector('#input-1').value) - a) < 1e-4, third[0], { timeout: TIMEOUT });
+  assert.ok(Math.abs(Number(await page.inputValue('#input-2')) - third[1]) < 1e-4);
+  await page.waitForFunction((a) => Math.abs(parseFloat(document.querySelector('#pose-alpha').textContent) - a) < 1e-4, third[0], { timeout: TIMEOUT });
+  assert.equal(await page.getAttribute('#results', 'data-state'), 'ready');
+});
+
+test('a tap on the map (touch, pointer events) reads the cell and moves the robot there', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await canvasBox(page, '#map-canvas');
+  const target = await mapPoint(page, (-20 * Math.PI) / 180, (12 * Math.PI) / 180);
+  const kinds = [];
+  await page.$eval('#map-canvas', (c) => c.addEventListener('pointerdown', (e) => { window.__pointerKinds = [...(window.__pointerKinds ?? []), e.pointerType]; }));
+  // A real touch, through the browser's input pipeline (not a mouse).
+  const cdp = await page.context().newCDPSession(page);
+  await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: true, maxTouchPoints: 1 });
+  const point = [{ x: target.x, y: target.y }];
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchStart', touchPoints: point });
+  await cdp.send('Input.dispatchTouchEvent', { type: 'touchEnd', touchPoints: [] });
+  kinds.push(...(await page.evaluate(() => window.__pointerKinds ?? [])));
+  assert.deepEqual(kinds, ['touch']);
+  await page.waitForFunction(() => document.querySelector('#input-1').value === '-20', null, { timeout: TIMEOUT });
+  assert.equal(await page.inputValue('#input-2'), '12');
+  assert.match(await page.textContent('#map-hover'), /α = -20 °, β = 12 °/);
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  assert.ok(Math.abs((await num(page, '#pose-alpha')) + 20) < 1e-6);
+  await cdp.send('Emulation.setTouchEmulationEnabled', { enabled: false });
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('the trajectory follows the pose until the user moves it', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.equal(await page.inputValue('#traj-center-0'), '200');
+  await page.fill('#input-0', '230');
+  await page.waitForFunction(() => document.querySelector('#traj-center-0').value === '230', null, { timeout: TIMEOUT });
+  assert.equal(await page.inputValue('#traj-start-0'), '230');
+  // The user moves the path: it stays where they put it.
+  await page.fill('#traj-center-0', '240');
+  await page.fill('#input-0', '250');
+  await page.waitForFunction(() => Math.abs(parseFloat(document.querySelector('#pose-z').textContent) - 250) < 1e-9, null, { timeout: TIMEOUT });
+  assert.equal(await page.inputValue('#traj-center-0'), '240');
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('each extreme of the map says what it is, which tolerance it assumes and over which cells', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const d = await facts(page);
+  const s = await page.evaluate(async () => {
+    const { state } = await import('./state.js');
+    return { reachable: state.sweep.reachableCount, cells: state.sweep.status.length, mode: state.sweep.mode };
+  });
+  assert.ok(s.reachable > 0 && s.reachable <= s.cells);
+  const over = `over ${s.reachable} reachable of ${s.cells} cells`;
+  const rows = await page.$$eval('#map-extremes tr', (r) => r.map((x) => x.textContent));
+  // The actuator box the sweep assumed: the core's default, in mm.
+  const box = `±${Number((d.defaults.actuatorTolerance * d.units.length.factor).toPrecision(6))} ${d.units.length.shown}`;
+  const maximax = rows.filter((r) => r.includes('maximax of'));
+  const minimax = rows.filter((r) => r.includes('minimax of'));
+  assert.equal(maximax.length, 4, rows.join('\n'));
+  assert.equal(minimax.length, 3, rows.join('\n'));
+  for (const r of maximax) {
+    assert.ok(r.includes(over), r);
+    assert.ok(r.includes(`under the actuator box ${box}`), r);
+  }
+  for (const [i, r] of minimax.entries()) {
+    assert.ok(r.includes(`minimax of |δq${i + 1}| ${over}`), r);
+    assert.match(r, /for the pose box ±\(δz [\d.e-]+ mm, δα [\d.e-]+ °, δβ [\d.e-]+ °\)/);
+  }
+  assert.match(await page.textContent('#map-extremes caption'), new RegExp(`${s.reachable} reachable cells of ${s.cells}`));
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('each copy button is named after its matrix, and can copy the labels too', async () => {
+  const { page } = main;
+  await page.$eval('#jacobians', (e) => e.scrollIntoView());
+  await page.waitForSelector('figure.matrix button.copy', { timeout: TIMEOUT });
+  const names = await page.$$eval('figure.matrix', (f) => f.map((x) => [x.querySelector('figcaption strong').textContent, x.querySelector('button.copy')?.getAttribute('aria-label')]));
+  assert.ok(names.length >= 10);
+  for (const [name, label] of names) if (label !== undefined && label !== null) assert.equal(label, `copy ${name}`);
+  assert.equal(new Set(names.map(([, l]) => l)).size, names.length, 'two copy buttons share a name');
+  const jfijm = await page.$('figure.matrix button[aria-label="copy JFIJM"]');
+  assert.ok(jfijm, 'no button named “copy JFIJM”');
+  const [plain, labelled] = await jfijm.evaluate((b) => [b.dataset.tsv, b.dataset.tsvLabelled]);
+  const rows = labelled.split('\n');
+  assert.equal(rows.length, plain.split('\n').length + 1, 'labelled: a header row more');
+  assert.ok(rows[0].startsWith('\t') && rows[0].split('\t').length === 7, rows[0]);
+  assert.equal(rows[1].split('\t')[0], 'q̇₁');
+  assert.equal(rows[1].split('\t').slice(1).join('\t'), plain.split('\n')[0]);
+  // What the button puts on the clipboard follows the option.
+  await browser.grantPermissions(['clipboard-read', 'clipboard-write']);
+  await page.check('#copy-labels');
+  await jfijm.click();
+  await page.waitForFunction(() => document.querySelector('figure.matrix button[aria-label="copy JFIJM"]').textContent !== 'copy', null, { timeout: TIMEOUT });
+  if ((await jfijm.textContent()) === 'copied') assert.equal(await page.evaluate(() => navigator.clipboard.readText()), labelled);
+  await page.uncheck('#copy-labels');
+});
+
 test('no console errors on the main page', async () => {
   const { page, log } = main;
   await page.screenshot({ path: path.join(ARTIFACTS, 'page-after.png'), fullPage: true });
   assert.deepEqual(log.errors, []);
   assert.deepEqual(log.dialogs, []);
+});
+
+test('layout: no section overflows sideways at 400, 800 and 1400 px; at 1400 px the map is beside the results', async () => {
+  for (const width of [400, 800, 1400]) {
+    const page = await browser.newPage();
+    await page.setViewportSize({ width, height: 1000 });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(base);
+    await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+    await page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
+    // Every table scrolls inside its own box: JFIJM keeps its last column.
+    await page.$eval('#jacobians', (e) => e.scrollIntoView());
+    await page.waitForSelector('figure.matrix button[aria-label="copy JFIJM"]', { timeout: TIMEOUT });
+    const jfijm = await page.$eval('figure.matrix:has(button[aria-label="copy JFIJM"]) .scroll', (box) => {
+      const last = box.querySelector('tr:first-child > :last-child').getBoundingClientRect();
+      const b = box.getBoundingClientRect();
+      return { overflow: getComputedStyle(box).overflowX, scroll: box.scrollWidth, client: box.clientWidth, lastRight: last.right - b.left + box.scrollLeft };
+    });
+    assert.ok(['auto', 'scroll'].includes(jfijm.overflow) || jfijm.scroll <= jfijm.client, `${width} px: JFIJM's box does not scroll (${jfijm.overflow})`);
+    assert.ok(jfijm.lastRight <= jfijm.scroll + 1, `${width} px: JFIJM's last column is cut off`);
+    if (width === 1400) assert.ok(jfijm.scroll <= jfijm.client + 1, `1400 px: JFIJM does not fit (${jfijm.scroll} > ${jfijm.client})`);
+    await page.evaluate(() => window.scrollTo(0, 0));
+    if (width === 1400) {
+      // The first screen holds the results' pose and the map together.
+      const seen = await page.evaluate(() => ['#pose-out', '#map-canvas', '#analysis-status'].map((q) => {
+        const r = document.querySelector(q).getBoundingClientRect();
+        return r.top >= 0 && r.top < innerHeight && r.left >= 0 && r.right <= innerWidth;
+      }));
+      assert.deepEqual(seen, [true, true, true], 'at 1400 px the pose, the map and the status are not on the first screen together');
+    }
+    await page.screenshot({ path: path.join(ARTIFACTS, `page-${width}-top.png`) });
+    // Every section laid out (as printed, content-visibility draws all).
+    await page.emulateMedia({ media: 'print' });
+    const over = await page.evaluate(() => {
+      const out = [];
+      const sel = 'header, main, footer, section, .card, fieldset, figure, form, .map-controls, .traj-controls, .spec-results, .spec-plot, .map-body, .map-side, .cards, .matrices';
+      for (const el of document.querySelectorAll(sel)) {
+        if (!el.getClientRects().length) continue;
+        if (el.scrollWidth > el.clientWidth + 1) out.push(`${el.tagName.toLowerCase()}#${el.id}.${el.className}: ${el.scrollWidth} > ${el.clientWidth}`);
+      }
+      const doc = document.documentElement;
+      if (doc.scrollWidth > doc.clientWidth) out.push(`page: ${doc.scrollWidth} > ${doc.clientWidth}`);
+      return out;
+    });
+    assert.deepEqual(over, [], `${width} px: overflowing sideways`);
+    await page.screenshot({ path: path.join(ARTIFACTS, `page-${width}.png`), fullPage: true });
+    assert.deepEqual(errors, []);
+    await page.close();
+  }
+});
+
+test('embedded at 800 px (the README\'s 900 px iframe), the first screen shows results, not only the form', async () => {
+  const page = await browser.newPage();
+  await page.setViewportSize({ width: 800, height: 900 });
+  await page.goto(`${base}#embed`);
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  const seen = await page.evaluate(() => ['#analysis-status', '#pose-out', '#input-0'].map((q) => {
+    const r = document.querySelector(q).getBoundingClientRect();
+    return r.top >= 0 && r.top < innerHeight - 40 && r.left >= 0 && r.right <= innerWidth;
+  }));
+  assert.deepEqual(seen, [true, true, true], 'at 800 px the status, the pose and the form are not on the first screen together');
+  await page.screenshot({ path: path.join(ARTIFACTS, 'page-800-embed.png') });
+  await page.close();
+});
+
+test('Back and Forward move through committed pose changes', async () => {
+  const { page, log } = await open(base);
+  await page.evaluate(() => { window.__samePage = true; });
+  const commitZ = async (z) => {
+    await page.fill('#input-0', String(z));
+    await page.press('#input-0', 'Tab');
+    await page.waitForFunction((z) => location.hash.includes(`input-0=${z}`), z, { timeout: TIMEOUT });
+  };
+  const shows = (z) => page.waitForFunction((z) => document.querySelector('#input-0').value === String(z)
+    && Math.abs(parseFloat(document.querySelector('#pose-z').textContent) - z) < 1e-9, z, { timeout: TIMEOUT });
+  await commitZ(230);
+  await commitZ(250);
+  await page.goBack();
+  await shows(230);
+  await page.goBack();
+  await shows(200);
+  assert.equal(await page.evaluate(() => location.hash), '', 'the home pose has an empty link');
+  await page.goForward();
+  await shows(230);
+  assert.equal(await page.evaluate(() => window.__samePage), true, 'Back left the page');
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+/** Every control's value (text, or checked) on a page, by id. */
+const controlValues = (page) => page.evaluate(() => Object.fromEntries([...document.querySelectorAll('input[id], select[id]')]
+  .map((el) => [el.id, el.type === 'checkbox' ? el.checked : el.value])));
+
+test('the link is short and round-trips every control', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.equal(await page.evaluate(() => location.hash), '', 'the home pose has an empty link');
+  await page.selectOption('#mode', 'x,y,z');
+  await page.waitForFunction(() => document.querySelector('#input-label-0')?.textContent.startsWith('x'), null, { timeout: TIMEOUT });
+  await page.fill('#input-0', '12');
+  await page.fill('#input-2', '190');
+  await page.uncheck('#tol-same');
+  await page.fill('#tol-q-1', '2');
+  await page.fill('#tol-x-0', '0.02');
+  await page.fill('#rate-2', '5');
+  await page.click('#geometry-box summary');
+  await page.fill('#geo-a', '190');
+  await page.fill('#lim-stroke-1', '420');
+  await page.check('#map-log');
+  await page.uncheck('#map-extreme');
+  await page.selectOption('#map-field', 'directMax1');
+  await page.fill('#map-u-count', '41');
+  await page.selectOption('#traj-kind', 'line');
+  await page.selectOption('#traj-quantity', 'pose');
+  await page.selectOption('#traj-timing', 'uniform');
+  await page.fill('#traj-end-1', '30');
+  await page.fill('#traj-samples', '51');
+  await page.$eval('#view-yaw', (el) => { el.value = '-20'; el.dispatchEvent(new Event('input', { bubbles: true })); el.dispatchEvent(new Event('change', { bubbles: true })); });
+  await page.fill('#spec-z', '10');
+  await page.uncheck('#spec-exact');
+  await page.fill('#budget-tol-0', '10');
+  await page.check('#copy-labels');
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  await page.waitForFunction(() => location.hash.includes('copy-labels=1'), null, { timeout: TIMEOUT });
+  const hash = await page.evaluate(() => location.hash);
+  for (const part of ['mode=x,y,z', 'map-log=1', 'traj-kind=line', 'view-yaw=-20', 'tol-q-1=2']) assert.ok(hash.includes(part), `${part} is not in ${hash}`);
+  assert.ok(hash.length < 400, `the link is ${hash.length} characters: ${hash}`);
+  assert.ok(!/[{}"]|%7B|%22/.test(hash), `the link holds JSON: ${hash}`);
+  await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
+  await page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
+  const want = await controlValues(page);
+  const again = await open(base + hash);
+  await again.page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
+  await again.page.waitForSelector('#budget[data-state="drawn"]', { timeout: TIMEOUT });
+  await again.page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
+  const got = await controlValues(again.page);
+  for (const id of Object.keys(want)) assert.deepEqual([id, got[id]], [id, want[id]]);
+  assert.equal(await again.page.evaluate(() => location.hash), hash, 'the link the page writes back differs');
+  assert.equal(await again.page.isVisible('#notice'), false, await again.page.textContent('#notice-text'));
+  assert.deepEqual(log.errors, []);
+  assert.deepEqual(again.log.errors, []);
+  await again.page.close();
+  await page.close();
 });
 
 test('embed mode shows only the calculator', async () => {
