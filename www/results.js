@@ -203,14 +203,14 @@ function matrixFigure(name, description, m, rowNames, colNames) {
   const button = h('button', {
     type: 'button',
     class: 'copy secondary',
-    text: 'copy',
+    text: label,
     title: `copy ${name} as tab-separated text (full precision, SI)`,
     attrs: { 'aria-label': label },
     on: {
       click: async () => {
         const ok = await copyText($('copy-labels').checked ? labelled : tsv);
         button.textContent = ok ? 'copied' : 'copy failed';
-        setTimeout(() => (button.textContent = 'copy'), 1500);
+        setTimeout(() => (button.textContent = label), 1500);
       },
     },
   });

@@ -741,6 +741,8 @@ test('each copy button is named after its matrix, and can copy the labels too', 
   const names = await page.$$eval('figure.matrix', (f) => f.map((x) => [x.querySelector('figcaption strong').textContent, x.querySelector('button.copy')?.getAttribute('aria-label')]));
   assert.ok(names.length >= 10);
   for (const [name, label] of names) if (label !== undefined && label !== null) assert.equal(label, `copy ${name}`);
+  const texts = await page.$$eval('figure.matrix button.copy', (b) => b.map((x) => [x.textContent, x.getAttribute('aria-label')]));
+  for (const [text, label] of texts) assert.equal(text, label, 'a copy button\'s text is not its name');
   assert.equal(new Set(names.map(([, l]) => l)).size, names.length, 'two copy buttons share a name');
   const jfijm = await page.$('figure.matrix button[aria-label="copy JFIJM"]');
   assert.ok(jfijm, 'no button named “copy JFIJM”');
@@ -754,7 +756,7 @@ test('each copy button is named after its matrix, and can copy the labels too', 
   await browser.grantPermissions(['clipboard-read', 'clipboard-write']);
   await page.check('#copy-labels');
   await jfijm.click();
-  await page.waitForFunction(() => document.querySelector('figure.matrix button[aria-label="copy JFIJM"]').textContent !== 'copy', null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => document.querySelector('figure.matrix button[aria-label="copy JFIJM"]').textContent !== 'copy JFIJM', null, { timeout: TIMEOUT });
   if ((await jfijm.textContent()) === 'copied') assert.equal(await page.evaluate(() => navigator.clipboard.readText()), labelled);
   await page.uncheck('#copy-labels');
 });
