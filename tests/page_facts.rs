@@ -88,6 +88,13 @@ fn retyped_facts(d: &Value) -> Vec<(String, String)> {
             facts.push((format!("the budget group {name}"), spelling));
         }
     }
+    // An analysis's statuses and conditioning grades: the page shows describe's meanings.
+    for (list, what) in [("statuses", "the meaning of the pose status"), ("conditioning", "the meaning of the grade")] {
+        for s in d["analysis"][list].as_array().unwrap() {
+            let (name, meaning) = (s["name"].as_str().unwrap(), s["meaning"].as_str().unwrap());
+            facts.push((format!("{what} {name}"), meaning.to_owned()));
+        }
+    }
     let rank = d["defaults"]["rankTolerance"].as_f64().unwrap();
     facts.push(("the default rank tolerance".into(), format!("\"{rank:e}\"")));
     facts
@@ -122,7 +129,8 @@ fn the_scan_finds_retyped_facts() {
                return { planarNorm: field(4) };\n\
                if (a.count >= 2 && a.count <= 401) ok();\n\
                <input id=\"rank-tol\" placeholder=\"1e-9\"><input id=\"map-u-count\" max=\"401\">\n\
-               const GROUPS = ['basePoint.radial'];";
+               const GROUPS = ['basePoint.radial'];\n\
+               const OK = 'within every workspace limit and well-conditioned';";
     let files = vec![("old.js".to_owned(), old.to_owned())];
     let found = occurrences(&files, &retyped_facts(&d));
     for what in [
@@ -132,6 +140,7 @@ fn the_scan_finds_retyped_facts() {
         "status 3",
         "rank tolerance",
         "budget group basePoint.radial",
+        "pose status ok",
     ] {
         assert!(found.iter().any(|f| f.contains(what)), "the scan misses {what}: {found:?}");
     }

@@ -35,6 +35,7 @@ export class Reader {
 
   /** A required number, converted from display units of `kind` to SI. */
   need(id, kind = 'none') {
+    $(id).dataset.kind = kind;
     const v = this.raw(id);
     if (v === null) {
       this.problems.push({ el: $(id), message: 'required' });
@@ -45,6 +46,7 @@ export class Reader {
 
   /** An optional number (null when empty). */
   opt(id, kind = 'none') {
+    $(id).dataset.kind = kind;
     const v = this.raw(id);
     return v === null ? null : U.fromDisplay(kind, v);
   }
@@ -169,6 +171,7 @@ export function fieldText(kind, si) {
 
 /** Set field `id` to the SI value `si` of unit `kind`, in display units. */
 export function setField(id, kind, si) {
+  $(id).dataset.kind = kind;
   $(id).value = fieldText(kind, si);
 }
 

@@ -11,7 +11,8 @@ import { describe } from './errors.js';
 import { load, loadFacts, call, callJson, sweeper } from './core.js';
 import * as form from './form.js';
 import { reportError, showNotice } from './marks.js';
-import { renderAnalysis, drawRobot } from './results.js';
+import { renderAnalysis, drawRobot, singularText } from './results.js';
+import * as status from './status.js';
 import * as map from './map.js';
 import * as spec from './spec.js';
 import * as budget from './budget.js';
@@ -76,8 +77,8 @@ function showAnalysis(res, req) {
   budget.maybeBudget();
   renderAnalysis(res);
   map.showCell();
-  const s = res.singularity;
-  setAnalysisStatus(s.singular.length ? 'singular' : s.nearSingular ? 'near-singular' : 'ok', s.singular.length || s.nearSingular ? 'warn' : 'ok');
+  // The core's status of the pose: its code, limits, conditioning, rates.
+  status.showStatus(res, singularText);
   // The trajectory is around the pose until the user moves it.
   traj.followPose(res.mode, res.inputs);
   writeHash();

@@ -1,9 +1,11 @@
 //! Field marks: shows an error at the form field a core error path names
-//! (`task.analysis.inputs[1]`), and in words in a status line; clears
-//! them per scope (analysis, sweep, trajectory).
+//! (`task.analysis.inputs[1]`), and in words in a status line (a range
+//! error in the units the field is typed in, bounds.js); clears them per
+//! scope (analysis, sweep, trajectory).
 
 import { h, byId as $ } from './dom.js';
 import { describe } from './errors.js';
+import { phrase } from './bounds.js';
 
 const marks = []; // {scope, el, note}
 
@@ -19,11 +21,11 @@ export function clearMarks(scope) {
   }
 }
 
-/** Mark one element with `message` under `scope`. */
-export function markElement(el, message, scope) {
+/** Mark one element with `message` under `scope` (`title`: the core's own words, on hover). */
+export function markElement(el, message, scope, title = '') {
   el.setAttribute('aria-invalid', 'true');
   el.classList.add('invalid');
-  const note = h('span', { class: 'field-error', text: message });
+  const note = h('span', { class: 'field-error', text: message, title });
   el.after(note);
   marks.push({ scope, el, note });
 }
@@ -76,8 +78,12 @@ function elementsFor(path) {
   return [];
 }
 
-/** Show `message` at the field(s) `path` names; returns whether any was found. */
-function markField(path, message, scope) {
+/**
+ * Show `message` at the field(s) `path` names — a range error's `bound` in
+ * the units of each field (its `data-kind`, set by form.js) — and return
+ * the fields marked.
+ */
+function markField(path, message, scope, bound) {
   const els = elementsFor(translatePath(normalizePath(path), scope)).map((el) => {
     // A per-leg tolerance hidden behind "one for all" reports on the shared field.
     if (el.closest('[hidden]') && el.id.startsWith('tol-q-')) return $('tol-q-0');
@@ -87,17 +93,20 @@ function markField(path, message, scope) {
   for (const el of unique) {
     const details = el.closest('details');
     if (details) details.open = true;
-    markElement(el, message, scope);
+    const words = phrase(bound, el.dataset.kind);
+    markElement(el, words ?? message, scope, words ? message : '');
   }
-  return unique.length > 0;
+  return unique;
 }
 
-/** Report a core error: at its field, and in words in `statusEl`. */
+/** Report a core error: at its field, and in words in `statusEl` (a range error in display units). */
 export function reportError(err, scope, statusEl) {
-  const { field, message } = describe(err);
+  const { field, message, bound } = describe(err);
   clearMarks(scope);
-  markField(field, message, scope);
-  statusEl.textContent = field ? `${field}: ${message}` : message;
+  const marked = markField(field, message, scope, bound);
+  const words = phrase(bound, marked[0]?.dataset.kind) ?? message;
+  statusEl.textContent = field ? `${field}: ${words}` : words;
+  statusEl.title = words === message ? '' : message;
   statusEl.classList.add('error');
 }
 

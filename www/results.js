@@ -8,6 +8,7 @@ import { h, fill, byId as $, table, copyText, whenVisible } from './dom.js';
 import { describe } from './errors.js';
 import { state } from './state.js';
 import * as U from './units.js';
+import { violationText, violatingLegs } from './status.js';
 
 const fmt = U.fmt;
 /** The display unit of lengths. */
@@ -40,23 +41,24 @@ function renderPose(res) {
 
 function renderLegs(res) {
   const conf = res.solutions[res.chosen];
+  const bad = violatingLegs(conf);
+  const flag = (i) => (bad.includes(i + 1) ? { class: 'violating' } : {});
   const rows = [0, 1, 2].map((i) => [
-    cell(`leg ${i + 1}`, { th: true }),
-    cell(U.show('length', conf.q[i]), { id: `q-${i + 1}` }),
-    cell(U.show('length', conf.b[i]), { id: `b-${i + 1}` }),
+    cell(`leg ${i + 1}${bad.includes(i + 1) ? ' ⚠' : ''}`, { th: true, ...flag(i) }),
+    cell(U.show('length', conf.q[i]), { id: `q-${i + 1}`, ...flag(i) }),
+    cell(U.show('length', conf.b[i]), { id: `b-${i + 1}`, ...flag(i) }),
   ]);
   fill($('legs-out'), table({ head: ['', `q (${mm()})`, `b (${mm()})`], rows, className: 'grid' }));
   const info = [
     h('p', { class: conf.inWorkspace ? 'ok' : 'bad', text: conf.inWorkspace ? 'Inside the workspace limits.' : 'Outside the workspace limits:' }),
   ];
-  if (conf.violations.length) {
-    info.push(h('ul', {}, conf.violations.map((v) => h('li', {
-      text: `${v.limit} of leg ${v.leg}: ${U.show(v.limit === 'tilt' ? 'angle' : 'length', v.value)} (allowed ${U.show(v.limit === 'tilt' ? 'angle' : 'length', v.min)} … ${U.show(v.limit === 'tilt' ? 'angle' : 'length', v.max)})`,
-    }))));
-  }
+  if (conf.violations.length) info.push(h('ul', { class: 'bad' }, conf.violations.map((v) => h('li', { text: violationText(v) }))));
   info.push(h('p', { class: 'hint', text: `branch ${conf.branch}, loop residual ${fmt(conf.residual, { digits: 3, zero: 0 })} m, ${conf.iterations} Newton iterations` }));
   fill($('workspace-out'), info);
 }
+
+/** A singular set of the report (or the one a conditioning grade is nearest to) in words. */
+export const singularText = (k) => SINGULAR_TEXT[k] ?? k;
 
 const SINGULAR_TEXT = {
   inverseKinematic: 'inverse-kinematic (det Jac = 0)',
@@ -69,13 +71,13 @@ function renderSingularity(res) {
   const s = res.singularity;
   fill($('singularity-out'), kv([
     ['det of the mode matrix', fmt(s.detMode), '', { id: 'det-mode' }],
-    ['cond of the mode matrix', s.condMode == null ? '∞ (singular)' : fmt(s.condMode), ''],
+    ['κ of the mode matrix', s.condMode == null ? '∞ (singular)' : fmt(s.condMode), 'homogeneous', { id: 'kappa-mode' }],
     ['σ_min of the mode matrix', fmt(s.sigmaMinMode), ''],
     ['det Jac', fmt(s.detJac), ''],
     ['rank JMS', String(s.rankJms), ''],
     ['rank Jc', String(s.rankJc), ''],
     ['det JFIJM', fmt(s.detJfijm), ''],
-    ['cond JFIJM', s.condJfijm == null ? '∞ (singular)' : fmt(s.condJfijm), ''],
+    ['κ of JFIJM', s.condJfijm == null ? '∞ (singular)' : fmt(s.condJfijm), 'homogeneous', { id: 'kappa-jfijm' }],
     ['σ_min JFIJM', fmt(s.sigmaMinJfijm), ''],
     ['rank tolerance', fmt(s.rankTolerance), 'relative'],
   ]));
@@ -157,6 +159,12 @@ function renderMotion(res) {
 
   const series = (label, values, kinds, ids) => [cell(label, { th: true }), ...values.map((x, i) => cell(U.show(kinds[i], x), ids ? { id: `${ids}-${i}` } : {}))];
   const v = res.velocity;
+  if (res.status.ratesUndefined) {
+    // The core withholds the rates at (or numerically at) a singularity.
+    fill($('velocity-out'), h('p', { class: 'bad', id: 'rates-undefined', text: `Velocity and acceleration: undefined at a singularity (the pose is ${res.status.conditioning.grade}).` }));
+    fill($('acceleration-out'));
+    return;
+  }
   fill($('velocity-out'), v
     ? [
       table({ head: ['velocity', '1', '2', '3'], rows: [series(`q̇ (${mm()}/s)`, v.qDot, ['length', 'length', 'length'], 'qdot'), series(`ḃ (${mm()}/s)`, v.bDot, ['length', 'length', 'length'])], className: 'grid' }),
@@ -274,6 +282,11 @@ export function drawRobot() {
   try {
     draw.robot($('robot-canvas'), state.analysis, viewOptions());
     status.textContent = '';
+    // The drawing cannot mark legs: say which ones are drawn beyond their limits.
+    const conf = state.analysis.solutions[state.analysis.chosen];
+    const bad = violatingLegs(conf);
+    const note = $('view-violations');
+    note.textContent = bad.length ? `Drawn as computed, outside the limits: ${conf.violations.map(violationText).join('; ')}.` : '';
   } catch (err) {
     status.textContent = `could not draw the robot: ${describe(err).message}`;
   }

@@ -139,13 +139,30 @@ function runTrajectory(force) {
     reportError(err, 'trajectory', status);
     return;
   }
-  const t = state.trajectory;
-  const failed = t.failures.filter((f) => f != null).length;
-  const outside = t.inWorkspace.filter((x) => !x).length;
-  const firstFailure = t.failures.find((f) => f != null);
-  status.textContent = `${t.times.length} samples; ${failed} unsolved, ${outside} outside the limits${firstFailure ? ` (first: ${firstFailure})` : ''}`;
+  showSamples(state.trajectory);
   drawTrajectory();
   $('trajectory').dataset.state = 'drawn';
+}
+
+/**
+ * What the samples of trajectory `t` are: how many are unsolved, without
+ * rates (at or next to a singularity) or outside the limits, the count of
+ * each conditioning grade (describe's order), and every failure with its
+ * time and the core's reason.
+ */
+function showSamples(t) {
+  const unsolved = t.pose[0].filter((x) => x == null).length;
+  const noRates = t.failures.filter((f, i) => f != null && t.pose[0][i] != null).length;
+  const outside = t.inWorkspace.filter((x) => !x).length;
+  const grades = facts().analysis.conditioning.map((g) => [g.name, t.conditioning.filter((c) => c === g.name).length]).filter(([, n]) => n > 0);
+  $('traj-status').textContent = `${t.times.length} samples; ${unsolved} unsolved, ${noRates} without rates, ${outside} outside the limits; conditioning: ${grades.map(([g, n]) => `${n} ${g}`).join(', ')}`;
+  const failures = t.failures.map((f, i) => [f, i]).filter(([f]) => f != null);
+  const box = $('traj-failures');
+  box.hidden = failures.length === 0;
+  fill(box, failures.length
+    ? [h('summary', { text: `${failures.length} sample${failures.length === 1 ? '' : 's'} with a failure` }),
+      h('ul', {}, failures.map(([f, i]) => h('li', { text: `sample ${i + 1}, t = ${U.fmt(t.times[i], { digits: 4 })} s${t.conditioning[i] ? ` (${t.conditioning[i]})` : ''}: ${f}` })))]
+    : []);
 }
 
 /** Plot the selected quantity of the last trajectory. */

@@ -61,6 +61,16 @@ export function toleranceKind(nameOrKind) {
   return `spec.${kind}`;
 }
 
+/**
+ * The kind (`length`, `angle`, …) of a units key: a kind itself, a pose
+ * variable's kind, the kind of a tolerance key (`spec.length` → `length`).
+ */
+export function baseKind(nameOrKind) {
+  const key = String(nameOrKind);
+  if (key.startsWith('spec.')) return key.slice(5);
+  return Object.hasOwn(table(), key) ? key : kindOf(key);
+}
+
 /** SI → display for a kind or a variable name. */
 export function toDisplay(nameOrKind, si) {
   if (si === null || si === undefined) return si;

@@ -3,7 +3,7 @@
 //! request} with {id, progress} once it starts, then for a sweep {id, progress: {fraction}}
 //! after each grid row (from the core) and {id, packed: {meta, status,
 //! values}} with the typed arrays transferred, for any other request {id,
-//! response}, or {id, error: {field, message}}. The page cancels a run by
+//! response}, or {id, error: {field, message, bound}}. The page cancels a run by
 //! terminating this worker and starting a fresh one.
 
 import init, { run, run_sweep_packed } from './pkg/psp3.js';

@@ -329,7 +329,9 @@ test('invalid input marks the field the core names', async () => {
   await page.click('#geometry-box summary');
   await page.fill('#geo-a', '-5');
   await page.waitForSelector('#geo-a[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
-  assert.match(await page.textContent('#geo-a + .field-error'), /radius|> 0|positive/i);
+  // In the field's unit (mm), from the error's bound: not the core's SI sentence.
+  assert.match(await page.textContent('#geo-a + .field-error'), /^-5 mm is not allowed: it must be at least 1 mm and at most 100000 mm$/);
+  assert.match(await page.getAttribute('#geo-a + .field-error', 'title'), /radius/);
   assert.equal(await page.getAttribute('#results', 'data-state'), 'error');
   await page.fill('#geo-a', '181');
   await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
@@ -473,6 +475,8 @@ test('a bad half-width is marked at its field by the core', async () => {
   const { page } = main;
   await page.fill('#spec-z', '-1');
   await page.waitForSelector('#spec-z[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
+  // A spec is typed in µm: its error says µm.
+  assert.match(await page.textContent('#spec-z + .field-error'), /^-1 µm is not allowed: it must be at least [^ ]+ µm and at most [^ ]+ µm$/);
   await page.waitForSelector('#spec[data-state="error"]', { timeout: TIMEOUT });
   await page.fill('#spec-z', '10');
   await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
@@ -759,6 +763,112 @@ test('each copy button is named after its matrix, and can copy the labels too', 
   await page.waitForFunction(() => document.querySelector('figure.matrix button[aria-label="copy JFIJM"]').textContent !== 'copy JFIJM', null, { timeout: TIMEOUT });
   if ((await jfijm.textContent()) === 'copied') assert.equal(await page.evaluate(() => navigator.clipboard.readText()), labelled);
   await page.uncheck('#copy-labels');
+});
+
+test('an out-of-limits pose says which limit and by how much, in display units, and marks the legs', async () => {
+  const { page, log } = await open(base);
+  const d = await facts(page);
+  await page.fill('#input-0', '2000');
+  await page.waitForSelector('#analysis-status[data-code="outOfLimits"]', { timeout: TIMEOUT });
+  assert.equal(await page.textContent('#analysis-status'), 'outOfLimits');
+  const meaning = d.analysis.statuses.find((x) => x.name === 'outOfLimits').meaning;
+  assert.equal(await page.getAttribute('#analysis-status', 'title'), meaning);
+  assert.ok((await page.textContent('#status-meaning')).includes(meaning));
+  assert.ok(await page.$eval('#analysis-status', (b) => b.classList.contains('bad')), 'the badge does not look bad');
+  // The core's violations, shown in mm: stroke 0–400 mm, 1600 mm beyond.
+  const { state: st } = await linkParts(page);
+  const res = await page.evaluate(async (st) => (await import('./pkg/psp3.js')).run(st).analysis, st);
+  const vs = res.solutions[res.chosen].violations;
+  assert.ok(vs.length >= 1);
+  const items = await page.$$eval('#status-violations li', (l) => l.map((x) => x.textContent));
+  assert.equal(items.length, vs.length);
+  const mmOf = (si) => String(Number((si * d.units.length.factor).toPrecision(6)));
+  for (const [k, v] of vs.entries()) {
+    assert.equal(v.unit, 'length');
+    assert.equal(items[k], `leg ${v.leg} ${v.limit}: ${mmOf(v.value)} mm, ${mmOf(v.excess)} mm beyond its range ${mmOf(v.min)} … ${mmOf(v.max)} mm`);
+  }
+  assert.ok(items.some((t) => t.includes('2000 mm, 1600 mm beyond')), items.join('\n'));
+  // The violating legs are marked in the Legs card, and named at the 3D view.
+  const marked = await page.$$eval('#legs-out th.violating', (l) => l.map((x) => x.textContent));
+  assert.deepEqual(marked, [...new Set(vs.map((v) => v.leg))].map((l) => `leg ${l} ⚠`));
+  await page.$eval('#view', (e) => e.scrollIntoView());
+  await page.waitForFunction(() => document.querySelector('#view-violations').textContent.includes('outside the limits'), null, { timeout: TIMEOUT });
+  await page.fill('#input-0', '200');
+  await page.waitForSelector('#analysis-status[data-code="ok"]', { timeout: TIMEOUT });
+  assert.equal(await page.$$eval('#status-violations', (l) => l.length), 0);
+  assert.equal(await page.textContent('#view-violations'), '');
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('a pose near an inverse-kinematic singularity is ill-conditioned, with κ; at it the rates are undefined', async () => {
+  const { page, log } = await open(base);
+  const d = await facts(page);
+  await page.selectOption('#mode', 'x,y,z');
+  await page.waitForFunction(() => document.querySelector('#input-label-0')?.textContent.startsWith('x'), null, { timeout: TIMEOUT });
+  assert.equal(await page.inputValue('#geo-h'), '0');
+  await page.fill('#input-0', '0.01');
+  await page.waitForSelector('#analysis-status[data-code="illConditioned"]', { timeout: TIMEOUT });
+  const { state: st } = await linkParts(page);
+  const res = await page.evaluate(async (st) => (await import('./pkg/psp3.js')).run(st).analysis, st);
+  assert.equal(res.status.code, 'illConditioned');
+  const text = await page.textContent('#status-conditioning');
+  const grade = d.analysis.conditioning.find((g) => g.name === 'illConditioned');
+  assert.ok(text.includes(`Conditioning: illConditioned, κ = ${Number(res.status.conditioning.kappa.toPrecision(3))}`), text);
+  assert.ok(text.includes(grade.meaning), text);
+  assert.ok((await page.textContent('#status-meaning')).includes(d.analysis.statuses.find((x) => x.name === 'illConditioned').meaning));
+  assert.ok(await page.$eval('#analysis-status', (b) => b.classList.contains('warn')));
+  // Rates asked for at the singularity itself (x = 0): withheld, said so.
+  await page.fill('#rate-0', '1');
+  await page.waitForSelector('#velocity-out table', { timeout: TIMEOUT });
+  await page.fill('#input-0', '0');
+  await page.waitForSelector('#analysis-status[data-code="singular"]', { timeout: TIMEOUT });
+  assert.equal(await page.textContent('#rates-undefined'), 'Velocity and acceleration: undefined at a singularity (the pose is singular).');
+  assert.equal(await page.$$eval('#velocity-out table, #acceleration-out table', (t) => t.length), 0);
+  assert.equal(await page.isVisible('#status-rates'), true);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('a trajectory through an inverse-kinematic singularity lists the failing sample and each sample\'s grade', async () => {
+  const { page, log } = await open(base);
+  await page.selectOption('#mode', 'x,y,z');
+  await page.waitForFunction(() => document.querySelector('#input-label-0')?.textContent.startsWith('x'), null, { timeout: TIMEOUT });
+  await page.selectOption('#traj-kind', 'line');
+  for (const [id, v] of [['traj-start-0', -10], ['traj-start-1', 0], ['traj-start-2', 200], ['traj-end-0', 10], ['traj-end-1', 0], ['traj-end-2', 200], ['traj-samples', 11]]) await page.fill(`#${id}`, String(v));
+  await page.click('#traj-run');
+  await page.waitForFunction(() => /11 samples/.test(document.querySelector('#traj-status').textContent), null, { timeout: TIMEOUT });
+  const { state: st } = await linkParts(page);
+  const t = await page.evaluate(async () => {
+    const { state } = await import('./state.js');
+    return state.trajectory;
+  });
+  const failing = t.failures.map((f, i) => [f, i]).filter(([f]) => f != null);
+  assert.equal(failing.length, 1, JSON.stringify(t.failures));
+  assert.equal(t.conditioning[5], 'nearSingular');
+  assert.ok(st);
+  assert.match(await page.textContent('#traj-status'), /0 unsolved, 1 without rates, .*conditioning: 10 wellConditioned, 1 nearSingular/);
+  assert.equal(await page.isVisible('#traj-failures'), true);
+  await page.click('#traj-failures summary');
+  const items = await page.$$eval('#traj-failures li', (l) => l.map((x) => x.textContent));
+  assert.equal(items.length, 1);
+  assert.ok(items[0].startsWith('sample 6, t = ') && items[0].includes('(nearSingular)') && items[0].endsWith(failing[0][0]), items[0]);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('a range error is phrased in the unit the field is typed in', async () => {
+  const { page, log } = await open(base);
+  await page.fill('#tol-q-0', '-1');
+  await page.waitForSelector('#tol-q-0[aria-invalid="true"] + .field-error', { timeout: TIMEOUT });
+  const note = await page.textContent('#tol-q-0 + .field-error');
+  assert.equal(note, '-1 mm is not allowed: it must be more than 0 mm and at most 1000 mm');
+  assert.doesNotMatch(await page.textContent('#form-status'), /0\.001|\bm\b,/);
+  assert.match(await page.textContent('#form-status'), /-1 mm is not allowed/);
+  await page.fill('#tol-q-0', '1');
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  assert.deepEqual(log.errors, []);
+  await page.close();
 });
 
 test('no console errors on the main page', async () => {
