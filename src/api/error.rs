@@ -2,6 +2,7 @@
 
 use serde::{Deserialize, Serialize};
 
+use super::units::Quantity;
 use crate::model::Error;
 
 /// A request that cannot be answered: the JSON path of the field at fault
@@ -73,7 +74,7 @@ impl ApiError {
                     max: end(range[1]),
                     min_inclusive: !open[0],
                     max_inclusive: !open[1],
-                    unit: if angle { "angle" } else { "length" }.to_owned(),
+                    unit: if angle { Quantity::Angle } else { Quantity::Length }.name().to_owned(),
                 };
                 ApiError::out_of_range(format!("{field}.{name}"), reason, bound)
             }

@@ -14,6 +14,7 @@ use super::error::{ApiError, Bound};
 use super::request::{
     AxisInput, DeviationInput, GeometryInput, GroupToleranceInput, GroupValue, LimitsInput, PoseSpecInput,
 };
+use super::units::Quantity;
 use crate::model::{
     classify_all, group_sources, source_leg, Axis, Branch, Budget, Deviations, Geometry, Guarantee, Limits, Mode,
     ModeClass, PoseSpec, PoseVar, SourceVector, Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS, MAX_DEVIATION, SOURCE_COUNT,
@@ -109,37 +110,47 @@ pub(crate) fn branch(field: &str, name: Option<&str>) -> Result<Option<Branch>, 
 }
 
 /// The unit of a validated number: its kind for [`Bound::unit`] and its SI
-/// label for the message.
+/// label for the message, both from [`Quantity`] (the one home of unit
+/// names), per second to a power.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) struct Unit {
-    /// A key of `describe.units`, optionally per second, or `time`, `plain`.
-    pub(crate) kind: &'static str,
-    /// The SI label in messages (`m/s`).
-    pub(crate) si: &'static str,
+    base: Base,
+    /// 0, 1 or 2: the number is per s, per s².
+    per_s: usize,
 }
+
+/// What a [`Unit`] is a rate of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Base {
+    /// A kind of `describe.units`.
+    Of(Quantity),
+    /// Seconds.
+    Time,
+    /// A plain number.
+    Plain,
+}
+
+/// The suffix of a rate, in a kind and in an SI label alike.
+const PER_S: [&str; 3] = ["", "/s", "/s²"];
 
 impl Unit {
     /// Metres.
-    pub(crate) const LENGTH: Unit = Unit { kind: "length", si: "m" };
+    pub(crate) const LENGTH: Unit = Unit { base: Base::Of(Quantity::Length), per_s: 0 };
     /// Radians.
-    pub(crate) const ANGLE: Unit = Unit { kind: "angle", si: "rad" };
+    pub(crate) const ANGLE: Unit = Unit { base: Base::Of(Quantity::Angle), per_s: 0 };
     /// Newtons.
-    pub(crate) const FORCE: Unit = Unit { kind: "force", si: "N" };
+    pub(crate) const FORCE: Unit = Unit { base: Base::Of(Quantity::Force), per_s: 0 };
     /// Newton-metres.
-    pub(crate) const MOMENT: Unit = Unit { kind: "moment", si: "N·m" };
+    pub(crate) const MOMENT: Unit = Unit { base: Base::Of(Quantity::Moment), per_s: 0 };
     /// Seconds.
-    pub(crate) const TIME: Unit = Unit { kind: "time", si: "s" };
+    pub(crate) const TIME: Unit = Unit { base: Base::Time, per_s: 0 };
     /// A plain number.
-    pub(crate) const PLAIN: Unit = Unit { kind: "plain", si: "" };
+    pub(crate) const PLAIN: Unit = Unit { base: Base::Plain, per_s: 0 };
 
     /// The unit of pose variable `var`, per second to the power `per_s`
     /// (0, 1 or 2).
     pub(crate) fn of(var: PoseVar, per_s: usize) -> Unit {
-        const UNITS: [[Unit; 3]; 2] = [
-            [Unit::LENGTH, Unit { kind: "length/s", si: "m/s" }, Unit { kind: "length/s²", si: "m/s²" }],
-            [Unit::ANGLE, Unit { kind: "angle/s", si: "rad/s" }, Unit { kind: "angle/s²", si: "rad/s²" }],
-        ];
-        UNITS[usize::from(var.is_angle())][per_s]
+        Unit { base: Base::Of(Quantity::of(var)), per_s: per_s.min(2) }
     }
 
     /// The units of a mode's three inputs, per second to the power `per_s`.
@@ -147,11 +158,30 @@ impl Unit {
         mode.vars().map(|v| Unit::of(v, per_s))
     }
 
+    /// The kind in [`Bound::unit`]: `length`, `angle/s`, `time`, `plain`.
+    fn kind(self) -> String {
+        let base = match self.base {
+            Base::Of(q) => q.name(),
+            Base::Time => "time",
+            Base::Plain => "plain",
+        };
+        format!("{base}{}", PER_S[self.per_s])
+    }
+
+    /// The SI label in messages: `m`, `rad/s`, `s`, `` (plain).
+    fn si(self) -> String {
+        match self.base {
+            Base::Of(q) => format!("{}{}", q.si(), PER_S[self.per_s]),
+            Base::Time => "s".into(),
+            Base::Plain => String::new(),
+        }
+    }
+
     /// The bound of `value` against `[min, max]` in this unit.
     /// `inclusive`: whether `[min, max]` themselves are allowed.
     fn bound(self, value: f64, min: Option<f64>, max: Option<f64>, inclusive: [bool; 2]) -> Bound {
         let [min_inclusive, max_inclusive] = inclusive;
-        Bound { value, min, max, min_inclusive, max_inclusive, unit: self.kind.to_owned() }
+        Bound { value, min, max, min_inclusive, max_inclusive, unit: self.kind() }
     }
 }
 
@@ -195,7 +225,7 @@ pub(crate) fn bounded(field: &str, x: f64, max: f64, unit: Unit) -> Result<f64, 
     } else {
         Err(ApiError::out_of_range(
             field,
-            format!("must be a number within ±{max} {}, got {x}", unit.si),
+            format!("must be a number within ±{max} {}, got {x}", unit.si()),
             unit.bound(x, Some(-max), Some(max), [true; 2]),
         ))
     }
@@ -221,7 +251,7 @@ pub(crate) fn positive(field: &str, x: f64, max: f64, unit: Unit) -> Result<f64,
     } else {
         Err(ApiError::out_of_range(
             field,
-            format!("must be > 0 and ≤ {max} {}, got {x}", unit.si),
+            format!("must be > 0 and ≤ {max} {}, got {x}", unit.si()),
             unit.bound(x, Some(0.0), Some(max), [false, true]),
         ))
     }
@@ -234,7 +264,7 @@ pub(crate) fn within(field: &str, x: f64, [min, max]: [f64; 2], unit: Unit) -> R
     } else {
         Err(ApiError::out_of_range(
             field,
-            format!("must be from {min} to {max} {}, got {x}", unit.si),
+            format!("must be from {min} to {max} {}, got {x}", unit.si()),
             unit.bound(x, Some(min), Some(max), [true; 2]),
         ))
     }
@@ -253,7 +283,7 @@ pub(crate) fn tolerance(
         if !(x > 0.0 && x <= MAX_TOLERANCE) {
             return Err(ApiError::out_of_range(
                 format!("{field}[{k}]"),
-                format!("a tolerance must be > 0 and ≤ {MAX_TOLERANCE} {}, got {x}", units[k].si),
+                format!("a tolerance must be > 0 and ≤ {MAX_TOLERANCE} {}, got {x}", units[k].si()),
                 units[k].bound(x, Some(0.0), Some(MAX_TOLERANCE), [false, true]),
             ));
         }
@@ -400,7 +430,7 @@ pub(crate) fn budget(
             if !(x.is_finite() && *x >= 0.0 && *x <= max) {
                 return Err(ApiError::out_of_range(
                     at,
-                    format!("a tolerance must be from 0 to {max} {}, got {x}", unit.si),
+                    format!("a tolerance must be from 0 to {max} {}, got {x}", unit.si()),
                     unit.bound(*x, Some(0.0), Some(max), [true; 2]),
                 ));
             }
