@@ -36,7 +36,7 @@ export function labelBudget() {
   const rows = groups().map((g, i) => [
     { text: g.label, th: true, title: g.perLeg ? 'one half-width for every leg' : 'the tool' },
     { text: '', node: h('input', { type: 'number', step: 'any', min: '0', id: `budget-tol-${i}`, placeholder: 'exact', dataset: { group: g.name }, attrs: { 'aria-label': `${g.label} tolerance` } }) },
-    { text: U.unitOf(kindOf(g)).unit },
+    { text: '', node: h('span', { text: U.unitOf(kindOf(g)).unit, dataset: { unit: kindOf(g) } }) },
     { text: '', class: 'free', node: h('input', { type: 'checkbox', id: `budget-free-${i}`, dataset: { group: g.name, path: 'task.budget.free' }, attrs: { 'aria-label': `${g.label} free` } }) },
   ]);
   fill($('budget-groups'), table({ head: ['group', '±', '', 'free'], rows, className: 'grid' }));

@@ -3,7 +3,8 @@
 //! display units. The page remembers each control's default — what the
 //! page itself last wrote there (the home pose, a mode's map axes, a
 //! trajectory around the pose, the core's default tolerances) — so the
-//! link can hold only what the user changed. Nothing here converts units.
+//! link can hold only what the user changed. Nothing here converts units
+//! (a unit change rewrites the defaults through `rewriteDefaults`).
 
 /** Controls that are not part of the page's state (none yet). */
 const SKIP = new Set([]);
@@ -13,6 +14,7 @@ const GROUPS = [['tol-x-0', 'tol-x-1', 'tol-x-2']];
 
 const baseline = new Map(); // id → the page's value
 const chosen = new Set(); // controls the page sets itself until the user picks a value: in a link once picked
+const fixed = new Map(); // id → a default that never changes (the units' selects); the home pose leaves them as they are
 
 /** Every control of the page, in document order. */
 export function all() {
@@ -43,12 +45,30 @@ export function write(el, text) {
 export function snapshot() {
   baseline.clear();
   for (const el of all()) baseline.set(el.id, read(el));
+  for (const [id, text] of fixed) baseline.set(id, text);
+}
+
+/** Control `id`'s default is `text`, always (a setting the home pose does not reset). */
+export function fixDefault(id, text) {
+  fixed.set(id, text);
+  baseline.set(id, text);
+}
+
+/**
+ * Rewrite the remembered defaults (and home values) of control `id` with
+ * `rewrite(text)` — after the page rewrote the control's value itself,
+ * e.g. in another unit.
+ */
+export function rewriteDefaults(id, rewrite) {
+  if (baseline.has(id)) baseline.set(id, rewrite(baseline.get(id)));
+  if (home?.has(id)) home.set(id, rewrite(home.get(id)));
 }
 
 /** Remember the current values of the controls `ids` as their defaults (the page wrote them). */
 export function markDefault(...ids) {
   for (const id of ids.flat()) {
     const el = document.getElementById(id);
+    if (fixed.has(id)) continue;
     if (el) baseline.set(id, read(el));
   }
 }
@@ -86,11 +106,12 @@ export function captureHome() {
   home = new Map(baseline);
 }
 
-/** Put every control back to its home value (before a state is applied); its defaults are the home values again. */
+/** Put every control back to its home value (before a state is applied); its defaults are the home values again. Fixed ones stay. */
 export function restoreHome() {
   if (!home) return;
   chosen.clear();
-  for (const el of all()) if (home.has(el.id)) write(el, home.get(el.id));
+  for (const el of all()) if (home.has(el.id) && !fixed.has(el.id)) write(el, home.get(el.id));
   baseline.clear();
   for (const [id, text] of home) baseline.set(id, text);
+  for (const [id, text] of fixed) baseline.set(id, text);
 }

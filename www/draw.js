@@ -2,9 +2,12 @@
 //! heatmap_cell, draw_robot, draw_series, draw_histogram, draw_budget_bars). If their names or options
 //! change, fix them here.
 //! Drawing runs on the main thread: plotters lays out text through the
-//! window's canvas, which a worker does not have.
+//! window's canvas, which a worker does not have. Every plot with units
+//! gets the page's unit choice (`options.units`, units.js), so a kind has
+//! one unit in the tables, the plots and the hover.
 
 import * as wasm from './pkg/psp3.js';
+import * as U from './units.js';
 
 function exported(name) {
   const f = wasm[name];
@@ -71,9 +74,9 @@ export function fitCanvas(canvas) {
  * `sweep` is what the worker answered (its `packed` arrays are drawn).
  * Returns the core's PlotFrame (see pkg/psp3.d.ts).
  */
-export function heatmap(canvas, sweep, { field, extreme = true, current = null, logScale = false, threshold = null, passFail = false }) {
+export function heatmap(canvas, sweep, { field, extreme = true, current = null, logScale = false, threshold = null, passFail = false, robust = false }) {
   const pixelRatio = fitCanvas(canvas);
-  const options = { field, marks: { extreme, pose: current, threshold }, logScale, passFail, pixelRatio };
+  const options = { field, marks: { extreme, pose: current, threshold }, logScale, passFail, pixelRatio, units: U.displayUnits(), range: robust ? 'robust' : 'full' };
   return exported('draw_heatmap_packed')(canvas, sweep.packed, options);
 }
 
@@ -82,11 +85,28 @@ export function heatmap(canvas, sweep, { field, extreme = true, current = null, 
  * canvas, or null outside the grid, by the core's hit test
  * (PlotFrame::cell_at, the rule the raster is drawn by).
  */
-export function cellAt(frame, canvas, event) {
+export function cellAt(frame, canvas, event, sweep = null) {
   const rect = canvas.getBoundingClientRect();
   const px = ((event.clientX - rect.left) * canvas.width) / rect.width;
   const py = ((event.clientY - rect.top) * canvas.height) / rect.height;
-  return exported('heatmap_cell')(frame, px, py);
+  return cellAtPixel(frame, px, py, sweep);
+}
+
+/**
+ * The core's read-out of the cell under canvas pixel (px, py) of a
+ * heatmap drawn with `frame`: `{iu, iv, index, u, v, value, text, …}`
+ * (with `sweep`, the worker's answer the map was drawn from: its status,
+ * reason and value), or null outside the grid.
+ */
+export function cellAtPixel(frame, px, py, sweep = null) {
+  return sweep ? exported('heatmap_cell')(frame, px, py, sweep.packed) : exported('heatmap_cell')(frame, px, py);
+}
+
+/** The canvas pixel at the centre of grid cell (iu, iv) (for the keyboard's cursor), from cellBox. */
+export function cellCentre(frame, canvas, iu, iv) {
+  const r = cellBox(frame, canvas, iu, iv);
+  const box = cssBox(canvas);
+  return { px: ((r.left + r.width / 2) * canvas.width) / box.width, py: ((r.top + r.height / 2) * canvas.height) / box.height };
 }
 
 /**
@@ -121,7 +141,7 @@ export function robot(canvas, analysis, { yaw, pitch, errorScale }) {
 export function series(canvas, trajectory, { quantity }) {
   const pixelRatio = fitCanvas(canvas);
   const draw = exported('draw_series');
-  draw(canvas, trajectory, { quantity, pixelRatio });
+  draw(canvas, trajectory, { quantity, pixelRatio, units: U.displayUnits() });
 }
 
 /**
@@ -131,7 +151,7 @@ export function series(canvas, trajectory, { quantity }) {
  */
 export function histogram(canvas, specification, { component }) {
   const pixelRatio = fitCanvas(canvas);
-  return exported('draw_histogram')(canvas, specification, { component, pixelRatio });
+  return exported('draw_histogram')(canvas, specification, { component, pixelRatio, units: U.displayUnits() });
 }
 
 /**
@@ -140,5 +160,5 @@ export function histogram(canvas, specification, { component }) {
  */
 export function budgetBars(canvas, budget, { component }) {
   const pixelRatio = fitCanvas(canvas);
-  return exported('draw_budget_bars')(canvas, budget, { component, pixelRatio });
+  return exported('draw_budget_bars')(canvas, budget, { component, pixelRatio, units: U.displayUnits() });
 }

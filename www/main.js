@@ -13,6 +13,7 @@ import * as form from './form.js';
 import { reportError, showNotice } from './marks.js';
 import { renderAnalysis, drawRobot, singularText } from './results.js';
 import * as status from './status.js';
+import * as units from './unitchoice.js';
 import * as map from './map.js';
 import * as spec from './spec.js';
 import * as budget from './budget.js';
@@ -135,6 +136,11 @@ function applyHome() {
 function applyState(link) {
   $('notice').hidden = true;
   const problems = [...link.problems];
+  // The units first: every value of the link is written in them.
+  const unitIds = new Set(units.unitIds());
+  const wanted = Object.fromEntries(link.controls.filter(([id]) => unitIds.has(id)).map(([id, text]) => [$(id).dataset.unitKind, text]));
+  for (const name of units.switchUnits(wanted)) problems.push(`the link's unit “${name}” is not one of the page's choices`);
+  relabelUnits();
   let { req, res } = applyHome();
   let fellBack = false;
   if (link.state) {
@@ -208,6 +214,8 @@ function applyControls(list, problems, res) {
     }
     return true;
   };
+  // The units are set already (applyState).
+  for (const id of units.unitIds()) done.add(id);
   const ids = list.map(([id]) => id);
   const inForm = (id) => document.getElementById(id)?.closest('#inputs');
   const geometry = ids.filter((id) => /^(geo-|lim-)/.test(id));
@@ -227,6 +235,33 @@ function applyControls(list, problems, res) {
   if (ids.some((id) => /^traj-(center|start|end)-/.test(id))) traj.movedByUser();
   if (values.has('spec-hist-component')) spec.chooseHistogram();
   if (values.has('budget-component')) budget.chooseComponent();
+}
+
+/** Every label that names a unit the unit choice may change (the static ones: unitchoice.js). */
+function relabelUnits() {
+  const mode = form.currentMode();
+  if (mode) {
+    form.labelMode(mode);
+    map.labelMapAxes(mode);
+  }
+  traj.syncTrajectoryUnits();
+  units.labelUnits();
+}
+
+/** The user chose a unit: every field, label, table and plot in it. */
+function onUnitChange() {
+  units.switchUnits(units.selected());
+  relabelUnits();
+  runAnalysis();
+  drawRobot();
+  map.drawMap();
+  traj.drawTrajectory();
+  // The spec and budget panels render their numbers when they are computed.
+  state.specKey = '';
+  state.budgetKey = '';
+  spec.maybeSpec({ now: true });
+  budget.maybeBudget({ now: true });
+  writeHash();
 }
 
 // ------------------------------------------------------------------ boot --
@@ -250,11 +285,15 @@ function wire() {
   const inputs = $('inputs');
   inputs.addEventListener('submit', (e) => e.preventDefault());
   inputs.addEventListener('input', (e) => {
-    if (e.target.id === 'mode' || typing(e)) return;
+    if (e.target.id === 'mode' || e.target.dataset.unitKind || typing(e)) return;
     // An analysis takes well under a millisecond: follow every keystroke.
     scheduleAnalysis(0);
   });
   inputs.addEventListener('change', (e) => {
+    if (e.target.dataset.unitKind) {
+      onUnitChange();
+      return;
+    }
     commit();
     if (e.target.id === 'mode') onModeChange();
     else if (e.target.id === 'tol-same') {
@@ -297,6 +336,7 @@ function wire() {
   $('map-field').addEventListener('change', () => { map.drawMap(); writeHash(); });
   $('map-extreme').addEventListener('change', () => { map.drawMap(); writeHash(); });
   $('map-log').addEventListener('change', () => { map.drawMap(); writeHash(); });
+  $('map-robust').addEventListener('change', () => { map.drawMap(); writeHash(); });
   $('map-passfail').addEventListener('change', () => { map.drawMap(); writeHash(); });
 
   const specInputs = $('spec-inputs');
@@ -419,6 +459,7 @@ async function boot() {
   try {
     // The core's facts first: units, fields, statuses and limits.
     U.configure(loadFacts());
+    units.buildUnitControls();
     map.setupLimitsAndLegend();
     spec.labelSpec();
     budget.labelBudget();

@@ -51,10 +51,19 @@ function sweptIndices() {
   return [0, 1, 2].filter((i) => i !== fixed);
 }
 
-/** Default extents for a swept variable, in display units (the page's choice). */
+/** Default extents for a swept variable (the page's choice, written in the kind's default unit, mm or °), SI. */
 function defaultExtent(name) {
-  if (name === 'z') return [50, 350];
-  return U.kindOf(name) === 'length' ? [-150, 150] : [-40, 40];
+  const shown = name === 'z' ? [50, 350] : U.kindOf(name) === 'length' ? [-150, 150] : [-40, 40];
+  return shown.map((x) => U.fromDefaultUnit(name, x));
+}
+
+/** Label the map's axis fields with their variables and units. */
+export function labelMapAxes(mode) {
+  const [iu, iv] = sweptIndices();
+  ['u', 'v'].forEach((axis, k) => {
+    const name = mode[k === 0 ? iu : iv];
+    fill($(`map-${axis}-name`), U.symbol(name), ' ', h('small', { text: U.unitOf(name).unit }));
+  });
 }
 
 /** Set the map's fixed-input select and axis fields for `mode`. */
@@ -66,11 +75,11 @@ export function setupMapAxes(mode, { fixed = defaultFixedIndex(mode) ?? 0, keepC
   ['u', 'v'].forEach((axis, k) => {
     const name = mode[k === 0 ? iu : iv];
     const [lo, hi] = defaultExtent(name);
-    fill($(`map-${axis}-name`), U.symbol(name), ' ', h('small', { text: U.unitOf(name).unit }));
-    $(`map-${axis}-min`).value = String(lo);
-    $(`map-${axis}-max`).value = String(hi);
+    setField(`map-${axis}-min`, name, lo);
+    setField(`map-${axis}-max`, name, hi);
     if (!keepCounts || !$(`map-${axis}-count`).value) $(`map-${axis}-count`).value = '61';
   });
+  labelMapAxes(mode);
   controls.markDefault('map-fixed', ['u', 'v'].flatMap((a) => [`map-${a}-min`, `map-${a}-max`]));
 }
 
@@ -217,10 +226,12 @@ export function drawMap() {
       logScale: $('map-log').checked,
       threshold: accuracy,
       passFail: accuracy !== null && $('map-passfail').checked,
+      robust: $('map-robust').checked,
     });
     // For tests and tools: where the plot area is (canvas pixels, axis values).
     const f = state.sweepFrame;
-    $('map-canvas').dataset.frame = JSON.stringify({ left: f.left, right: f.right, top: f.top, bottom: f.bottom, uLeft: f.uLeft, uRight: f.uRight, vTop: f.vTop, vBottom: f.vBottom, valueFactor: f.valueFactor });
+    $('map-canvas').dataset.frame = JSON.stringify({ left: f.left, right: f.right, top: f.top, bottom: f.bottom, uLeft: f.uLeft, uRight: f.uRight, vTop: f.vTop, vBottom: f.vBottom, valueFactor: f.valueFactor, valueUnit: f.valueUnit, uUnit: f.uUnit, vUnit: f.vUnit, constant: f.constant, colourRange: f.colourRange });
+    $('map-canvas').dataset.constant = String(Boolean(f.constant));
     $('map-png').disabled = false;
     $('map-csv').disabled = false;
     if (document.activeElement === $('map-canvas')) showCursor();
@@ -229,7 +240,7 @@ export function drawMap() {
     $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
     $('map-status').classList.add('error');
   }
-  renderExtremes(s);
+  renderExtremes(s, state.sweepFrame);
 }
 
 /** The tolerances a sweep assumed (its request's, else the core's defaults), SI. */
@@ -247,9 +258,13 @@ function sweepTolerances(s) {
  * assumes (the actuator box for the maximax, the pose box for the paper's
  * minimax) and over which cells.
  */
-function renderExtremes(s) {
+function renderExtremes(s, frame) {
   const [nu, nv] = s.axisNames;
-  const at = (e) => (e ? `at ${U.symbol(nu)} = ${U.show(nu, e.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, e.v)} ${U.unitOf(nv).unit}` : '');
+  const place = (e) => (e ? `at ${U.symbol(nu)} = ${U.show(nu, e.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, e.v)} ${U.unitOf(nv).unit}` : '');
+  // The drawn field is constant (the core's PlotFrame): its extreme has no place.
+  const drawn = frame?.constant ? fieldInfo(frame.field) : null;
+  const isDrawn = (unit, index) => drawn !== null && drawn.unit === unit && drawn.index === index;
+  const constantNote = 'the same at every reachable cell (a constant field: no place is its extreme)';
   const tol = sweepTolerances(s);
   const len = U.unitOf('length').unit;
   const same = tol.actuator.every((t) => t === tol.actuator[0]);
@@ -261,17 +276,19 @@ function renderExtremes(s) {
   const rows = [];
   s.maximax.forEach((e, k) => {
     const d = `|δ${U.symbol(s.mode[k])}|`;
+    const at = isDrawn('input', k) ? () => constantNote : place;
     rows.push([`Largest pose error ${d} if the actuators err`, maximax(d), e ? `${U.show(s.mode[k], e.value)} ${U.unitOf(s.mode[k]).unit}` : '—', at(e)]);
   });
   const pu = U.pairUnit(s.planarPair);
   const pn = s.maximaxPlanarNorm;
   const planar = `‖(δ${U.symbol(s.planarPair[0])}, δ${U.symbol(s.planarPair[1])})‖`;
-  rows.push([`Largest planar error ${planar} if the actuators err`, maximax(planar), pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', at(pn)]);
+  rows.push([`Largest planar error ${planar} if the actuators err`, maximax(planar), pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', isDrawn('planarPair', null) ? constantNote : place(pn)]);
   s.minimax.forEach((e, i) => {
     const d = `|δq${i + 1}|`;
+    const at = isDrawn('actuator', i) ? () => constantNote : place;
     rows.push([`Actuator ${i + 1} accuracy the pose box needs (the smallest over the map of the largest ${d})`, minimax(d), e ? `${U.show('length', e.value)} ${len}` : '—', at(e)]);
   });
-  rows.push(...specRows(s.packed.meta, at).map(([a, b, c]) => [a, '', b, c]));
+  rows.push(...specRows(s.packed.meta, place).map(([a, b, c]) => [a, '', b, c]));
   const fixed = s.mode[s.fixedIndex];
   fill($('map-extremes'), table({
     rows: rows.map(([what, assumes, value, where]) => [
@@ -316,15 +333,26 @@ function specRows(meta, at) {
   return rows;
 }
 
-/** The cell under a mouse event, by the core's hit test; null outside. */
+/** The cell under a mouse event, by the core's hit test, with its read-out; null outside. */
 function hit(event) {
   if (!state.sweep || !state.sweepFrame) return null;
-  return draw.cellAt(state.sweepFrame, $('map-canvas'), event);
+  return draw.cellAt(state.sweepFrame, $('map-canvas'), event, state.sweep);
+}
+
+/** The core's read-out of grid cell (iu, iv), at its centre pixel; null if the core finds another cell there. */
+function readCell(iu, iv) {
+  const { px, py } = draw.cellCentre(state.sweepFrame, $('map-canvas'), iu, iv);
+  const c = draw.cellAtPixel(state.sweepFrame, px, py, state.sweep);
+  return c && c.iu === iu && c.iv === iv ? c : null;
 }
 
 const HOVER_HINT = 'Hover over the map (or focus it and use the arrow keys) to read a value; click (tap, Enter) to move the robot there.';
 
-/** Show the value of cell `c` ({iu, iv, index}), in the units the map's colour bar uses. */
+/**
+ * Show the core's read-out of cell `c` (heatmap_cell with the sweep: its
+ * line of text, in the colour bar's units, and the status's reason), or
+ * the hint without a cell.
+ */
 function readout(c) {
   const s = state.sweep;
   const frame = state.sweepFrame;
@@ -334,18 +362,12 @@ function readout(c) {
     out.textContent = HOVER_HINT;
     return;
   }
-  const [nu, nv] = s.axisNames;
-  const field = $('map-field').value;
-  const value = cellValue(s.cells[field][c.index]);
-  const label = $('map-field').selectedOptions[0]?.textContent ?? field;
-  const code = s.status[c.index];
+  // A non-regular cell's line ends with its reason already.
+  const reason = c.reason && !c.text.endsWith(c.reason) ? c.reason : '';
   fill(out,
-    `${U.symbol(nu)} = ${U.show(nu, s.uValues[c.iu])} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, s.vValues[c.iv])} ${U.unitOf(nv).unit}`,
-    h('br'),
-    h('strong', { text: `${label}: ` }),
-    h('span', { id: 'map-hover-value', text: shownValue(frame, value) }),
-    ' ',
-    h('span', { class: 'hint', id: 'map-hover-status', dataset: { code: String(code) }, text: `(${statusMeaning(code)})` }));
+    h('span', { id: 'map-hover-text', dataset: { code: String(c.status), u: String(c.u), v: String(c.v), value: c.value == null ? '' : String(c.value), category: c.category ?? '' }, text: c.text }),
+    reason ? ' ' : null,
+    reason ? h('span', { class: 'hint', id: 'map-hover-status', dataset: { code: String(c.status) }, text: `(${reason})` }) : null);
 }
 
 /** Show the value under the mouse (or a finger), in the units the map's colour bar uses. */
@@ -353,13 +375,6 @@ export function mapHover(event) {
   const c = hit(event);
   if (c) cursor = c;
   readout(c);
-}
-
-/** A cell's value as the map shows it: a category's name (a categorical map), else in the colour bar's unit. */
-function shownValue(frame, value) {
-  if (value == null) return '—';
-  if (Array.isArray(frame.categories)) return frame.categories[value] ?? String(value);
-  return `${U.showIn({ factor: frame.valueFactor }, value)} ${frame.valueUnit}`;
 }
 
 let cursor = null; // the keyboard's cell {iu, iv, index}, or the last one hovered
@@ -433,7 +448,7 @@ export function showCursor() {
   const r = draw.cellBox(state.sweepFrame, $('map-canvas'), cursor.iu, cursor.iv);
   Object.assign(box.style, { left: `${r.left}px`, top: `${r.top}px`, width: `${r.width}px`, height: `${r.height}px` });
   box.hidden = false;
-  readout(cursor);
+  readout(readCell(cursor.iu, cursor.iv));
   showCell(cursor);
 }
 
@@ -474,7 +489,10 @@ export function showCell(c = null) {
 /** The CSV column of a field: its key, variable and SI unit. */
 function csvHead(f, s) {
   const which = f.unit === 'input' ? ` ${s.mode[f.index]}` : f.unit === 'actuator' ? ` q${f.index + 1}` : '';
-  const si = U.fieldUnit(f, s.mode, s.planarPair).si;
+  // det's SI unit depends on the mode: the core's, on the frame of the drawn det.
+  const frame = state.sweepFrame;
+  const drawnDet = f.unit === 'modeDet' && frame?.field === f.name && !frame.categories;
+  const si = drawnDet ? frame.valueUnit : U.fieldUnit(f, s.mode, s.planarPair).si;
   return `${f.key}${which}${si ? ` (${si})` : ''}`;
 }
 

@@ -265,8 +265,9 @@ export function renderAnalysis(res) {
 
 function viewOptions() {
   return {
-    yaw: U.fromDisplay('angle', Number($('view-yaw').value)),
-    pitch: U.fromDisplay('angle', Number($('view-pitch').value)),
+    // The sliders move in the angle's default unit (°), whatever unit is shown.
+    yaw: U.fromDefaultUnit('angle', Number($('view-yaw').value)),
+    pitch: U.fromDefaultUnit('angle', Number($('view-pitch').value)),
     // 0 on the slider: let the plot pick the magnification.
     errorScale: Number($('view-error').value) || null,
   };
@@ -274,10 +275,11 @@ function viewOptions() {
 
 /** Draw the robot of the last analysis with the view sliders' angles. */
 export function drawRobot() {
-  $('view-yaw-out').textContent = `${$('view-yaw').value}°`;
-  $('view-pitch-out').textContent = `${$('view-pitch').value}°`;
   $('view-error-out').textContent = Number($('view-error').value) ? `×${$('view-error').value}` : 'auto';
   if (!state.analysis) return;
+  const angle = (id) => `${U.show('angle', U.fromDefaultUnit('angle', Number($(id).value)))} ${U.unitOf('angle').unit}`;
+  $('view-yaw-out').textContent = angle('view-yaw');
+  $('view-pitch-out').textContent = angle('view-pitch');
   const status = $('view-status');
   try {
     draw.robot($('robot-canvas'), state.analysis, viewOptions());

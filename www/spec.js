@@ -26,7 +26,7 @@ const HINT = 'Type a half-width to see the actuator accuracy it needs.';
 /** Label the spec fields with the core's symbols and small-error units. */
 export function labelSpec() {
   for (const v of U.variableNames()) {
-    fill($(`spec-label-${v}`), `±${U.symbol(v)} `, h('small', { text: U.unitOf(U.toleranceKind(v)).unit }));
+    fill($(`spec-label-${v}`), `±${U.symbol(v)} `, h('small', { text: U.unitOf(U.toleranceKind(v)).unit, dataset: { unit: U.toleranceKind(v) } }));
   }
   $('spec-accuracy-unit').textContent = U.unitOf(ACC()).unit;
   fill($('spec-hist-component'), U.variableNames().map((v) => h('option', { value: v, text: `δ${U.symbol(v)}` })));

@@ -44,10 +44,10 @@ export function movedByUser() {
   moved = true;
 }
 
-/** The path's default size: radius (display units of the first turning axis). */
+/** The path's default size: radius along the first turning axis (the page's choice, written in mm or °), SI. */
 function defaultRadius(mode) {
   const [a] = trajectoryAxes();
-  return U.kindOf(mode[a]) === 'length' ? 20 : 10;
+  return U.fromDefaultUnit(mode[a], U.kindOf(mode[a]) === 'length' ? 20 : 10);
 }
 
 /** Put the path around `inputs` (SI): the centre, a line's start there and its end a radius along the turning axes. */
@@ -57,7 +57,7 @@ function placeAround(mode, inputs) {
   for (let i = 0; i < 3; i++) {
     setField(`traj-center-${i}`, mode[i], inputs[i]);
     setField(`traj-start-${i}`, mode[i], inputs[i]);
-    $(`traj-end-${i}`).value = String(Number((U.toDisplay(mode[i], inputs[i]) + (axes.includes(i) ? radius : 0)).toPrecision(12)));
+    setField(`traj-end-${i}`, mode[i], inputs[i] + (axes.includes(i) ? radius : 0));
   }
   controls.markDefault([0, 1, 2].flatMap((i) => [`traj-center-${i}`, `traj-start-${i}`, `traj-end-${i}`]));
 }
@@ -72,11 +72,11 @@ export function setupTrajectory(mode, inputs) {
   const third = [0, 1, 2].find((i) => !axes.includes(i));
   moved = false;
   placeAround(mode, inputs);
-  $('traj-radius').value = String(defaultRadius(mode));
+  setField('traj-radius', mode[axes[0]], defaultRadius(mode));
   // The core's defaults for what the request may leave out.
   const d = facts().defaults;
   $('traj-turns').value = String(d.turns);
-  $('traj-pitch').value = U.kindOf(mode[third]) === 'length' ? '20' : '5';
+  setField('traj-pitch', mode[third], U.fromDefaultUnit(mode[third], U.kindOf(mode[third]) === 'length' ? 20 : 5));
   if (!$('traj-duration').value) $('traj-duration').value = String(d.duration);
   if (!$('traj-samples').value) $('traj-samples').value = String(d.samples);
   controls.markDefault('traj-axes', 'traj-radius', 'traj-turns', 'traj-pitch');

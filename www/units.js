@@ -1,18 +1,60 @@
-//! Units for presentation: the page shows mm and degrees, the core speaks
-//! SI (m, rad). Every conversion between the two in the page lives here,
+//! Units for presentation: the page shows one unit per kind (mm or µm; °,
+//! ′, ″ or mrad: describe's choices, the user's pick), the core speaks SI
+//! (m, rad). Every conversion between the two in the page lives here,
 //! with the factors, labels and variable kinds the core's `describe` task
 //! gives (`configure` at boot); nothing here computes anything about the
 //! robot, and nothing here re-types a factor.
 
-let units = null; // describe.units: kind → {si, shown, factor}
+let base = null; // describe.units as the core gives them: kind → {si, shown, factor, choices}
+let units = null; // the units shown: kind → {si, shown, factor}, as chosen
 let variables = []; // describe.variables: {name, symbol, kind}
 
-/** Take the units and variables of the core's describe result. */
+/** Take the units and variables of the core's describe result; every kind in its default unit. */
 export function configure(describe) {
-  units = { ...describe.units };
-  // The units a pose spec is typed in (µm, arc-seconds), as kinds `spec.length`, `spec.angle`.
-  for (const [kind, u] of Object.entries(describe.specification?.units ?? {})) units[`spec.${kind}`] = u;
+  base = describe.units;
+  units = {};
   variables = describe.variables;
+  for (const kind of Object.keys(base)) choose(kind, base[kind].shown);
+}
+
+/** The units kind `kind` may be shown in: describe's choices `[{shown, factor}]`, the default first. */
+export function choices(kind) {
+  return base?.[kind]?.choices ?? [];
+}
+
+/** The kinds the user may choose a unit for (more than one choice), in describe's order. */
+export function choosableKinds() {
+  return Object.keys(base ?? {}).filter((k) => choices(k).length > 1);
+}
+
+/**
+ * Show every quantity of kind `kind` in unit `shown` (a choice's name):
+ * coordinates and small errors alike (the keys `kind` and `spec.kind`),
+ * so a kind has one unit on the whole page. False if there is no such
+ * choice (nothing changes).
+ */
+export function choose(kind, shown) {
+  const b = base?.[kind];
+  if (!b) return false;
+  const c = choices(kind).find((x) => x.shown === shown) ?? (shown === b.shown ? { shown: b.shown, factor: b.factor } : null);
+  if (!c) return false;
+  units[kind] = { si: b.si, shown: c.shown, factor: c.factor };
+  units[`spec.${kind}`] = units[kind];
+  return true;
+}
+
+/** The chosen unit's name of each choosable kind: the draw exports' `units` option. */
+export function displayUnits() {
+  return Object.fromEntries(choosableKinds().map((k) => [k, table()[k].shown]));
+}
+
+/**
+ * A number in a kind's default display unit (describe's `shown`, e.g. mm,
+ * °) as SI: for the page's own starting values (map extents, a
+ * trajectory's radius), whatever unit is chosen.
+ */
+export function fromDefaultUnit(nameOrKind, shown) {
+  return shown / (base?.[baseKind(nameOrKind)]?.factor ?? 1);
 }
 
 function table() {
@@ -52,9 +94,9 @@ export function unitOf(nameOrKind) {
 
 /**
  * The units key of small errors of a kind or a pose variable (`z` →
- * `spec.length`, shown in µm; `alpha` → `spec.angle`, arc-seconds: the
- * units of describe's `specification`), for specs, accuracies and error
- * statistics; every function here takes it as a kind.
+ * `spec.length`; `alpha` → `spec.angle`), for specs, accuracies and error
+ * statistics; every function here takes it as a kind. It is shown in the
+ * unit chosen for its kind (one unit per kind on the page).
  */
 export function toleranceKind(nameOrKind) {
   const kind = Object.hasOwn(table(), nameOrKind) ? nameOrKind : kindOf(nameOrKind);
@@ -75,6 +117,15 @@ export function baseKind(nameOrKind) {
 export function toDisplay(nameOrKind, si) {
   if (si === null || si === undefined) return si;
   return si * unitOf(nameOrKind).factor;
+}
+
+/**
+ * Display → SI for a kind or a variable name in the unit it is shown in
+ * now, kept when the unit changes (to rewrite what was typed before).
+ */
+export function fromDisplayNow(nameOrKind) {
+  const factor = unitOf(nameOrKind).factor;
+  return (shown) => shown / factor;
 }
 
 /** Display → SI for a kind or a variable name. */

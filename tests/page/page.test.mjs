@@ -252,7 +252,9 @@ test('hovering the map reads the value the core has for the cell under the mouse
   assert.equal(await page.textContent('#map-hover-status'), `(${expected.meaning})`);
   // Shown in the colour bar's unit (the plot's PlotFrame): compare in SI.
   const frame = await page.evaluate(() => JSON.parse(document.querySelector('#map-canvas').dataset.frame));
-  const shown = Number((await page.textContent('#map-hover-value')).split(' ')[0]);
+  // The core's read-out (heatmap_cell with the sweep): its value, in the frame's unit, is in its line.
+  const shown = Number(await page.getAttribute('#map-hover-text', 'data-value'));
+  assert.ok((await page.textContent('#map-hover-text')).includes(frame.valueUnit), await page.textContent('#map-hover-text'));
   assert.ok(expected.value > 0, `δβ at the cell is ${expected.value}`);
   const si = shown / frame.valueFactor;
   assert.ok(Math.abs(si - expected.value) <= 1e-5 * expected.value, `hover shows ${si}, the core ${expected.value} rad`);
@@ -419,8 +421,20 @@ const countColour = (page, sel, rgb) => page.$eval(sel, (c, rgb) => {
   return n;
 }, rgb);
 
+/** Show lengths and angles in `length`, `angle` (names of describe's choices) on `page`. */
+async function chooseUnits(page, length, angle) {
+  await page.selectOption('#unit-length', length);
+  await page.selectOption('#unit-angle', angle);
+  await page.waitForFunction(([l, a]) => [...document.querySelectorAll('[data-unit="length"]')].every((e) => e.textContent === l)
+    && [...document.querySelectorAll('[data-unit="angle"]')].every((e) => e.textContent === a), [length, angle], { timeout: TIMEOUT });
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+}
+
 test('specification panel: the required accuracy for a typed spec is the core\'s, with the histogram drawn', async () => {
   const { page } = main;
+  // Small errors: µm and arc-seconds (the spec's own default units, describe.specification.units).
+  const d0 = await facts(page);
+  await chooseUnits(page, d0.specification.units.length.shown, d0.specification.units.angle.shown);
   await page.$eval('#spec', (e) => e.scrollIntoView());
   await page.fill('#spec-z', '10');
   await page.fill('#spec-alpha', '5');
@@ -597,7 +611,7 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   const ratio = box.w / (await page.$eval('#map-canvas', (c) => c.width));
   await page.mouse.move(box.x + ((f.left + f.right) / 2) * ratio, box.y + ((f.top + f.bottom) / 2) * ratio);
   const labels = groups.map((g) => g.label);
-  await page.waitForFunction((labels) => labels.includes(document.querySelector('#map-hover-value')?.textContent), labels, { timeout: TIMEOUT });
+  await page.waitForFunction((labels) => labels.includes(document.querySelector('#map-hover-text')?.dataset.category), labels, { timeout: TIMEOUT });
   await page.selectOption('#map-field', 'det');
   // A bad tolerance is marked at its field.
   await page.fill('#budget-tol-0', '-1');
@@ -612,6 +626,8 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   assert.equal(await again.page.inputValue('#budget-component'), 'x');
   assert.deepEqual(again.log.errors, []);
   await again.page.close();
+  // Back to the page's default units for the tests after this one.
+  await chooseUnits(page, d.units.length.shown, d.units.angle.shown);
 });
 
 test('a minus sign typed alone is not an error yet; the number it starts is', async () => {
@@ -644,10 +660,10 @@ test('the map can be read by keyboard: arrows move a cell cursor, Enter moves th
   await page.focus('#map-canvas');
   await page.keyboard.press('ArrowRight');
   assert.equal(await page.isVisible('#map-cursor'), true, 'no visible cursor');
+  // The cell the core reads out under the cursor: its grid values, shown (°), at full precision.
   const where = async () => {
-    const m = (await page.textContent('#map-hover')).match(/α = (-?[\d.]+) °, β = (-?[\d.]+) °/);
-    assert.ok(m, await page.textContent('#map-hover'));
-    return [Number(m[1]), Number(m[2])];
+    assert.match(await page.textContent('#map-hover'), /α = -?[\d.]+ °, β = -?[\d.]+ °/);
+    return page.$eval('#map-hover-text', (t) => [Number(t.dataset.u), Number(t.dataset.v)]);
   };
   const first = await where();
   const box1 = await page.$eval('#map-cursor', (b) => b.getBoundingClientRect().x);
@@ -660,9 +676,9 @@ test('the map can be read by keyboard: arrows move a cell cursor, Enter moves th
   assert.ok(third[1] > second[1] && third[0] === second[0], `ArrowUp: ${second} → ${third}`);
   assert.match(await page.textContent('#map-cell'), /Cursor/);
   await page.keyboard.press('Enter');
-  // The readout shows 6 digits, the field 12.
-  await page.waitForFunction((a) => Math.abs(Number(document.querySelector('#input-1').value) - a) < 1e-4, third[0], { timeout: TIMEOUT });
-  assert.ok(Math.abs(Number(await page.inputValue('#input-2')) - third[1]) < 1e-4);
+  // The field holds 12 digits, the results 6.
+  await page.waitForFunction((a) => Math.abs(Number(document.querySelector('#input-1').value) - a) < 1e-9, third[0], { timeout: TIMEOUT });
+  assert.ok(Math.abs(Number(await page.inputValue('#input-2')) - third[1]) < 1e-9);
   await page.waitForFunction((a) => Math.abs(parseFloat(document.querySelector('#pose-alpha').textContent) - a) < 1e-4, third[0], { timeout: TIMEOUT });
   assert.equal(await page.getAttribute('#results', 'data-state'), 'ready');
 });
@@ -871,6 +887,72 @@ test('a range error is phrased in the unit the field is typed in', async () => {
   await page.close();
 });
 
+test('one unit per kind: a unit choice shows in the tables, the colour bar, the hover and the labels', async () => {
+  const { page, log } = await open(base);
+  const d = await facts(page);
+  // The choices are describe's, the default first.
+  for (const kind of ['length', 'angle']) {
+    assert.deepEqual(await page.$$eval(`#unit-${kind} option`, (o) => o.map((x) => x.value)), d.units[kind].choices.map((c) => c.shown));
+  }
+  const [um, mrad] = [d.units.length.choices.find((c) => c.factor === 1e6).shown, d.units.angle.choices.find((c) => c.factor === 1000).shown];
+  await chooseUnits(page, um, mrad);
+  // The form's values are the same quantities in the new units.
+  assert.equal(await page.inputValue('#input-0'), String(0.2 * 1e6));
+  assert.equal(await page.inputValue('#geo-a'), String(Number((0.181 * 1e6).toPrecision(12))));
+  await page.selectOption('#map-field', 'directMax0');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const frame = await page.evaluate(() => JSON.parse(document.querySelector('#map-canvas').dataset.frame));
+  assert.equal(frame.valueUnit, um);
+  assert.equal(frame.uUnit, mrad);
+  assert.equal(frame.vUnit, mrad);
+  await canvasBox(page, '#map-canvas');
+  const target = await mapPoint(page, (-12 * Math.PI) / 180, (16 * Math.PI) / 180);
+  await page.mouse.move(target.x, target.y);
+  const hover = await page.textContent('#map-hover');
+  assert.ok(hover.includes(` ${um}`) && hover.includes(` ${mrad}`), hover);
+  // Nowhere on the map, in the results or the form a length in mm or an angle in degrees.
+  const others = [...d.units.length.choices, ...d.units.angle.choices].map((c) => c.shown).filter((u) => u !== um && u !== mrad);
+  const texts = await page.$$eval('#maps .map-side, #results, #inputs fieldset:not(.units) label, #spec, #budget, #trajectory .traj-controls', (els) => els.map((e) => [e.id || e.className, e.innerText]));
+  // (innerText: what is shown; a hidden label reads empty.)
+  assert.ok(texts.filter(([, t]) => t.trim()).length > 10);
+  assert.ok(texts.find(([w]) => w === 'results')[1].length > 500, 'the results are not laid out');
+  for (const [where, text] of texts) {
+    for (const u of others) {
+      const re = new RegExp(`(^|[\\s(\\d])${u.replace(/[.*+?^${}()|[\]\\]/g, '\\$&')}([\\s)/²³·,.:]|$)`, 'm');
+      assert.ok(!re.test(text), `${where} shows ${u}: …${text.slice(Math.max(0, text.search(re) - 60), text.search(re) + 40)}…`);
+    }
+  }
+  assert.ok((await page.textContent('#map-extremes')).includes(` ${um}`));
+  assert.ok((await page.textContent('#pose-out')).includes(mrad));
+  // The link keeps the choice; Reset keeps it too.
+  await page.waitForFunction((u) => location.hash.includes(`unit-length=${encodeURIComponent(u)}`), um, { timeout: TIMEOUT });
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('the map: a robust colour range, and a constant field has no extreme location', async () => {
+  const { page, log } = await open(base);
+  await page.selectOption('#map-field', 'inverseMax0');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const range = () => page.evaluate(() => JSON.parse(document.querySelector('#map-canvas').dataset.frame).colourRange);
+  const full = await range();
+  await page.check('#map-robust');
+  await page.waitForFunction((max) => JSON.parse(document.querySelector('#map-canvas').dataset.frame).colourRange.max < max, full.max, { timeout: TIMEOUT });
+  const robust = await range();
+  assert.ok(robust.clippedHigh || robust.clippedLow, JSON.stringify(robust));
+  await page.uncheck('#map-robust');
+  // XYZ: every actuator moves z one for one, δz is the same everywhere.
+  await page.selectOption('#mode', 'x,y,z');
+  await page.waitForFunction(() => document.querySelector('#input-label-0')?.textContent.startsWith('x'), null, { timeout: TIMEOUT });
+  await page.selectOption('#map-field', 'directMax2');
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await page.waitForSelector('#map-canvas[data-constant="true"]', { timeout: TIMEOUT });
+  const row = await page.$$eval('#map-extremes tr', (r) => r.map((x) => x.textContent).find((t) => t.includes('|δz|')));
+  assert.ok(row.includes('constant') && !/ at x = /.test(row), row);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
 test('no console errors on the main page', async () => {
   const { page, log } = main;
   await page.screenshot({ path: path.join(ARTIFACTS, 'page-after.png'), fullPage: true });
@@ -976,6 +1058,8 @@ test('the link is short and round-trips every control', async () => {
   assert.equal(await page.evaluate(() => location.hash), '', 'the home pose has an empty link');
   await page.selectOption('#mode', 'x,y,z');
   await page.waitForFunction(() => document.querySelector('#input-label-0')?.textContent.startsWith('x'), null, { timeout: TIMEOUT });
+  // Angles in arc-seconds: every angle below is typed in them.
+  await page.selectOption('#unit-angle', '″');
   await page.fill('#input-0', '12');
   await page.fill('#input-2', '190');
   await page.uncheck('#tol-same');
@@ -986,6 +1070,7 @@ test('the link is short and round-trips every control', async () => {
   await page.fill('#geo-a', '190');
   await page.fill('#lim-stroke-1', '420');
   await page.check('#map-log');
+  await page.check('#map-robust');
   await page.uncheck('#map-extreme');
   await page.selectOption('#map-field', 'directMax1');
   await page.fill('#map-u-count', '41');
@@ -1002,7 +1087,7 @@ test('the link is short and round-trips every control', async () => {
   await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
   await page.waitForFunction(() => location.hash.includes('copy-labels=1'), null, { timeout: TIMEOUT });
   const hash = await page.evaluate(() => location.hash);
-  for (const part of ['mode=x,y,z', 'map-log=1', 'traj-kind=line', 'view-yaw=-20', 'tol-q-1=2']) assert.ok(hash.includes(part), `${part} is not in ${hash}`);
+  for (const part of ['mode=x,y,z', 'map-log=1', 'map-robust=1', 'traj-kind=line', 'view-yaw=-20', 'tol-q-1=2', `unit-angle=${encodeURIComponent('″')}`]) assert.ok(hash.includes(part), `${part} is not in ${hash}`);
   assert.ok(hash.length < 400, `the link is ${hash.length} characters: ${hash}`);
   assert.ok(!/[{}"]|%7B|%22/.test(hash), `the link holds JSON: ${hash}`);
   await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
