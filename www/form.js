@@ -6,6 +6,7 @@ import { h, fill, byId as $, table } from './dom.js';
 import { call } from './core.js';
 import { clearMarks, markElement } from './marks.js';
 import * as U from './units.js';
+import * as controls from './controls.js';
 
 /** The page's start: mode Zαβ at z = 200 mm, a 10 N downward load. */
 export const HOME = { mode: ['z', 'alpha', 'beta'], inputs: [0.2, 0, 0], wrench: [0, 0, -10, 0, 0, 0] };
@@ -34,6 +35,7 @@ export class Reader {
 
   /** A required number, converted from display units of `kind` to SI. */
   need(id, kind = 'none') {
+    $(id).dataset.kind = kind;
     const v = this.raw(id);
     if (v === null) {
       this.problems.push({ el: $(id), message: 'required' });
@@ -44,6 +46,7 @@ export class Reader {
 
   /** An optional number (null when empty). */
   opt(id, kind = 'none') {
+    $(id).dataset.kind = kind;
     const v = this.raw(id);
     return v === null ? null : U.fromDisplay(kind, v);
   }
@@ -168,6 +171,7 @@ export function fieldText(kind, si) {
 
 /** Set field `id` to the SI value `si` of unit `kind`, in display units. */
 export function setField(id, kind, si) {
+  $(id).dataset.kind = kind;
   $(id).value = fieldText(kind, si);
 }
 
@@ -226,9 +230,16 @@ function selectMode(mode) {
 /** Show the tolerances the core used in fields left empty. */
 export function fillEmptyTolerances(res) {
   const tq = res.sensitivity.direct?.actuatorTolerance;
-  if (tq && [0, 1, 2].every((i) => $(`tol-q-${i}`).value === '')) tq.forEach((v, i) => setField(`tol-q-${i}`, 'length', v));
+  const ids = (p) => [0, 1, 2].map((i) => `${p}-${i}`);
+  if (tq && ids('tol-q').every((id) => $(id).value === '')) {
+    tq.forEach((v, i) => setField(`tol-q-${i}`, 'length', v));
+    controls.markDefault(ids('tol-q'));
+  }
   const tx = res.sensitivity.inverse.poseTolerance;
-  if ([0, 1, 2].every((i) => $(`tol-x-${i}`).value === '')) tx.forEach((v, i) => setField(`tol-x-${i}`, res.mode[i], v));
+  if (ids('tol-x').every((id) => $(id).value === '')) {
+    tx.forEach((v, i) => setField(`tol-x-${i}`, res.mode[i], v));
+    controls.markDefault(ids('tol-x'));
+  }
 }
 
 /** Fill the whole form from an analysis result (the core's echo) and its request. */

@@ -17,6 +17,7 @@ import * as spec from './spec.js';
 import * as budget from './budget.js';
 import { state } from './state.js';
 import * as U from './units.js';
+import * as controls from './controls.js';
 
 /** The label of a sweep field for `mode`, naming its variable. */
 function fieldLabel(f, mode) {
@@ -50,10 +51,19 @@ function sweptIndices() {
   return [0, 1, 2].filter((i) => i !== fixed);
 }
 
-/** Default extents for a swept variable, in display units (the page's choice). */
+/** Default extents for a swept variable (the page's choice, written in the kind's default unit, mm or °), SI. */
 function defaultExtent(name) {
-  if (name === 'z') return [50, 350];
-  return U.kindOf(name) === 'length' ? [-150, 150] : [-40, 40];
+  const shown = name === 'z' ? [50, 350] : U.kindOf(name) === 'length' ? [-150, 150] : [-40, 40];
+  return shown.map((x) => U.fromDefaultUnit(name, x));
+}
+
+/** Label the map's axis fields with their variables and units. */
+export function labelMapAxes(mode) {
+  const [iu, iv] = sweptIndices();
+  ['u', 'v'].forEach((axis, k) => {
+    const name = mode[k === 0 ? iu : iv];
+    fill($(`map-${axis}-name`), U.symbol(name), ' ', h('small', { text: U.unitOf(name).unit }));
+  });
 }
 
 /** Set the map's fixed-input select and axis fields for `mode`. */
@@ -65,11 +75,12 @@ export function setupMapAxes(mode, { fixed = defaultFixedIndex(mode) ?? 0, keepC
   ['u', 'v'].forEach((axis, k) => {
     const name = mode[k === 0 ? iu : iv];
     const [lo, hi] = defaultExtent(name);
-    fill($(`map-${axis}-name`), U.symbol(name), ' ', h('small', { text: U.unitOf(name).unit }));
-    $(`map-${axis}-min`).value = String(lo);
-    $(`map-${axis}-max`).value = String(hi);
+    setField(`map-${axis}-min`, name, lo);
+    setField(`map-${axis}-max`, name, hi);
     if (!keepCounts || !$(`map-${axis}-count`).value) $(`map-${axis}-count`).value = '61';
   });
+  labelMapAxes(mode);
+  controls.markDefault('map-fixed', ['u', 'v'].flatMap((a) => [`map-${a}-min`, `map-${a}-max`]));
 }
 
 /** The sweep request of the current form and map controls (SI), or null. */
@@ -158,6 +169,7 @@ function startSweep(req, key) {
     })
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
+      s.request = req.task.sweep;
       state.sweep = s;
       // The core's sweep takes a spec once its answer has a place for it.
       const learned = s.packed.meta.guarantee !== undefined && !state.sweepTakesSpec;
@@ -214,33 +226,77 @@ export function drawMap() {
       logScale: $('map-log').checked,
       threshold: accuracy,
       passFail: accuracy !== null && $('map-passfail').checked,
+      robust: $('map-robust').checked,
     });
     // For tests and tools: where the plot area is (canvas pixels, axis values).
     const f = state.sweepFrame;
-    $('map-canvas').dataset.frame = JSON.stringify({ left: f.left, right: f.right, top: f.top, bottom: f.bottom, uLeft: f.uLeft, uRight: f.uRight, vTop: f.vTop, vBottom: f.vBottom, valueFactor: f.valueFactor });
+    $('map-canvas').dataset.frame = JSON.stringify({ left: f.left, right: f.right, top: f.top, bottom: f.bottom, uLeft: f.uLeft, uRight: f.uRight, vTop: f.vTop, vBottom: f.vBottom, valueFactor: f.valueFactor, valueUnit: f.valueUnit, uUnit: f.uUnit, vUnit: f.vUnit, constant: f.constant, colourRange: f.colourRange });
+    $('map-canvas').dataset.constant = String(Boolean(f.constant));
     $('map-png').disabled = false;
     $('map-csv').disabled = false;
+    if (document.activeElement === $('map-canvas')) showCursor();
+    else showCell();
   } catch (err) {
     $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
     $('map-status').classList.add('error');
   }
-  renderExtremes(s);
+  renderExtremes(s, state.sweepFrame);
 }
 
-function renderExtremes(s) {
+/** The tolerances a sweep assumed (its request's, else the core's defaults), SI. */
+function sweepTolerances(s) {
+  const d = facts().defaults;
+  const t = s.request ?? {};
+  return {
+    actuator: t.actuatorTolerance ?? [0, 1, 2].map(() => d.actuatorTolerance),
+    pose: t.poseTolerance ?? [0, 1, 2].map(() => d.poseTolerance),
+  };
+}
+
+/**
+ * The extremes over the map, each in plain words with the tolerance it
+ * assumes (the actuator box for the maximax, the pose box for the paper's
+ * minimax) and over which cells.
+ */
+function renderExtremes(s, frame) {
   const [nu, nv] = s.axisNames;
-  const at = (e) => (e ? `at ${U.symbol(nu)} = ${U.show(nu, e.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, e.v)} ${U.unitOf(nv).unit}` : '');
+  const place = (e) => (e ? `at ${U.symbol(nu)} = ${U.show(nu, e.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, e.v)} ${U.unitOf(nv).unit}` : '');
+  // The drawn field is constant (the core's PlotFrame): its extreme has no place.
+  const drawn = frame?.constant ? fieldInfo(frame.field) : null;
+  const isDrawn = (unit, index) => drawn !== null && drawn.unit === unit && drawn.index === index;
+  const constantNote = 'the same at every reachable cell (a constant field: no place is its extreme)';
+  const tol = sweepTolerances(s);
+  const len = U.unitOf('length').unit;
+  const same = tol.actuator.every((t) => t === tol.actuator[0]);
+  const box = same ? `±${U.show('length', tol.actuator[0])} ${len}` : `±(${tol.actuator.map((t) => U.show('length', t)).join(', ')}) ${len}`;
+  const over = `over ${s.reachableCount} reachable of ${s.status.length} cells`;
+  const maximax = (what) => `maximax of ${what} ${over}, under the actuator box ${box} (the paper's Algorithm 1)`;
+  const poseBox = s.mode.map((v, k) => `δ${U.symbol(v)} ${U.show(v, tol.pose[k])} ${U.unitOf(v).unit}`).join(', ');
+  const minimax = (what) => `minimax of ${what} ${over}, for the pose box ±(${poseBox}) (the paper's Algorithm 2; not a guarantee)`;
   const rows = [];
-  s.maximax.forEach((e, k) => rows.push([`maximax δ${U.symbol(s.mode[k])}`, e ? `${U.show(s.mode[k], e.value)} ${U.unitOf(s.mode[k]).unit}` : '—', at(e)]));
+  s.maximax.forEach((e, k) => {
+    const d = `|δ${U.symbol(s.mode[k])}|`;
+    const at = isDrawn('input', k) ? () => constantNote : place;
+    rows.push([`Largest pose error ${d} if the actuators err`, maximax(d), e ? `${U.show(s.mode[k], e.value)} ${U.unitOf(s.mode[k]).unit}` : '—', at(e)]);
+  });
   const pu = U.pairUnit(s.planarPair);
   const pn = s.maximaxPlanarNorm;
-  rows.push(['maximax planar norm', pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', at(pn)]);
-  s.minimax.forEach((e, i) => rows.push([`minimax δq${i + 1}`, e ? `${U.show('length', e.value)} ${U.unitOf('length').unit}` : '—', at(e)]));
-  rows.push(...specRows(s.packed.meta, at));
+  const planar = `‖(δ${U.symbol(s.planarPair[0])}, δ${U.symbol(s.planarPair[1])})‖`;
+  rows.push([`Largest planar error ${planar} if the actuators err`, maximax(planar), pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', isDrawn('planarPair', null) ? constantNote : place(pn)]);
+  s.minimax.forEach((e, i) => {
+    const d = `|δq${i + 1}|`;
+    const at = isDrawn('actuator', i) ? () => constantNote : place;
+    rows.push([`Actuator ${i + 1} accuracy the pose box needs (the smallest over the map of the largest ${d})`, minimax(d), e ? `${U.show('length', e.value)} ${len}` : '—', at(e)]);
+  });
+  rows.push(...specRows(s.packed.meta, place).map(([a, b, c]) => [a, '', b, c]));
+  const fixed = s.mode[s.fixedIndex];
   fill($('map-extremes'), table({
-    rows: rows.map(([a, b, c]) => [{ text: a, th: true }, { text: '', node: h('span', {}, h('span', { class: 'value', text: b }), c ? h('small', { class: 'where', text: c }) : null) }]),
+    rows: rows.map(([what, assumes, value, where]) => [
+      { text: '', th: true, node: h('span', {}, what, assumes ? h('small', { class: 'assumes', text: assumes }) : null) },
+      { text: '', node: h('span', {}, h('span', { class: 'value', text: value }), where ? h('small', { class: 'where', text: where }) : null) },
+    ]),
     className: 'kv extremes',
-    caption: `Over the map (${U.symbol(s.mode[s.fixedIndex])} = ${U.show(s.mode[s.fixedIndex], s.fixedValue)} ${U.unitOf(s.mode[s.fixedIndex]).unit})`,
+    caption: `Extremes over the ${s.reachableCount} reachable cells of ${s.status.length} (${U.symbol(fixed)} = ${U.show(fixed, s.fixedValue)} ${U.unitOf(fixed).unit})`,
   }));
 }
 
@@ -277,61 +333,166 @@ function specRows(meta, at) {
   return rows;
 }
 
-/** The cell under a mouse event, by the core's hit test; null outside. */
+/** The cell under a mouse event, by the core's hit test, with its read-out; null outside. */
 function hit(event) {
   if (!state.sweep || !state.sweepFrame) return null;
-  return draw.cellAt(state.sweepFrame, $('map-canvas'), event);
+  return draw.cellAt(state.sweepFrame, $('map-canvas'), event, state.sweep);
 }
 
-/** Show the value under the mouse, in the units the map's colour bar uses. */
-export function mapHover(event) {
+/** The core's read-out of grid cell (iu, iv), at its centre pixel; null if the core finds another cell there. */
+function readCell(iu, iv) {
+  const { px, py } = draw.cellCentre(state.sweepFrame, $('map-canvas'), iu, iv);
+  const c = draw.cellAtPixel(state.sweepFrame, px, py, state.sweep);
+  return c && c.iu === iu && c.iv === iv ? c : null;
+}
+
+const HOVER_HINT = 'Hover over the map (or focus it and use the arrow keys) to read a value; click (tap, Enter) to move the robot there.';
+
+/**
+ * Show the core's read-out of cell `c` (heatmap_cell with the sweep: its
+ * line of text, in the colour bar's units, and the status's reason), or
+ * the hint without a cell.
+ */
+function readout(c) {
   const s = state.sweep;
   const frame = state.sweepFrame;
   const out = $('map-hover');
   if (!s || !frame) return;
-  const c = hit(event);
   if (!c) {
-    out.textContent = 'Hover over the map to read a value; click to move the robot there.';
+    out.textContent = HOVER_HINT;
     return;
   }
-  const [nu, nv] = s.axisNames;
-  const field = $('map-field').value;
-  const value = cellValue(s.cells[field][c.index]);
-  const label = $('map-field').selectedOptions[0]?.textContent ?? field;
-  const code = s.status[c.index];
+  // A non-regular cell's line ends with its reason already.
+  const reason = c.reason && !c.text.endsWith(c.reason) ? c.reason : '';
   fill(out,
-    `${U.symbol(nu)} = ${U.show(nu, s.uValues[c.iu])} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, s.vValues[c.iv])} ${U.unitOf(nv).unit}`,
-    h('br'),
-    h('strong', { text: `${label}: ` }),
-    h('span', { id: 'map-hover-value', text: shownValue(frame, value) }),
-    ' ',
-    h('span', { class: 'hint', id: 'map-hover-status', dataset: { code: String(code) }, text: `(${statusMeaning(code)})` }));
+    h('span', { id: 'map-hover-text', dataset: { code: String(c.status), u: String(c.u), v: String(c.v), value: c.value == null ? '' : String(c.value), category: c.category ?? '' }, text: c.text }),
+    reason ? ' ' : null,
+    reason ? h('span', { class: 'hint', id: 'map-hover-status', dataset: { code: String(c.status) }, text: `(${reason})` }) : null);
 }
 
-/** A cell's value as the map shows it: a category's name (a categorical map), else in the colour bar's unit. */
-function shownValue(frame, value) {
-  if (value == null) return '—';
-  if (Array.isArray(frame.categories)) return frame.categories[value] ?? String(value);
-  return `${U.showIn({ factor: frame.valueFactor }, value)} ${frame.valueUnit}`;
-}
-
-/** Move the form's inputs to the clicked cell and run `analyse`. */
-export function mapClick(event, analyse) {
-  const s = state.sweep;
+/** Show the value under the mouse (or a finger), in the units the map's colour bar uses. */
+export function mapHover(event) {
   const c = hit(event);
-  if (!c) return;
+  if (c) cursor = c;
+  readout(c);
+}
+
+let cursor = null; // the keyboard's cell {iu, iv, index}, or the last one hovered
+let selected = null; // the cell the robot was moved to {iu, iv, index}, for the summary
+
+/** Move the form's inputs to cell `c` of the sweep and run `analyse`. */
+function moveTo(c, analyse) {
+  const s = state.sweep;
   const idx = [0, 1, 2].filter((i) => i !== s.fixedIndex);
   if (currentMode().join(',') !== s.mode.join(',')) return;
   setField(`input-${idx[0]}`, s.mode[idx[0]], s.uValues[c.iu]);
   setField(`input-${idx[1]}`, s.mode[idx[1]], s.vValues[c.iv]);
   setField(`input-${s.fixedIndex}`, s.mode[s.fixedIndex], s.fixedValue);
+  selected = { ...c, sweep: s };
   analyse();
+}
+
+/** Move the form's inputs to the clicked (tapped) cell and run `analyse`. */
+export function mapClick(event, analyse) {
+  const c = hit(event);
+  if (!c) return;
+  cursor = c;
+  moveTo(c, analyse);
+}
+
+/** The cell {iu, iv, index} of grid indices (iu, iv), clamped to the grid. */
+function cellOf(iu, iv) {
+  const s = state.sweep;
+  const cu = Math.min(Math.max(iu, 0), s.u.count - 1);
+  const cv = Math.min(Math.max(iv, 0), s.v.count - 1);
+  return { iu: cu, iv: cv, index: cv * s.u.count + cu };
+}
+
+/**
+ * The map read by keyboard: the arrow keys move a cell cursor (with
+ * Shift ten cells), Home/End go to the row's ends, Enter or Space moves
+ * the robot to the cursor's cell.
+ */
+export function mapKey(event, analyse) {
+  const s = state.sweep;
+  if (!s || !state.sweepFrame) return;
+  const step = event.shiftKey ? 10 : 1;
+  // Arrows move on the screen: right is the direction u is drawn in, up is v's.
+  const du = s.u.min <= s.u.max ? 1 : -1;
+  const dv = s.v.min <= s.v.max ? 1 : -1;
+  const c = cursor ?? cellOf(Math.floor(s.u.count / 2), Math.floor(s.v.count / 2));
+  const moves = {
+    ArrowRight: [du * step, 0], ArrowLeft: [-du * step, 0], ArrowUp: [0, dv * step], ArrowDown: [0, -dv * step],
+    Home: [-s.u.count * du, 0], End: [s.u.count * du, 0],
+  };
+  if (event.key in moves) {
+    const [mu, mv] = moves[event.key];
+    cursor = cellOf(c.iu + mu, c.iv + mv);
+  } else if (event.key === 'Enter' || event.key === ' ') {
+    cursor = c;
+    moveTo(c, analyse);
+  } else return;
+  event.preventDefault();
+  showCursor();
+}
+
+/** Draw the keyboard's cell cursor on the map, and read its cell. */
+export function showCursor() {
+  const s = state.sweep;
+  const box = $('map-cursor');
+  if (!s || !state.sweepFrame) {
+    box.hidden = true;
+    return;
+  }
+  cursor = cursor ? cellOf(cursor.iu, cursor.iv) : cellOf(Math.floor(s.u.count / 2), Math.floor(s.v.count / 2));
+  const r = draw.cellBox(state.sweepFrame, $('map-canvas'), cursor.iu, cursor.iv);
+  Object.assign(box.style, { left: `${r.left}px`, top: `${r.top}px`, width: `${r.width}px`, height: `${r.height}px` });
+  box.hidden = false;
+  readout(readCell(cursor.iu, cursor.iv));
+  showCell(cursor);
+}
+
+/** Hide the cell cursor (the map lost the focus). */
+export function hideCursor() {
+  $('map-cursor').hidden = true;
+}
+
+/**
+ * The summary at the map of a cell (the cursor's, else the one the robot
+ * was moved to): where it is, its status, and its direct and inverse
+ * figures from the sweep.
+ */
+export function showCell(c = null) {
+  const s = state.sweep;
+  const out = $('map-cell');
+  const cell = c ?? (selected && selected.sweep === s ? selected : null);
+  if (!s || !cell) {
+    out.hidden = true;
+    return;
+  }
+  const [nu, nv] = s.axisNames;
+  const code = s.status[cell.index];
+  const shown = (f) => {
+    const v = cellValue(s.cells[f.name][cell.index]);
+    const u = U.fieldUnit(f, s.mode, s.planarPair);
+    return v == null ? '—' : `${U.showIn(u, v)} ${u.unit}`.trim();
+  };
+  const picked = facts().fields.filter((f, k) => k === 0 || (f.index !== null && (f.unit === 'input' || f.unit === 'actuator')));
+  fill(out,
+    h('p', {}, h('strong', { text: `${c ? 'Cursor' : 'Robot moved to'} ${U.symbol(nu)} = ${U.show(nu, s.uValues[cell.iu])} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, s.vValues[cell.iv])} ${U.unitOf(nv).unit}` }),
+      ' ', h('span', { id: 'map-cell-status', dataset: { code: String(code) }, class: facts().statuses[code]?.reachable ? 'ok' : 'bad', text: statusMeaning(code) })),
+    table({ rows: picked.map((f) => [{ text: fieldLabel(f, s.mode), th: true }, { text: shown(f) }]), className: 'kv cell-summary' }),
+    c ? h('p', { class: 'hint', text: 'Enter moves the robot here.' }) : null);
+  out.hidden = false;
 }
 
 /** The CSV column of a field: its key, variable and SI unit. */
 function csvHead(f, s) {
   const which = f.unit === 'input' ? ` ${s.mode[f.index]}` : f.unit === 'actuator' ? ` q${f.index + 1}` : '';
-  const si = U.fieldUnit(f, s.mode, s.planarPair).si;
+  // det's SI unit depends on the mode: the core's, on the frame of the drawn det.
+  const frame = state.sweepFrame;
+  const drawnDet = f.unit === 'modeDet' && frame?.field === f.name && !frame.categories;
+  const si = drawnDet ? frame.valueUnit : U.fieldUnit(f, s.mode, s.planarPair).si;
   return `${f.key}${which}${si ? ` (${si})` : ''}`;
 }
 
