@@ -52,6 +52,23 @@ fn every_row_is_the_sweep_of_its_design() {
 }
 
 #[test]
+fn two_threads_give_the_serial_answer_bit_for_bit() {
+    let mut r = design_request(("h", 0.0, 0.08), ("legAngles[1]", 1.9, 2.3), sweep_task(0.5, 21, 1e-4));
+    // Three designs a row, so the rows split unevenly between threads.
+    r["task"]["design"]["u"]["count"] = json!(3);
+    let answer = |threads: usize| {
+        let mut r = r.clone();
+        r["task"]["design"]["threads"] = json!(threads);
+        psp3::run_json(&r.to_string())
+    };
+    let serial = answer(1).unwrap();
+    assert_eq!(answer(2).unwrap(), serial);
+    assert_eq!(answer(3).unwrap(), serial);
+    let e = answer(0).unwrap_err();
+    assert_eq!(e.field, "task.design.threads", "{e}");
+}
+
+#[test]
 fn the_guaranteed_tolerance_at_home_grows_with_the_base_radius_as_derived_by_hand() {
     // At the flat pose (h any), q_i = z + a (α s_i − β c_i) to first order
     // (θ = 0°, 120°, 240°), so β = −Σ c_i q_i / (3a/2): the worst |δβ| over

@@ -23,6 +23,13 @@ pub const MAX_SAMPLES: usize = 100_001;
 pub const MAX_GRID: usize = 1000;
 /// Largest number of values on one design-chart axis.
 pub const MAX_DESIGN_GRID: usize = 101;
+/// Largest number of threads a design chart asks for.
+pub const MAX_THREADS: usize = 256;
+/// Threads a design chart runs on when a request gives none: every core
+/// the machine reports (1 in wasm).
+pub fn default_threads() -> usize {
+    std::thread::available_parallelism().map_or(1, usize::from)
+}
 /// Largest number of workspace cells a design chart sweeps in all
 /// (designs × cells per design): 10⁸, about a minute natively.
 pub const MAX_DESIGN_CELLS: usize = 100_000_000;

@@ -257,6 +257,10 @@ pub struct DesignTask {
     /// (`refineBoundary` and `refineExtremes` default to false here, and
     /// the exact checks are not run).
     pub sweep: SweepTask,
+    /// Threads to sweep the designs on, natively (default: every core; 1:
+    /// serial; the answer is the same bit for bit). The wasm build has
+    /// one.
+    pub threads: Option<usize>,
 }
 
 /// A sweep over a workspace plane: two inputs vary, one is fixed.

@@ -196,29 +196,63 @@ pub struct DesignRow {
 /// The chart: for every (u, v) of the two axes, v slowest, the design of
 /// `base` (its geometry and limits, and the sweep's mode, tolerances and
 /// spec) with the parameters set, swept over `plane` with `refine`, and its
-/// indices. `progress` is called with the fraction of designs done.
+/// indices. `progress` is called with the fraction of designs done, after
+/// each row of designs.
+///
+/// `threads` > 1 sweeps the designs of a row on that many threads
+/// (natively; the wasm build has none and runs serially). Each design is
+/// computed by the same serial sweep whichever thread runs it, so the rows
+/// are bit for bit those of `threads` = 1.
 pub fn design_chart(
     base: &CellSpec<'_>,
     axes: [DesignAxis; 2],
     plane: &Plane,
     refine: Refinement,
+    threads: usize,
     progress: &mut dyn FnMut(f64),
 ) -> Vec<DesignRow> {
     let [u, v] = axes;
-    let total = u.axis.count * v.axis.count;
-    let mut rows = Vec::with_capacity(total);
+    let one = |iu: usize, iv: usize| {
+        let at = [u.axis.value(iu), v.axis.value(iv)];
+        let indices = design(base, [u.parameter, v.parameter], at).and_then(|(g, l)| {
+            let spec = CellSpec { geometry: &g, limits: &l, conditioning: true, ..*base };
+            sweep(&spec, plane, refine).map(|s| DesignIndices::of(&s))
+        });
+        DesignRow { at, indices }
+    };
+    let pool = pool(threads);
+    let mut rows = Vec::with_capacity(u.axis.count * v.axis.count);
     for iv in 0..v.axis.count {
-        for iu in 0..u.axis.count {
-            let at = [u.axis.value(iu), v.axis.value(iv)];
-            let indices = design(base, [u.parameter, v.parameter], at).and_then(|(g, l)| {
-                let spec = CellSpec { geometry: &g, limits: &l, conditioning: true, ..*base };
-                sweep(&spec, plane, refine).map(|s| DesignIndices::of(&s))
-            });
-            rows.push(DesignRow { at, indices });
-        }
+        rows.extend(row(pool.as_ref(), u.axis.count, &|iu| one(iu, iv)));
         progress((iv + 1) as f64 / v.axis.count as f64);
     }
     rows
+}
+
+/// A pool of `threads` threads, when more than one is asked for (natively).
+#[cfg(not(target_arch = "wasm32"))]
+fn pool(threads: usize) -> Option<rayon::ThreadPool> {
+    (threads > 1).then(|| rayon::ThreadPoolBuilder::new().num_threads(threads).build().ok()).flatten()
+}
+
+#[cfg(target_arch = "wasm32")]
+fn pool(_threads: usize) -> Option<()> {
+    None
+}
+
+/// `design(0)`, …, `design(n − 1)`, on `pool` if there is one.
+#[cfg(not(target_arch = "wasm32"))]
+fn row(pool: Option<&rayon::ThreadPool>, n: usize, design: &(dyn Fn(usize) -> DesignRow + Sync)) -> Vec<DesignRow> {
+    use rayon::prelude::*;
+    match pool {
+        Some(p) => p.install(|| (0..n).into_par_iter().map(design).collect()),
+        None => (0..n).map(design).collect(),
+    }
+}
+
+#[cfg(target_arch = "wasm32")]
+fn row(_pool: Option<&()>, n: usize, design: &dyn Fn(usize) -> DesignRow) -> Vec<DesignRow> {
+    (0..n).map(design).collect()
 }
 
 /// The geometry and limits of `base` with `parameters` set to `at`.

@@ -56,7 +56,7 @@ export interface SweepTask {
 /** A design chart: two parameters (DescribeResult.design.parameters),
  *  m or rad, and the sweep of every design. */
 export interface DesignAxisInput { parameter: string; min: number; max: number; count: number }
-export interface DesignTask { u: DesignAxisInput; v: DesignAxisInput; sweep: SweepTask }
+export interface DesignTask { u: DesignAxisInput; v: DesignAxisInput; sweep: SweepTask; threads?: number }
 /** Half-width of a group of DescribeResult.budget.groups (m or rad by its
  *  kind): one for every leg, or one per leg; groups not named are 0. */
 export interface GroupToleranceInput { name: string; tolerance: number | Vec3 }

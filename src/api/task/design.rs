@@ -2,7 +2,7 @@
 //! workspace sweep per design (`model::design_chart`), and each design's
 //! workspace indices.
 
-use super::super::defaults::MAX_DESIGN_CELLS;
+use super::super::defaults::{default_threads, MAX_DESIGN_CELLS, MAX_THREADS};
 use super::super::design_response::{DesignInfo, DesignParameterInfo, DesignResult, DesignRowOut};
 use super::super::error::ApiError;
 use super::super::request::DesignTask;
@@ -20,6 +20,7 @@ pub(crate) struct Design {
     axes: [DesignAxis; 2],
     sweep: Sweep,
     refine: Refinement,
+    threads: usize,
 }
 
 impl Design {
@@ -49,13 +50,20 @@ impl Design {
             boundary: t.sweep.refine_boundary.unwrap_or(false),
             extremes: t.sweep.refine_extremes.unwrap_or(false),
         };
-        Ok(Design { axes: [u, v], sweep, refine })
+        let threads = match t.threads {
+            None => default_threads(),
+            Some(n) if (1..=MAX_THREADS).contains(&n) => n,
+            Some(n) => {
+                return Err(ApiError::new(format!("{F}.threads"), format!("need 1 to {MAX_THREADS} threads, got {n}")))
+            }
+        };
+        Ok(Design { axes: [u, v], sweep, refine, threads })
     }
 
     /// The chart, `progress` called with the fraction of designs done.
     pub(crate) fn run(&self, g: &Geometry, l: &Limits, progress: &mut dyn FnMut(f64)) -> DesignResult {
         let base = self.sweep.cell_spec(g, l);
-        let rows = design_chart(&base, self.axes, &self.sweep.plane(), self.refine, progress);
+        let rows = design_chart(&base, self.axes, &self.sweep.plane(), self.refine, self.threads, progress);
         let weights = self.sweep.guarantee().map(|gu| gu.weights);
         let designs = rows
             .iter()
