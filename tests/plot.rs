@@ -530,6 +530,7 @@ fn analysis_result(mode: [&str; 3], direct: bool) -> AnalysisResult {
             cond_jfijm: Some(3.0),
             sigma_min_jfijm: 0.3,
             det_mode: 1.0,
+            det_mode_unit: "rad²/m²".into(),
             cond_mode: Some(2.0),
             sigma_min_mode: 0.5,
             singular: vec![],

@@ -98,6 +98,8 @@ fn a_hundredth_of_a_millimetre_from_the_xyz_centre_is_ill_conditioned() {
     assert!((kappa / fd - 1.0).abs() < 1e-3, "κ = {kappa}, by differences {fd}");
     assert!(kappa > ILL_CONDITIONED && kappa < 1e6);
     assert_eq!(a["singularity"]["condMode"].as_f64().unwrap(), kappa);
+    // Three length inputs over three actuator lengths: det has no unit.
+    assert_eq!(a["singularity"]["detModeUnit"], "1");
     // Rates are still given (ill-conditioned, not near-singular).
     assert_eq!(a["status"]["ratesUndefined"], false);
     assert!(a["velocity"]["qDot"].is_array());
@@ -171,6 +173,13 @@ fn an_out_of_limits_pose_says_which_limit_and_by_how_much() {
     let names: Vec<&str> =
         d["describe"]["analysis"]["statuses"].as_array().unwrap().iter().map(|s| s["name"].as_str().unwrap()).collect();
     assert_eq!(names, ["ok", "illConditioned", "nearSingular", "singular", "outOfLimits"]);
+    let sets: Vec<&str> = d["describe"]["analysis"]["singularSets"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(sets, ["inverseKinematic", "direct", "constraint", "modeIks"]);
     let above: Vec<Option<f64>> =
         d["describe"]["analysis"]["conditioning"].as_array().unwrap().iter().map(|g| g["above"].as_f64()).collect();
     let want = [None, Some(10.0), Some(1e6), Some(1e9)];

@@ -11,7 +11,7 @@ import { describe } from './errors.js';
 import { load, loadFacts, call, callJson, sweeper } from './core.js';
 import * as form from './form.js';
 import { reportError, showNotice } from './marks.js';
-import { renderAnalysis, drawRobot, singularText } from './results.js';
+import { renderAnalysis, drawRobot } from './results.js';
 import * as status from './status.js';
 import * as units from './unitchoice.js';
 import * as map from './map.js';
@@ -79,7 +79,7 @@ function showAnalysis(res, req) {
   renderAnalysis(res);
   map.showCell();
   // The core's status of the pose: its code, limits, conditioning, rates.
-  status.showStatus(res, singularText);
+  status.showStatus(res);
   // The trajectory is around the pose until the user moves it.
   traj.followPose(res.mode, res.inputs);
   writeHash();

@@ -8,7 +8,7 @@ import { h, fill, byId as $, table, copyText, whenVisible } from './dom.js';
 import { describe } from './errors.js';
 import { state } from './state.js';
 import * as U from './units.js';
-import { violationText, violatingLegs } from './status.js';
+import { singularText, violationText, violatingLegs } from './status.js';
 
 const fmt = U.fmt;
 /** The display unit of lengths. */
@@ -57,20 +57,10 @@ function renderLegs(res) {
   fill($('workspace-out'), info);
 }
 
-/** A singular set of the report (or the one a conditioning grade is nearest to) in words. */
-export const singularText = (k) => SINGULAR_TEXT[k] ?? k;
-
-const SINGULAR_TEXT = {
-  inverseKinematic: 'inverse-kinematic (det Jac = 0)',
-  direct: 'direct (rank JMS < 3)',
-  constraint: 'constraint (rank Jc < 3)',
-  modeIks: 'inverse-kinematic singularity of the mode (det of the mode matrix = 0)',
-};
-
 function renderSingularity(res) {
   const s = res.singularity;
   fill($('singularity-out'), kv([
-    ['det of the mode matrix', fmt(s.detMode), '', { id: 'det-mode' }],
+    ['det of the mode matrix', fmt(s.detMode), s.detModeUnit === '1' ? 'no unit' : s.detModeUnit, { id: 'det-mode' }],
     ['κ of the mode matrix', s.condMode == null ? '∞ (singular)' : fmt(s.condMode), 'homogeneous', { id: 'kappa-mode' }],
     ['σ_min of the mode matrix', fmt(s.sigmaMinMode), ''],
     ['det Jac', fmt(s.detJac), ''],
@@ -85,7 +75,7 @@ function renderSingularity(res) {
   warn.className = 'warning';
   if (s.singular.length) {
     warn.classList.add('danger');
-    fill(warn, h('strong', { text: 'Singular configuration: ' }), s.singular.map((k) => SINGULAR_TEXT[k] ?? k).join('; '), '.');
+    fill(warn, h('strong', { text: 'Singular configuration: ' }), s.singular.map(singularText).join('; '), '.');
     warn.hidden = false;
   } else if (s.nearSingular) {
     fill(warn, h('strong', { text: 'Near a singularity: ' }),

@@ -52,15 +52,17 @@ export function violatingLegs(conf) {
   return [...new Set(conf.violations.map((v) => v.leg))].sort((a, b) => a - b);
 }
 
+/** A singular set's name (`singularity.singular`, `conditioning.nearest`) in words: describe's meaning. */
+export const singularText = (name) => info().singularSets.find((s) => s.name === name)?.meaning ?? name;
+
 /** κ as text: ∞ when the core gives none (singular). */
 const kappaText = (k) => (k == null ? '∞' : U.fmt(k, { digits: 3 }));
 
 /**
  * Show the status of analysis `res`: the badge (the code, its meaning on
  * hover) and the card (the meaning, violations, conditioning, rates).
- * `nearestText(name)` words the singular set κ is nearest to.
  */
-export function showStatus(res, nearestText) {
+export function showStatus(res) {
   const st = res.status;
   const conf = res.solutions[res.chosen];
   const badge = $('analysis-status');
@@ -78,7 +80,7 @@ export function showStatus(res, nearestText) {
       ? h('ul', { id: 'status-violations', class: 'bad' }, conf.violations.map((v) => h('li', { text: violationText(v) })))
       : null,
     h('p', { id: 'status-conditioning' },
-      'Conditioning: ', h('strong', { text: c.grade }), `, κ = ${kappaText(c.kappa)} (nearest: ${nearestText(c.nearest)})`,
+      'Conditioning: ', h('strong', { text: c.grade }), `, κ = ${kappaText(c.kappa)} (nearest: ${singularText(c.nearest)})`,
       h('small', { class: 'meaning', text: gradeMeaning(c.grade) })),
     st.ratesUndefined ? h('p', { id: 'status-rates', class: 'bad', text: 'Velocity and acceleration: undefined at a singularity.' }) : null);
   card.hidden = false;

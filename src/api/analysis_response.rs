@@ -104,6 +104,9 @@ pub struct SingularityOut {
     pub sigma_min_jfijm: f64,
     /// det of the mode matrix (IKS of the mode when 0).
     pub det_mode: f64,
+    /// Its SI unit (`rad²/m²` for Zαβ, `1` for XYZ: the inputs' units
+    /// over m³).
+    pub det_mode_unit: String,
     /// Condition number of the mode matrix in homogeneous units (its
     /// angle-input rows × a; `null`: singular) — the number
     /// `status.conditioning` grades.
@@ -271,6 +274,9 @@ pub struct AnalysisInfo {
     pub statuses: Vec<NameMeaning>,
     /// The conditioning grades, best first.
     pub conditioning: Vec<GradeInfo>,
+    /// The kinds of singularity `singularity.singular` names, with their
+    /// meanings.
+    pub singular_sets: Vec<NameMeaning>,
     /// The limits a configuration can violate (`violations[k].limit`), with
     /// the kind of their values.
     pub limits: Vec<LimitInfo>,

@@ -85,7 +85,7 @@ pub use sensitivity::{
     box_max, box_vertices, box_volume, direct_sensitivity, inverse_sensitivity, planar_norm, vertex, DirectSensitivity,
     InverseSensitivity,
 };
-pub use singularity::SingularityReport;
+pub use singularity::{SingularSet, SingularityReport};
 pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
 pub use status::{Nearest, PoseStatus};
 pub use tolerance::{

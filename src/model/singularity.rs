@@ -11,6 +11,46 @@ use super::jacobian::{homogeneous_mode_matrix, Jacobians};
 use super::mode::Mode;
 use super::numeric::{condition, is_singular, rank, singular_values, Conditioning};
 
+/// A kind of singularity (MODEL §7), as the report names the ones a
+/// configuration is at.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SingularSet {
+    /// det Jac = 0: a leg's rod axis in the plane of its MS branch.
+    InverseKinematic,
+    /// rank JMS < 3: the pose is not determined by the actuators.
+    Direct,
+    /// rank Jc < 3: the constraints lose rank.
+    Constraint,
+    /// det of the mode matrix = 0: the mode's inputs do not determine q.
+    ModeIks,
+}
+
+impl SingularSet {
+    /// Every kind, in the report's order.
+    pub const ALL: [SingularSet; 4] =
+        [SingularSet::InverseKinematic, SingularSet::Direct, SingularSet::Constraint, SingularSet::ModeIks];
+
+    /// The name in JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            SingularSet::InverseKinematic => "inverseKinematic",
+            SingularSet::Direct => "direct",
+            SingularSet::Constraint => "constraint",
+            SingularSet::ModeIks => "modeIks",
+        }
+    }
+
+    /// What it is, in words.
+    pub fn meaning(self) -> &'static str {
+        match self {
+            SingularSet::InverseKinematic => "inverse-kinematic singularity (det Jac = 0)",
+            SingularSet::Direct => "direct singularity (rank JMS < 3): the actuators do not determine the pose",
+            SingularSet::Constraint => "constraint singularity (rank Jc < 3)",
+            SingularSet::ModeIks => "inverse-kinematic singularity of the mode (det of the mode matrix = 0)",
+        }
+    }
+}
+
 /// Distances to every kind of singularity at one configuration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SingularityReport {
@@ -103,6 +143,13 @@ impl SingularityReport {
     /// [`Self::mode_kappa`] (`None` when graded [`Conditioning::Singular`]).
     pub fn cond_mode(&self) -> Option<f64> {
         (self.mode_conditioning < Conditioning::Singular).then_some(self.mode_kappa)
+    }
+
+    /// The kinds of singularity this configuration is at, in
+    /// [`SingularSet::ALL`]'s order.
+    pub fn sets(&self) -> Vec<SingularSet> {
+        let at = [self.inverse_kinematic(), self.direct(), self.constraint(), self.mode_iks()];
+        SingularSet::ALL.into_iter().zip(at).filter(|(_, at)| *at).map(|(s, _)| s).collect()
     }
 
     /// True at an inverse-kinematic singularity (z_B · m = 0 on a leg):

@@ -5,7 +5,7 @@
 
 use super::limits::Violation;
 use super::numeric::Conditioning;
-use super::singularity::SingularityReport;
+use super::singularity::{SingularSet, SingularityReport};
 
 /// An analysed pose's status, the most severe condition first.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,12 +86,13 @@ pub enum Nearest {
 }
 
 impl Nearest {
-    /// The name in JSON (the names of the singularity report's list).
+    /// The name in JSON: its [`SingularSet`]'s.
     pub fn name(self) -> &'static str {
         match self {
-            Nearest::ModeIks => "modeIks",
-            Nearest::Direct => "direct",
+            Nearest::ModeIks => SingularSet::ModeIks,
+            Nearest::Direct => SingularSet::Direct,
         }
+        .name()
     }
 }
 

@@ -123,7 +123,7 @@ export interface JacobiansOut {
 }
 export interface SingularityOut {
   rankTolerance: number; detJac: number; rankJms: number; rankJc: number; detJfijm: number;
-  condJfijm: number | null; sigmaMinJfijm: number; detMode: number; condMode: number | null;
+  condJfijm: number | null; sigmaMinJfijm: number; detMode: number; detModeUnit: string; condMode: number | null;
   sigmaMinMode: number; singular: string[]; nearSingular: boolean;
 }
 export interface DirectSensitivityOut {
@@ -274,6 +274,7 @@ export interface DescribeResult {
   analysis: {
     statuses: { name: string; meaning: string }[];
     conditioning: { name: string; meaning: string; above: number | null }[];
+    singularSets: { name: string; meaning: string }[];
     limits: { name: string; unit: "length" | "angle" }[];
   };
   design: { parameters: { name: string; kind: "length" | "angle" }[]; maxGrid: number; maxCells: number };

@@ -185,6 +185,8 @@ test('home pose: published numbers are shown on load', async () => {
   // Published det of the Zαβ mode matrix at home: 11.75 (four digits).
   const det = await num(page, '#det-mode');
   assert.ok(Math.abs(det - 11.75) < 0.005, `det = ${det}, want 11.75`);
+  // …with its unit: two angle inputs over m³ of actuators (rad²/m²).
+  assert.equal(await page.$eval('#det-mode', (c) => c.nextElementSibling.textContent), 'rad²/m²');
   assert.equal(await page.isVisible('#notice'), false, 'no notice on a plain load');
   assert.equal(await page.$$eval('.field-error', (n) => n.length), 0);
   // Every Jacobian is rendered, each with a copy button holding TSV.

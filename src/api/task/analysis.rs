@@ -8,13 +8,14 @@ use super::super::defaults::{DEFAULT_RANK_TOLERANCE, MAX_ACCELERATION, MAX_RATE,
 use super::super::error::ApiError;
 use super::super::request::{AnalysisTask, ModeMatrixKind};
 use super::super::response::*;
-use super::super::units::Quantity;
+use super::super::units::{mode_det_unit, Quantity};
 use super::super::validate::{self, Unit};
 use super::{arr3, configuration_out, echo, finite, mode_names, planar_pair, rows};
 use crate::model::{
     actuator_forces, coordinate_accelerations, coordinate_rates, direct_sensitivity, inverse_sensitivity, mode_matrix,
     mode_row_names, solve_all, twist_dot_from_accelerations, twist_from_rates, violations, Branch, Conditioning,
-    Configuration, Geometry, Jacobians, LegVectors, LimitKind, Limits, Mode, PoseStatus, SingularityReport,
+    Configuration, Geometry, Jacobians, LegVectors, LimitKind, Limits, Mode, PoseStatus, SingularSet,
+    SingularityReport,
 };
 
 const F: &str = "task.analysis";
@@ -147,7 +148,7 @@ impl Analysis {
                     other: other.as_ref().map(rows),
                 },
             },
-            singularity: singularity_out(&report, self.rank_tolerance),
+            singularity: singularity_out(&report, self.rank_tolerance, mode),
             status,
             sensitivity: self.sensitivity(m.as_ref(), m_inv.as_ref()),
             statics,
@@ -214,17 +215,8 @@ impl Analysis {
     }
 }
 
-fn singularity_out(report: &SingularityReport, rank_tolerance: f64) -> SingularityOut {
-    let singular = [
-        (report.inverse_kinematic(), "inverseKinematic"),
-        (report.direct(), "direct"),
-        (report.constraint(), "constraint"),
-        (report.mode_iks(), "modeIks"),
-    ]
-    .into_iter()
-    .filter(|(flag, _)| *flag)
-    .map(|(_, name)| name.to_string())
-    .collect();
+fn singularity_out(report: &SingularityReport, rank_tolerance: f64, mode: Mode) -> SingularityOut {
+    let singular = report.sets().iter().map(|s| s.name().to_owned()).collect();
     SingularityOut {
         rank_tolerance,
         det_jac: report.det_jac,
@@ -234,6 +226,7 @@ fn singularity_out(report: &SingularityReport, rank_tolerance: f64) -> Singulari
         cond_jfijm: report.cond_jfijm(),
         sigma_min_jfijm: report.sigma_jfijm[5],
         det_mode: report.det_mode,
+        det_mode_unit: mode_det_unit(mode),
         cond_mode: report.cond_mode(),
         sigma_min_mode: report.sigma_mode[2],
         singular,
@@ -263,6 +256,7 @@ pub(crate) fn analysis_info() -> AnalysisInfo {
     let named = |name: &str, meaning: &str| NameMeaning { name: name.into(), meaning: meaning.into() };
     AnalysisInfo {
         statuses: PoseStatus::ALL.iter().map(|s| named(s.name(), s.meaning())).collect(),
+        singular_sets: SingularSet::ALL.iter().map(|s| named(s.name(), s.meaning())).collect(),
         conditioning: Conditioning::ALL
             .iter()
             .map(|g| GradeInfo {
