@@ -1,5 +1,5 @@
 //! The one place that calls the wasm drawing exports (draw_heatmap_packed,
-//! heatmap_cell, draw_robot, draw_series, draw_histogram, draw_budget_bars). If their names or options
+//! heatmap_cell, heatmap_cell_rect, draw_robot, draw_series, draw_histogram, draw_budget_bars). If their names or options
 //! change, fix them here.
 //! Drawing runs on the main thread: plotters lays out text through the
 //! window's canvas, which a worker does not have. Every plot with units
@@ -112,22 +112,16 @@ export function cellCentre(frame, canvas, iu, iv) {
 /**
  * Where grid cell (iu, iv) of a heatmap lies on its canvas, in CSS
  * pixels from the canvas's top left: `{left, top, width, height}`. The
- * inverse of the core's cell rule (PlotFrame::cell_at, documented in
- * pkg/psp3.d.ts): the plot area `left..right` holds `u.count` equal
- * columns, u drawn rightwards when `u.min ≤ u.max`; rows likewise, v
- * upwards. For the page's cell cursor.
+ * core's rectangle (heatmap_cell_rect, the inverse of the rule
+ * heatmap_cell finds cells by), scaled from canvas to CSS pixels. For the
+ * page's cell cursor.
  */
 export function cellBox(frame, canvas, iu, iv) {
-  const nu = frame.u.count;
-  const nv = frame.v.count;
-  const j = frame.u.min <= frame.u.max ? iu : nu - 1 - iu;
-  const k = frame.v.min <= frame.v.max ? nv - 1 - iv : iv;
-  const cw = (frame.right - frame.left) / nu;
-  const ch = (frame.bottom - frame.top) / nv;
+  const [left, top, width, height] = exported('heatmap_cell_rect')(frame, iu, iv);
   const box = cssBox(canvas);
   const sx = box.width / canvas.width;
   const sy = box.height / canvas.height;
-  return { left: (frame.left + j * cw) * sx, top: (frame.top + k * ch) * sy, width: cw * sx, height: ch * sy };
+  return { left: left * sx, top: top * sy, width: width * sx, height: height * sy };
 }
 
 /** Draw the robot at an analysis result; yaw and pitch in rad; errorScale null = auto. */

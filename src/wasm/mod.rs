@@ -299,6 +299,27 @@ pub fn heatmap_cell(
     }
 }
 
+/// Where grid cell (`iu`, `iv`) of a heatmap drawn with `frame` lies, in
+/// canvas pixels: `[left, top, width, height]` by
+/// [`PlotFrame::cell_rect`], the inverse of the rule `heatmap_cell` finds
+/// cells by; `null` outside the grid. For a cell cursor.
+///
+/// # Errors
+///
+/// `{field: "frame.…", message}` when `frame` is not a `PlotFrame`.
+#[wasm_bindgen(unchecked_return_type = "[number, number, number, number] | null")]
+pub fn heatmap_cell_rect(
+    #[wasm_bindgen(unchecked_param_type = "PlotFrame")] frame: JsValue,
+    iu: usize,
+    iv: usize,
+) -> Result<JsValue, JsError> {
+    let frame: PlotFrame = from_js(&frame, "frame")?;
+    match frame.cell_rect(iu, iv) {
+        Some(r) => to_js(&r),
+        None => Ok(JsValue::NULL),
+    }
+}
+
 /// `object[key]`, if it is neither `undefined` nor `null`.
 fn get(object: &JsValue, key: &str) -> Option<JsValue> {
     js_sys::Reflect::get(object, &JsValue::from_str(key)).ok().filter(|v| !v.is_undefined() && !v.is_null())

@@ -207,6 +207,22 @@ impl PlotFrame {
         Some((self.column_cell(px)?, self.row_cell(py)?))
     }
 
+    /// Where cell `(iu, iv)` is drawn, in canvas pixels: `[left, top,
+    /// width, height]`, the inverse of [`PlotFrame::cell_at`] (every pixel
+    /// whose top-left corner lies in the rectangle, the plot's last pixel
+    /// column and row included, is that cell's). `None` outside the grid.
+    pub fn cell_rect(&self, iu: usize, iv: usize) -> Option<[f64; 4]> {
+        let (nu, nv) = (self.u.count, self.v.count);
+        if iu >= nu || iv >= nv {
+            return None;
+        }
+        let j = if self.u.min <= self.u.max { iu } else { nu - 1 - iu };
+        let k = if self.v.min <= self.v.max { nv - 1 - iv } else { iv };
+        let [x0, x1] = nth_span(j, self.left, self.right, nu);
+        let [y0, y1] = nth_span(k, self.top, self.bottom, nv);
+        Some([x0, y0, x1 - x0, y1 - y0])
+    }
+
     /// The flat index `iv · u.count + iu` of the cell under a pixel.
     pub fn index_at(&self, px: f64, py: f64) -> Option<usize> {
         let (iu, iv) = self.cell_at(px, py)?;
@@ -328,6 +344,17 @@ fn nth_cell(p: f64, first: i32, last: i32, n: usize) -> Option<usize> {
     Some((t.floor() as usize).min(n - 1))
 }
 
+/// The pixel span `[from, to)` of the `j`-th of `n` equal cells over
+/// pixels `first..=last` by the rule of [`nth_cell`]: the pixels whose
+/// left (top) edge p has ⌊(p − first) n / (last − first)⌋ = j, the last
+/// cell ending past pixel `last`.
+fn nth_span(j: usize, first: i32, last: i32, n: usize) -> [f64; 2] {
+    let (first, span) = (f64::from(first), f64::from(last - first));
+    let edge = |j: usize| first + (j as f64 * span / n as f64).ceil();
+    let to = if j + 1 == n { first + span + 1.0 } else { edge(j + 1) };
+    [edge(j), to]
+}
+
 /// The grid value of index `i` on `axis` (SI).
 pub(super) fn axis_value(axis: &AxisInput, i: usize) -> f64 {
     if axis.count >= 2 {
@@ -386,6 +413,30 @@ mod tests {
 
     fn axis(count: usize) -> AxisInput {
         AxisInput { min: 0.0, max: 1.0, count }
+    }
+
+    #[test]
+    fn cell_rects_hold_exactly_the_pixels_cell_at_gives_their_cell() {
+        // Uneven splits (7 columns over 100 pixels, 3 rows over 60) and a
+        // reversed v axis: every pixel of the plot is in the rectangle of
+        // the cell cell_at names, and in no other.
+        for v in [axis(3), AxisInput { min: 1.0, max: 0.0, count: 3 }] {
+            let f = frame(axis(7), v);
+            for py in 20..=80 {
+                for px in 10..=110 {
+                    let (x, y) = (f64::from(px), f64::from(py));
+                    let (iu, iv) = f.cell_at(x, y).unwrap();
+                    for ju in 0..7 {
+                        for jv in 0..3 {
+                            let [l, t, w, h] = f.cell_rect(ju, jv).unwrap();
+                            let inside = x >= l && x < l + w && y >= t && y < t + h;
+                            assert_eq!(inside, (ju, jv) == (iu, iv), "pixel ({px}, {py}), cell ({ju}, {jv})");
+                        }
+                    }
+                }
+            }
+            assert_eq!(f.cell_rect(7, 0), None);
+        }
     }
 
     #[test]
