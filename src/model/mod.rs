@@ -74,7 +74,9 @@ pub use motion::{
     coordinate_accelerations, coordinate_rates, direct_acceleration, direct_velocity, twist_dot_from_accelerations,
     twist_from_rates,
 };
-pub use numeric::{condition, is_singular, rank, Conditioning, DEFAULT_TOLERANCE, ILL_CONDITIONED, NEAR_FACTOR};
+pub use numeric::{
+    condition, condition3, is_singular, rank, Conditioning, DEFAULT_TOLERANCE, ILL_CONDITIONED, NEAR_FACTOR,
+};
 pub use parts::{
     group_sources, source_group, source_leg, Deviations, Group, SourceVector, ACTUATOR_DIRECTION, BASE_POINT,
     BRANCH_DIRECTION, BRANCH_OFFSET, GROUPS, JOINT_OFFSET, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL,

@@ -5,7 +5,7 @@
 //! beside rows in rad/m, or a robot 10⁻³ or 10³ times the FUM robot, get the
 //! same ranks.
 
-use nalgebra::{Const, DMatrix, DimMin, SMatrix};
+use nalgebra::{Const, DMatrix, DimMin, Matrix3, SMatrix};
 
 /// The relative tolerance τ used where a caller gives none.
 pub const DEFAULT_TOLERANCE: f64 = 1e-9;
@@ -193,6 +193,64 @@ pub fn condition<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 
     }
 }
 
+/// [`condition`] of a 3×3 matrix in closed form, for a sweep's cells.
+/// With A = MᵀM: its largest eigenvalue λ₁ by the trigonometric solution
+/// of the characteristic cubic (Smith 1961), polished by a Newton step;
+/// its eigenvector v₁ from the cross products of the rows of A − λ₁I; λ₂
+/// as the larger eigenvalue of A on the plane ⟂ v₁ (the 2×2 formula,
+/// whose radicand is a sum of squares, so a double λ₂ = λ₃ costs no
+/// accuracy); and λ₃ = (det M)²/(λ₁λ₂), which keeps its relative accuracy
+/// near a singularity. κ = √(λ₁/λ₃). Agrees with [`condition`] to
+/// 1e-12 + 10 ε κ relative (`tests`; σ_min itself is known to ~ε κ in any
+/// method). Where λ₁ is (nearly) double, v₁ is undetermined — as at the
+/// flat pose of Zαβ, σ = (√(2/3), √(2/3), √(1/3)) in homogeneous units —
+/// and the SVD answers. +∞ where det M = 0 or an entry is not finite.
+pub fn condition3(m: &Matrix3<f64>) -> f64 {
+    let det = m.determinant();
+    if det == 0.0 || !det.is_finite() || !m.iter().all(|x| x.is_finite()) {
+        return f64::INFINITY;
+    }
+    let a = m.transpose() * m;
+    let q = a.trace() / 3.0;
+    let off = a[(0, 1)].powi(2) + a[(0, 2)].powi(2) + a[(1, 2)].powi(2);
+    let p = (((a[(0, 0)] - q).powi(2) + (a[(1, 1)] - q).powi(2) + (a[(2, 2)] - q).powi(2) + 2.0 * off) / 6.0).sqrt();
+    if p <= f64::EPSILON * q {
+        return 1.0;
+    }
+    let b = (a - Matrix3::identity() * q) / p;
+    let phi = (b.determinant() / 2.0).clamp(-1.0, 1.0).acos() / 3.0;
+    let mut l1 = q + 2.0 * p * phi.cos();
+    // Newton on det(λI − A), whose derivative is the sum of the principal
+    // 2×2 minors of λI − A; a polish only (at a double root it is noise).
+    let c = Matrix3::identity() * l1 - a;
+    let slope = c.m11 * c.m22 - c.m12 * c.m21 + c.m11 * c.m33 - c.m13 * c.m31 + c.m22 * c.m33 - c.m23 * c.m32;
+    let step = c.determinant() / slope;
+    if step.abs() <= 1e-6 * p {
+        l1 -= step;
+    }
+    let r = a - Matrix3::identity() * l1;
+    let (r0, r1, r2) = (r.row(0).transpose(), r.row(1).transpose(), r.row(2).transpose());
+    let v1 = [r0.cross(&r1), r0.cross(&r2), r1.cross(&r2)]
+        .into_iter()
+        .max_by(|x, y| x.norm_squared().total_cmp(&y.norm_squared()))
+        .unwrap_or_default();
+    let kappa = match v1.try_normalize(1e-6 * p * p) {
+        Some(v1) => {
+            let e1 = v1.cross(&nalgebra::Vector3::ith(v1.iamin(), 1.0)).normalize();
+            let e2 = v1.cross(&e1);
+            let (x, y, z) = (e1.dot(&(a * e1)), e1.dot(&(a * e2)), e2.dot(&(a * e2)));
+            let l2 = 0.5 * (x + z) + (0.25 * (x - z).powi(2) + y * y).sqrt();
+            (l1 * l1 * l2 / (det * det)).sqrt()
+        }
+        None => f64::NAN,
+    };
+    if kappa.is_finite() && kappa >= 1.0 {
+        kappa
+    } else {
+        condition(m)
+    }
+}
+
 /// True when the square matrix `m` is singular at relative tolerance `tol`
 /// by the rule of [`rank`] (its rank is below its size), or holds a
 /// non-finite entry.
@@ -265,6 +323,37 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_closed_form_condition_number_is_the_svd_one() {
+        // Matrices with chosen singular values σ = (1, s2, s3) between two
+        // rotations, so κ = 1/s3 is known (double ones included); and
+        // pseudo-random ones against the SVD. σ_min is known to ~ε κ
+        // relative in any method (the rounding of M's entries).
+        let rot = |a: f64, b: f64, c: f64| *nalgebra::Rotation3::from_euler_angles(a, b, c).matrix();
+        let cases = [(0.5, 0.25), (1.0, 1.0), (0.3, 1e-4), (0.9, 1e-8), (1e-3, 1e-3), (1.0, 0.5), (1.0, 1e-6)];
+        for (s2, s3) in cases {
+            let d = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, s2, s3));
+            let m = rot(0.3, -1.1, 2.0) * d * rot(-0.7, 0.4, 1.3);
+            let (k, tol) = (condition3(&m), 1e-12 + 10.0 * f64::EPSILON / s3);
+            assert!((k * s3 - 1.0).abs() < tol, "σ = (1, {s2}, {s3}): κ = {k}");
+            assert!((k / condition(&m) - 1.0).abs() < tol, "σ = (1, {s2}, {s3}): against the SVD");
+        }
+        let mut x = 0x2545_f491_4f6c_dd1d_u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for _ in 0..2000 {
+            let m = Matrix3::from_fn(|_, _| next());
+            let (fast, svd) = (condition3(&m), condition(&m));
+            assert!((fast / svd - 1.0).abs() < 1e-12 + 10.0 * f64::EPSILON * svd, "{m}: {fast} vs {svd}");
+        }
+        assert_eq!(condition3(&Matrix3::zeros()), f64::INFINITY);
+        assert_eq!(condition3(&Matrix3::from_element(f64::NAN)), f64::INFINITY);
+    }
     use nalgebra::{Matrix3, SMatrix};
 
     #[test]

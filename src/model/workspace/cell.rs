@@ -18,7 +18,7 @@ use crate::model::jacobian::{
 };
 use crate::model::limits::{first_violation, LimitKind, Limits};
 use crate::model::mode::Mode;
-use crate::model::numeric::{condition, is_singular};
+use crate::model::numeric::{condition3, is_singular};
 use crate::model::pose::PoseVar;
 use crate::model::route::{continued_branches, default_branch, route, Route};
 use crate::model::sensitivity::{box_max, box_volume, planar_norm};
@@ -156,7 +156,7 @@ pub struct CellMetrics {
     /// The pose component that binds s*.
     pub binding: Option<PoseVar>,
     /// κ of the mode matrix in homogeneous units
-    /// ([`homogeneous_mode_matrix`], +∞ at an IKS; NaN unless
+    /// ([`homogeneous_mode_matrix`], by `condition3`; +∞ at an IKS; NaN unless
     /// [`CellSpec::conditioning`]).
     pub kappa: f64,
     /// The error budget (with a budget in the spec and a regular loop
@@ -254,7 +254,7 @@ pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>, pose: Option<&Matrix6x3>) 
         (out.guaranteed, out.binding) = (s.scale, s.binding);
     }
     if spec.conditioning {
-        out.kappa = condition(&homogeneous_mode_matrix(m, spec.mode, spec.geometry.a()));
+        out.kappa = condition3(&homogeneous_mode_matrix(m, spec.mode, spec.geometry.a()));
     }
     out
 }
