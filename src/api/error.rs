@@ -74,7 +74,7 @@ impl ApiError {
                     max: end(range[1]),
                     min_inclusive: !open[0],
                     max_inclusive: !open[1],
-                    unit: if angle { Quantity::Angle } else { Quantity::Length }.name().to_owned(),
+                    unit: Quantity::angle_or_length(angle).name().to_owned(),
                 };
                 ApiError::out_of_range(format!("{field}.{name}"), reason, bound)
             }

@@ -127,7 +127,13 @@ impl Quantity {
 
     /// The kind of a pose variable.
     pub fn of(var: PoseVar) -> Quantity {
-        if var.is_angle() {
+        Quantity::angle_or_length(var.is_angle())
+    }
+
+    /// An angle if `angle`, else a length: the kind of a value the core
+    /// flags as an angle (a limit, a design parameter, a range).
+    pub fn angle_or_length(angle: bool) -> Quantity {
+        if angle {
             Quantity::Angle
         } else {
             Quantity::Length

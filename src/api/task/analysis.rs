@@ -274,5 +274,5 @@ pub(crate) fn analysis_info() -> AnalysisInfo {
 
 /// The kind of a limit's values: a key of `describe.units`.
 pub(crate) fn limit_unit(k: LimitKind) -> &'static str {
-    if k.is_angle() { Quantity::Angle } else { Quantity::Length }.name()
+    Quantity::angle_or_length(k.is_angle()).name()
 }

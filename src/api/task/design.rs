@@ -120,7 +120,7 @@ impl Design {
 
 /// The kind of a parameter's values: a key of `describe.units`.
 fn kind(p: DesignParameter) -> &'static str {
-    if p.is_angle() { Quantity::Angle } else { Quantity::Length }.name()
+    Quantity::angle_or_length(p.is_angle()).name()
 }
 
 /// The facts of `describe.design`.
