@@ -596,6 +596,32 @@ fn robot_draws_legs_star_and_error_box() {
 }
 
 #[test]
+fn a_leg_that_violates_a_limit_is_drawn_in_the_error_colour_and_named() {
+    // z = 2 m on the flat pose, the stroke ending at 0.4 m: every leg is out
+    // (tests/status.rs); at home none is.
+    let run = |z: f64| {
+        let req = format!(r#"{{"task": {{"analysis": {{"mode": ["z","alpha","beta"], "inputs": [{z}, 0, 0]}}}}}}"#);
+        let psp3::api::Response::Analysis(a) = psp3::run(&serde_json::from_str(&req).unwrap()).unwrap() else {
+            panic!("analysis")
+        };
+        RobotData::from(a.as_ref())
+    };
+    let (out, home) = (run(2.0), run(0.2));
+    assert_eq!((out.violating, home.violating), ([true; 3], [false; 3]));
+    let no_inset = RobotView { inset: false, ..RobotView::default() };
+    let (s, r) = svg(|root| draw_robot(root, &out, &no_inset));
+    r.unwrap();
+    assert_eq!(s.matches("violates a limit").count(), 3, "each leg named in the legend");
+    let (s, _) = svg(|root| draw_robot(root, &home, &no_inset));
+    assert!(!s.contains("violates a limit"));
+    // In the error colour (no error box in robot space for Zαβ without the
+    // inset, so red can only be the legs).
+    let (buf, r) = bitmap((W, H), false, |root| draw_robot(root, &out, &no_inset));
+    r.unwrap();
+    assert!(buf.chunks(3).filter(|p| *p == [220, 20, 60]).count() > 50, "legs in red");
+}
+
+#[test]
 fn robot_with_angles_uses_the_inset_only() {
     let zab = analysis(["z", "alpha", "beta"], true);
     let no_inset = RobotView { inset: false, ..RobotView::default() };

@@ -36,6 +36,9 @@ pub struct RobotData {
     /// `sensitivity.direct.vertices`, in the mode's input coordinates;
     /// `None` at a direct singularity (no `direct`).
     pub error_box: Option<Vec<[f64; 3]>>,
+    /// Per leg: whether `solutions[chosen].violations` names it (the leg
+    /// is drawn in the error colour).
+    pub violating: [bool; 3],
 }
 
 impl From<&AnalysisResult> for RobotData {
@@ -48,8 +51,20 @@ impl From<&AnalysisResult> for RobotData {
             points: a.points.clone(),
             chosen: a.solutions.get(a.chosen).map(|c| (c.branch.clone(), c.q)),
             error_box: a.sensitivity.direct.as_ref().map(|d| d.vertices.clone()),
+            violating: a.solutions.get(a.chosen).map_or([false; 3], |c| legs_of(c.violations.iter().map(|v| v.leg))),
         }
     }
+}
+
+/// Which of the three legs (numbered 1..3) `legs` names.
+fn legs_of(legs: impl Iterator<Item = usize>) -> [bool; 3] {
+    let mut out = [false; 3];
+    for leg in legs {
+        if let Some(v) = leg.checked_sub(1).and_then(|i| out.get_mut(i)) {
+            *v = true;
+        }
+    }
+    out
 }
 
 /// The parts of an `AnalysisResult`'s JSON that [`RobotData`] reads, at
@@ -76,6 +91,13 @@ struct RobotJson {
 struct SolutionJson {
     branch: String,
     q: [f64; 3],
+    #[serde(default)]
+    violations: Vec<ViolationJson>,
+}
+
+#[derive(Deserialize)]
+struct ViolationJson {
+    leg: usize,
 }
 
 #[derive(Deserialize)]
@@ -98,6 +120,7 @@ impl From<AnalysisJson> for RobotData {
             a: j.robot.a,
             q_max: j.robot.stroke[1],
             points: j.points,
+            violating: chosen.as_ref().map_or([false; 3], |c| legs_of(c.violations.iter().map(|v| v.leg))),
             chosen: chosen.map(|c| (c.branch, c.q)),
             error_box: j.sensitivity.direct.map(|d| d.vertices),
         }
@@ -194,7 +217,9 @@ const ERROR_RGB: RGBColor = RGBColor(220, 20, 60);
 ///
 /// Drawn: the base triangle through `points.base`; each rod along z_B from
 /// A_i to A_i + q_max z_B (thin grey, [`RobotData::q_max`]) with its
-/// extended part A_i → S_i in the leg's colour; the spherical joints S_i;
+/// extended part A_i → S_i in the leg's colour (a leg that violates a
+/// limit, [`RobotData::violating`], in the error colour, thicker, and so
+/// named in the legend); the spherical joints S_i;
 /// the moving star T → S_i; the tool T → P (or a short normal arrow if the
 /// tool length is 0). The direct error parallelepiped
 /// ([`RobotData::error_box`], in the mode's input coordinates): for a
@@ -289,7 +314,14 @@ pub fn draw_robot<DB: DrawingBackend>(
 
     let base_style = RGBColor(80, 80, 80).stroke_width(s.px(2.0));
     let rod_style = RGBColor(190, 190, 190).stroke_width(s.px(3.0));
-    let leg_style = |i: usize| LEG_RGB[i].stroke_width(s.px(4.0));
+    // A leg that violates a limit is drawn in the error colour, thicker.
+    let leg_style = |i: usize| {
+        if data.violating[i] {
+            ERROR_RGB.stroke_width(s.px(6.0))
+        } else {
+            LEG_RGB[i].stroke_width(s.px(4.0))
+        }
+    };
     let star_style = BLACK.stroke_width(s.px(2.0));
     let tool_style = TOOL_RGB.stroke_width(s.px(2.0));
     let error_style = ERROR_RGB.stroke_width(s.px(1.5));
@@ -297,7 +329,8 @@ pub fn draw_robot<DB: DrawingBackend>(
         vec![(Swatch::Line(base_style), "base".into()), (Swatch::Line(rod_style), "rods (stroke)".into())];
     for i in 0..3 {
         let q = chosen.map_or_else(String::new, |(_, q)| format!(" = {} {}", units::tick(mm.show(q[i])), mm.label));
-        legend.push((Swatch::Line(leg_style(i)), format!("q{}{q}", i + 1)));
+        let flag = if data.violating[i] { " — violates a limit" } else { "" };
+        legend.push((Swatch::Line(leg_style(i)), format!("q{}{q}{flag}", i + 1)));
     }
     legend.push((Swatch::Line(star_style), "moving star".into()));
     legend.push((Swatch::Line(tool_style), if tool_len > 1e-9 { "tool" } else { "normal m" }.into()));
