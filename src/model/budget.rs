@@ -13,14 +13,15 @@
 //!
 //! [`residual`]: super::closure::residual
 
-use nalgebra::{Matrix2x3, Matrix6, SMatrix, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, SMatrix, Vector3, Vector6};
 
 use super::closure::{arm, leg_parameter_block, Configuration};
 use super::error::Error;
 use super::geometry::Geometry;
 use super::jacobian::Matrix6x3;
+use super::numeric::inverse;
 use super::parts::{source_group, SourceVector, GROUPS, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL};
-use super::pose::{euler_rate_matrix, PoseVar};
+use super::pose::{euler_rate_from, rotation_from, PoseVar, Trig};
 use super::tolerance::{fit_scale, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE};
 
 /// 6×39: pose errors per unit part parameter.
@@ -46,39 +47,86 @@ pub fn error_jacobian(g: &Geometry, c: &Configuration) -> Result<Matrix6x39, Err
 }
 
 /// [J | G] at `c` from the 6×3 ∂pose/∂q `j`, G written in place
-/// ([`error_jacobian`]; what a sweep cell calls).
+/// ([`error_jacobian`]).
 ///
 /// # Errors
 /// As [`error_jacobian`].
 pub fn source_jacobian_at(g: &Geometry, c: &Configuration, j: &Matrix6x3) -> Result<Matrix6x42, Error> {
-    let r = c.pose.rotation();
-    let e = euler_rate_matrix(c.pose.beta, c.pose.gamma);
+    let mut out = Matrix6x42::zeros();
+    write_source_jacobian(g, &LoopPoint::of(c), j, &mut out)?;
+    Ok(out)
+}
+
+/// What the error Jacobian reads of a configuration: R, the Euler-rate
+/// matrix E (ω = E θ̇), the actuators q and the passive lengths b. A fast
+/// route that has them at hand builds it without a [`Configuration`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct LoopPoint {
+    /// R = [`rotation`](super::pose::rotation) of the pose.
+    pub(crate) r: Matrix3<f64>,
+    /// E = [`euler_rate_matrix`](super::pose::euler_rate_matrix) at the pose's β, γ.
+    pub(crate) e: Matrix3<f64>,
+    /// q_i, m.
+    pub(crate) q: Vector3<f64>,
+    /// b_i, m.
+    pub(crate) b: Vector3<f64>,
+}
+
+impl LoopPoint {
+    /// The loop point of `c` (one sin/cos per angle for R and E).
+    pub(crate) fn of(c: &Configuration) -> LoopPoint {
+        let t = Trig::new(c.pose.alpha, c.pose.beta);
+        let (sg, cg) = c.pose.gamma.sin_cos();
+        LoopPoint { r: rotation_from(&t, sg, cg), e: euler_rate_from(t.sb, t.cb, sg, cg), q: c.q, b: c.b }
+    }
+}
+
+/// [J | G] at the loop point `at` into `out`, every column written: J from
+/// the 6×3 ∂pose/∂q `j`, G by the formula of [`error_jacobian`] (what a
+/// sweep cell calls, with no matrix returned by value).
+///
+/// # Errors
+/// As [`error_jacobian`] (`out` is then partly written).
+pub(crate) fn write_source_jacobian(
+    g: &Geometry,
+    at: &LoopPoint,
+    j: &Matrix6x3,
+    out: &mut Matrix6x42,
+) -> Result<(), Error> {
+    let (r, e) = (&at.r, &at.e);
     let mut k = Matrix6::zeros();
-    let mut planes = [Matrix2x3::zeros(); 3];
+    let mut planes = [[Vector3::zeros(); 2]; 3];
     for (i, plane) in planes.iter_mut().enumerate() {
         let bhat = r * g.branch_dir(i);
         let a1 = bhat.cross(&Vector3::z()).normalize();
         let a2 = bhat.cross(&a1);
-        let s = r * arm(g, c, i);
-        *plane = Matrix2x3::from_rows(&[a1.transpose(), a2.transpose()]);
-        let turn = Matrix2x3::from_rows(&[s.cross(&a1).transpose(), s.cross(&a2).transpose()]) * e;
-        k.fixed_view_mut::<2, 3>(2 * i, 0).copy_from(plane);
-        k.fixed_view_mut::<2, 3>(2 * i, 3).copy_from(&turn);
+        let s = r * arm(g, i, at.b[i]);
+        *plane = [a1, a2];
+        for (row, a) in plane.iter().enumerate() {
+            // The row [aᵀ, (s × a)ᵀ E].
+            k.fixed_view_mut::<1, 3>(2 * i + row, 0).copy_from(&a.transpose());
+            k.fixed_view_mut::<1, 3>(2 * i + row, 3).copy_from(&e.tr_mul(&s.cross(a)).transpose());
+        }
     }
     let singular = || Error::Singular { what: "the loop system at fixed actuators", det: 0.0, tolerance: 0.0 };
-    let k_inv = k.try_inverse().filter(|x| x.iter().all(|v| v.is_finite())).ok_or_else(singular)?;
-    let mut out = Matrix6x42::zeros();
+    let k_inv = inverse(&k).ok_or_else(singular)?;
     out.fixed_columns_mut::<3>(0).copy_from(j);
-    let mut sum = Matrix6x3::zeros();
-    for (i, plane) in planes.iter().enumerate() {
-        let wi = k_inv.fixed_columns::<2>(2 * i) * plane;
-        let block = leg_parameter_block(g, c, &r, i);
-        out.fixed_columns_mut::<PER_LEG>(3 + PER_LEG * i).gemm(-1.0, &wi, &block, 0.0);
-        sum += wi;
+    // W_i = K⁻¹'s columns 2i, 2i+1 times P_i, applied as those columns
+    // times P_i v for each column v of the leg's ∂F_i/∂g_i (and of R).
+    let mut tool = Matrix6x3::zeros();
+    for (i, [a1, a2]) in planes.iter().enumerate() {
+        let (w1, w2) = (-k_inv.column(2 * i), -k_inv.column(2 * i + 1));
+        let block = leg_parameter_block(g, r, i, at.q[i], at.b[i]);
+        for (c, v) in block.column_iter().enumerate() {
+            out.set_column(3 + PER_LEG * i + c, &(w1 * a1.dot(&v) + w2 * a2.dot(&v)));
+        }
+        // ∂F_i/∂p_T = −R for every leg: G_tool = −Σ_i W_i (−R).
+        for (c, v) in r.column_iter().enumerate() {
+            tool.set_column(c, &(tool.column(c) - w1 * a1.dot(&v) - w2 * a2.dot(&v)));
+        }
     }
-    // ∂F_i/∂p_T = −R for every leg: G_tool = −Σ_i W_i (−R).
-    out.fixed_columns_mut::<3>(3 + TOOL).gemm(1.0, &sum, &r, 0.0);
-    Ok(out)
+    out.fixed_columns_mut::<3>(3 + TOOL).copy_from(&tool);
+    Ok(())
 }
 
 /// [J | G] from the 6×3 ∂pose/∂q `j` and the error Jacobian `gm`.
@@ -173,12 +221,10 @@ const SOURCE_GROUPS: [usize; SOURCE_COUNT] = {
 };
 
 /// The sums every budget figure is made of, from one pass over the
-/// sources ([`Budget::sums`]).
+/// sources ([`Budget::sums`]): each is a sum of non-negative terms, so the
+/// figures that add two of them (the worst case, σ) differ from a sum in
+/// source order by rounding only.
 struct Sums {
-    /// Per component, Σ contributions.
-    worst: [f64; 6],
-    /// Per component, Σ contributions².
-    squares: [f64; 6],
     /// Per group and component, Σ contributions.
     groups: [[f64; 6]; GROUPS.len()],
     /// Per component, Σ over the fixed and over the free sources of the
@@ -186,77 +232,97 @@ struct Sums {
     split: [[f64; 6]; 4],
 }
 
+/// What [`Budget::at`] and [`Budget::cell`] share.
+struct Figures {
+    worst: [f64; 6],
+    sigma: [f64; 6],
+    groups: [[f64; 6]; GROUPS.len()],
+    dominant: [Option<usize>; 6],
+    synthesis: Option<[Inscribed; 2]>,
+}
+
 impl Budget {
     /// One pass over the sources with a tolerance: the contributions
     /// |∂pose_k/∂source p| · tolerance_p of source p, k = x … γ, are handed
     /// to `each(p, c)` and summed.
-    fn sums(&self, sj: &Matrix6x42, mut each: impl FnMut(usize, &Vector6<f64>)) -> Sums {
-        let z = Vector6::zeros();
-        let (mut worst, mut squares, mut groups, mut split) = (z, z, [z; GROUPS.len()], [z; 4]);
-        let free = self.synthesis.map(|x| x.free);
-        for p in 0..SOURCE_COUNT {
-            let t = self.tolerances[p];
-            if t == 0.0 {
-                continue;
-            }
-            let side = usize::from(free.is_some_and(|f| f[p]));
-            let c = sj.column(p).abs() * t;
-            let c2 = c.component_mul(&c);
-            each(p, &c);
-            worst += c;
-            squares += c2;
-            groups[SOURCE_GROUPS[p]] += c;
-            split[side] += c;
-            split[2 + side] += c2;
-        }
-        Sums {
-            worst: worst.into(),
-            squares: squares.into(),
-            groups: groups.map(Into::into),
-            split: split.map(Into::into),
-        }
-    }
-
-    /// σ, the dominant groups and the synthesis from the sums.
-    fn finish(&self, s: &Sums) -> ([f64; 6], [Option<usize>; 6], Option<[Inscribed; 2]>) {
-        let sigma = s.squares.map(|q| q.sqrt() * UNIFORM_SIGMA_PER_TOLERANCE);
-        let dominant = std::array::from_fn(|k| {
-            let (mut best, mut at) = (0.0, None);
-            for (g, v) in s.groups.iter().enumerate() {
-                if v[k] > best {
-                    (best, at) = (v[k], Some(g));
+    fn sums(&self, sj: &Matrix6x42, mut each: impl FnMut(usize, &[f64; 6])) -> Sums {
+        let mut s = Sums { groups: [[0.0; 6]; GROUPS.len()], split: [[0.0; 6]; 4] };
+        let free = self.synthesis.map_or([false; SOURCE_COUNT], |x| x.free);
+        // The fixed sources, then the free ones: each pass sums into its
+        // own side, which stays in registers.
+        for side in [false, true] {
+            let (mut sum, mut squares) = ([0.0; 6], [0.0; 6]);
+            for (p, column) in sj.as_slice().chunks_exact(6).enumerate() {
+                let t = self.tolerances[p];
+                if t == 0.0 || free[p] != side {
+                    continue;
+                }
+                let c: [f64; 6] = std::array::from_fn(|k| column[k].abs() * t);
+                each(p, &c);
+                let group = &mut s.groups[SOURCE_GROUPS[p]];
+                for k in 0..6 {
+                    group[k] += c[k];
+                    sum[k] += c[k];
+                    squares[k] += c[k] * c[k];
                 }
             }
-            at
-        });
+            s.split[usize::from(side)] = sum;
+            s.split[2 + usize::from(side)] = squares;
+        }
+        s
+    }
+
+    /// The worst case, σ, the group sums, the dominant groups and the
+    /// synthesis from the sums.
+    #[inline]
+    fn figures(&self, s: &Sums) -> Figures {
+        let [fixed, free, fixed2, free2] = &s.split;
+        let worst = std::array::from_fn(|k| fixed[k] + free[k]);
+        let sigma = std::array::from_fn(|k| (fixed2[k] + free2[k]).sqrt() * UNIFORM_SIGMA_PER_TOLERANCE);
+        let groups = s.groups;
+        // The first group with the largest sum (none where all are 0).
+        let (mut best, mut at) = ([0.0; 6], [GROUPS.len(); 6]);
+        for (g, v) in groups.iter().enumerate() {
+            for k in 0..6 {
+                if v[k] > best[k] {
+                    (best[k], at[k]) = (v[k], g);
+                }
+            }
+        }
+        let dominant = at.map(|g| (g < GROUPS.len()).then_some(g));
         let synthesis = self.synthesis.map(|x| {
-            let [fixed, free, fixed2, free2] = &s.split;
             let worst = fit_scale(fixed, free, &x.spec, Stack::WorstCase);
             let statistical = fit_scale(fixed2, free2, &x.spec, Stack::Statistical);
             [worst, if statistical.scale < worst.scale { worst } else { statistical }]
         });
-        (sigma, dominant, synthesis)
+        Figures { worst, sigma, groups, dominant, synthesis }
     }
 
     /// The budget at a pose with sensitivities `sj` = [J | G]
     /// ([`source_jacobian`]).
     pub fn at(&self, sj: &Matrix6x42) -> PoseBudget {
         let mut contributions = Matrix6x42::zeros();
-        let s = self.sums(sj, |p, c| contributions.set_column(p, c));
-        let (sigma, dominant, synthesis) = self.finish(&s);
-        PoseBudget { contributions, worst: s.worst, sigma, groups: s.groups, dominant, synthesis }
+        let s = self.sums(sj, |p, c| contributions.set_column(p, &Vector6::from(*c)));
+        let f = self.figures(&s);
+        PoseBudget {
+            contributions,
+            worst: f.worst,
+            sigma: f.sigma,
+            groups: f.groups,
+            dominant: f.dominant,
+            synthesis: f.synthesis,
+        }
     }
 
     /// What a sweep keeps of [`Budget::at`], without the per-source
     /// contributions.
     pub fn cell(&self, sj: &Matrix6x42) -> BudgetCell {
-        let s = self.sums(sj, |_, _| {});
-        let (sigma, dominant, synthesis) = self.finish(&s);
+        let f = self.figures(&self.sums(sj, |_, _| {}));
         BudgetCell {
-            worst: s.worst,
-            statistical: std::array::from_fn(|k| statistical_bound(sigma[k], s.worst[k])),
-            dominant,
-            synthesis: synthesis.map(|x| x.map(|i| (i.scale, i.binding))),
+            worst: f.worst,
+            statistical: std::array::from_fn(|k| statistical_bound(f.sigma[k], f.worst[k])),
+            dominant: f.dominant,
+            synthesis: f.synthesis.map(|x| x.map(|i| (i.scale, i.binding))),
         }
     }
 

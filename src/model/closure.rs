@@ -85,9 +85,10 @@ impl Configuration {
     }
 }
 
-/// Leg i's arm in {T}: c_i + b_i u_i − p_T (S_i − P = R · arm).
-pub(crate) fn arm(g: &Geometry, c: &Configuration, i: usize) -> Vector3<f64> {
-    g.branch_offset(i) + g.branch_dir(i) * c.b[i] - g.tool()
+/// Leg i's arm in {T} at passive length `b`: c_i + b u_i − p_T (S_i − P =
+/// R · arm).
+pub(crate) fn arm(g: &Geometry, i: usize, b: f64) -> Vector3<f64> {
+    g.branch_offset(i) + g.branch_dir(i) * b - g.tool()
 }
 
 /// The 9 loop equations at `c`.
@@ -95,7 +96,8 @@ pub fn residual(g: &Geometry, c: &Configuration) -> SVector<f64, 9> {
     let r = c.pose.rotation();
     let mut f = SVector::<f64, 9>::zeros();
     for i in 0..3 {
-        let fi = c.pose.position + r * arm(g, c, i) - g.base_point(i) - g.actuator_dir(i) * c.q[i] - g.joint_offset(i);
+        let fi =
+            c.pose.position + r * arm(g, i, c.b[i]) - g.base_point(i) - g.actuator_dir(i) * c.q[i] - g.joint_offset(i);
         f.fixed_rows_mut::<3>(3 * i).copy_from(&fi);
     }
     f
@@ -113,7 +115,7 @@ pub fn jacobian(g: &Geometry, c: &Configuration) -> ClosureJacobian {
     let mut j = ClosureJacobian::zeros();
     for i in 0..3 {
         let row = 3 * i;
-        let arm = arm(g, c, i);
+        let arm = arm(g, i, c.b[i]);
         j.fixed_view_mut::<3, 1>(row, Coord::Q(i).index()).copy_from(&(Vector3::zeros() - g.actuator_dir(i)));
         for k in 0..3 {
             j[(row + k, 3 + k)] = 1.0;
@@ -150,7 +152,7 @@ pub fn acceleration_bias(g: &Geometry, c: &Configuration, rates: &Coords) -> SVe
     let mut out = SVector::<f64, 9>::zeros();
     for i in 0..3 {
         let u = g.branch_dir(i);
-        let bi = rdd * arm(g, c, i) + rd * u * (2.0 * rates[9 + i]);
+        let bi = rdd * arm(g, i, c.b[i]) + rd * u * (2.0 * rates[9 + i]);
         out.fixed_rows_mut::<3>(3 * i).copy_from(&bi);
     }
     out
@@ -174,15 +176,17 @@ pub fn parameter_jacobian(g: &Geometry, c: &Configuration) -> SMatrix<f64, 9, PA
 /// and the joint offset, −q_i ∂d_i for the actuator direction, b_i R ∂u_i
 /// for the branch direction, R [ŵ z_T] for the branch offset.
 pub fn leg_parameter_jacobian(g: &Geometry, c: &Configuration, i: usize) -> SMatrix<f64, 3, PER_LEG> {
-    leg_parameter_block(g, c, &c.pose.rotation(), i)
+    leg_parameter_block(g, &c.pose.rotation(), i, c.q[i], c.b[i])
 }
 
-/// [`leg_parameter_jacobian`] with R = `r` computed once by the caller.
+/// [`leg_parameter_jacobian`] from R = `r`, computed once by the caller,
+/// and leg i's actuator `q` and passive length `b`.
 pub(crate) fn leg_parameter_block(
     g: &Geometry,
-    c: &Configuration,
     r: &nalgebra::Matrix3<f64>,
     i: usize,
+    q: f64,
+    b: f64,
 ) -> SMatrix<f64, 3, PER_LEG> {
     let frame = g.leg_frame(i);
     let [dr, dt] = g.actuator_dir_derivatives(i);
@@ -193,10 +197,10 @@ pub(crate) fn leg_parameter_block(
         m.set_column(BASE_POINT + k, &-v);
         m.set_column(JOINT_OFFSET + k, &-v);
     }
-    m.set_column(ACTUATOR_DIRECTION, &(dr * -c.q[i]));
-    m.set_column(ACTUATOR_DIRECTION + 1, &(dt * -c.q[i]));
-    m.set_column(BRANCH_DIRECTION, &(r * ua * c.b[i]));
-    m.set_column(BRANCH_DIRECTION + 1, &(r * ut * c.b[i]));
+    m.set_column(ACTUATOR_DIRECTION, &(dr * -q));
+    m.set_column(ACTUATOR_DIRECTION + 1, &(dt * -q));
+    m.set_column(BRANCH_DIRECTION, &(r * ua * b));
+    m.set_column(BRANCH_DIRECTION + 1, &(r * ut * b));
     m.set_column(BRANCH_OFFSET, &(r * w));
     m.set_column(BRANCH_OFFSET + 1, &(r * n));
     m

@@ -209,6 +209,10 @@ pub struct Kernel {
     pub tip_jac: Matrix2<f64>,
     /// ∂γ/∂(α, β).
     pub gamma_grad: [f64; 2],
+    /// The sines and cosines of the tilt.
+    pub trig: Trig,
+    /// sin γ and cos γ of the parasitic yaw.
+    pub gamma_sin_cos: (f64, f64),
 }
 
 impl Kernel {
@@ -245,14 +249,7 @@ pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
     let tz = z_tip - h * ca * cb;
     let tz_d = [h * sa * cb, h * ca * sb]; // ∂t_z/∂(α, β) = −h ∂(cα cβ)
     let col2 = r.column(2).into_owned();
-    let mut out = Kernel {
-        q: Vector3::zeros(),
-        b: Vector3::zeros(),
-        k: Matrix3::zeros(),
-        cos_tilt: ca * cb,
-        tip_jac: tj + tool_offset_xy(h, &trig).1,
-        gamma_grad: gamma_d,
-    };
+    let (mut q, mut b, mut k) = (Vector3::zeros(), Vector3::zeros(), Matrix3::zeros());
     for i in 0..3 {
         let u = g.branch_dir(i);
         let (ct, st) = (u.x, u.y);
@@ -264,10 +261,9 @@ pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
         let ai = g.base_point(i);
         let dvec = Vector2::new(ai.x - txy.x, ai.y - txy.y);
         let (s_, n) = (dvec.dot(&wxy), wxy.norm_squared());
-        let b = s_ / n;
-        out.b[i] = b;
-        out.q[i] = tz + b * w.z;
-        out.k[(i, 0)] = 1.0;
+        b[i] = s_ / n;
+        q[i] = tz + b[i] * w.z;
+        k[(i, 0)] = 1.0;
         for (t, w_t) in [w_a, w_b].iter().enumerate() {
             let dw = w_t + w_g * gamma_d[t];
             let dwxy = Vector2::new(dw.x, dw.y);
@@ -275,10 +271,19 @@ pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
             let ds = -dt.dot(&wxy) + dvec.dot(&dwxy);
             let dn = 2.0 * wxy.dot(&dwxy);
             let db = (ds * n - s_ * dn) / (n * n);
-            out.k[(i, 1 + t)] = tz_d[t] + db * w.z + b * dw.z;
+            k[(i, 1 + t)] = tz_d[t] + db * w.z + b[i] * dw.z;
         }
     }
-    out
+    Kernel {
+        q,
+        b,
+        k,
+        cos_tilt: ca * cb,
+        tip_jac: tj + tool_offset_xy(h, &trig).1,
+        gamma_grad: gamma_d,
+        trig,
+        gamma_sin_cos: (sg, cg),
+    }
 }
 
 /// Newton steps of [`forward_near`] before it gives up.

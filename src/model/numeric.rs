@@ -193,6 +193,44 @@ pub fn condition<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 
     }
 }
 
+/// The inverse of the small square matrix `m` by Gauss-Jordan elimination
+/// with partial pivoting, in place on rows held as arrays (which the
+/// compiler vectorises); `None` when a pivot is zero or an entry of the
+/// inverse is not finite. nalgebra's `try_inverse` takes its general LU
+/// route above 4×4 at about twice the instructions; a sweep cell with an
+/// error budget inverts a 6×6 ([`error_jacobian`](crate::model::error_jacobian)).
+pub(crate) fn inverse<const N: usize>(m: &SMatrix<f64, N, N>) -> Option<SMatrix<f64, N, N>> {
+    // After step k, column k holds the inverse's (of the row-swapped m).
+    let mut a: [[f64; N]; N] = std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]));
+    let mut swaps = [0; N];
+    for k in 0..N {
+        let p = (k + 1..N).fold(k, |p, i| if a[i][k].abs() > a[p][k].abs() { i } else { p });
+        if a[p][k] == 0.0 {
+            return None;
+        }
+        a.swap(k, p);
+        swaps[k] = p;
+        let d = 1.0 / a[k][k];
+        a[k][k] = 1.0;
+        let pivot = a[k].map(|v| v * d);
+        a[k] = pivot;
+        for i in (0..N).filter(|&i| i != k) {
+            let f = a[i][k];
+            a[i][k] = 0.0;
+            for (x, p) in a[i].iter_mut().zip(pivot) {
+                *x -= f * p;
+            }
+        }
+    }
+    // (S m)⁻¹ = m⁻¹ S⁻¹ for the row swaps S: undo them on the columns.
+    for (k, &p) in swaps.iter().enumerate().rev() {
+        for row in &mut a {
+            row.swap(k, p);
+        }
+    }
+    a.iter().flatten().all(|v| v.is_finite()).then(|| SMatrix::from_fn(|i, j| a[i][j]))
+}
+
 /// True when the square matrix `m` is singular at relative tolerance `tol`
 /// by the rule of [`rank`] (its rank is below its size), or holds a
 /// non-finite entry.
@@ -207,17 +245,19 @@ pub fn is_singular<const N: usize>(m: &SMatrix<f64, N, N>, tol: f64) -> bool
 where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,
 {
-    if !m.iter().all(|x| x.is_finite()) {
-        return true;
-    }
     let bound = tol * (N as f64).sqrt().powi(N as i32);
     // Cheapest first: the row-scaled matrix has columns of norm ≤ √N, so
     // |det of the equilibrated matrix| ≥ |det m| / (Π ‖row_i‖ · N^(N/2)).
+    // A non-finite entry makes a row's norm +∞ or NaN and this bound 0 or
+    // NaN, so it passes only when every entry is finite.
     let det = m.determinant();
     let rows: f64 = (0..N).map(|r| m.row(r).norm_squared()).product();
     let hadamard = det * det / (rows * (N as f64).powi(N as i32));
     if hadamard.is_finite() && hadamard > bound * bound {
         return false;
+    }
+    if !m.iter().all(|x| x.is_finite()) {
+        return true;
     }
     if equilibrated_det_squared(m).is_some_and(|d2| d2 > bound * bound) {
         return false;
@@ -305,6 +345,25 @@ mod tests {
         // Entries whose squares underflow: only the guarded scaling.
         assert!(equilibrated_det_squared(&(m * 1e-170)).is_none());
         assert!(!is_singular(&(m * 1e-170), DEFAULT_TOLERANCE));
+    }
+
+    #[test]
+    fn the_inverse_agrees_with_nalgebra() {
+        // A 6×6 that needs row swaps (a zero first pivot), and a singular one.
+        let m = SMatrix::<f64, 6, 6>::from_fn(|i, j| {
+            if (i, j) == (0, 0) {
+                0.0
+            } else {
+                ((i * 7 + j * 3) % 11) as f64 - 4.0 + if i == j { 9.0 } else { 0.0 }
+            }
+        });
+        let (mine, theirs) = (inverse(&m).unwrap(), m.try_inverse().unwrap());
+        assert!((mine - theirs).amax() < 1e-14 * theirs.amax(), "{mine} vs {theirs}");
+        assert!((mine * m - SMatrix::<f64, 6, 6>::identity()).amax() < 1e-14);
+        let mut s = m;
+        s.set_row(3, &(m.row(1) * 2.0 - m.row(4)));
+        assert!(inverse(&s).is_none_or(|x| x.amax() > 1e12));
+        assert!(inverse(&SMatrix::<f64, 6, 6>::zeros()).is_none());
     }
 
     #[test]

@@ -197,6 +197,12 @@ pub(crate) fn rotation_second(alpha: f64, beta: f64, gamma: f64) -> [[Matrix3<f6
 pub fn euler_rate_matrix(beta: f64, gamma: f64) -> Matrix3<f64> {
     let (sb, cb) = beta.sin_cos();
     let (sg, cg) = gamma.sin_cos();
+    euler_rate_from(sb, cb, sg, cg)
+}
+
+/// [`euler_rate_matrix`] from sin β, cos β, sin γ, cos γ: the one place E
+/// is written out.
+pub(crate) fn euler_rate_from(sb: f64, cb: f64, sg: f64, cg: f64) -> Matrix3<f64> {
     Matrix3::new(cg * cb, -sg, 0.0, sg * cb, cg, 0.0, -sb, 0.0, 1.0)
 }
 

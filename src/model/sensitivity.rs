@@ -62,14 +62,15 @@ pub fn box_max(m: &Matrix3<f64>, tol: &Vector3<f64>) -> Vector3<f64> {
 /// Largest norm of the planar pair `pair` (two row indices of `m`) of the
 /// errors m·δ over the box |δ_j| ≤ tol_j (MODEL.md §8). The box is
 /// symmetric (vertex 7 − k = −vertex k), so four vertices suffice; squares
-/// are compared and one root taken.
+/// are compared and one root taken; only the pair's two rows are applied.
 #[inline]
 pub fn planar_norm(m: &Matrix3<f64>, tol: &Vector3<f64>, pair: [usize; 2]) -> f64 {
-    let [a, b] = pair;
+    let [a, b] = pair.map(|r| m.row(r).transpose());
     (0..4)
         .map(|k| {
-            let v = m * vertex(k, tol);
-            v[a] * v[a] + v[b] * v[b]
+            let x = vertex(k, tol);
+            let (ea, eb) = (a.dot(&x), b.dot(&x));
+            ea * ea + eb * eb
         })
         .fold(0.0, f64::max)
         .sqrt()

@@ -3,8 +3,8 @@
 //! the synthesis's scale, and their extremes over the reachable cells of
 //! the grid.
 
-use super::cell::CellMetrics;
 use super::extremes::Extreme;
+use crate::model::budget::BudgetCell;
 use crate::model::pose::PoseVar;
 
 /// A sweep's budget fields (index `iv · u.count + iu`, NaN or `None` where
@@ -47,10 +47,9 @@ impl SweepBudget {
         }
     }
 
-    /// Records cell `k` at (u, v); its extremes count when it is reachable.
-    pub(crate) fn record(&mut self, k: usize, u: f64, v: f64, m: &CellMetrics) {
-        let Some(b) = &m.budget else { return };
-        let reachable = m.status.reachable();
+    /// Records the budget `b` of cell `k` at (u, v); its extremes count
+    /// when the cell is `reachable`.
+    pub(crate) fn record(&mut self, k: usize, u: f64, v: f64, reachable: bool, b: &BudgetCell) {
         for c in 0..6 {
             self.worst[c][k] = b.worst[c];
             self.statistical[c][k] = b.statistical[c];

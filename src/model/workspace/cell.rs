@@ -7,8 +7,7 @@
 use nalgebra::{Matrix3, Vector2, Vector3};
 
 use crate::model::branch::Branch;
-use crate::model::budget::{source_jacobian_at, Budget, BudgetCell};
-use crate::model::closed_form::configuration;
+use crate::model::budget::{write_source_jacobian, Budget, BudgetCell, LoopPoint, Matrix6x42};
 use crate::model::closure::Configuration;
 use crate::model::fast::{kernel, xyz_tilt, FoldTable};
 use crate::model::geometry::Geometry;
@@ -17,7 +16,7 @@ use crate::model::jacobian::{jdjm, mode_matrix, mode_rows, pose_jacobian, LegVec
 use crate::model::limits::{first_violation, LimitKind, Limits};
 use crate::model::mode::Mode;
 use crate::model::numeric::is_singular;
-use crate::model::pose::PoseVar;
+use crate::model::pose::{euler_rate_from, rotation_from, PoseVar};
 use crate::model::route::{continued_branches, default_branch, route, Route};
 use crate::model::sensitivity::{box_max, box_volume, planar_norm};
 use crate::model::tolerance::Guarantee;
@@ -150,9 +149,6 @@ pub struct CellMetrics {
     pub guaranteed: f64,
     /// The pose component that binds s*.
     pub binding: Option<PoseVar>,
-    /// The error budget (with a budget in the spec and a regular loop
-    /// system at fixed actuators).
-    pub budget: Option<BudgetCell>,
 }
 
 impl CellMetrics {
@@ -168,7 +164,6 @@ impl CellMetrics {
             inverse_volume: f64::NAN,
             guaranteed: f64::NAN,
             binding: None,
-            budget: None,
         }
     }
 }
@@ -182,15 +177,47 @@ impl CellSpec<'_> {
 
 /// Evaluates one cell at `inputs` (mode order) by the generic route.
 pub fn evaluate(spec: &CellSpec<'_>, inputs: [f64; 3]) -> CellMetrics {
+    evaluate_with_budget(spec, inputs, None)
+}
+
+/// Where a sweep's cells put their error budgets: [J | G], a scratch kept
+/// from cell to cell (so that no cell clears its 2 kB), and the budget of
+/// the cell last evaluated into it.
+pub(crate) struct BudgetSlot {
+    sj: Matrix6x42,
+    /// The last cell's budget; a cell without one leaves it alone.
+    pub(crate) cell: Option<BudgetCell>,
+}
+
+impl BudgetSlot {
+    /// An empty slot.
+    pub(crate) fn new() -> BudgetSlot {
+        BudgetSlot { sj: Matrix6x42::zeros(), cell: None }
+    }
+}
+
+/// [`evaluate`]; with a budget in `spec` and a `slot`, also the cell's
+/// error budget, written to the slot where the cell has one (reachable,
+/// with a regular loop system at fixed actuators).
+pub(crate) fn evaluate_with_budget(
+    spec: &CellSpec<'_>,
+    inputs: [f64; 3],
+    slot: Option<&mut BudgetSlot>,
+) -> CellMetrics {
     let Ok(sol) = solve_branch(spec.geometry, spec.mode, inputs, Some(spec.branch())) else {
         return CellMetrics::empty(CellStatus::NoSolution);
     };
-    evaluate_config(spec, &sol.solved.config)
+    config_metrics(spec, &sol.solved.config, slot)
 }
 
 /// Evaluates one cell at a solved configuration by the generic route
 /// (JDJM from the 6×6 JFIJM, then the mode matrix).
 pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
+    config_metrics(spec, c, None)
+}
+
+/// [`evaluate_config`], with the budget as in [`evaluate_with_budget`].
+fn config_metrics(spec: &CellSpec<'_>, c: &Configuration, slot: Option<&mut BudgetSlot>) -> CellMetrics {
     let cos_tilt = c.pose.alpha.cos() * c.pose.beta.cos();
     let min_cos_tilt = spec.limits.min_cos_tilt();
     if let Some(kind) = first_violation(spec.limits, &c.q, &c.b, cos_tilt, min_cos_tilt) {
@@ -199,20 +226,24 @@ pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
     let lv = LegVectors::new(spec.geometry, c);
     let Some(jd) = jdjm(&lv) else { return CellMetrics::empty(CellStatus::DirectSingular) };
     let pose = (spec.guarantee.is_some() || spec.budget.is_some()).then(|| pose_jacobian(&jd, c)).flatten();
-    match mode_matrix(&jd, c, spec.mode, spec.pose_rates) {
-        Some(m) => with_budget(spec, metrics(spec, &m, pose.as_ref()), pose.as_ref(), c),
-        None => CellMetrics::empty(CellStatus::DirectSingular),
+    let Some(m) = mode_matrix(&jd, c, spec.mode, spec.pose_rates) else {
+        return CellMetrics::empty(CellStatus::DirectSingular);
+    };
+    if let Some(p) = &pose {
+        cell_budget(spec, &LoopPoint::of(c), p, slot);
     }
+    metrics(spec, &m, pose.as_ref())
 }
 
-/// `m` with the cell's error budget when `spec` asks for one: [J | G] from
-/// the 6×3 ∂pose/∂q `pose` and the error Jacobian at `c`
-/// ([`Budget::at`]).
-fn with_budget(spec: &CellSpec<'_>, mut m: CellMetrics, pose: Option<&Matrix6x3>, c: &Configuration) -> CellMetrics {
-    if let (Some(b), Some(p)) = (spec.budget, pose) {
-        m.budget = source_jacobian_at(spec.geometry, c, p).ok().map(|sj| b.cell(&sj));
+/// The cell's error budget into `slot` when `spec` asks for one: [J | G]
+/// from the 6×3 ∂pose/∂q `pose` and the error Jacobian at the loop point
+/// `at` ([`Budget::cell`]); the slot is left alone where the loop system
+/// at fixed actuators is singular. Both routes end here.
+fn cell_budget(spec: &CellSpec<'_>, at: &LoopPoint, pose: &Matrix6x3, slot: Option<&mut BudgetSlot>) {
+    let (Some(b), Some(slot)) = (spec.budget, slot) else { return };
+    if write_source_jacobian(spec.geometry, at, pose, &mut slot.sj).is_ok() {
+        slot.cell = Some(b.cell(&slot.sj));
     }
-    m
 }
 
 /// Cell metrics from the mode matrix `m` (q̇ → input rates): the direct
@@ -274,12 +305,15 @@ impl FastCells {
     }
 
     /// Evaluates one cell, warm-started from a neighbour's tilt; also
-    /// returns this cell's tilt for its neighbours.
+    /// returns this cell's tilt for its neighbours. With a budget in
+    /// `spec`, the cell's error budget goes to `slot` as in
+    /// [`evaluate_with_budget`].
     pub(crate) fn evaluate(
         &self,
         spec: &CellSpec<'_>,
         inputs: [f64; 3],
         warm: Option<Vector2<f64>>,
+        slot: Option<&mut BudgetSlot>,
     ) -> (CellMetrics, Option<Vector2<f64>>) {
         let g = spec.geometry;
         let at = |v| spec.mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
@@ -297,16 +331,17 @@ impl FastCells {
         if let Some(kind) = first_violation(spec.limits, &kern.q, &kern.b, kern.cos_tilt, self.min_cos_tilt) {
             return (CellMetrics::empty(kind.into()), Some(tilt));
         }
-        match kern.pose_jacobian() {
-            Some(p) => {
-                let m = metrics(spec, &mode_rows(&p, spec.mode), Some(&p));
-                let m = match spec.budget {
-                    Some(_) => with_budget(spec, m, Some(&p), &configuration(g, at(PoseVar::Z), tilt.x, tilt.y)),
-                    None => m,
-                };
-                (m, Some(tilt))
-            }
-            None => (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt)),
+        let Some(p) = kern.pose_jacobian() else {
+            return (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt));
+        };
+        if spec.budget.is_some() {
+            // The kernel's R, trigonometry, actuators and passive lengths:
+            // the configuration's, without solving it again.
+            let (t, (sg, cg)) = (&kern.trig, kern.gamma_sin_cos);
+            let point =
+                LoopPoint { r: rotation_from(t, sg, cg), e: euler_rate_from(t.sb, t.cb, sg, cg), q: kern.q, b: kern.b };
+            cell_budget(spec, &point, &p, slot);
         }
+        (metrics(spec, &mode_rows(&p, spec.mode), Some(&p)), Some(tilt))
     }
 }

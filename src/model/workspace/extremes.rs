@@ -175,7 +175,7 @@ fn boundary_point(
         let mid = 0.5 * (lo + hi);
         let (u, v) = at(mid);
         let (m, tilt) = match fast {
-            Some(f) => f.evaluate(spec, plane.inputs(u, v), warm),
+            Some(f) => f.evaluate(spec, plane.inputs(u, v), warm, None),
             None => (evaluate(spec, plane.inputs(u, v)), None),
         };
         if m.status.reachable() {

@@ -64,7 +64,7 @@ pub(crate) fn refine(
         }
         evaluations.set(evaluations.get() + 1);
         let (m, tilt) = match fast {
-            Some(f) => f.evaluate(spec, plane.inputs(u, v), warm),
+            Some(f) => f.evaluate(spec, plane.inputs(u, v), warm, None),
             None => (evaluate(spec, plane.inputs(u, v)), None),
         };
         let value = o.value(&m);

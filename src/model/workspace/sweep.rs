@@ -8,10 +8,11 @@
 use nalgebra::Vector2;
 
 use super::budget_map::SweepBudget;
-use super::cell::{evaluate, CellSpec, CellStatus, FastCells};
+use super::cell::{evaluate_with_budget, BudgetSlot, CellMetrics, CellSpec, CellStatus, FastCells};
 use super::extremes::{Extreme, Objective};
 use super::grid::Plane;
 use super::refine::{refine as refine_extreme, Refined};
+use crate::model::budget::BudgetCell;
 use crate::model::error::Error;
 use crate::model::pose::PoseVar;
 
@@ -136,41 +137,28 @@ fn sweep_by(
     // Every cell's tilt, kept to warm-start the boundary bisections.
     let mut tilts: Vec<Option<Vector2<f64>>> =
         if (refine.boundary || refine.extremes) && fast.is_some() { vec![None; n] } else { Vec::new() };
+    let mut slot = spec.budget.map(|_| BudgetSlot::new());
     for iv in 0..nv {
         let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
         for (iu, up) in above.iter_mut().enumerate() {
             let (u, v) = (plane.u.value(iu), plane.v.value(iv));
-            let m = if let Some(f) = &fast {
+            let k = iv * nu + iu;
+            if let Some(f) = &fast {
                 let warm = match (left, left2) {
                     (Some(l), Some(l2)) => Some(2.0 * l - l2),
                     (l, _) => l.or(*up),
                 };
-                let (m, tilt) = f.evaluate(spec, plane.inputs(u, v), warm);
+                let cell = f.evaluate(spec, plane.inputs(u, v), warm, slot.as_mut());
+                let tilt = cell.1;
                 (left, left2) = (tilt, left);
                 *up = tilt;
-                if let Some(t) = tilts.get_mut(iv * nu + iu) {
+                if let Some(t) = tilts.get_mut(k) {
                     *t = tilt;
                 }
-                m
+                s.record(k, u, v, &cell.0, slot.as_mut().and_then(|b| b.cell.take()).as_ref());
             } else {
-                evaluate(spec, plane.inputs(u, v))
-            };
-            let k = iv * nu + iu;
-            s.status[k] = m.status;
-            s.det[k] = m.det;
-            s.planar_norm[k] = m.planar_norm;
-            s.direct_volume[k] = m.direct_volume;
-            s.inverse_volume[k] = m.inverse_volume;
-            for a in 0..3 {
-                s.direct_max[a][k] = m.direct_max[a];
-                s.inverse_max[a][k] = m.inverse_max[a];
-            }
-            if let Some(g) = s.guaranteed.get_mut(k) {
-                *g = m.guaranteed;
-            }
-            s.consider(&m, u, v);
-            if let Some(b) = &mut s.budget {
-                b.record(k, u, v, &m);
+                let m = evaluate_with_budget(spec, plane.inputs(u, v), slot.as_mut());
+                s.record(k, u, v, &m, slot.as_mut().and_then(|b| b.cell.take()).as_ref());
             }
         }
         progress((iv + 1) as f64 / nv as f64);
@@ -192,6 +180,29 @@ fn sweep_by(
         }
     }
     Ok(s)
+}
+
+impl Sweep {
+    /// Stores cell `k` at (u, v), its metrics `m` and its budget `budget`,
+    /// into the per-cell arrays, the extremes and the budget's fields.
+    fn record(&mut self, k: usize, u: f64, v: f64, m: &CellMetrics, budget: Option<&BudgetCell>) {
+        self.status[k] = m.status;
+        self.det[k] = m.det;
+        self.planar_norm[k] = m.planar_norm;
+        self.direct_volume[k] = m.direct_volume;
+        self.inverse_volume[k] = m.inverse_volume;
+        for a in 0..3 {
+            self.direct_max[a][k] = m.direct_max[a];
+            self.inverse_max[a][k] = m.inverse_max[a];
+        }
+        if let Some(g) = self.guaranteed.get_mut(k) {
+            *g = m.guaranteed;
+        }
+        self.consider(m, u, v);
+        if let (Some(fields), Some(b)) = (&mut self.budget, budget) {
+            fields.record(k, u, v, m.status.reachable(), b);
+        }
+    }
 }
 
 /// The index of the grid cell nearest (u, v).
@@ -246,7 +257,7 @@ mod tests {
             for iv in 0..15 {
                 for iu in 0..15 {
                     let x = plane.inputs(axis.value(iu), axis.value(iv));
-                    let (f, _) = fast.evaluate(&spec, x, None);
+                    let (f, _) = fast.evaluate(&spec, x, None, None);
                     let s = evaluate(&spec, x);
                     assert_eq!(f.status, s.status, "h={h} {} at {x:?}", mode.name());
                     if !f.status.reachable() {
@@ -339,7 +350,7 @@ mod tests {
             let t = (5.0 * k as f64 + 0.37).to_radians();
             for r in [0.030, 0.040, 0.050, 0.058, 0.062, 0.064, 0.066, 0.070, 0.080] {
                 let x = [r * t.cos(), r * t.sin(), 0.2];
-                let f = fast.evaluate(&spec, x, None).0.status;
+                let f = fast.evaluate(&spec, x, None, None).0.status;
                 let s = evaluate(&spec, x).status;
                 let reach = |c: CellStatus| c != CellStatus::NoSolution;
                 assert_eq!(reach(f), reach(s), "at r = {r}, θ = {:.2}°: fast {f:?}, generic {s:?}", t.to_degrees());
