@@ -179,6 +179,16 @@ impl Unit {
         }
     }
 
+    /// `x` followed by the SI label, if the unit has one: `0.001 m`, `5`.
+    fn with(self, x: f64) -> String {
+        let si = self.si();
+        if si.is_empty() {
+            x.to_string()
+        } else {
+            format!("{x} {si}")
+        }
+    }
+
     /// The bound of `value` against `[min, max]` in this unit.
     /// `inclusive`: whether `[min, max]` themselves are allowed.
     fn bound(self, value: f64, min: Option<f64>, max: Option<f64>, inclusive: [bool; 2]) -> Bound {
@@ -227,7 +237,7 @@ pub(crate) fn bounded(field: &str, x: f64, max: f64, unit: Unit) -> Result<f64, 
     } else {
         Err(ApiError::out_of_range(
             field,
-            format!("must be a number within ±{max} {}, got {x}", unit.si()),
+            format!("must be a number within ±{}, got {x}", unit.with(max)),
             unit.bound(x, Some(-max), Some(max), [true; 2]),
         ))
     }
@@ -253,7 +263,7 @@ pub(crate) fn positive(field: &str, x: f64, max: f64, unit: Unit) -> Result<f64,
     } else {
         Err(ApiError::out_of_range(
             field,
-            format!("must be > 0 and ≤ {max} {}, got {x}", unit.si()),
+            format!("must be > 0 and ≤ {}, got {x}", unit.with(max)),
             unit.bound(x, Some(0.0), Some(max), [false, true]),
         ))
     }
@@ -266,7 +276,7 @@ pub(crate) fn within(field: &str, x: f64, [min, max]: [f64; 2], unit: Unit) -> R
     } else {
         Err(ApiError::out_of_range(
             field,
-            format!("must be from {min} to {max} {}, got {x}", unit.si()),
+            format!("must be from {min} to {}, got {x}", unit.with(max)),
             unit.bound(x, Some(min), Some(max), [true; 2]),
         ))
     }
@@ -285,7 +295,7 @@ pub(crate) fn tolerance(
         if !(x > 0.0 && x <= MAX_TOLERANCE) {
             return Err(ApiError::out_of_range(
                 format!("{field}[{k}]"),
-                format!("a tolerance must be > 0 and ≤ {MAX_TOLERANCE} {}, got {x}", units[k].si()),
+                format!("a tolerance must be > 0 and ≤ {}, got {x}", units[k].with(MAX_TOLERANCE)),
                 units[k].bound(x, Some(0.0), Some(MAX_TOLERANCE), [false, true]),
             ));
         }
@@ -459,7 +469,7 @@ pub(crate) fn budget(
             if !(x.is_finite() && *x >= 0.0 && *x <= max) {
                 return Err(ApiError::out_of_range(
                     at,
-                    format!("a tolerance must be from 0 to {max} {}, got {x}", unit.si()),
+                    format!("a tolerance must be from 0 to {}, got {x}", unit.with(max)),
                     unit.bound(*x, Some(0.0), Some(max), [true; 2]),
                 ));
             }

@@ -89,7 +89,7 @@ pub use sensitivity::{
 };
 pub use singularity::{SingularSet, SingularityReport};
 pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
-pub use status::{Nearest, PoseStatus};
+pub use status::PoseStatus;
 pub use tolerance::{
     fit_scale, inscribed, zonotope_extent, Guarantee, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE,
     UNIFORM_SIGMA_PER_TOLERANCE,

@@ -75,36 +75,18 @@ impl PoseStatus {
     }
 }
 
-/// Which matrix a pose's conditioning grade comes from: the singular set it
-/// is nearest to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Nearest {
-    /// The mode matrix: an inverse-kinematic singularity of the mode.
-    ModeIks,
-    /// JFIJM: a direct or constraint singularity (JDJM undefined).
-    Direct,
-}
-
-impl Nearest {
-    /// The name in JSON: its [`SingularSet`]'s.
-    pub fn name(self) -> &'static str {
-        match self {
-            Nearest::ModeIks => SingularSet::ModeIks,
-            Nearest::Direct => SingularSet::Direct,
-        }
-        .name()
-    }
-}
-
 impl SingularityReport {
     /// The pose's conditioning: the worse grade of the mode matrix and of
-    /// JFIJM, with the matrix it comes from and that matrix's condition
-    /// number κ in homogeneous units (+∞ when singular). Ties go to the mode matrix.
-    pub fn conditioning(&self) -> (Conditioning, Nearest, f64) {
+    /// JFIJM, with the singular set it measures the distance to
+    /// ([`SingularSet::ModeIks`] for the mode matrix,
+    /// [`SingularSet::Direct`] for JFIJM) and that matrix's condition
+    /// number κ in homogeneous units (+∞ when singular). Ties go to the
+    /// mode matrix.
+    pub fn conditioning(&self) -> (Conditioning, SingularSet, f64) {
         if self.jfijm_conditioning > self.mode_conditioning {
-            (self.jfijm_conditioning, Nearest::Direct, self.jfijm_kappa)
+            (self.jfijm_conditioning, SingularSet::Direct, self.jfijm_kappa)
         } else {
-            (self.mode_conditioning, Nearest::ModeIks, self.mode_kappa)
+            (self.mode_conditioning, SingularSet::ModeIks, self.mode_kappa)
         }
     }
 }
