@@ -4,13 +4,16 @@
 //! through the JSON api. Run with `cargo bench --bench sweep`; results are
 //! recorded in BENCHMARKS.md, never asserted. `cargo bench --bench sweep --
 //! "(c)"` runs only the lines whose name contains `(c)`, `-- "(a) Zαβ, h =
-//! 0, α, β ∈ [−30°, 30°] plain"` one line (for a profiler).
+//! 0, α, β ∈ [−30°, 30°] plain"` one line (for a profiler); "plain, 2
+//! threads" is the same sweep on two threads.
 
 use std::hint::black_box;
 use std::time::Instant;
 
 use nalgebra::Vector3;
-use psp3::model::{sweep, Axis, CellSpec, Geometry, Guarantee, Limits, Mode, Plane, PoseSpec, PoseVar, Refinement};
+use psp3::model::{
+    sweep, sweep_with_progress, Axis, CellSpec, Geometry, Guarantee, Limits, Mode, Plane, PoseSpec, PoseVar, Refinement,
+};
 
 /// The paper's per-cell work on `g` in `mode`: 1 mm actuators, 10 µm
 /// pose tolerances, no guarantee, no budget.
@@ -82,6 +85,13 @@ fn main() {
         ];
         for (what, spec, refine) in runs.into_iter().filter(|r| wanted(&format!("{name} {}", r.0))) {
             let t = best_of(5, || sweep(spec, &plane, refine).unwrap());
+            println!("{name:<46} {what:<30} {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
+        }
+        // The plain sweep on 2 threads (issue 13: at least 1.8 × one).
+        let what = "plain, 2 threads";
+        if wanted(&format!("{name} {what}")) {
+            let plain = Refinement { boundary: false, extremes: false };
+            let t = best_of(5, || sweep_with_progress(&spec, &plane, plain, 2, &mut |_| {}).unwrap());
             println!("{name:<46} {what:<30} {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
         }
     }

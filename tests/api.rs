@@ -370,13 +370,20 @@ fn a_built_machine_through_the_api() {
 }
 
 #[test]
-fn sweeps_report_progress_row_by_row() {
-    let req: psp3::api::Request =
+fn sweeps_report_progress_block_by_block() {
+    let mut req: psp3::api::Request =
         serde_json::from_str(&std::fs::read_to_string(data("sweep.request.json")).unwrap()).unwrap();
-    let mut seen = Vec::new();
-    psp3::api::run_with_progress(&req, &mut |f| seen.push(f)).unwrap();
-    // 3 rows: after each, the fraction of rows done.
-    assert_eq!(seen, [1.0 / 3.0, 2.0 / 3.0, 1.0]);
+    for threads in [1, 2] {
+        let psp3::api::Task::Sweep(t) = &mut req.task else { panic!("not a sweep") };
+        t.v.count = 20;
+        t.threads = Some(threads);
+        let mut seen = Vec::new();
+        psp3::api::run_with_progress(&req, &mut |f| seen.push(f)).unwrap();
+        // 20 rows in blocks of 8: after each block, the fraction of rows
+        // done (on two threads the blocks are handed out together).
+        let want: &[f64] = if threads == 1 { &[0.4, 0.8, 1.0] } else { &[1.0] };
+        assert_eq!(seen, want, "{threads} threads");
+    }
 }
 
 #[test]

@@ -307,6 +307,11 @@ pub struct SweepTask {
     /// The error budget of every source per cell (MODEL.md §12), and with
     /// free groups and a pose spec its synthesis over the region.
     pub budget: Option<BudgetInput>,
+    /// Threads to sweep the rows on, natively (default: every core; 1:
+    /// serial; the answer is the same bit for bit). The wasm build has
+    /// one. Not for a design chart's sweep (its `threads` shares the
+    /// designs).
+    pub threads: Option<usize>,
 }
 
 /// A group's tolerance: one half-width for every leg, or one per leg (the

@@ -7,8 +7,8 @@ use std::f64::consts::FRAC_PI_2;
 use nalgebra::Vector3;
 
 use super::defaults::{
-    DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, HALF_WIDTH_RANGE, MAX_DESIGN_GRID, MAX_GRID,
-    MAX_LENGTH, MAX_TOLERANCE, WEIGHT_RANGE,
+    default_threads, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_POSE_TOLERANCE, DEFAULT_WEIGHT, HALF_WIDTH_RANGE,
+    MAX_DESIGN_GRID, MAX_GRID, MAX_LENGTH, MAX_THREADS, MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::error::{ApiError, Bound};
 use super::request::{
@@ -371,6 +371,16 @@ pub(crate) fn design_axis(field: &str, a: &DesignAxisInput) -> Result<DesignAxis
         ));
     }
     Ok(DesignAxis { parameter, axis: Axis { min: a.min, max: a.max, count: a.count } })
+}
+
+/// Threads to run on (natively): 1 to [`MAX_THREADS`], every core the
+/// machine reports ([`default_threads`]) when none is given.
+pub(crate) fn threads(field: &str, n: Option<usize>) -> Result<usize, ApiError> {
+    match n {
+        None => Ok(default_threads()),
+        Some(n) if (1..=MAX_THREADS).contains(&n) => Ok(n),
+        Some(n) => Err(ApiError::new(field, format!("need 1 to {MAX_THREADS} threads, got {n}"))),
+    }
 }
 
 /// An index into the three mode inputs.

@@ -12,6 +12,7 @@
 use super::error::Error;
 use super::geometry::Geometry;
 use super::limits::Limits;
+use super::parallel::Pool;
 use super::pose::PoseVar;
 use super::workspace::{sweep, Axis, CellSpec, Extreme, Objective, Plane, Refinement, Sweep};
 
@@ -220,39 +221,13 @@ pub fn design_chart(
         });
         DesignRow { at, indices }
     };
-    let pool = pool(threads);
+    let pool = Pool::new(threads);
     let mut rows = Vec::with_capacity(u.axis.count * v.axis.count);
     for iv in 0..v.axis.count {
-        rows.extend(row(pool.as_ref(), u.axis.count, &|iu| one(iu, iv)));
+        rows.extend(pool.map(u.axis.count, &|iu| one(iu, iv)));
         progress((iv + 1) as f64 / v.axis.count as f64);
     }
     rows
-}
-
-/// A pool of `threads` threads, when more than one is asked for (natively).
-#[cfg(not(target_arch = "wasm32"))]
-fn pool(threads: usize) -> Option<rayon::ThreadPool> {
-    (threads > 1).then(|| rayon::ThreadPoolBuilder::new().num_threads(threads).build().ok()).flatten()
-}
-
-#[cfg(target_arch = "wasm32")]
-fn pool(_threads: usize) -> Option<()> {
-    None
-}
-
-/// `design(0)`, …, `design(n − 1)`, on `pool` if there is one.
-#[cfg(not(target_arch = "wasm32"))]
-fn row(pool: Option<&rayon::ThreadPool>, n: usize, design: &(dyn Fn(usize) -> DesignRow + Sync)) -> Vec<DesignRow> {
-    use rayon::prelude::*;
-    match pool {
-        Some(p) => p.install(|| (0..n).into_par_iter().map(design).collect()),
-        None => (0..n).map(design).collect(),
-    }
-}
-
-#[cfg(target_arch = "wasm32")]
-fn row(_pool: Option<&()>, n: usize, design: &dyn Fn(usize) -> DesignRow) -> Vec<DesignRow> {
-    (0..n).map(design).collect()
 }
 
 /// The geometry and limits of `base` with `parameters` set to `at`.

@@ -8,7 +8,7 @@
 //! are layered, each importing only from the ones listed before it
 //! (checked by `tests/architecture.rs`):
 //!
-//! branch → error → pose → parts → geometry → closure → limits → numeric → mode →
+//! parallel → branch → error → pose → parts → geometry → closure → limits → numeric → mode →
 //! closed_form → solver → continuation → route → jacobian → fast →
 //! inverse → classify → motion → singularity → status → sensitivity → tolerance →
 //! budget → exact → workspace → design → trajectory.
@@ -30,6 +30,7 @@ mod limits;
 mod mode;
 mod motion;
 mod numeric;
+mod parallel;
 mod parts;
 mod pose;
 mod route;

@@ -2,7 +2,7 @@
 //! workspace sweep per design (`model::design_chart`), and each design's
 //! workspace indices.
 
-use super::super::defaults::{default_threads, MAX_DESIGN_CELLS, MAX_THREADS};
+use super::super::defaults::MAX_DESIGN_CELLS;
 use super::super::design_response::{DesignInfo, DesignParameterInfo, DesignResult, DesignRowOut};
 use super::super::error::ApiError;
 use super::super::request::DesignTask;
@@ -50,13 +50,13 @@ impl Design {
             boundary: t.sweep.refine_boundary.unwrap_or(false),
             extremes: t.sweep.refine_extremes.unwrap_or(false),
         };
-        let threads = match t.threads {
-            None => default_threads(),
-            Some(n) if (1..=MAX_THREADS).contains(&n) => n,
-            Some(n) => {
-                return Err(ApiError::new(format!("{F}.threads"), format!("need 1 to {MAX_THREADS} threads, got {n}")))
-            }
-        };
+        if t.sweep.threads.is_some() {
+            return Err(ApiError::new(
+                format!("{F}.sweep.threads"),
+                "a design chart sweeps each design on one thread and the designs on many: give threads on the design task",
+            ));
+        }
+        let threads = validate::threads(&format!("{F}.threads"), t.threads)?;
         Ok(Design { axes: [u, v], sweep, refine, threads })
     }
 

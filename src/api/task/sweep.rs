@@ -41,6 +41,8 @@ pub(crate) struct Sweep {
     require_reachable: bool,
     exact_checks: bool,
     budget: Option<Budget>,
+    /// Threads to sweep the rows on.
+    threads: usize,
 }
 
 impl Sweep {
@@ -89,6 +91,7 @@ impl Sweep {
             budget,
             require_reachable: t.require_reachable.unwrap_or(false),
             exact_checks: t.exact_checks.unwrap_or(true),
+            threads: validate::threads(&format!("{F}.threads"), t.threads)?,
         })
     }
 
@@ -135,8 +138,8 @@ impl Sweep {
         progress: &mut dyn FnMut(f64),
     ) -> Result<(SweepMeta, model::Sweep), ApiError> {
         let spec = self.cell_spec(g, l);
-        let s =
-            sweep_with_progress(&spec, &self.plane, self.refine, progress).map_err(|e| ApiError::from_core(F, e))?;
+        let s = sweep_with_progress(&spec, &self.plane, self.refine, self.threads, progress)
+            .map_err(|e| ApiError::from_core(F, e))?;
         let ext = |o: Objective| {
             s.extreme(o).map(|e| Extreme {
                 value: e.value,

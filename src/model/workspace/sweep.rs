@@ -5,6 +5,8 @@
 //! per-cell metrics are NaN where the status says there is no value (the
 //! api maps NaN to `null`).
 
+use std::ops::Range;
+
 use nalgebra::Vector2;
 
 use super::budget_map::SweepBudget;
@@ -14,6 +16,7 @@ use super::grid::Plane;
 use super::refine::{refine as refine_extreme, Refined};
 use crate::model::budget::BudgetCell;
 use crate::model::error::Error;
+use crate::model::parallel::Pool;
 use crate::model::pose::PoseVar;
 
 /// What a sweep refines beyond its grid.
@@ -78,17 +81,35 @@ impl Sweep {
     }
 }
 
-/// Sweeps `plane` cell by cell, then refines as `refine` asks.
+/// Rows of the grid evaluated together: the unit of a sweep's work on
+/// several threads. The fast XYZ route warm-starts each cell from its
+/// neighbours in its block (to the left, else above); a block starts
+/// afresh, so it is computed the same whichever thread runs it and
+/// whatever ran before it.
+const BLOCK_ROWS: usize = 8;
+
+/// Blocks handed to each thread at once on several threads: enough to
+/// balance the rows' unequal costs, few enough that the evaluated cells
+/// kept until they are recorded in order stay small.
+const BLOCKS_PER_THREAD: usize = 4;
+
+/// Sweeps `plane` cell by cell on one thread, then refines as `refine`
+/// asks.
 ///
 /// # Errors
 /// [`Error::InvalidGrid`] when the grid fails [`Plane::check`]; a cell
 /// never fails the sweep.
 pub fn sweep(spec: &CellSpec<'_>, plane: &Plane, refine: Refinement) -> Result<Sweep, Error> {
-    sweep_with_progress(spec, plane, refine, &mut |_| {})
+    sweep_with_progress(spec, plane, refine, 1, &mut |_| {})
 }
 
-/// [`sweep`], calling `progress` with the fraction of rows done (0 to 1)
-/// after each row of the grid.
+/// [`sweep`] on `threads` threads (natively; the wasm build runs on one),
+/// calling `progress` on the caller's thread with the fraction of rows
+/// done (0 to 1) as blocks of rows are recorded.
+///
+/// The cells are evaluated in blocks of 8 rows, each warm-started on its
+/// own, and recorded in grid order, so the sweep is bit for bit the same on any number of
+/// threads. The refinements run on the caller's thread.
 ///
 /// # Errors
 /// As [`sweep`].
@@ -96,9 +117,10 @@ pub fn sweep_with_progress(
     spec: &CellSpec<'_>,
     plane: &Plane,
     refine: Refinement,
+    threads: usize,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Sweep, Error> {
-    sweep_by(spec, plane, refine, progress, FastCells::new(spec))
+    sweep_by(spec, plane, refine, threads, progress, FastCells::new(spec))
 }
 
 /// [`sweep_with_progress`] by the fast route `fast` (`None`: the generic
@@ -107,6 +129,7 @@ fn sweep_by(
     spec: &CellSpec<'_>,
     plane: &Plane,
     refine: Refinement,
+    threads: usize,
     progress: &mut dyn FnMut(f64),
     fast: Option<FastCells>,
 ) -> Result<Sweep, Error> {
@@ -133,39 +156,30 @@ fn sweep_by(
         refined: [None; 8],
         budget: spec.budget.map(|b| SweepBudget::new(n, b.synthesis.is_some())),
     };
-    // Tilt of each cell of the previous row and of the two previous cells,
-    // to warm-start the fast XYZ inverse position: from the line through
-    // the two cells to the left when both have one (an error of second
-    // order in the grid step), else from the nearest neighbour.
-    let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
     // Every cell's tilt, kept to warm-start the boundary bisections.
     let mut tilts: Vec<Option<Vector2<f64>>> =
         if (refine.boundary || refine.extremes) && fast.is_some() { vec![None; n] } else { Vec::new() };
-    let mut slot = spec.budget.map(|_| BudgetSlot::new());
-    for iv in 0..nv {
-        let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
-        for (iu, up) in above.iter_mut().enumerate() {
-            let (u, v) = (plane.u.value(iu), plane.v.value(iv));
-            let k = iv * nu + iu;
-            if let Some(f) = &fast {
-                let warm = match (left, left2) {
-                    (Some(l), Some(l2)) => Some(2.0 * l - l2),
-                    (l, _) => l.or(*up),
-                };
-                let cell = f.evaluate(spec, plane.inputs(u, v), warm, slot.as_mut());
-                let tilt = cell.1;
-                (left, left2) = (tilt, left);
-                *up = tilt;
+    let pool = Pool::new(threads);
+    let blocks = nv.div_ceil(BLOCK_ROWS);
+    let at_once = if threads > 1 { BLOCKS_PER_THREAD * threads } else { 1 };
+    let mut first = 0;
+    while first < blocks {
+        let count = at_once.min(blocks - first);
+        let rows = |b: usize| (first + b) * BLOCK_ROWS..((first + b + 1) * BLOCK_ROWS).min(nv);
+        let done = pool.map(count, &|b| Block::evaluate(spec, plane, fast.as_ref(), rows(b)));
+        for (b, block) in done.iter().enumerate() {
+            let k0 = rows(b).start * nu;
+            for (j, (m, tilt)) in block.cells.iter().enumerate() {
+                let k = k0 + j;
                 if let Some(t) = tilts.get_mut(k) {
-                    *t = tilt;
+                    *t = *tilt;
                 }
-                s.record(k, u, v, &cell.0, slot.as_mut().and_then(|b| b.cell.take()).as_ref());
-            } else {
-                let m = evaluate_with_budget(spec, plane.inputs(u, v), slot.as_mut());
-                s.record(k, u, v, &m, slot.as_mut().and_then(|b| b.cell.take()).as_ref());
+                let (u, v) = (plane.u.value(k % nu), plane.v.value(k / nu));
+                s.record(k, u, v, m, block.budgets.get(j).and_then(Option::as_ref));
             }
         }
-        progress((iv + 1) as f64 / nv as f64);
+        first += count;
+        progress((first * BLOCK_ROWS).min(nv) as f64 / nv as f64);
     }
     // The refinements need no budget.
     let spec = &CellSpec { budget: None, ..*spec };
@@ -184,6 +198,55 @@ fn sweep_by(
         }
     }
     Ok(s)
+}
+
+/// The evaluated cells of a block of rows, in grid order: metrics and the
+/// tilt on the fast route; the budgets apart (empty without a budget), so
+/// that a sweep without one does not move them.
+struct Block {
+    cells: Vec<(CellMetrics, Option<Vector2<f64>>)>,
+    budgets: Vec<Option<BudgetCell>>,
+}
+
+impl Block {
+    /// Evaluates `rows` of `plane` by the fast route `fast` (`None`: the
+    /// generic route). On the fast route a cell's tilt is warm-started
+    /// from the line through the two cells to its left when both have one
+    /// (an error of second order in the grid step), else from the nearest
+    /// neighbour in the block, left or above.
+    fn evaluate(spec: &CellSpec<'_>, plane: &Plane, fast: Option<&FastCells>, rows: Range<usize>) -> Block {
+        let nu = plane.u.count;
+        let mut slot = spec.budget.map(|_| BudgetSlot::new());
+        let mut block = Block {
+            cells: Vec::with_capacity(rows.len() * nu),
+            budgets: if slot.is_some() { Vec::with_capacity(rows.len() * nu) } else { Vec::new() },
+        };
+        let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
+        for iv in rows {
+            let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
+            for (iu, up) in above.iter_mut().enumerate() {
+                let inputs = plane.inputs(plane.u.value(iu), plane.v.value(iv));
+                let cell = match fast {
+                    Some(f) => {
+                        let warm = match (left, left2) {
+                            (Some(l), Some(l2)) => Some(2.0 * l - l2),
+                            (l, _) => l.or(*up),
+                        };
+                        let cell = f.evaluate(spec, inputs, warm, slot.as_mut());
+                        (left, left2) = (cell.1, left);
+                        *up = cell.1;
+                        cell
+                    }
+                    None => (evaluate_with_budget(spec, inputs, slot.as_mut()), None),
+                };
+                block.cells.push(cell);
+                if let Some(b) = &mut slot {
+                    block.budgets.push(b.cell.take());
+                }
+            }
+        }
+        block
+    }
 }
 
 impl Sweep {
@@ -310,11 +373,11 @@ mod tests {
             };
             let axis = Axis { min: -range, max: range * 0.93, count: 13 };
             let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
-            let fast = sweep_by(&spec, &plane, BOUNDARY, &mut |_| {}, FastCells::new(&spec)).unwrap();
-            let slow = sweep_by(&spec, &plane, BOUNDARY, &mut |_| {}, None).unwrap();
+            let fast = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, FastCells::new(&spec)).unwrap();
+            let slow = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, None).unwrap();
             assert_eq!(fast.status, slow.status, "h = {h}, {}", mode.name());
             assert!(fast.status.iter().any(|c| !c.reachable()), "no boundary to refine");
-            let coarse = sweep_by(&spec, &plane, Refinement::default(), &mut |_| {}, FastCells::new(&spec)).unwrap();
+            let coarse = sweep_by(&spec, &plane, Refinement::default(), 1, &mut |_| {}, FastCells::new(&spec)).unwrap();
             assert_ne!(coarse.maximax, fast.maximax, "h = {h}: the refinement found nothing beyond the grid");
             let pairs = fast.maximax.iter().zip(&slow.maximax).chain(fast.minimax.iter().zip(&slow.minimax));
             for (f, s) in pairs.chain([(&fast.maximax_planar_norm, &slow.maximax_planar_norm)]) {
