@@ -29,6 +29,18 @@ impl Pool {
         }
     }
 
+    /// True when the pool runs everything on the caller's thread.
+    pub(crate) fn is_serial(&self) -> bool {
+        #[cfg(not(target_arch = "wasm32"))]
+        {
+            self.inner.is_none()
+        }
+        #[cfg(target_arch = "wasm32")]
+        {
+            true
+        }
+    }
+
     /// `f(0)`, …, `f(n − 1)`, in that order, on the pool's threads.
     pub(crate) fn map<R: Send>(&self, n: usize, f: &(dyn Fn(usize) -> R + Sync)) -> Vec<R> {
         #[cfg(not(target_arch = "wasm32"))]

@@ -134,7 +134,7 @@ fn sweep_by(
     fast: Option<FastCells>,
 ) -> Result<Sweep, Error> {
     plane.check()?;
-    let (nu, nv) = (plane.u.count, plane.v.count);
+    let nv = plane.v.count;
     let n = plane.cells();
     let nan = || vec![f64::NAN; n];
     let mut s = Sweep {
@@ -161,21 +161,28 @@ fn sweep_by(
         if (refine.boundary || refine.extremes) && fast.is_some() { vec![None; n] } else { Vec::new() };
     let pool = Pool::new(threads);
     let blocks = nv.div_ceil(BLOCK_ROWS);
-    let at_once = if threads > 1 { BLOCKS_PER_THREAD * threads } else { 1 };
+    let rows = |b: usize| b * BLOCK_ROWS..((b + 1) * BLOCK_ROWS).min(nv);
+    let at_once = if pool.is_serial() { 1 } else { BLOCKS_PER_THREAD * threads };
     let mut first = 0;
     while first < blocks {
         let count = at_once.min(blocks - first);
-        let rows = |b: usize| (first + b) * BLOCK_ROWS..((first + b + 1) * BLOCK_ROWS).min(nv);
-        let done = pool.map(count, &|b| Block::evaluate(spec, plane, fast.as_ref(), rows(b)));
-        for (b, block) in done.iter().enumerate() {
-            let k0 = rows(b).start * nu;
-            for (j, (m, tilt)) in block.cells.iter().enumerate() {
-                let k = k0 + j;
+        if pool.is_serial() {
+            // Straight into the sweep, in grid order.
+            evaluate_rows(spec, plane, fast.as_ref(), rows(first), &mut |k, u, v, m, tilt, budget| {
                 if let Some(t) = tilts.get_mut(k) {
-                    *t = *tilt;
+                    *t = tilt;
                 }
-                let (u, v) = (plane.u.value(k % nu), plane.v.value(k / nu));
-                s.record(k, u, v, m, block.budgets.get(j).and_then(Option::as_ref));
+                s.record(k, u, v, m, budget);
+            });
+        } else {
+            let done = pool.map(count, &|b| Block::evaluate(spec, plane, fast.as_ref(), rows(first + b)));
+            for block in &done {
+                for (j, (k, u, v, m, tilt)) in block.cells.iter().enumerate() {
+                    if let Some(t) = tilts.get_mut(*k) {
+                        *t = *tilt;
+                    }
+                    s.record(*k, *u, *v, m, block.budgets.get(j).and_then(Option::as_ref));
+                }
             }
         }
         first += count;
@@ -200,51 +207,75 @@ fn sweep_by(
     Ok(s)
 }
 
-/// The evaluated cells of a block of rows, in grid order: metrics and the
-/// tilt on the fast route; the budgets apart (empty without a budget), so
-/// that a sweep without one does not move them.
+/// One evaluated cell handed to a sink: its index and (u, v), metrics,
+/// tilt on the fast route and budget.
+type Sink<'s> = dyn FnMut(usize, f64, f64, &CellMetrics, Option<Vector2<f64>>, Option<&BudgetCell>) + 's;
+
+/// Evaluates `rows` of `plane` in grid order into `sink`, by the fast
+/// route `fast` (`None`: the generic route). On the fast route a cell's
+/// tilt is warm-started from the line through the two cells to its left
+/// when both have one (an error of second order in the grid step), else
+/// from the nearest neighbour in these rows, left or above.
+fn evaluate_rows(
+    spec: &CellSpec<'_>,
+    plane: &Plane,
+    fast: Option<&FastCells>,
+    rows: Range<usize>,
+    sink: &mut Sink<'_>,
+) {
+    let nu = plane.u.count;
+    let mut slot = spec.budget.map(|_| BudgetSlot::new());
+    let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
+    for iv in rows {
+        let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
+        for (iu, up) in above.iter_mut().enumerate() {
+            let (u, v) = (plane.u.value(iu), plane.v.value(iv));
+            let (m, tilt) = match fast {
+                Some(f) => {
+                    let warm = match (left, left2) {
+                        (Some(l), Some(l2)) => Some(2.0 * l - l2),
+                        (l, _) => l.or(*up),
+                    };
+                    let cell = f.evaluate(spec, plane.inputs(u, v), warm, slot.as_mut());
+                    (left, left2) = (cell.1, left);
+                    *up = cell.1;
+                    cell
+                }
+                None => (evaluate_with_budget(spec, plane.inputs(u, v), slot.as_mut()), None),
+            };
+            let budget = slot.as_mut().and_then(|b| b.cell.take());
+            sink(iv * nu + iu, u, v, &m, tilt, budget.as_ref());
+        }
+    }
+}
+
+/// A cell as a [`Block`] keeps it: index, u, v, metrics, tilt.
+type Evaluated = (usize, f64, f64, CellMetrics, Option<Vector2<f64>>);
+
+/// A block of rows evaluated on a pool thread, kept until it is recorded
+/// in order: per cell its index, (u, v), metrics and tilt; the budgets
+/// apart (empty without a budget), so that a sweep without one does not
+/// move them.
 struct Block {
-    cells: Vec<(CellMetrics, Option<Vector2<f64>>)>,
+    cells: Vec<Evaluated>,
     budgets: Vec<Option<BudgetCell>>,
 }
 
 impl Block {
-    /// Evaluates `rows` of `plane` by the fast route `fast` (`None`: the
-    /// generic route). On the fast route a cell's tilt is warm-started
-    /// from the line through the two cells to its left when both have one
-    /// (an error of second order in the grid step), else from the nearest
-    /// neighbour in the block, left or above.
+    /// [`evaluate_rows`] into a block.
     fn evaluate(spec: &CellSpec<'_>, plane: &Plane, fast: Option<&FastCells>, rows: Range<usize>) -> Block {
-        let nu = plane.u.count;
-        let mut slot = spec.budget.map(|_| BudgetSlot::new());
+        let n = rows.len() * plane.u.count;
+        let with_budget = spec.budget.is_some();
         let mut block = Block {
-            cells: Vec::with_capacity(rows.len() * nu),
-            budgets: if slot.is_some() { Vec::with_capacity(rows.len() * nu) } else { Vec::new() },
+            cells: Vec::with_capacity(n),
+            budgets: if with_budget { Vec::with_capacity(n) } else { Vec::new() },
         };
-        let mut above: Vec<Option<Vector2<f64>>> = vec![None; nu];
-        for iv in rows {
-            let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
-            for (iu, up) in above.iter_mut().enumerate() {
-                let inputs = plane.inputs(plane.u.value(iu), plane.v.value(iv));
-                let cell = match fast {
-                    Some(f) => {
-                        let warm = match (left, left2) {
-                            (Some(l), Some(l2)) => Some(2.0 * l - l2),
-                            (l, _) => l.or(*up),
-                        };
-                        let cell = f.evaluate(spec, inputs, warm, slot.as_mut());
-                        (left, left2) = (cell.1, left);
-                        *up = cell.1;
-                        cell
-                    }
-                    None => (evaluate_with_budget(spec, inputs, slot.as_mut()), None),
-                };
-                block.cells.push(cell);
-                if let Some(b) = &mut slot {
-                    block.budgets.push(b.cell.take());
-                }
+        evaluate_rows(spec, plane, fast, rows, &mut |k, u, v, m, tilt, budget| {
+            block.cells.push((k, u, v, *m, tilt));
+            if with_budget {
+                block.budgets.push(budget.copied());
             }
-        }
+        });
         block
     }
 }
