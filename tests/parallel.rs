@@ -83,3 +83,78 @@ fn threads_out_of_range_name_the_field() {
         assert!(e.field == "task.sweep.threads" && e.message.contains("1 to 256"), "{bad}: {e:?}");
     }
 }
+
+// A sweep shared among workers that share no memory (the page's pool):
+// parts evaluated apart and assembled give the packed answer of the whole
+// sweep bit for bit.
+
+fn request(v: &Value) -> psp3::api::Request {
+    serde_json::from_value(v.clone()).unwrap()
+}
+
+/// The packed answer as text and bits: meta as JSON, status, values' bits.
+fn fingerprint(p: &psp3::api::PackedSweep) -> (String, Vec<u8>, Vec<u64>) {
+    (serde_json::to_string(&p.meta).unwrap(), p.status.clone(), p.values.iter().map(|x| x.to_bits()).collect())
+}
+
+fn assert_parts_assemble_to_the_sweep(name: &str, v: Value) {
+    let r = request(&v);
+    let whole = psp3::api::run_sweep_packed(&r, &mut |_| {}).unwrap();
+    assert!(whole.status.contains(&0), "{name}: no reachable cell");
+    for of in [1, 2, 3, 7] {
+        // In reverse: the order of the parts does not matter.
+        let parts: Vec<Vec<f64>> = (0..of).rev().map(|k| psp3::api::run_sweep_part(&r, k, of).unwrap()).collect();
+        let mut seen = Vec::new();
+        let assembled = psp3::api::run_sweep_assembled(&r, &parts, &mut |f| seen.push(f)).unwrap();
+        assert!(fingerprint(&assembled) == fingerprint(&whole), "{name}: {of} parts differ from the whole sweep");
+        assert_eq!(seen.last(), Some(&1.0), "{name}: progress ends at 1");
+    }
+}
+
+#[test]
+fn parts_assemble_to_the_sweep_on_the_fast_routes() {
+    let extra = json!({"poseSpec": {"x": 1e-5, "y": 1e-5, "z": 1e-5}});
+    assert_parts_assemble_to_the_sweep("XYZ, h = 0.08 m", sweep(json!({"h": 0.08}), ["x", "y", "z"], 0.075, extra));
+    let extra = json!({
+        "poseSpec": {"z": 1e-5, "alpha": 1e-5, "beta": 1e-5},
+        "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-6}, {"name": "tool.y", "tolerance": 1e-5}],
+                   "free": ["actuator"]}
+    });
+    assert_parts_assemble_to_the_sweep("Zαβ with budget", sweep(json!({}), ["z", "alpha", "beta"], 0.6, extra));
+}
+
+#[test]
+fn parts_assemble_to_the_sweep_on_the_generic_route() {
+    let g = json!({"h": 0.05, "legAngles": [0.0, 1.9198621771937625, 4.101523742186674]});
+    let mut r = sweep(g, ["x", "y", "z"], 0.05, json!({}));
+    r["task"]["sweep"]["u"]["count"] = json!(9);
+    r["task"]["sweep"]["v"]["count"] = json!(17);
+    assert_parts_assemble_to_the_sweep("XYZ, skew legs", r);
+}
+
+#[test]
+fn parts_that_do_not_make_the_sweep_are_refused_by_name() {
+    let v = sweep(json!({}), ["z", "alpha", "beta"], 0.5, json!({}));
+    let r = request(&v);
+    let part = |k, of| psp3::api::run_sweep_part(&r, k, of).unwrap();
+    let e = psp3::api::run_sweep_part(&r, 2, 2).unwrap_err();
+    assert!(e.field == "part" && e.message.contains("2 of 2"), "{e:?}");
+    let assembled = |parts: &[Vec<f64>]| psp3::api::run_sweep_assembled(&r, parts, &mut |_| {}).unwrap_err();
+    // 37 rows: blocks 0 to 4.
+    let e = assembled(&[part(0, 2)]);
+    assert!(e.field == "parts" && e.message.contains("block 1 of 5 is in no part"), "{e:?}");
+    let e = assembled(&[part(0, 2), part(1, 2), part(1, 2)]);
+    assert!(e.field == "parts" && e.message.contains("block 1 is in two parts"), "{e:?}");
+    let mut cut = part(1, 2);
+    cut.pop();
+    let e = assembled(&[part(0, 2), cut]);
+    assert!(e.field == "parts[1]" && e.message.contains("not a part of this sweep"), "{e:?}");
+    // A part of another grid.
+    let mut other = v.clone();
+    other["task"]["sweep"]["u"]["count"] = json!(40);
+    let foreign = psp3::api::run_sweep_part(&request(&other), 1, 2).unwrap();
+    let e = assembled(&[part(0, 2), foreign]);
+    assert!(e.field == "parts[1]" && e.message.contains("cell count"), "{e:?}");
+    let not_a_sweep = request(&json!({"task": {"modes": {}}}));
+    assert_eq!(psp3::api::run_sweep_part(&not_a_sweep, 0, 1).unwrap_err().field, "task");
+}

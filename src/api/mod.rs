@@ -32,6 +32,8 @@ pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;
-pub use run::{run, run_json, run_json_with_progress, run_sweep_packed, run_with_progress};
+pub use run::{
+    run, run_json, run_json_with_progress, run_sweep_assembled, run_sweep_packed, run_sweep_part, run_with_progress,
+};
 pub use spec_response::*;
 pub use units::{UnitChoice, UnitInfo};

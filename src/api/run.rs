@@ -14,6 +14,7 @@ use super::task::specification::Specification;
 use super::task::sweep::Sweep;
 use super::task::trajectory::Trajectory;
 use super::validate;
+use crate::model::{Geometry, Limits};
 
 /// Answers a request.
 ///
@@ -41,12 +42,49 @@ pub fn run_with_progress(request: &Request, progress: &mut dyn FnMut(f64)) -> Re
 /// # Errors
 /// As [`run`]; `task` when the request is not a sweep.
 pub fn run_sweep_packed(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<PackedSweep, ApiError> {
+    let (sweep, g, l) = sweep_request(request)?;
+    sweep.run_packed(&g, &l, None, progress, all_finite)
+}
+
+/// Part `index` of `of` of a sweep request's cells, as plain numbers: what
+/// one worker of a pool computes for [`run_sweep_assembled`] (every
+/// `of`-th block of 8 rows from block `index`).
+///
+/// # Errors
+/// As [`run`]; `task` when the request is not a sweep; `part` unless
+/// `index < of`.
+pub fn run_sweep_part(request: &Request, index: usize, of: usize) -> Result<Vec<f64>, ApiError> {
+    let (sweep, g, l) = sweep_request(request)?;
+    sweep.part(&g, &l, index, of)
+}
+
+/// [`run_sweep_packed`] with the cells assembled from `parts` (each from
+/// [`run_sweep_part`] on the same request, all of them, in any order): the
+/// same answer bit for bit. Progress is the fraction of rows recorded.
+///
+/// # Errors
+/// As [`run_sweep_packed`]; `parts[k]` when a part is not one of this
+/// sweep's, `parts` when a block is missing or given twice.
+pub fn run_sweep_assembled(
+    request: &Request,
+    parts: &[Vec<f64>],
+    progress: &mut dyn FnMut(f64),
+) -> Result<PackedSweep, ApiError> {
+    let (sweep, g, l) = sweep_request(request)?;
+    sweep.run_packed(&g, &l, Some(parts), progress, all_finite)
+}
+
+/// The validated sweep of a sweep request, with its robot.
+///
+/// # Errors
+/// `task` when the request is not a sweep; else as [`run`].
+fn sweep_request(request: &Request) -> Result<(Sweep, Geometry, Limits), ApiError> {
     let Task::Sweep(t) = &request.task else {
-        return Err(ApiError::new("task", "a packed answer is for sweep requests only"));
+        return Err(ApiError::new("task", "packed answers and sweep parts are for sweep requests only"));
     };
     let g = validate::geometry(&request.geometry)?;
     let l = validate::limits(&request.limits)?;
-    Sweep::validate(t, &g)?.run_packed(&g, &l, progress, all_finite)
+    Ok((Sweep::validate(t, &g)?, g, l))
 }
 
 /// Parses a JSON request, answers it, and serialises the response.

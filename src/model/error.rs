@@ -42,6 +42,12 @@ pub enum Error {
         /// What is wrong and what is allowed.
         reason: String,
     },
+    /// A part of a shared sweep does not fit the sweep being assembled.
+    #[error("{reason}")]
+    InvalidPart {
+        /// What is wrong.
+        reason: String,
+    },
     /// Newton's method stopped before the loop closed.
     #[error("not converged after {iterations} iterations: loop residual {residual:.3e} m")]
     NotConverged {

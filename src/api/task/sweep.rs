@@ -19,9 +19,9 @@ use super::budget::{statistical_out, synthesis_out, tolerances_out, vertex_check
 use super::specification::{exact_out, monte_carlo_out};
 use super::{arr3, echo, finite, mode_names, planar_pair};
 use crate::model::{
-    self, error_jacobian, exact_worst, linear_map, monte_carlo_sources, solve_branch, source_jacobian,
-    sweep_with_progress, Branch, Budget, CellSpec, CellStatus, ExactWorst, Geometry, Guarantee, Limits, Mode,
-    MonteCarloOptions, Objective, Plane, PoseVar, Refinement, GROUPS,
+    self, assemble, error_jacobian, exact_worst, linear_map, monte_carlo_sources, solve_branch, source_jacobian,
+    sweep_part, sweep_with_progress, Branch, Budget, CellSpec, CellStatus, ExactWorst, Geometry, Guarantee, Limits,
+    Mode, MonteCarloOptions, Objective, Plane, PoseVar, Refinement, SweepPart, GROUPS,
 };
 
 const F: &str = "task.sweep";
@@ -127,19 +127,55 @@ impl Sweep {
         self.guarantee
     }
 
-    /// Runs the sweep: its small part and the core's per-cell arrays.
+    /// Part `index` of `of` of this sweep's cells ([`model::sweep_part`]),
+    /// as plain numbers for another worker to assemble.
     ///
     /// # Errors
-    /// `task.sweep.u` / `task.sweep.v` when the core refuses the grid.
+    /// `task.sweep.u` / `task.sweep.v` when the core refuses the grid;
+    /// `part` unless `index < of`.
+    pub(crate) fn part(&self, g: &Geometry, l: &Limits, index: usize, of: usize) -> Result<Vec<f64>, ApiError> {
+        let part = sweep_part(&self.cell_spec(g, l), &self.plane, index, of).map_err(|e| match e {
+            model::Error::InvalidPart { reason } => ApiError::new("part", reason),
+            e => ApiError::from_core(F, e),
+        })?;
+        Ok(part.to_values())
+    }
+
+    /// Runs the sweep: its small part and the core's per-cell arrays, the
+    /// cells evaluated here (on `self.threads`) or, given `parts`,
+    /// assembled from them ([`model::assemble`]).
+    ///
+    /// # Errors
+    /// `task.sweep.u` / `task.sweep.v` when the core refuses the grid;
+    /// `parts[k]` when a part is not one of this sweep, `parts` when a
+    /// block is missing or twice.
     fn parts(
         &self,
         g: &Geometry,
         l: &Limits,
+        parts: Option<&[Vec<f64>]>,
         progress: &mut dyn FnMut(f64),
     ) -> Result<(SweepMeta, model::Sweep), ApiError> {
         let spec = self.cell_spec(g, l);
-        let s = sweep_with_progress(&spec, &self.plane, self.refine, self.threads, progress)
-            .map_err(|e| ApiError::from_core(F, e))?;
+        let part_error = |field: String, e: model::Error| match e {
+            model::Error::InvalidPart { reason } => ApiError::new(field, reason),
+            e => ApiError::from_core(F, e),
+        };
+        let s = match parts {
+            None => sweep_with_progress(&spec, &self.plane, self.refine, self.threads, progress)
+                .map_err(|e| ApiError::from_core(F, e))?,
+            Some(values) => {
+                let parts = values
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| {
+                        SweepPart::from_values(&self.plane, v).map_err(|e| part_error(format!("parts[{k}]"), e))
+                    })
+                    .collect::<Result<Vec<_>, _>>()?;
+                assemble(&spec, &self.plane, self.refine, &parts, progress)
+                    .map_err(|e| part_error("parts".into(), e))?
+            }
+        };
         let ext = |o: Objective| {
             s.extreme(o).map(|e| Extreme {
                 value: e.value,
@@ -357,7 +393,7 @@ impl Sweep {
     /// # Errors
     /// As [`Sweep::parts`].
     pub(crate) fn run(&self, g: &Geometry, l: &Limits, progress: &mut dyn FnMut(f64)) -> Result<SweepResult, ApiError> {
-        let (meta, s) = self.parts(g, l, progress)?;
+        let (meta, s) = self.parts(g, l, None, progress)?;
         let opt = |v: &Vec<f64>| v.iter().map(|&x| finite(x)).collect::<Vec<_>>();
         Ok(SweepResult {
             meta,
@@ -383,14 +419,16 @@ impl Sweep {
     ///
     /// # Errors
     /// As [`Sweep::parts`], or the guard's error.
+    /// [`Sweep::run`] packed flat; with `parts`, assembled from them.
     pub(crate) fn run_packed(
         &self,
         g: &Geometry,
         l: &Limits,
+        parts: Option<&[Vec<f64>]>,
         progress: &mut dyn FnMut(f64),
         guard: impl FnOnce(SweepMeta) -> Result<SweepMeta, ApiError>,
     ) -> Result<PackedSweep, ApiError> {
-        let (meta, s) = self.parts(g, l, progress)?;
+        let (meta, s) = self.parts(g, l, parts, progress)?;
         Ok(PackedSweep::from_core(guard(meta)?, &s))
     }
 }

@@ -6,6 +6,7 @@ mod budget_map;
 mod cell;
 mod extremes;
 mod grid;
+mod part;
 mod refine;
 mod sweep;
 
@@ -13,5 +14,6 @@ pub use budget_map::SweepBudget;
 pub use cell::{evaluate, evaluate_config, metrics, CellMetrics, CellSpec, CellStatus};
 pub use extremes::{Extreme, Objective};
 pub use grid::{Axis, Plane, MAX_CELLS};
+pub use part::{assemble, sweep_part, SweepPart};
 pub use refine::Refined;
 pub use sweep::{sweep, sweep_with_progress, Refinement, Sweep};

@@ -86,7 +86,7 @@ impl Sweep {
 /// neighbours in its block (to the left, else above); a block starts
 /// afresh, so it is computed the same whichever thread runs it and
 /// whatever ran before it.
-const BLOCK_ROWS: usize = 8;
+pub(super) const BLOCK_ROWS: usize = 8;
 
 /// Blocks handed to each thread at once on several threads: enough to
 /// balance the rows' unequal costs, few enough that the evaluated cells
@@ -135,76 +135,120 @@ fn sweep_by(
 ) -> Result<Sweep, Error> {
     plane.check()?;
     let nv = plane.v.count;
-    let n = plane.cells();
-    let nan = || vec![f64::NAN; n];
-    let mut s = Sweep {
-        plane: *plane,
-        status: vec![CellStatus::NoSolution; n],
-        det: nan(),
-        direct_max: [nan(), nan(), nan()],
-        planar_norm: nan(),
-        direct_volume: nan(),
-        inverse_max: [nan(), nan(), nan()],
-        inverse_volume: nan(),
-        maximax: [None; 3],
-        maximax_planar_norm: None,
-        minimax: [None; 3],
-        guaranteed: if spec.guarantee.is_some() { nan() } else { Vec::new() },
-        kappa: if spec.conditioning { nan() } else { Vec::new() },
-        guaranteed_min: None,
-        guaranteed_binding: None,
-        refined: [None; 8],
-        budget: spec.budget.map(|b| SweepBudget::new(n, b.synthesis.is_some())),
-    };
-    // Every cell's tilt, kept to warm-start the boundary bisections.
-    let mut tilts: Vec<Option<Vector2<f64>>> =
-        if (refine.boundary || refine.extremes) && fast.is_some() { vec![None; n] } else { Vec::new() };
+    let mut a = Assembly::new(spec, plane, refine, fast.is_some());
     let pool = Pool::new(threads);
-    let blocks = nv.div_ceil(BLOCK_ROWS);
-    let rows = |b: usize| b * BLOCK_ROWS..((b + 1) * BLOCK_ROWS).min(nv);
     let at_once = if pool.is_serial() { 1 } else { BLOCKS_PER_THREAD * threads };
+    let blocks = blocks(plane);
     let mut first = 0;
     while first < blocks {
         let count = at_once.min(blocks - first);
         if pool.is_serial() {
             // Straight into the sweep, in grid order.
-            evaluate_rows(spec, plane, fast.as_ref(), rows(first), &mut |k, u, v, m, tilt, budget| {
-                if let Some(t) = tilts.get_mut(k) {
-                    *t = tilt;
-                }
-                s.record(k, u, v, m, budget);
+            evaluate_rows(spec, plane, fast.as_ref(), block_rows(plane, first), &mut |k, u, v, m, tilt, budget| {
+                a.record(k, u, v, m, tilt, budget)
             });
         } else {
-            let done = pool.map(count, &|b| Block::evaluate(spec, plane, fast.as_ref(), rows(first + b)));
-            for block in &done {
-                for (j, (k, u, v, m, tilt)) in block.cells.iter().enumerate() {
-                    if let Some(t) = tilts.get_mut(*k) {
-                        *t = *tilt;
-                    }
-                    s.record(*k, *u, *v, m, block.budgets.get(j).and_then(Option::as_ref));
-                }
-            }
+            let done = pool.map(count, &|b| Block::evaluate(spec, plane, fast.as_ref(), first + b));
+            done.iter().for_each(|block| a.record_block(block));
         }
         first += count;
         progress((first * BLOCK_ROWS).min(nv) as f64 / nv as f64);
     }
-    // The refinements need no budget.
-    let spec = &CellSpec { budget: None, ..*spec };
-    if refine.boundary {
-        s.refine_boundary(spec, fast.as_ref(), &tilts);
+    Ok(a.finish(spec, fast.as_ref()))
+}
+
+/// The number of blocks of rows of `plane`.
+pub(super) fn blocks(plane: &Plane) -> usize {
+    plane.v.count.div_ceil(BLOCK_ROWS)
+}
+
+/// The rows of block `b` of `plane`.
+fn block_rows(plane: &Plane, b: usize) -> Range<usize> {
+    b * BLOCK_ROWS..((b + 1) * BLOCK_ROWS).min(plane.v.count)
+}
+
+/// A sweep being recorded, cell by cell in grid order, and then refined.
+pub(super) struct Assembly {
+    s: Sweep,
+    refine: Refinement,
+    /// Every cell's tilt on the fast route, kept to warm-start the
+    /// refinements (empty without them or the fast route).
+    tilts: Vec<Option<Vector2<f64>>>,
+}
+
+impl Assembly {
+    /// An empty sweep of `plane` for `spec`; `fast`: by the fast route.
+    pub(super) fn new(spec: &CellSpec<'_>, plane: &Plane, refine: Refinement, fast: bool) -> Assembly {
+        let n = plane.cells();
+        let nan = || vec![f64::NAN; n];
+        let s = Sweep {
+            plane: *plane,
+            status: vec![CellStatus::NoSolution; n],
+            det: nan(),
+            direct_max: [nan(), nan(), nan()],
+            planar_norm: nan(),
+            direct_volume: nan(),
+            inverse_max: [nan(), nan(), nan()],
+            inverse_volume: nan(),
+            maximax: [None; 3],
+            maximax_planar_norm: None,
+            minimax: [None; 3],
+            guaranteed: if spec.guarantee.is_some() { nan() } else { Vec::new() },
+            kappa: if spec.conditioning { nan() } else { Vec::new() },
+            guaranteed_min: None,
+            guaranteed_binding: None,
+            refined: [None; 8],
+            budget: spec.budget.map(|b| SweepBudget::new(n, b.synthesis.is_some())),
+        };
+        let tilts = if (refine.boundary || refine.extremes) && fast { vec![None; n] } else { Vec::new() };
+        Assembly { s, refine, tilts }
     }
-    if refine.extremes {
-        for o in Objective::ALL {
-            let Some(start) = s.extreme(o) else { continue };
-            let warm = nearest_cell(plane, start.u, start.v).and_then(|k| tilts.get(k).copied().flatten());
-            let mut r = refine_extreme(spec, fast.as_ref(), plane, o, start, warm);
-            if o == Objective::Guaranteed && r.binding.is_none() {
-                r.binding = s.guaranteed_binding;
-            }
-            s.refined[o.index()] = Some(r);
+
+    /// Records cell `k` at (u, v): metrics `m`, tilt, budget.
+    fn record(
+        &mut self,
+        k: usize,
+        u: f64,
+        v: f64,
+        m: &CellMetrics,
+        tilt: Option<Vector2<f64>>,
+        budget: Option<&BudgetCell>,
+    ) {
+        if let Some(t) = self.tilts.get_mut(k) {
+            *t = tilt;
+        }
+        self.s.record(k, u, v, m, budget);
+    }
+
+    /// Records every cell of `block` (the blocks must come in grid order).
+    pub(super) fn record_block(&mut self, block: &Block) {
+        for (j, (k, u, v, m, tilt)) in block.cells.iter().enumerate() {
+            self.record(*k, *u, *v, m, *tilt, block.budgets.get(j).and_then(Option::as_ref));
         }
     }
-    Ok(s)
+
+    /// The sweep, refined as asked (by the fast route `fast` if any).
+    pub(super) fn finish(self, spec: &CellSpec<'_>, fast: Option<&FastCells>) -> Sweep {
+        let Assembly { mut s, refine, tilts } = self;
+        let plane = s.plane;
+        // The refinements need no budget.
+        let spec = &CellSpec { budget: None, ..*spec };
+        if refine.boundary {
+            s.refine_boundary(spec, fast, &tilts);
+        }
+        if refine.extremes {
+            for o in Objective::ALL {
+                let Some(start) = s.extreme(o) else { continue };
+                let warm = nearest_cell(&plane, start.u, start.v).and_then(|k| tilts.get(k).copied().flatten());
+                let mut r = refine_extreme(spec, fast, &plane, o, start, warm);
+                if o == Objective::Guaranteed && r.binding.is_none() {
+                    r.binding = s.guaranteed_binding;
+                }
+                s.refined[o.index()] = Some(r);
+            }
+        }
+        s
+    }
 }
 
 /// One evaluated cell handed to a sink: its index and (u, v), metrics,
@@ -256,14 +300,15 @@ type Evaluated = (usize, f64, f64, CellMetrics, Option<Vector2<f64>>);
 /// in order: per cell its index, (u, v), metrics and tilt; the budgets
 /// apart (empty without a budget), so that a sweep without one does not
 /// move them.
-struct Block {
-    cells: Vec<Evaluated>,
-    budgets: Vec<Option<BudgetCell>>,
+pub(super) struct Block {
+    pub(super) cells: Vec<Evaluated>,
+    pub(super) budgets: Vec<Option<BudgetCell>>,
 }
 
 impl Block {
-    /// [`evaluate_rows`] into a block.
-    fn evaluate(spec: &CellSpec<'_>, plane: &Plane, fast: Option<&FastCells>, rows: Range<usize>) -> Block {
+    /// Block `b` of `plane` by [`evaluate_rows`].
+    pub(super) fn evaluate(spec: &CellSpec<'_>, plane: &Plane, fast: Option<&FastCells>, b: usize) -> Block {
+        let rows = block_rows(plane, b);
         let n = rows.len() * plane.u.count;
         let with_budget = spec.budget.is_some();
         let mut block = Block {
