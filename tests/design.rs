@@ -177,3 +177,67 @@ fn bad_design_requests_name_the_field() {
     let e = error(big);
     assert_eq!(e.field, "task.design", "{e}");
 }
+
+/// A 3 × 4 chart (u: h, v: a, a row of three designs) and the same chart
+/// asked for in row blocks.
+fn chart_in_blocks(blocks: &[(usize, usize)]) -> (Value, Vec<Value>) {
+    let mut r = design_request(("h", 0.0, 0.08), ("a", 0.15, 0.25), sweep_task(0.4, 9, 1e-4));
+    r["task"]["design"]["u"]["count"] = json!(3);
+    r["task"]["design"]["v"]["count"] = json!(4);
+    r["task"]["design"]["threads"] = json!(1);
+    let whole = respond(&r)["design"].clone();
+    let parts = blocks
+        .iter()
+        .map(|&(start, end)| {
+            let mut r = r.clone();
+            r["task"]["design"]["rows"] = json!({"start": start, "end": end});
+            respond(&r)["design"].clone()
+        })
+        .collect();
+    (whole, parts)
+}
+
+#[test]
+fn row_blocks_concatenated_are_the_whole_chart_bit_for_bit() {
+    let (whole, parts) = chart_in_blocks(&[(0, 1), (1, 3), (3, 4)]);
+    let (mut v, mut designs) = (Vec::new(), Vec::new());
+    for p in &parts {
+        // Every block has the whole chart's axes but for v, its own rows.
+        assert_eq!(p["u"], whole["u"]);
+        assert_eq!(
+            (&p["parameters"], &p["units"], &p["mode"]),
+            (&whole["parameters"], &whole["units"], &whole["mode"])
+        );
+        v.extend(p["v"].as_array().unwrap().iter().cloned());
+        designs.extend(p["designs"].as_array().unwrap().iter().cloned());
+    }
+    // The v values are the whole chart's (a + k (b − a)/3, not a block's own
+    // linspace), and each row's indices are the same numbers: compared as
+    // JSON text, which prints every f64 so that it reads back exactly.
+    assert_eq!(Value::from(v).to_string(), whole["v"].to_string());
+    assert_eq!(Value::from(designs).to_string(), whole["designs"].to_string());
+    assert_eq!(parts[1]["designs"].as_array().unwrap().len(), 2 * 3);
+    assert_eq!(parts[1]["designs"][0]["v"], whole["v"][1]);
+}
+
+#[test]
+fn bad_row_blocks_name_the_field_and_bound() {
+    let mut r = design_request(("h", 0.0, 0.08), ("a", 0.15, 0.25), sweep_task(0.3, 5, 1e-4));
+    let mut error = |rows: Value| {
+        r["task"]["design"]["rows"] = rows;
+        psp3::run_json(&r.to_string()).unwrap_err()
+    };
+    // v has 2 rows: start 0 or 1, end from start + 1 to 2.
+    let e = error(json!({"start": 2, "end": 3}));
+    assert_eq!(e.field, "task.design.rows.start", "{e}");
+    let b = e.bound.expect("a bound");
+    assert_eq!((b.value, b.min, b.max), (2.0, Some(0.0), Some(1.0)));
+    let e = error(json!({"start": 1, "end": 1}));
+    assert_eq!(e.field, "task.design.rows.end", "{e}");
+    let b = e.bound.expect("a bound");
+    assert_eq!((b.value, b.min, b.max), (1.0, Some(2.0), Some(2.0)));
+    let e = error(json!({"start": 0, "end": 3}));
+    assert_eq!(e.field, "task.design.rows.end", "{e}");
+    let e = error(json!({"start": 0, "stop": 1}));
+    assert!(e.field.starts_with("task.design.rows"), "{e}");
+}

@@ -98,6 +98,13 @@ fn retyped_facts(d: &Value) -> Vec<(String, String)> {
             facts.push((format!("{what} {name}"), meaning.to_owned()));
         }
     }
+    // A design chart's indices and their labels: the page lists them from describe.
+    for i in d["design"]["indices"].as_array().unwrap() {
+        let (name, label) = (i["name"].as_str().unwrap(), i["label"].as_str().unwrap());
+        for spelling in [format!("'{name}'"), format!("\"{name}\""), format!("'{label}'"), format!("\"{label}\"")] {
+            facts.push((format!("the design index {name}"), spelling));
+        }
+    }
     let rank = d["defaults"]["rankTolerance"].as_f64().unwrap();
     facts.push(("the default rank tolerance".into(), format!("\"{rank:e}\"")));
     facts

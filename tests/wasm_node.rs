@@ -97,3 +97,30 @@ fn monte_carlo_draws_match_an_independent_generator() {
         near(z["mean"].as_f64().unwrap(), mean, 1e-14, distribution);
     }
 }
+
+/// A design chart in row blocks is the whole chart bit for bit on this
+/// target too (the page shares a chart's rows among its workers so).
+#[wasm_bindgen_test(unsupported = test)]
+fn design_row_blocks_make_the_whole_chart() {
+    let request = |rows: Option<(usize, usize)>| {
+        let mut r = json!({"task": {"design": {
+            "u": {"parameter": "a", "min": 0.15, "max": 0.25, "count": 3},
+            "v": {"parameter": "h", "min": 0.0, "max": 0.1, "count": 3},
+            "sweep": {"mode": ["z", "alpha", "beta"], "fixedValue": 0.2,
+                "u": {"min": -0.4, "max": 0.4, "count": 7}, "v": {"min": -0.4, "max": 0.4, "count": 7},
+                "poseSpec": {"alpha": 1e-4, "beta": 1e-4}}}}});
+        if let Some((start, end)) = rows {
+            r["task"]["design"]["rows"] = json!({"start": start, "end": end});
+        }
+        run(r)["design"].clone()
+    };
+    let whole = request(None);
+    let (a, b) = (request(Some((0, 2))), request(Some((2, 3))));
+    let join = |key: &str| {
+        let mut all = a[key].as_array().unwrap().clone();
+        all.extend(b[key].as_array().unwrap().iter().cloned());
+        Value::from(all).to_string()
+    };
+    assert_eq!(join("v"), whole["v"].to_string());
+    assert_eq!(join("designs"), whole["designs"].to_string());
+}

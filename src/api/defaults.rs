@@ -2,7 +2,7 @@
 //! may omit and every size bound it is held to. The page reads them through
 //! the `describe` task; nothing else re-types them.
 
-use crate::model::{Distribution, Mode, PoseVar};
+use crate::model::{DesignParameter, Distribution, Mode, PoseVar};
 
 /// Relative tolerance for ranks and singularity flags when a request gives
 /// none.
@@ -23,8 +23,30 @@ pub const MAX_SAMPLES: usize = 100_001;
 pub const MAX_GRID: usize = 1000;
 /// Largest number of values on one design-chart axis.
 pub const MAX_DESIGN_GRID: usize = 101;
+/// Values per axis of a design chart the page starts with.
+pub const DESIGN_COUNT: usize = 11;
+/// The range a design chart over `p` starts with (m or rad): about the
+/// FUM robot's value (a = 181 mm, legs 120° apart, a 0.4 m stroke), where
+/// every design is a robot.
+pub fn design_range(p: DesignParameter) -> [f64; 2] {
+    use std::f64::consts::PI;
+    match p {
+        DesignParameter::BaseRadius => [0.12, 0.26],
+        DesignParameter::ToolLength => [0.0, 0.1],
+        DesignParameter::LegAngle(i) | DesignParameter::BranchAngle(i) => {
+            let at = 2.0 * PI / 3.0 * i as f64;
+            [at - 0.3, at + 0.3]
+        }
+        DesignParameter::StrokeMax => [0.25, 0.5],
+        DesignParameter::MaxTilt => [0.3, 1.2],
+    }
+}
 /// Largest number of threads a design chart asks for.
 pub const MAX_THREADS: usize = 256;
+/// Most workers a client (the page) should share one design chart's rows
+/// among (`describe.design.maxWorkers`): each worker holds its own copy of
+/// the wasm module, so more than this costs memory for little speed.
+pub const MAX_DESIGN_WORKERS: usize = 8;
 /// Threads a design chart runs on when a request gives none: every core
 /// the machine reports (1 in wasm).
 pub fn default_threads() -> usize {

@@ -261,6 +261,21 @@ pub struct DesignTask {
     /// serial; the answer is the same bit for bit). The wasm build has
     /// one.
     pub threads: Option<usize>,
+    /// Only the rows `start..end` of the v axis (default: every row), each
+    /// design at exactly the value it has in the whole chart, so the
+    /// parts of a chart concatenated are the whole chart bit for bit (the
+    /// page shares a chart's rows among its workers this way).
+    pub rows: Option<DesignRows>,
+}
+
+/// A block of a design chart's rows: the v indices `start..end`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "camelCase", deny_unknown_fields)]
+pub struct DesignRows {
+    /// The first row (0-based).
+    pub start: usize,
+    /// One past the last row (≤ `v.count`).
+    pub end: usize,
 }
 
 /// A sweep over a workspace plane: two inputs vary, one is fixed.

@@ -9,6 +9,8 @@
 //! whose sweep the core refuses, is a row holding the reason
 //! ([`DesignRow::indices`] = `Err`), never a failure of the whole chart.
 
+use std::ops::Range;
+
 use super::error::Error;
 use super::geometry::Geometry;
 use super::limits::Limits;
@@ -196,7 +198,11 @@ pub struct DesignRow {
 /// The chart: for every (u, v) of the two axes, v slowest, the design of
 /// `base` (its geometry and limits, and the sweep's mode, tolerances and
 /// spec) with the parameters set, swept over `plane` with `refine`, and its
-/// indices. `progress` is called with the fraction of designs done, after
+/// indices. Only the v rows `rows` (a range within `0..v.axis.count`; a
+/// range past the end is cut there) are computed, each design at the value
+/// it has in the whole chart and by the same computation, so the rows of
+/// `a..b` and `b..c` one after the other are those of `a..c` bit for bit.
+/// `progress` is called with the fraction of these designs done, after
 /// each row of designs.
 ///
 /// `threads` > 1 sweeps the designs of a row on that many threads
@@ -209,6 +215,7 @@ pub fn design_chart(
     plane: &Plane,
     refine: Refinement,
     threads: usize,
+    rows: Range<usize>,
     progress: &mut dyn FnMut(f64),
 ) -> Vec<DesignRow> {
     let [u, v] = axes;
@@ -221,12 +228,13 @@ pub fn design_chart(
         DesignRow { at, indices }
     };
     let pool = pool(threads);
-    let mut rows = Vec::with_capacity(u.axis.count * v.axis.count);
-    for iv in 0..v.axis.count {
-        rows.extend(row(pool.as_ref(), u.axis.count, &|iu| one(iu, iv)));
-        progress((iv + 1) as f64 / v.axis.count as f64);
+    let rows = rows.start.min(v.axis.count)..rows.end.min(v.axis.count);
+    let mut out = Vec::with_capacity(u.axis.count * rows.len());
+    for iv in rows.clone() {
+        out.extend(row(pool.as_ref(), u.axis.count, &|iu| one(iu, iv)));
+        progress((iv + 1 - rows.start) as f64 / rows.len() as f64);
     }
-    rows
+    out
 }
 
 /// A pool of `threads` threads, when more than one is asked for (natively).

@@ -37,10 +37,10 @@ pub use bars::{
     STATISTICAL_RGB, TOTAL_RGB,
 };
 pub use heatmap::{
-    draw_categorical_heatmap, draw_heatmap, field_value, CategoricalField, CategoricalOptions, CellReadout,
-    ColourRange, HeatmapData, HeatmapField, HeatmapOptions, Marks, PlotFrame, ValueRange, CATEGORY_RGB,
-    DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB,
-    UNREACHABLE_RGB,
+    design_cell, draw_categorical_heatmap, draw_design_chart, draw_heatmap, field_value, CategoricalField,
+    CategoricalOptions, CellReadout, ColourRange, DesignCell, DesignChartOptions, HeatmapData, HeatmapField,
+    HeatmapOptions, Marks, PlotFrame, ValueRange, CATEGORY_RGB, DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB,
+    NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, THRESHOLD_RGB, UNREACHABLE_RGB,
 };
 pub use histogram::{
     draw_histogram, HistogramBins, HistogramComponent, HistogramData, HistogramExact, HistogramFrame,

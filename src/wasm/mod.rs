@@ -23,9 +23,11 @@ use wasm_bindgen::{Clamped, JsCast};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
 use crate::api::{check_packed_lengths, ApiError, PACKED_FIELDS};
+use crate::api::{DesignResult, DesignRowOut};
 use crate::plot::{
-    self, BudgetBarsData, BudgetBarsOptions, HeatmapData, HeatmapField, HeatmapOptions, HistogramData,
-    HistogramOptions, PlotBackend, PlotError, PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions,
+    self, BudgetBarsData, BudgetBarsOptions, DesignChartOptions, HeatmapData, HeatmapField, HeatmapOptions,
+    HistogramData, HistogramOptions, PlotBackend, PlotError, PlotFrame, RobotData, RobotView, SeriesData,
+    SeriesOptions,
 };
 
 #[wasm_bindgen(start)]
@@ -316,6 +318,62 @@ pub fn heatmap_cell_rect(
     let frame: PlotFrame = from_js(&frame, "frame")?;
     match frame.cell_rect(iu, iv) {
         Some(r) => to_js(&r),
+        None => Ok(JsValue::NULL),
+    }
+}
+
+/// Draws a design chart (a `design` task's answer: the `DesignResult`, the
+/// `{design}` response around it, or its JSON text; the rows of several
+/// `rows` blocks concatenated in order are one chart) on `canvas`: the
+/// index `options.index` over the two parameters, by
+/// [`plot::draw_design_chart`]. Returns its `PlotFrame` (`field` is the
+/// index's name).
+///
+/// # Errors
+///
+/// `{field: "design.…" | "options.…" | "canvas" | "plot", message}`.
+#[wasm_bindgen(unchecked_return_type = "PlotFrame")]
+pub fn draw_design_chart(
+    canvas: HtmlCanvasElement,
+    #[wasm_bindgen(unchecked_param_type = "DesignResult | { design: DesignResult } | string")] chart: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "DesignChartOptions")] options: JsValue,
+) -> Result<JsValue, JsError> {
+    let chart: DesignResult = result_from_js(chart, "design")?;
+    let options: DesignChartOptions = from_js(&options, "options")?;
+    let frame = with_canvas(canvas, |area| plot::draw_design_chart(area, &chart, &options))?;
+    to_js(&frame)
+}
+
+/// The design under pixel (`px`, `py`) of a chart drawn with `frame` (what
+/// [`draw_design_chart`] returned), by the frame's cell rule (the one the
+/// raster is painted by): its parameter values (SI, to load it), the
+/// index's value in the chart's units and why it has none
+/// ([`plot::design_cell`]); `null` outside the grid. `chart` is the
+/// `DesignResult` the chart was drawn from; only the row under the pixel
+/// is read.
+///
+/// # Errors
+///
+/// `{field: "frame.…" | "design.designs[i].…", message}`.
+#[wasm_bindgen(unchecked_return_type = "DesignCell | null")]
+pub fn design_cell(
+    #[wasm_bindgen(unchecked_param_type = "PlotFrame")] frame: JsValue,
+    px: f64,
+    py: f64,
+    #[wasm_bindgen(unchecked_param_type = "DesignResult")] chart: JsValue,
+) -> Result<JsValue, JsError> {
+    let frame: PlotFrame = from_js(&frame, "frame")?;
+    let designs = get(&chart, "designs").ok_or_else(|| error("design.designs", "is missing"))?;
+    let Some((iu, iv)) = frame.cell_at(px, py) else {
+        return Ok(JsValue::NULL);
+    };
+    let i = iv * frame.u.count + iu;
+    let row = match js_sys::Reflect::get_u32(&designs, i as u32) {
+        Ok(r) if r.is_object() => Some(from_js::<DesignRowOut>(&r, &format!("design.designs[{i}]"))?),
+        _ => None,
+    };
+    match plot::design_cell(&frame, px, py, |_| row) {
+        Some(c) => to_js(&c),
         None => Ok(JsValue::NULL),
     }
 }

@@ -56,7 +56,11 @@ export interface SweepTask {
 /** A design chart: two parameters (DescribeResult.design.parameters),
  *  m or rad, and the sweep of every design. */
 export interface DesignAxisInput { parameter: string; min: number; max: number; count: number }
-export interface DesignTask { u: DesignAxisInput; v: DesignAxisInput; sweep: SweepTask; threads?: number }
+export interface DesignTask {
+  u: DesignAxisInput; v: DesignAxisInput; sweep: SweepTask; threads?: number;
+  /** Only the v rows start..end (default all), at the values of the whole chart. */
+  rows?: { start: number; end: number };
+}
 /** Half-width of a group of DescribeResult.budget.groups (m or rad by its
  *  kind): one for every leg, or one per leg; groups not named are 0. */
 export interface GroupToleranceInput { name: string; tolerance: number | Vec3 }
@@ -277,7 +281,11 @@ export interface DescribeResult {
     singularSets: { name: string; meaning: string }[];
     limits: { name: string; unit: "length" | "angle" }[];
   };
-  design: { parameters: { name: string; kind: "length" | "angle" }[]; maxGrid: number; maxCells: number };
+  design: {
+    parameters: { name: string; kind: "length" | "angle"; defaultRange: [number, number] }[];
+    indices: { name: DesignIndex; label: string; unit: "1" | "input" | "length" | "det"; meaning: string }[];
+    maxGrid: number; maxCells: number; maxWorkers: number; defaultCount: number;
+  };
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
   units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
   limits: { maxGrid: number; maxCells: number; maxSamples: number; firstOrderRatio: number };
@@ -362,8 +370,8 @@ export interface PlotFrame {
   valueFactor: number; valueUnit: string; valueLabel: string;
   /** A categorical map (dominant*): category k's name; a cell's value is k. */
   categories?: string[];
-  /** The drawn field's name; absent for a caller's own categorical map. */
-  field?: HeatmapField;
+  /** The drawn field's name (a design chart's: its index); absent for a caller's own categorical map. */
+  field?: HeatmapField | DesignIndex;
   /** Every reachable value equal: one colour, no extreme marked (it has no place). */
   constant: boolean;
   /** Shown units (values, not log10); null without a colour bar. */
@@ -377,6 +385,21 @@ export interface HeatmapCell {
   iu: number; iv: number; index: number; u: number; v: number;
   status?: number; statusName?: string; reachable?: boolean; reason?: string;
   value: number | null; category?: string; text: string;
+}
+/** A design chart's index (DescribeResult.design.indices). */
+export type DesignIndex =
+  | "reachableFraction" | "conditioningIndex"
+  | "guaranteedTolerance0" | "guaranteedTolerance1" | "guaranteedTolerance2"
+  | "maximax0" | "maximax1" | "maximax2" | "minimax0" | "minimax1" | "minimax2" | "minAbsDet";
+export interface DesignChartOptions {
+  index: DesignIndex; logScale?: boolean; pixelRatio?: number; units?: DisplayUnits; range?: "full" | "robust";
+}
+/** design_cell(frame, px, py, chart): the design under a pixel; values its
+ *  parameters in SI (to load it), u, v shown in frame.uUnit / vUnit, value in
+ *  frame.valueUnit (null: none, and reason says why). */
+export interface DesignCell {
+  iu: number; iv: number; index: number; parameters: [string, string]; values: [number, number];
+  u: number; v: number; value: number | null; reason: string | null; text: string;
 }
 export interface RobotView {
   /** rad, default 0.6 */ yaw?: number;

@@ -2,12 +2,18 @@
 //! workspace sweep per design (`model::design_chart`), and each design's
 //! workspace indices.
 
-use super::super::defaults::{default_threads, MAX_DESIGN_CELLS, MAX_THREADS};
-use super::super::design_response::{DesignInfo, DesignParameterInfo, DesignResult, DesignRowOut};
+use std::ops::Range;
+
+use super::super::defaults::{
+    default_threads, design_range, DESIGN_COUNT, MAX_DESIGN_CELLS, MAX_DESIGN_WORKERS, MAX_THREADS,
+};
+use super::super::design_response::{
+    DesignIndex, DesignIndexInfo, DesignInfo, DesignParameterInfo, DesignResult, DesignRowOut,
+};
 use super::super::error::ApiError;
 use super::super::request::DesignTask;
 use super::super::units::Quantity;
-use super::super::validate;
+use super::super::validate::{self, Unit};
 use super::sweep::Sweep;
 use super::{arr3, echo, mode_names};
 use crate::model::{design_chart, DesignAxis, DesignParameter, Geometry, Limits, Refinement};
@@ -21,12 +27,16 @@ pub(crate) struct Design {
     sweep: Sweep,
     refine: Refinement,
     threads: usize,
+    /// The v rows to compute.
+    rows: Range<usize>,
 }
 
 impl Design {
     /// Checks `t` against the base robot `g`: two different parameters,
     /// the sweep as the `sweep` task checks it, at most
-    /// [`MAX_DESIGN_CELLS`] cells in all.
+    /// [`MAX_DESIGN_CELLS`] cells in all (the whole chart's, whatever
+    /// `rows` asks for), and `rows` within the v axis: `start` from 0 to
+    /// `v.count − 1`, `end` from `start + 1` to `v.count`.
     ///
     /// # Errors
     /// The first field at fault, under `task.design`.
@@ -57,13 +67,24 @@ impl Design {
                 return Err(ApiError::new(format!("{F}.threads"), format!("need 1 to {MAX_THREADS} threads, got {n}")))
             }
         };
-        Ok(Design { axes: [u, v], sweep, refine, threads })
+        let rows = match t.rows {
+            None => 0..v.axis.count,
+            Some(r) => {
+                let last = (v.axis.count - 1) as f64;
+                validate::within(&format!("{F}.rows.start"), r.start as f64, [0.0, last], Unit::PLAIN)?;
+                let end = [(r.start + 1) as f64, v.axis.count as f64];
+                validate::within(&format!("{F}.rows.end"), r.end as f64, end, Unit::PLAIN)?;
+                r.start..r.end
+            }
+        };
+        Ok(Design { axes: [u, v], sweep, refine, threads, rows })
     }
 
     /// The chart, `progress` called with the fraction of designs done.
     pub(crate) fn run(&self, g: &Geometry, l: &Limits, progress: &mut dyn FnMut(f64)) -> DesignResult {
         let base = self.sweep.cell_spec(g, l);
-        let rows = design_chart(&base, self.axes, &self.sweep.plane(), self.refine, self.threads, progress);
+        let rows =
+            design_chart(&base, self.axes, &self.sweep.plane(), self.refine, self.threads, self.rows.clone(), progress);
         let weights = self.sweep.guarantee().map(|gu| gu.weights);
         let designs = rows
             .iter()
@@ -112,7 +133,7 @@ impl Design {
             parameters: self.axes.map(|a| a.parameter.name()),
             units: self.axes.map(|a| kind(a.parameter).into()),
             u: values(&self.axes[0]),
-            v: values(&self.axes[1]),
+            v: self.rows.clone().map(|k| self.axes[1].axis.value(k)).collect(),
             designs,
         }
     }
@@ -128,9 +149,20 @@ pub(crate) fn design_info() -> DesignInfo {
     DesignInfo {
         parameters: DesignParameter::ALL
             .iter()
-            .map(|&p| DesignParameterInfo { name: p.name(), kind: kind(p).into() })
+            .map(|&p| DesignParameterInfo { name: p.name(), kind: kind(p).into(), default_range: design_range(p) })
+            .collect(),
+        indices: DesignIndex::ALL
+            .iter()
+            .map(|&i| DesignIndexInfo {
+                name: i.name(),
+                label: i.label(),
+                unit: i.unit().into(),
+                meaning: i.meaning().into(),
+            })
             .collect(),
         max_grid: super::super::defaults::MAX_DESIGN_GRID,
         max_cells: MAX_DESIGN_CELLS,
+        max_workers: MAX_DESIGN_WORKERS,
+        default_count: DESIGN_COUNT,
     }
 }

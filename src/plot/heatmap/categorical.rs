@@ -149,7 +149,7 @@ pub fn draw_categorical_heatmap<DB: DrawingBackend>(
         constant: false,
         colour_range: None,
     };
-    draw_cells(area, sweep, paint, &options.marks, &options.units, s)
+    draw_cells(area, &sweep.cells(&options.units), paint, &options.marks, &options.units, s)
 }
 
 /// The heatmap of `dominant{X…Gamma}` (pose component `k`): the sweep's

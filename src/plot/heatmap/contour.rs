@@ -1,21 +1,22 @@
-//! Contours of a sweep's grids by marching squares between cell centres:
+//! Contours of a heatmap's grids by marching squares between cell centres:
 //! det = 0 (the mode's IKS locus) and a field at a level (a threshold).
 
 use super::colour::unreachable;
 use super::frame::axis_value;
-use super::HeatmapData;
+use super::grid::CellGrid;
 
 /// Line segments (SI (u, v) pairs) of the det = 0 contour between cell
 /// centres, by marching squares with linear interpolation. Only squares
 /// whose four corners have status 0, 1 or 6 and a finite det take part; det = 0
 /// counts as positive, so a zero grid line is drawn once.
-pub(super) fn det_contour(sweep: &HeatmapData) -> Vec<[(f64, f64); 2]> {
-    level_contour(sweep, &sweep.det, 0.0)
+/// No segments for a grid without det.
+pub(super) fn det_contour(grid: &CellGrid<'_>) -> Vec<[(f64, f64); 2]> {
+    grid.det.map(|det| level_contour(grid, det, 0.0)).unwrap_or_default()
 }
 
 /// Line segments of the contour `grid = level`, as [`det_contour`] finds
 /// det = 0 (a cell at the level counts as above it).
-pub(super) fn level_contour(sweep: &HeatmapData, grid: &[Option<f64>], level: f64) -> Vec<[(f64, f64); 2]> {
+pub(super) fn level_contour(sweep: &CellGrid<'_>, grid: &[Option<f64>], level: f64) -> Vec<[(f64, f64); 2]> {
     let (nu, nv) = (sweep.u.count, sweep.v.count);
     let det = |iu: usize, iv: usize| -> Option<f64> {
         let i = iv * nu + iu;

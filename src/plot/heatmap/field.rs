@@ -183,13 +183,7 @@ pub(super) fn describe<'a>(
     };
     Ok(match field {
         HeatmapField::Det => {
-            let vars = sweep.mode.clone().map(|n| PoseVar::from_name(&n));
-            let mode = match vars {
-                [Some(a), Some(b), Some(c)] => Mode::new([a, b, c]).ok(),
-                _ => None,
-            }
-            .ok_or_else(|| PlotError::Data(format!("mode {:?} is not a mode", sweep.mode)))?;
-            let unit = Unit::raw(&mode_det_unit(mode));
+            let unit = det_unit(&sweep.mode)?;
             FieldInfo { diverging: true, ..info("det".into(), "det of the mode matrix".into(), unit) }
         }
         HeatmapField::DirectMax(k) => FieldInfo {
@@ -265,6 +259,21 @@ pub(super) fn describe<'a>(
             }
         }
     })
+}
+
+/// The SI unit of det of the mode matrix of `mode` ([`mode_det_unit`]).
+///
+/// # Errors
+///
+/// [`PlotError::Data`] if `mode` is not a mode.
+pub(super) fn det_unit(mode: &[String; 3]) -> Result<Unit, PlotError> {
+    let vars = mode.clone().map(|n| PoseVar::from_name(&n));
+    let mode = match vars {
+        [Some(a), Some(b), Some(c)] => Mode::new([a, b, c]).ok(),
+        _ => None,
+    }
+    .ok_or_else(|| PlotError::Data(format!("mode {mode:?} is not a mode")))?;
+    Ok(Unit::raw(&mode_det_unit(mode)))
 }
 
 #[cfg(test)]

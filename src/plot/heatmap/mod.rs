@@ -7,9 +7,12 @@
 //!
 //! This file lays the plot out and draws it; the parts each have a module:
 //! `data` (what is read of a sweep), `field` (which grid, its names and
-//! labels), `options`, `frame` (pixels ↔ cells), `colour`, `contour`, and
-//! `categorical` (a per-cell field of category indices, e.g. the dominant
-//! error source, drawn in a discrete palette by the same layout).
+//! labels), `options`, `frame` (pixels ↔ cells), `colour`, `contour`,
+//! `grid` (what the layout reads of its data: a sweep's or a design
+//! chart's cells), `categorical` (a per-cell field of category indices,
+//! e.g. the dominant error source, drawn in a discrete palette by the same
+//! layout) and `design` (a design chart's index over its two parameters,
+//! by the same layout and colour scale).
 
 use plotters::backend::RGBPixel;
 use plotters::coord::Shift;
@@ -20,8 +23,10 @@ mod categorical;
 mod colour;
 mod contour;
 mod data;
+mod design;
 mod field;
 mod frame;
+mod grid;
 mod options;
 
 use categorical::draw_dominant;
@@ -31,13 +36,14 @@ pub use colour::{
     UNREACHABLE_RGB,
 };
 pub use data::{field_value, HeatmapData};
+pub use design::{design_cell, draw_design_chart, DesignCell, DesignChartOptions};
 pub use field::HeatmapField;
 pub use frame::{CellReadout, ColourRange, PlotFrame};
 pub use options::{HeatmapOptions, Marks, ValueRange};
 
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-use super::units::{self, kind_of, symbol, DisplayUnits};
+use super::units::{self, symbol, DisplayUnits};
 use super::{
     centred_note, draw_extreme_marker, draw_legend, draw_pose_marker, legend_height, rgb, PlotError, Scale, Swatch,
 };
@@ -46,6 +52,7 @@ use colour::{cell_colour, constant_value, pass_fail_colour, unreachable, ColourS
 use contour::{det_contour, level_contour};
 use field::{describe, FieldInfo};
 use frame::edges;
+use grid::CellGrid;
 
 use crate::api::Extreme;
 
@@ -122,9 +129,44 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     }
     let s = Scale::new(options.pixel_ratio);
     let info = describe(sweep, options.field, &options.units)?;
-    let n = sweep.cell_count(info.grid)?;
+    sweep.cell_count(info.grid)?;
+    let grid = sweep.cells(&options.units);
+    let colouring = Colouring {
+        log_scale: options.log_scale,
+        range: options.range,
+        threshold: options.marks.threshold,
+        pass_fail: options.pass_fail,
+        extreme: options.marks.extreme,
+        field: options.field.name(),
+    };
+    let paint = continuous(&grid, &info, &colouring, s);
+    draw_cells(area, &grid, paint, &options.marks, &options.units, s)
+}
 
-    let reachable = |i: &usize| sweep.status[*i] <= 1;
+/// How [`continuous`] colours a field's values.
+struct Colouring {
+    /// Colour by log10 of the value.
+    log_scale: bool,
+    /// The colour scale's range.
+    range: ValueRange,
+    /// A level whose contour is drawn (SI).
+    threshold: Option<f64>,
+    /// Colour by pass/fail at the threshold.
+    pass_fail: bool,
+    /// Mark the field's extreme.
+    extreme: bool,
+    /// The field's name for the [`PlotFrame`].
+    field: String,
+}
+
+/// The paint of a continuous field `info` over `grid` (whose cells it has,
+/// checked by the caller), as [`draw_heatmap`] documents it: the colour
+/// scale over the reachable cells' values, a constant field one colour,
+/// pass/fail at a threshold, the threshold's contour and the extreme.
+fn continuous<'a>(grid: &CellGrid<'_>, info: &'a FieldInfo<'a>, c: &Colouring, s: Scale) -> Paint<'a> {
+    let n = info.grid.len();
+    let status = grid.status;
+    let reachable = |i: &usize| status[*i] <= 1;
     let values = || (0..n).filter(reachable).filter_map(|i| info.grid[i]);
     let constant = constant_value(values());
     let fit = match constant {
@@ -136,14 +178,14 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         None => ColourScale::fit(
             values().map(|x| info.unit.show(x)),
             info.diverging,
-            options.log_scale,
-            options.range == ValueRange::Robust,
+            c.log_scale,
+            c.range == ValueRange::Robust,
         ),
     };
 
-    let threshold = options.marks.threshold.filter(|t| t.is_finite());
-    let pass_fail = threshold.filter(|_| options.pass_fail);
-    let level = threshold.map(|t| level_contour(sweep, info.grid, t)).unwrap_or_default();
+    let threshold = c.threshold.filter(|t| t.is_finite());
+    let pass_fail = threshold.filter(|_| c.pass_fail);
+    let level = threshold.map(|t| level_contour(grid, info.grid, t)).unwrap_or_default();
     let unit_suffix = info.unit.suffix();
     let mut legend: Vec<(Swatch, String)> = Vec::new();
     if let Some(t) = pass_fail {
@@ -159,37 +201,34 @@ pub fn draw_heatmap<DB: DrawingBackend>(
         ));
     }
     // A constant field has no place of its own: no extreme is marked.
-    let extreme = info.extreme.filter(|_| options.marks.extreme && constant.is_none()).map(|(e, name)| {
+    let extreme = info.extreme.filter(|_| c.extreme && constant.is_none()).map(|(e, name)| {
         let value = units::tick(info.unit.show(e.value));
         (e, format!("{name} {value}{unit_suffix}"))
     });
     let colours: Vec<[u8; 3]> = (0..n)
         .map(|i| match pass_fail {
-            Some(t) => pass_fail_colour(sweep.status[i], info.grid[i], t),
-            None => {
-                cell_colour(sweep.status[i], info.grid[i].map(|x| info.unit.show(x)), fit.as_ref().map(|f| &f.scale))
-            }
+            Some(t) => pass_fail_colour(status[i], info.grid[i], t),
+            None => cell_colour(status[i], info.grid[i].map(|x| info.unit.show(x)), fit.as_ref().map(|f| &f.scale)),
         })
         .collect();
-    let colour_range = fit.filter(|_| pass_fail.is_none()).map(|f| {
+    let colour_range = fit.as_ref().filter(|_| pass_fail.is_none()).map(|f| {
         let (min, max) = f.scale.value_range();
         ColourRange { min, max, log: f.scale.is_log(), clipped_low: f.clipped_low, clipped_high: f.clipped_high }
     });
-    let paint = Paint {
+    Paint {
         title: info.title.clone(),
         colours,
         legend,
-        no_value: (0..n).any(|i| sweep.status[i] == 0 && info.grid[i].filter(|x| x.is_finite()).is_none()),
+        no_value: (0..n).any(|i| status[i] == 0 && info.grid[i].filter(|x| x.is_finite()).is_none()),
         level,
         extreme,
-        bar: ColourBar::Scale { fit, info: &info, drawn: pass_fail.is_none() },
+        bar: ColourBar::Scale { fit, info, drawn: pass_fail.is_none() },
         value: (info.unit.factor, info.unit.label.clone(), info.quantity.clone()),
         categories: None,
-        field: Some(options.field.name()),
+        field: Some(c.field.clone()),
         constant: constant.is_some(),
         colour_range,
-    };
-    draw_cells(area, sweep, paint, &options.marks, &options.units, s)
+    }
 }
 
 /// What a heatmap's cells show: their colours (one per cell), what
@@ -280,14 +319,14 @@ fn title_lines<DB: DrawingBackend>(
 /// "no value", the extreme, the pose). Fills `area` white.
 fn draw_cells<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
-    sweep: &HeatmapData,
+    sweep: &CellGrid<'_>,
     paint: Paint<'_>,
     marks: &Marks,
     units: &DisplayUnits,
     s: Scale,
 ) -> Result<PlotFrame, PlotError> {
     let n = paint.colours.len();
-    let (u_kind, v_kind) = (kind_of(&sweep.axis_names[0]), kind_of(&sweep.axis_names[1]));
+    let [u_kind, v_kind] = sweep.kinds;
     let (uu, vu) = (units.of(u_kind), units.of(v_kind));
     let (u_left, u_right) = edges(&sweep.u, u_kind)?;
     let (v_bottom, v_top) = edges(&sweep.v, v_kind)?;
@@ -319,16 +358,7 @@ fn draw_cells<DB: DrawingBackend>(
     let legend_h = legend_height(area, &legend, legend_x, s)?;
     let (upper, legend_area) = area.split_vertically(h.saturating_sub(legend_h));
 
-    let fixed_name = sweep.mode.get(sweep.fixed_index).map(String::as_str).unwrap_or("?");
-    let fixed_unit = units.of(kind_of(fixed_name));
-    let title = format!(
-        "{} ({}, {} = {}{})",
-        paint.title,
-        units::mode_name(&sweep.mode),
-        symbol(fixed_name),
-        units::tick(fixed_unit.show(sweep.fixed_value)),
-        fixed_unit.suffix(),
-    );
+    let title = format!("{} {}", paint.title, sweep.context);
     let (lines, title_size) = title_lines(area, &title, w.saturating_sub(s.px(16.0)), s)?;
     let line_h = s.px(title_size * 1.3);
     let title_h = line_h * lines.len() as u32 + s.px(6.0);
@@ -372,8 +402,8 @@ fn draw_cells<DB: DrawingBackend>(
         v_bottom,
         u: sweep.u,
         v: sweep.v,
-        u_name: sweep.axis_names[0].clone(),
-        v_name: sweep.axis_names[1].clone(),
+        u_name: sweep.names[0].clone(),
+        v_name: sweep.names[1].clone(),
         u_factor: uu.factor,
         u_unit: uu.label.clone(),
         v_factor: vu.factor,
@@ -427,8 +457,8 @@ fn draw_cells<DB: DrawingBackend>(
         }
     }
 
-    let u_desc = format!("{}{}", symbol(&sweep.axis_names[0]), uu.bracket());
-    let v_desc = format!("{}{}", symbol(&sweep.axis_names[1]), vu.bracket());
+    let u_desc = format!("{}{}", symbol(&sweep.names[0]), uu.bracket());
+    let v_desc = format!("{}{}", symbol(&sweep.names[1]), vu.bracket());
     let (u_span, v_span) = (uu.show(u_right) - uu.show(u_left), vu.show(v_top) - vu.show(v_bottom));
     let (u_fmt, v_fmt) = (|x: &f64| units::axis_tick(*x, u_span), |x: &f64| units::axis_tick(*x, v_span));
     // As many ticks as fit: one per 64 CSS px across, one per 36 up.
