@@ -2,7 +2,7 @@
 //! (`call`), holds the core's `describe` facts (`facts`), and runs sweeps
 //! (`sweeper`), specification checks with their Monte-Carlo
 //! (`specifier`) and error budgets (`budgeter`) each in a module worker of
-//! its own. The only module
+//! its own, and design charts in a pool of them (`designPool`). The only module
 //! besides draw.js and worker.js that touches the wasm exports.
 
 import init, * as wasm from './pkg/psp3.js';
@@ -160,3 +160,111 @@ export const specifier = new Runner('specification');
 
 /** The worker of the Error budget panel. */
 export const budgeter = new Runner('budget');
+
+/**
+ * A pool of module workers sharing one design chart's rows: each worker
+ * takes the next row block (`task.design.rows`, one v row), the core
+ * computes it at the whole chart's axis values, and the blocks are put
+ * back in row order, which is the whole chart bit for bit (the core's
+ * contract, tests/design.rs). The pool has min(hardwareConcurrency,
+ * describe.design.maxWorkers) workers; cancel terminates them all.
+ */
+class DesignPool {
+  constructor() {
+    this.workers = [];
+    this.job = null; // {reject, ...} of the chart being computed
+  }
+
+  /** How many workers a chart uses. */
+  size() {
+    return Math.max(1, Math.min(navigator.hardwareConcurrency || 1, facts().design.maxWorkers));
+  }
+
+  /** Workers alive now. */
+  get alive() {
+    return this.workers.length;
+  }
+
+  get busy() {
+    return this.job !== null;
+  }
+
+  spawn() {
+    const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
+    this.workers.push(w);
+    return w;
+  }
+
+  /**
+   * Compute the design `request` (its `task.design` without `rows`);
+   * `onProgress(fraction, workers)` after each row block. Resolves to the
+   * DesignResult of every row: the first block's answer with every
+   * block's `v` and `designs` in row order.
+   */
+  compute(request, onProgress) {
+    this.cancel();
+    const rows = request.task.design.v.count;
+    const n = Math.min(this.size(), rows);
+    while (this.workers.length < n) this.spawn();
+    return new Promise((resolve, reject) => {
+      const parts = new Array(rows).fill(null);
+      let next = 0;
+      let finished = 0;
+      let id = 1;
+      const job = { reject };
+      this.job = job;
+      const fail = (err) => {
+        if (this.job !== job) return;
+        this.job = null;
+        // A worker that failed, or siblings still on the chart: start afresh.
+        this.terminate();
+        reject(err);
+      };
+      const give = (worker) => {
+        if (next >= rows) return;
+        const start = next++;
+        const block = { ...request, task: { design: { ...request.task.design, rows: { start, end: start + 1 } } } };
+        const mine = id++;
+        worker.onmessage = (e) => {
+          const msg = e.data;
+          if (this.job !== job || !msg || msg.id !== mine || msg.progress) return;
+          if (msg.error) return fail(new CoreError(msg.error));
+          const part = msg.response?.design;
+          if (!part) return fail(new CoreError({ field: '', message: 'the core answered without a “design” result' }));
+          parts[start] = part;
+          finished += 1;
+          onProgress?.(finished / rows, n);
+          if (finished === rows) {
+            this.job = null;
+            resolve({ ...parts[0], v: parts.flatMap((p) => p.v), designs: parts.flatMap((p) => p.designs) });
+          } else give(worker);
+        };
+        worker.onerror = (e) => {
+          e.preventDefault();
+          fail(new CoreError({ field: '', message: `a design worker failed: ${e.message || 'could not start (is www/pkg built?)'}` }));
+        };
+        worker.postMessage({ id: mine, request: block });
+      };
+      for (const w of this.workers.slice(0, n)) give(w);
+    });
+  }
+
+  terminate() {
+    for (const w of this.workers) w.terminate();
+    this.workers = [];
+  }
+
+  /** Stop the chart being computed: every worker is terminated (new ones start with the next chart). */
+  cancel() {
+    const job = this.job;
+    this.job = null;
+    if (!job) return;
+    this.terminate();
+    const err = new Error('cancelled');
+    err.cancelled = true;
+    job.reject(err);
+  }
+}
+
+/** The workers of the Design chart section. */
+export const designPool = new DesignPool();

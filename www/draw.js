@@ -1,5 +1,5 @@
 //! The one place that calls the wasm drawing exports (draw_heatmap_packed,
-//! heatmap_cell, heatmap_cell_rect, draw_robot, draw_series, draw_histogram, draw_budget_bars). If their names or options
+//! heatmap_cell, heatmap_cell_rect, draw_design_chart, design_cell, draw_robot, draw_series, draw_histogram, draw_budget_bars). If their names or options
 //! change, fix them here.
 //! Drawing runs on the main thread: plotters lays out text through the
 //! window's canvas, which a worker does not have. Every plot with units
@@ -122,6 +122,29 @@ export function cellBox(frame, canvas, iu, iv) {
   const sx = box.width / canvas.width;
   const sy = box.height / canvas.height;
   return { left: left * sx, top: top * sy, width: width * sx, height: height * sy };
+}
+
+/**
+ * Draw a design chart (a DesignResult, every row block put together) of
+ * index `index` (a name of describe.design.indices); `robust`: the robust
+ * colour range. Returns the core's PlotFrame (its `field` is the index).
+ */
+export function designChart(canvas, chart, { index, robust = false }) {
+  const pixelRatio = fitCanvas(canvas);
+  const options = { index, pixelRatio, units: U.displayUnits(), range: robust ? 'robust' : 'full' };
+  return exported('draw_design_chart')(canvas, chart, options);
+}
+
+/**
+ * The core's read-out of the design under a mouse event on a design
+ * chart drawn with `frame` (design_cell: the frame's cell rule), or null
+ * outside the grid.
+ */
+export function designCellAt(frame, canvas, event, chart) {
+  const rect = canvas.getBoundingClientRect();
+  const px = ((event.clientX - rect.left) * canvas.width) / rect.width;
+  const py = ((event.clientY - rect.top) * canvas.height) / rect.height;
+  return exported('design_cell')(frame, px, py, chart);
 }
 
 /** Draw the robot at an analysis result; yaw and pitch in rad; errorScale null = auto. */

@@ -15,6 +15,7 @@ import { renderAnalysis, drawRobot } from './results.js';
 import * as status from './status.js';
 import * as units from './unitchoice.js';
 import * as map from './map.js';
+import * as design from './design.js';
 import * as spec from './spec.js';
 import * as budget from './budget.js';
 import * as traj from './trajectory.js';
@@ -255,6 +256,8 @@ function onUnitChange() {
   runAnalysis();
   drawRobot();
   map.drawMap();
+  design.labelUnits();
+  design.drawChart();
   traj.drawTrajectory();
   // The spec and budget panels render their numbers when they are computed.
   state.specKey = '';
@@ -380,6 +383,12 @@ function wire() {
   $('map-canvas').addEventListener('keydown', (e) => map.mapKey(e, moveRobot));
   $('map-canvas').addEventListener('focus', map.showCursor);
   $('map-canvas').addEventListener('blur', map.hideCursor);
+  $('design-run').addEventListener('click', design.computeChart);
+  $('design-cancel').addEventListener('click', design.cancelChart);
+  for (const axis of ['u', 'v']) $(`design-${axis}-param`).addEventListener('change', () => design.defaultRange(axis));
+  for (const id of ['design-index', 'design-robust']) $(id).addEventListener('change', design.drawChart);
+  $('design-canvas').addEventListener('pointermove', design.chartHover);
+  $('design-canvas').addEventListener('click', (e) => design.chartClick(e, moveRobot));
   $('map-png').addEventListener('click', map.exportPng);
   $('map-csv').addEventListener('click', map.exportCsv);
   $('export-json').addEventListener('click', exportJson);
@@ -421,9 +430,10 @@ function wire() {
       traj.drawTrajectory();
       spec.drawHistogram();
       budget.drawBars();
+      design.drawChart();
     });
   };
-  draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas', 'spec-hist', 'budget-bars'].map($), redraw);
+  draw.watchSizes(['robot-canvas', 'map-canvas', 'traj-canvas', 'spec-hist', 'budget-bars', 'design-canvas'].map($), redraw);
   matchMedia(`(resolution: ${window.devicePixelRatio}dppx)`).addEventListener('change', redraw);
 
   // Back, Forward, or an address edited by hand: show the state it names.
@@ -461,6 +471,7 @@ async function boot() {
     U.configure(loadFacts());
     units.buildUnitControls();
     map.setupLimitsAndLegend();
+    design.setupDesign();
     spec.labelSpec();
     budget.labelBudget();
     state.booted = true;

@@ -1151,6 +1151,94 @@ test('hostile hashes inject nothing and say so', async () => {
   await page.close();
 });
 
+/** Type `text` into field `sel` as a user would (an input event). */
+async function type(page, sel, text) {
+  await page.fill(sel, String(text));
+  await page.$eval(sel, (el) => el.dispatchEvent(new Event('input', { bubbles: true })));
+}
+
+/** The viewport point at the centre of design (iu, iv) of the drawn chart, by the core's cell rectangle. */
+function designPoint(page, iu, iv) {
+  return page.$eval('#design-canvas', async (c, [iu, iv]) => {
+    const wasm = await import('./pkg/psp3.js');
+    const [left, top, width, height] = wasm.heatmap_cell_rect(JSON.parse(c.dataset.frame), iu, iv);
+    const r = c.getBoundingClientRect();
+    return { x: r.x + ((left + width / 2) * r.width) / c.width, y: r.y + ((top + height / 2) * r.height) / c.height };
+  }, [iu, iv]);
+}
+
+test('design chart: the pool draws it, the hover reads the core\'s row, a click loads the design, cancel stops the pool', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  // Every design swept on the map's grid, made small: 9 × 9 cells.
+  await type(page, '#map-u-count', 9);
+  await type(page, '#map-v-count', 9);
+  await type(page, '#design-u-count', 3);
+  await type(page, '#design-v-count', 3);
+  await page.$eval('#design', (e) => e.scrollIntoView());
+  await page.click('#design-run');
+  await page.waitForSelector('#design[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.ok(Number(await page.$eval('#design', (e) => e.dataset.workers)) >= 1, 'no worker ran the chart');
+  assert.ok((await colours(page, '#design-canvas')) > 20, 'the chart is blank');
+
+  // The hover over design (1, 2) reads the value the core's row has: the
+  // request run again through the page's own module (run_json).
+  const at = await designPoint(page, 1, 2);
+  await page.mouse.move(at.x, at.y);
+  await page.waitForSelector('#design-hover-text', { timeout: TIMEOUT });
+  const hover = await page.$eval('#design-hover-text', (e) => ({ ...e.dataset, text: e.textContent }));
+  assert.equal(hover.index, String(2 * 3 + 1));
+  const core = await page.$eval('#design', async (e) => {
+    const wasm = await import('./pkg/psp3.js');
+    const d = JSON.parse(wasm.run_json(e.dataset.request)).design;
+    const facts = wasm.run({ task: { describe: {} } }).describe.design;
+    return { row: d.designs[7], index: facts.indices[0].name, a: facts.parameters[0], h: facts.parameters[1] };
+  });
+  const frame = JSON.parse(await page.$eval('#design-canvas', (c) => c.dataset.frame));
+  assert.equal(frame.field, core.index, 'the chart shows describe\'s first index');
+  assert.equal(Number(hover.value), core.row[core.index] * frame.valueFactor, `hover ${hover.text}`);
+  assert.match(hover.text, /a = [\d.]+ mm, h = [\d.]+ mm: /);
+
+  // A click loads the design (a and h of cell (2, 2): the ranges' upper ends) and re-analyses.
+  const before = { a: await page.inputValue('#geo-a'), h: await page.inputValue('#geo-h'), q: await page.textContent('#q-1') };
+  const corner = await designPoint(page, 2, 2);
+  await page.mouse.click(corner.x, corner.y);
+  await page.waitForFunction((q) => document.querySelector('#q-1').textContent !== q, before.q, { timeout: TIMEOUT });
+  const after = { a: Number(await page.inputValue('#geo-a')), h: Number(await page.inputValue('#geo-h')) };
+  assert.notEqual(String(after.a), before.a);
+  assert.notEqual(String(after.h), before.h);
+  assert.ok(Math.abs(after.a - core.a.defaultRange[1] * 1e3) < 1e-9, `a = ${after.a} mm`);
+  assert.ok(Math.abs(after.h - core.h.defaultRange[1] * 1e3) < 1e-9, `h = ${after.h} mm`);
+  assert.equal(await page.$eval('#results', (e) => e.dataset.state), 'ready');
+  await page.$eval('#design', (e) => e.scrollIntoView());
+  await page.screenshot({ path: path.join(ARTIFACTS, 'design-chart.png'), clip: await page.$eval('#design', (e) => { const r = e.getBoundingClientRect(); return { x: r.x, y: r.y, width: r.width, height: r.height }; }) });
+  if (process.env.PSP3_UPDATE_SCREENSHOT === '1') await fsp.copyFile(path.join(ARTIFACTS, 'design-chart.png'), path.join(ROOT, 'docs', 'screenshots', 'design-chart.png'));
+
+  // Cancel stops the pool: a slow chart (25 × 25 designs of 61 × 61 cells).
+  await type(page, '#map-u-count', 61);
+  await type(page, '#map-v-count', 61);
+  await type(page, '#design-u-count', 25);
+  await type(page, '#design-v-count', 25);
+  await page.click('#design-run');
+  await page.waitForFunction(() => Number(document.querySelector('#design').dataset.progress) > 0, null, { timeout: TIMEOUT });
+  assert.ok(Number(await page.$eval('#design', (e) => e.dataset.progress)) < 1, 'the slow chart finished before it could be cancelled');
+  await page.click('#design-cancel');
+  const stopped = await page.$eval('#design', (e) => ({ workers: e.dataset.workers, progress: e.dataset.progress, state: e.dataset.state }));
+  assert.equal(stopped.workers, '0', 'workers left running');
+  assert.equal(stopped.state, 'drawn', 'the last chart stays');
+  assert.equal(await page.textContent('#design-status'), 'cancelled');
+  await page.waitForTimeout(1500);
+  assert.equal(await page.$eval('#design', (e) => e.dataset.progress), stopped.progress, 'progress after cancel');
+  // And a new chart computes.
+  await type(page, '#design-u-count', 2);
+  await type(page, '#design-v-count', 2);
+  await page.click('#design-run');
+  await page.waitForFunction(() => /^4 designs/.test(document.querySelector('#design-status').textContent), null, { timeout: TIMEOUT });
+  assert.equal(await page.$eval('#design', (e) => e.dataset.state), 'drawn');
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
 test('screenshot', async () => {
   const { page } = await open(base);
   await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
