@@ -1,6 +1,7 @@
 //! A guard on every response: walks it as serde would serialise it and
 //! reports the path of the first NaN or infinite number, because serde_json
-//! would silently turn such a number into `null`.
+//! would silently turn such a number into `null`. `finite_json` is the
+//! same guard riding on serde_json as it writes the text.
 
 use serde::ser::{self, Serialize};
 
@@ -18,7 +19,7 @@ struct Checker {
 
 /// One step of the path to a number, formatted only when a non-finite one
 /// is found (the guard walks every number of every response).
-enum Segment {
+pub(super) enum Segment {
     /// `[k]`: a sequence element, or a map value whose key is no string.
     Index(usize),
     /// `.name`: a struct field.

@@ -28,45 +28,50 @@ pub struct JsonError {
 ///
 /// A [`JsonError`] when `text` is not JSON or not a `T`.
 pub fn from_json<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
-    serde_json::from_str(text).map_err(|e| {
-        let message = e.to_string();
-        let at = match e.line() {
-            0 => 0,
-            line => line_start(text, line) + e.column(),
-        };
-        let mut scan = Scanner::default();
-        let bytes = &text.as_bytes()[..at.min(text.len())];
-        let path = match e.classify() {
-            // At a syntax error serde_json points at the offending byte,
-            // which it peeked at and did not read; except a closing bracket
-            // that closes what is open (`{"task": {"modes": {}, "x": 1}}`:
-            // the task's value ends there, and what follows is an error of
-            // the task).
-            Category::Syntax => {
-                let (before, last) = bytes.split_at(bytes.len().saturating_sub(1));
-                scan.read(before);
-                let closed = last.first().is_some_and(|b| scan.closes(*b));
-                if closed {
-                    scan.read(last);
-                }
-                scan.path(closed || CONTAINER_ERRORS.iter().any(|m| message.starts_with(m)), false)
+    serde_json::from_str(text).map_err(|e| json_error(text, &e))
+}
+
+/// The [`JsonError`] of serde_json's error `e` reading `text`. Out of line:
+/// inlined, it would be copied into every type's [`from_json`].
+#[inline(never)]
+fn json_error(text: &str, e: &serde_json::Error) -> JsonError {
+    let message = e.to_string();
+    let at = match e.line() {
+        0 => 0,
+        line => line_start(text, line) + e.column(),
+    };
+    let mut scan = Scanner::default();
+    let bytes = &text.as_bytes()[..at.min(text.len())];
+    let path = match e.classify() {
+        // At a syntax error serde_json points at the offending byte,
+        // which it peeked at and did not read; except a closing bracket
+        // that closes what is open (`{"task": {"modes": {}, "x": 1}}`:
+        // the task's value ends there, and what follows is an error of
+        // the task).
+        Category::Syntax => {
+            let (before, last) = bytes.split_at(bytes.len().saturating_sub(1));
+            scan.read(before);
+            let closed = last.first().is_some_and(|b| scan.closes(*b));
+            if closed {
+                scan.read(last);
             }
-            Category::Eof => {
-                scan.read(bytes);
-                scan.path(CONTAINER_ERRORS.iter().any(|m| message.starts_with(m)), false)
-            }
-            Category::Data | Category::Io => {
-                scan.read(bytes);
-                // An array or object of the wrong type is entered when read
-                // through `deserialize_any`: the opened container is the
-                // value at fault, unless the error is about what follows.
-                let next = text.as_bytes()[bytes.len()..].iter().find(|b| !b.is_ascii_whitespace());
-                let entered = scan.opened && message.starts_with("invalid type") && !matches!(next, Some(b'[' | b'{'));
-                scan.path(entered, message.starts_with("unknown variant") || message.starts_with("invalid length"))
-            }
-        };
-        JsonError { path, message }
-    })
+            scan.path(closed || CONTAINER_ERRORS.iter().any(|m| message.starts_with(m)), false)
+        }
+        Category::Eof => {
+            scan.read(bytes);
+            scan.path(CONTAINER_ERRORS.iter().any(|m| message.starts_with(m)), false)
+        }
+        Category::Data | Category::Io => {
+            scan.read(bytes);
+            // An array or object of the wrong type is entered when read
+            // through `deserialize_any`: the opened container is the
+            // value at fault, unless the error is about what follows.
+            let next = text.as_bytes()[bytes.len()..].iter().find(|b| !b.is_ascii_whitespace());
+            let entered = scan.opened && message.starts_with("invalid type") && !matches!(next, Some(b'[' | b'{'));
+            scan.path(entered, message.starts_with("unknown variant") || message.starts_with("invalid length"))
+        }
+    };
+    JsonError { path, message }
 }
 
 /// serde_json's syntax errors that belong to the object or array being

@@ -8,6 +8,7 @@ mod describe;
 mod design_response;
 mod error;
 mod finite;
+mod finite_json;
 mod json_path;
 mod packed;
 mod request;

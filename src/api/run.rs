@@ -2,6 +2,7 @@
 //! that holds no NaN or ∞. Each task lives in its own module (`task/`).
 
 use super::error::ApiError;
+use super::finite_json::Refused;
 use super::packed::PackedSweep;
 use super::request::{Request, Task};
 use super::response::Response;
@@ -65,8 +66,11 @@ pub fn run_json(request: &str) -> Result<String, ApiError> {
 pub fn run_json_with_progress(request: &str, progress: &mut dyn FnMut(f64)) -> Result<String, ApiError> {
     let req: Request = super::from_json(request)
         .map_err(|e| ApiError::new(if e.path.is_empty() { "request".into() } else { e.path }, e.message))?;
-    let resp = run_with_progress(&req, progress)?;
-    serde_json::to_string(&resp).map_err(|e| ApiError::new("response", e.to_string()))
+    // The guard of `run_with_progress`, applied while writing the text.
+    super::finite_json::to_json(&answer(&req, progress)?).map_err(|e| match e {
+        Refused::NonFinite(path) => non_finite(&path),
+        Refused::Json(e) => ApiError::new("response", e.to_string()),
+    })
 }
 
 /// Validates the robot, then dispatches to the task's module.
@@ -92,9 +96,14 @@ fn answer(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<Response, 
 fn all_finite<T: serde::Serialize>(response: T) -> Result<T, ApiError> {
     match super::finite::first_non_finite(&response) {
         None => Ok(response),
-        Some(path) => Err(ApiError::new(
-            "task",
-            format!("the result holds a non-finite number at response{path}; this is a bug, please report the request"),
-        )),
+        Some(path) => Err(non_finite(&path)),
     }
+}
+
+/// The error of a non-finite number at `path` in the response.
+fn non_finite(path: &str) -> ApiError {
+    ApiError::new(
+        "task",
+        format!("the result holds a non-finite number at response{path}; this is a bug, please report the request"),
+    )
 }
