@@ -1,20 +1,17 @@
-//! A guard on every response: walks it as serde would serialise it and
-//! reports the path of the first NaN or infinite number, because serde_json
-//! would silently turn such a number into `null`. `finite_json` is the
-//! same guard riding on serde_json as it writes the text.
+//! A guard on every response: the path of the first NaN or infinite
+//! number, because serde_json would silently turn such a number into
+//! `null`. The rule lives in one place, `finite_json`'s guard: it rides on
+//! serde_json as a JSON response is written, and on [`Discard`] here to
+//! check a response that is handed over as a value (`run`, the packed
+//! sweep's meta).
 
 use serde::ser::{self, Serialize};
 
+use super::finite_json::guarded;
+
 /// Path of the first non-finite number in `value`, if any.
 pub(crate) fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
-    let mut c = Checker { path: Vec::new(), found: None };
-    let _ = value.serialize(&mut c);
-    c.found
-}
-
-struct Checker {
-    path: Vec<Segment>,
-    found: Option<String>,
+    guarded(value, Discard).err()
 }
 
 /// One step of the path to a number, formatted only when a non-finite one
@@ -42,8 +39,13 @@ impl std::fmt::Display for Segment {
     }
 }
 
+/// A serializer that writes nothing: it visits every value (so that the
+/// guard around it sees every number) and keeps none.
+pub(super) struct Discard;
+
+/// [`Discard`]'s error: only the guard stops it.
 #[derive(Debug)]
-struct Stop;
+pub(super) struct Stop;
 
 impl std::fmt::Display for Stop {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
@@ -57,130 +59,80 @@ impl ser::Error for Stop {
     }
 }
 
-impl Checker {
-    fn number(&mut self, v: f64) -> Result<(), Stop> {
-        if v.is_finite() {
-            Ok(())
-        } else {
-            self.found = Some(self.path.iter().map(ToString::to_string).collect());
-            Err(Stop)
-        }
-    }
-    fn nested<T: Serialize + ?Sized>(&mut self, key: Segment, v: &T) -> Result<(), Stop> {
-        self.path.push(key);
-        let r = v.serialize(&mut *self);
-        self.path.pop();
-        r
-    }
-}
-
-/// Sequences, maps and structs all come here: one element at a time.
-struct Compound<'a> {
-    c: &'a mut Checker,
-    index: usize,
-    /// The key of the map value to come, when it is a string.
-    key: Option<String>,
-}
-
 macro_rules! ok_scalars {
     ($($f:ident: $t:ty),*) => { $(fn $f(self, _: $t) -> Result<(), Stop> { Ok(()) })* };
 }
 
-impl<'a> ser::Serializer for &'a mut Checker {
+impl ser::Serializer for Discard {
     type Ok = ();
     type Error = Stop;
-    type SerializeSeq = Compound<'a>;
-    type SerializeTuple = Compound<'a>;
-    type SerializeTupleStruct = Compound<'a>;
-    type SerializeTupleVariant = Compound<'a>;
-    type SerializeMap = Compound<'a>;
-    type SerializeStruct = Compound<'a>;
-    type SerializeStructVariant = Compound<'a>;
+    type SerializeSeq = Discard;
+    type SerializeTuple = Discard;
+    type SerializeTupleStruct = Discard;
+    type SerializeTupleVariant = Discard;
+    type SerializeMap = Discard;
+    type SerializeStruct = Discard;
+    type SerializeStructVariant = Discard;
 
     ok_scalars!(serialize_bool: bool, serialize_i8: i8, serialize_i16: i16, serialize_i32: i32, serialize_i64: i64,
-        serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64, serialize_char: char,
-        serialize_str: &str, serialize_bytes: &[u8]);
+        serialize_i128: i128, serialize_u8: u8, serialize_u16: u16, serialize_u32: u32, serialize_u64: u64,
+        serialize_u128: u128, serialize_f32: f32, serialize_f64: f64, serialize_char: char, serialize_str: &str,
+        serialize_bytes: &[u8], serialize_unit_struct: &'static str);
 
-    fn serialize_f32(self, v: f32) -> Result<(), Stop> {
-        self.number(f64::from(v))
-    }
-    fn serialize_f64(self, v: f64) -> Result<(), Stop> {
-        self.number(v)
-    }
     fn serialize_none(self) -> Result<(), Stop> {
         Ok(())
     }
     fn serialize_some<T: Serialize + ?Sized>(self, v: &T) -> Result<(), Stop> {
-        v.serialize(self)
+        v.serialize(Discard)
     }
     fn serialize_unit(self) -> Result<(), Stop> {
-        Ok(())
-    }
-    fn serialize_unit_struct(self, _: &'static str) -> Result<(), Stop> {
         Ok(())
     }
     fn serialize_unit_variant(self, _: &'static str, _: u32, _: &'static str) -> Result<(), Stop> {
         Ok(())
     }
     fn serialize_newtype_struct<T: Serialize + ?Sized>(self, _: &'static str, v: &T) -> Result<(), Stop> {
-        v.serialize(self)
+        v.serialize(Discard)
     }
     fn serialize_newtype_variant<T: Serialize + ?Sized>(
         self,
         _: &'static str,
         _: u32,
-        variant: &'static str,
+        _: &'static str,
         v: &T,
     ) -> Result<(), Stop> {
-        self.nested(Segment::Variant(variant), v)
+        v.serialize(Discard)
     }
-    fn serialize_seq(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0, key: None })
+    fn serialize_seq(self, _: Option<usize>) -> Result<Discard, Stop> {
+        Ok(Discard)
     }
-    fn serialize_tuple(self, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0, key: None })
+    fn serialize_tuple(self, _: usize) -> Result<Discard, Stop> {
+        Ok(Discard)
     }
-    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0, key: None })
+    fn serialize_tuple_struct(self, _: &'static str, _: usize) -> Result<Discard, Stop> {
+        Ok(Discard)
     }
-    fn serialize_tuple_variant(self, _: &'static str, _: u32, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0, key: None })
+    fn serialize_tuple_variant(self, _: &'static str, _: u32, _: &'static str, _: usize) -> Result<Discard, Stop> {
+        Ok(Discard)
     }
-    fn serialize_map(self, _: Option<usize>) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0, key: None })
+    fn serialize_map(self, _: Option<usize>) -> Result<Discard, Stop> {
+        Ok(Discard)
     }
-    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0, key: None })
+    fn serialize_struct(self, _: &'static str, _: usize) -> Result<Discard, Stop> {
+        Ok(Discard)
     }
-    fn serialize_struct_variant(
-        self,
-        _: &'static str,
-        _: u32,
-        _: &'static str,
-        _: usize,
-    ) -> Result<Compound<'a>, Stop> {
-        Ok(Compound { c: self, index: 0, key: None })
+    fn serialize_struct_variant(self, _: &'static str, _: u32, _: &'static str, _: usize) -> Result<Discard, Stop> {
+        Ok(Discard)
     }
 }
 
-impl Compound<'_> {
-    fn element<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
-        let key = Segment::Index(self.index);
-        self.index += 1;
-        self.c.nested(key, v)
-    }
-    fn field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), Stop> {
-        self.c.nested(Segment::Field(key), v)
-    }
-}
-
-macro_rules! seq_like {
+macro_rules! discard_elements {
     ($($tr:ident :: $m:ident),*) => {$(
-        impl ser::$tr for Compound<'_> {
+        impl ser::$tr for Discard {
             type Ok = ();
             type Error = Stop;
             fn $m<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
-                self.element(v)
+                v.serialize(Discard)
             }
             fn end(self) -> Result<(), Stop> {
                 Ok(())
@@ -188,41 +140,34 @@ macro_rules! seq_like {
         }
     )*};
 }
-seq_like!(
+discard_elements!(
     SerializeSeq::serialize_element,
     SerializeTuple::serialize_element,
     SerializeTupleStruct::serialize_field,
     SerializeTupleVariant::serialize_field
 );
 
-impl ser::SerializeMap for Compound<'_> {
+impl ser::SerializeMap for Discard {
     type Ok = ();
     type Error = Stop;
-    fn serialize_key<T: Serialize + ?Sized>(&mut self, key: &T) -> Result<(), Stop> {
-        self.key = match serde_json::to_value(key) {
-            Ok(serde_json::Value::String(k)) => Some(k),
-            _ => None,
-        };
-        Ok(())
+    fn serialize_key<T: Serialize + ?Sized>(&mut self, k: &T) -> Result<(), Stop> {
+        k.serialize(Discard)
     }
     fn serialize_value<T: Serialize + ?Sized>(&mut self, v: &T) -> Result<(), Stop> {
-        match self.key.take() {
-            Some(k) => self.c.nested(Segment::Key(k), v),
-            None => self.element(v),
-        }
+        v.serialize(Discard)
     }
     fn end(self) -> Result<(), Stop> {
         Ok(())
     }
 }
 
-macro_rules! struct_like {
+macro_rules! discard_fields {
     ($($tr:ident),*) => {$(
-        impl ser::$tr for Compound<'_> {
+        impl ser::$tr for Discard {
             type Ok = ();
             type Error = Stop;
-            fn serialize_field<T: Serialize + ?Sized>(&mut self, key: &'static str, v: &T) -> Result<(), Stop> {
-                self.field(key, v)
+            fn serialize_field<T: Serialize + ?Sized>(&mut self, _: &'static str, v: &T) -> Result<(), Stop> {
+                v.serialize(Discard)
             }
             fn end(self) -> Result<(), Stop> {
                 Ok(())
@@ -230,7 +175,7 @@ macro_rules! struct_like {
         }
     )*};
 }
-struct_like!(SerializeStruct, SerializeStructVariant);
+discard_fields!(SerializeStruct, SerializeStructVariant);
 
 #[cfg(test)]
 mod tests {

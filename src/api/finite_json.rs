@@ -1,9 +1,10 @@
-//! The guard of `finite` applied while serde_json writes the text:
-//! [`to_json`] refuses the first NaN or infinite number (at the path
-//! [`first_non_finite`](super::finite::first_non_finite) gives) instead of
-//! writing `null`. A JSON response is then walked once, and each type's
-//! `Serialize` is compiled once for the wasm module, not once for the walk
-//! and once for the text (BENCHMARKS.md, "Shipped size").
+//! The guard against non-finite numbers, applied while a serializer
+//! runs: [`to_json`] refuses the first NaN or infinite number while
+//! serde_json writes the text, instead of writing `null`; a JSON response
+//! is then walked once, and each type's `Serialize` is compiled once for
+//! the wasm module (BENCHMARKS.md, "Shipped size").
+//! [`first_non_finite`](super::finite::first_non_finite) runs the same
+//! guard over a serializer that writes nothing.
 
 use std::cell::RefCell;
 
@@ -21,19 +22,30 @@ pub(crate) enum Refused {
 }
 
 /// `serde_json::to_string(value)`, refusing the first non-finite number
-/// (in the order [`first_non_finite`](super::finite::first_non_finite)
-/// finds it) instead of writing `null`.
+/// instead of writing `null`.
 pub(crate) fn to_json<T: Serialize + ?Sized>(value: &T) -> Result<String, Refused> {
-    let state = Path::default();
     let mut out = Vec::with_capacity(128);
-    let mut json = serde_json::Serializer::new(&mut out);
-    match value.serialize(Guard { ser: &mut json, path: &state }) {
+    match guarded(value, &mut serde_json::Serializer::new(&mut out)) {
         // serde_json writes only UTF-8.
-        Ok(()) => Ok(String::from_utf8(out).unwrap_or_default()),
-        Err(e) => Err(match state.into_path() {
-            Some(path) => Refused::NonFinite(path),
-            None => Refused::Json(e),
-        }),
+        Ok(Ok(())) => Ok(String::from_utf8(out).unwrap_or_default()),
+        Ok(Err(e)) => Err(Refused::Json(e)),
+        Err(path) => Err(Refused::NonFinite(path)),
+    }
+}
+
+/// `value` serialised by `ser` through the guard: `Err(path)` of the first
+/// non-finite number (in serialisation order), else what `ser` answered.
+/// The one home of the rule; [`first_non_finite`](super::finite::first_non_finite)
+/// runs it over a serializer that writes nothing.
+pub(super) fn guarded<T: Serialize + ?Sized, S: ser::Serializer>(
+    value: &T,
+    ser: S,
+) -> Result<Result<S::Ok, S::Error>, String> {
+    let state = Path::default();
+    let r = value.serialize(Guard { ser, path: &state });
+    match state.into_path() {
+        Some(path) => Err(path),
+        None => Ok(r),
     }
 }
 
