@@ -208,12 +208,73 @@ pub fn run_sweep_packed(
         let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
     };
     let packed = crate::api::run_sweep_packed(&req, &mut report).map_err(|e| api_error(&e))?;
+    packed_to_js(&packed)
+}
+
+/// `{meta, status, values}` of a packed sweep, its arrays typed.
+fn packed_to_js(packed: &crate::api::PackedSweep) -> Result<JsValue, JsError> {
     let out = js_sys::Object::new();
     let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
     set("meta", &to_js(&packed.meta)?).map_err(|_| error("", "cannot build the result"))?;
     set("status", &js_sys::Uint8Array::from(&packed.status[..])).map_err(|_| error("", "cannot build the result"))?;
     set("values", &js_sys::Float64Array::from(&packed.values[..])).map_err(|_| error("", "cannot build the result"))?;
     Ok(out.into())
+}
+
+/// Part `index` of `of` of a sweep request's cells as plain numbers (every
+/// `of`-th block of 8 rows from block `index`), what one worker of a pool
+/// computes: [`run_sweep_assembled`] makes the whole sweep of all the
+/// parts. A worker can post the array as a transferable.
+///
+/// # Errors
+///
+/// The [`ApiError`] JSON; `task` when the request is not a sweep, `part`
+/// unless `index < of`.
+#[wasm_bindgen]
+pub fn run_sweep_part(
+    #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
+    index: usize,
+    of: usize,
+) -> Result<js_sys::Float64Array, JsError> {
+    let req: crate::api::Request = from_js(&request, "request")?;
+    let part = crate::api::run_sweep_part(&req, index, of).map_err(|e| api_error(&e))?;
+    Ok(js_sys::Float64Array::from(&part[..]))
+}
+
+/// [`run_sweep_packed`] assembled from `parts` (every part
+/// [`run_sweep_part`] made of the same request, in any order): the blocks
+/// recorded in grid order, then refined and checked, the same answer bit
+/// for bit. Progress as [`run_sweep_packed`]'s, over the rows recorded.
+///
+/// # Errors
+///
+/// The [`ApiError`] JSON; `parts` when it is not an array or a block is
+/// missing or twice, `parts[k]` when part `k` is not a `Float64Array` or
+/// not one of this sweep's.
+#[wasm_bindgen(unchecked_return_type = "PackedSweep")]
+pub fn run_sweep_assembled(
+    #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "Float64Array[]")] parts: JsValue,
+    #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
+) -> Result<JsValue, JsError> {
+    let req: crate::api::Request = from_js(&request, "request")?;
+    if !js_sys::Array::is_array(&parts) {
+        return Err(error("parts", "must be an array of Float64Array parts"));
+    }
+    let parts = js_sys::Array::from(&parts)
+        .iter()
+        .enumerate()
+        .map(|(k, p)| {
+            p.dyn_into::<js_sys::Float64Array>()
+                .map(|a| a.to_vec())
+                .map_err(|_| error(&format!("parts[{k}]"), "must be a Float64Array"))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut report = |f: f64| {
+        let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
+    };
+    let packed = crate::api::run_sweep_assembled(&req, &parts, &mut report).map_err(|e| api_error(&e))?;
+    packed_to_js(&packed)
 }
 
 /// [`draw_heatmap`] for a sweep packed by [`run_sweep_packed`].

@@ -258,7 +258,7 @@ export interface MonteCarloOut {
                 q99: number | null; q999: number | null; outside: number | null;
                 histogram: { min: number; max: number; counts: number[] } }[];
 }
-/** A sweep from run_sweep_packed: the per-cell arrays of `meta` are empty;
+/** A sweep from run_sweep_packed (or run_sweep_assembled): the per-cell arrays of `meta` are empty;
  *  `values` holds the fields of DescribeResult.fields one after another
  *  (each status.length long), NaN for null. */
 export interface PackedSweep { meta: SweepResult; status: Uint8Array; values: Float64Array }

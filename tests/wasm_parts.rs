@@ -1,0 +1,72 @@
+//! The wasm exports a page's worker pool calls, under Node
+//! (`wasm-bindgen-test-runner`): a sweep's parts (`run_sweep_part`, each a
+//! `Float64Array`) assembled by `run_sweep_assembled` are `run_sweep_packed`
+//! bit for bit — meta, statuses and the bits of every value — in any order
+//! and for any number of parts; parts that are not typed arrays are
+//! refused by name.
+
+#![cfg(target_arch = "wasm32")]
+
+use wasm_bindgen::{JsCast, JsValue};
+use wasm_bindgen_test::wasm_bindgen_test;
+
+fn js(text: &str) -> JsValue {
+    js_sys::JSON::parse(text).unwrap()
+}
+
+fn get(o: &JsValue, k: &str) -> JsValue {
+    js_sys::Reflect::get(o, &k.into()).unwrap()
+}
+
+/// A packed sweep as text and bits: meta as JSON, the statuses, the values' bits.
+fn fingerprint(packed: &JsValue) -> (String, Vec<u8>, Vec<u64>) {
+    let meta = js_sys::JSON::stringify(&get(packed, "meta")).unwrap().as_string().unwrap();
+    let status = get(packed, "status").dyn_into::<js_sys::Uint8Array>().unwrap().to_vec();
+    let values = get(packed, "values").dyn_into::<js_sys::Float64Array>().unwrap().to_vec();
+    (meta, status, values.iter().map(|x| x.to_bits()).collect())
+}
+
+fn error_field(e: wasm_bindgen::JsError) -> String {
+    let text = get(&JsValue::from(e), "message").as_string().unwrap();
+    get(&js(&text), "field").as_string().unwrap()
+}
+
+/// Zαβ with a spec (its refinement and exact checks run in the assembly), 37 rows: 5 blocks.
+const REQUEST: &str = r#"{"task": {"sweep": {"mode": ["z", "alpha", "beta"], "fixedValue": 0.2,
+    "u": {"min": -0.6, "max": 0.6, "count": 23}, "v": {"min": -0.6, "max": 0.6, "count": 37},
+    "poseSpec": {"alpha": 1e-4, "beta": 1e-4}}}}"#;
+
+#[wasm_bindgen_test]
+fn assembled_parts_are_the_packed_sweep_bit_for_bit() {
+    let none = js_sys::Function::new_no_args("");
+    let whole = psp3::wasm::run_sweep_packed(js(REQUEST), &none).unwrap();
+    assert!(fingerprint(&whole).1.contains(&0), "no reachable cell");
+    for of in [1, 2, 3, 7] {
+        // In reverse: the order of the parts does not matter.
+        let parts = js_sys::Array::new();
+        for k in (0..of).rev() {
+            parts.push(&psp3::wasm::run_sweep_part(js(REQUEST), k, of).unwrap());
+        }
+        let seen = js_sys::Array::new();
+        let record = js_sys::Function::new_with_args("f", "this.push(f)").bind0(&seen);
+        let assembled = psp3::wasm::run_sweep_assembled(js(REQUEST), parts.into(), &record).unwrap();
+        assert!(fingerprint(&assembled) == fingerprint(&whole), "{of} parts differ from the packed sweep");
+        assert_eq!(seen.pop().as_f64(), Some(1.0), "{of} parts: progress ends at 1");
+    }
+}
+
+#[wasm_bindgen_test]
+fn parts_that_are_not_typed_arrays_are_refused_by_name() {
+    let none = js_sys::Function::new_no_args("");
+    let part = psp3::wasm::run_sweep_part(js(REQUEST), 0, 2).unwrap();
+    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), js(r#"{"a": 1}"#), &none).unwrap_err();
+    assert_eq!(error_field(e), "parts");
+    let parts = js_sys::Array::of2(&part, &js("[1, 2]"));
+    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), parts.into(), &none).unwrap_err();
+    assert_eq!(error_field(e), "parts[1]");
+    // A missing part: the core names `parts`.
+    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), js_sys::Array::of1(&part).into(), &none).unwrap_err();
+    assert_eq!(error_field(e), "parts");
+    let e = psp3::wasm::run_sweep_part(js(REQUEST), 2, 2).unwrap_err();
+    assert_eq!(error_field(e), "part");
+}
