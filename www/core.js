@@ -1,9 +1,10 @@
 //! Core calls: loads the wasm module, runs requests on the main thread
-//! (`call`), holds the core's `describe` facts (`facts`), and runs sweeps
-//! (`sweeper`), specification checks with their Monte-Carlo
-//! (`specifier`) and error budgets (`budgeter`) each in a module worker of
-//! its own, and design charts in a pool of them (`designPool`). The only module
-//! besides draw.js and worker.js that touches the wasm exports.
+//! (`call`), holds the core's `describe` facts (`facts`), views a packed
+//! sweep (`sweepView`), and runs specification checks with their
+//! Monte-Carlo (`specifier`) and error budgets (`budgeter`) each in a
+//! module worker of its own (map sweeps and design charts run on the
+//! pools of pool.js). The only module besides draw.js and worker.js that
+//! touches the wasm exports.
 
 import init, * as wasm from './pkg/psp3.js';
 import { CoreError, describe } from './errors.js';
@@ -63,12 +64,12 @@ export function defaultFixedIndex(mode) {
 }
 
 /**
- * A packed sweep (run_sweep_packed) as a SweepResult-shaped object whose
+ * A packed sweep (run_sweep_packed, run_sweep_assembled) as a SweepResult-shaped object whose
  * per-cell fields are views into the one Float64Array (NaN = no value),
  * laid out as describe's `fields` say; `cells[name]` is the view of a
  * field by its packed name, `packed` keeps the arrays for drawing.
  */
-function sweepView(packed) {
+export function sweepView(packed) {
   const n = packed.status.length;
   const out = { ...packed.meta, status: packed.status, cells: {}, packed };
   for (const f of facts().fields) if (f.index !== null) out[f.key] = [];
@@ -83,12 +84,11 @@ function sweepView(packed) {
 
 /**
  * A module worker running one request at a time; cancel = terminate. A
- * sweep resolves to its sweepView, any other request to the response's
- * `kind` part.
+ * request resolves to the response's `kind` part.
  */
 class Runner {
   constructor(what) {
-    this.what = what; // for messages: "sweep", "specification"
+    this.what = what; // for messages: "specification", "budget"
     this.worker = null;
     this.nextId = 1;
     this.pending = null; // {id, resolve, reject, onProgress}
@@ -114,9 +114,6 @@ class Runner {
     else if (msg.error) {
       this.pending = null;
       p.reject(new CoreError(msg.error));
-    } else if ('packed' in msg) {
-      this.pending = null;
-      p.resolve(sweepView(msg.packed));
     } else if ('response' in msg) {
       this.pending = null;
       const r = msg.response;
@@ -125,7 +122,7 @@ class Runner {
     }
   }
 
-  /** Run a request; resolves to the sweep (see sweepView) or the result. */
+  /** Run a request; resolves to the result. */
   run(request, onProgress) {
     this.cancel();
     if (!this.worker) this.spawn();
@@ -152,119 +149,8 @@ class Runner {
   }
 }
 
-/** The page's sweep worker. */
-export const sweeper = new Runner('sweep');
-
 /** The worker of the Specification panel (its Monte-Carlo runs there). */
 export const specifier = new Runner('specification');
 
 /** The worker of the Error budget panel. */
 export const budgeter = new Runner('budget');
-
-/**
- * A pool of module workers sharing one design chart's rows: each worker
- * takes the next row block (`task.design.rows`, one v row), the core
- * computes it at the whole chart's axis values, and the blocks are put
- * back in row order, which is the whole chart bit for bit (the core's
- * contract, tests/design.rs). The pool has min(hardwareConcurrency,
- * describe.design.maxWorkers) workers; cancel terminates them all.
- */
-class DesignPool {
-  constructor() {
-    this.workers = [];
-    this.job = null; // {reject, ...} of the chart being computed
-  }
-
-  /** How many workers a chart uses. */
-  size() {
-    return Math.max(1, Math.min(navigator.hardwareConcurrency || 1, facts().design.maxWorkers));
-  }
-
-  /** Workers alive now. */
-  get alive() {
-    return this.workers.length;
-  }
-
-  get busy() {
-    return this.job !== null;
-  }
-
-  spawn() {
-    const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
-    this.workers.push(w);
-    return w;
-  }
-
-  /**
-   * Compute the design `request` (its `task.design` without `rows`);
-   * `onProgress(fraction, workers)` after each row block. Resolves to the
-   * DesignResult of every row: the first block's answer with every
-   * block's `v` and `designs` in row order.
-   */
-  compute(request, onProgress) {
-    this.cancel();
-    const rows = request.task.design.v.count;
-    const n = Math.min(this.size(), rows);
-    while (this.workers.length < n) this.spawn();
-    return new Promise((resolve, reject) => {
-      const parts = new Array(rows).fill(null);
-      let next = 0;
-      let finished = 0;
-      let id = 1;
-      const job = { reject };
-      this.job = job;
-      const fail = (err) => {
-        if (this.job !== job) return;
-        this.job = null;
-        // A worker that failed, or siblings still on the chart: start afresh.
-        this.terminate();
-        reject(err);
-      };
-      const give = (worker) => {
-        if (next >= rows) return;
-        const start = next++;
-        const block = { ...request, task: { design: { ...request.task.design, rows: { start, end: start + 1 } } } };
-        const mine = id++;
-        worker.onmessage = (e) => {
-          const msg = e.data;
-          if (this.job !== job || !msg || msg.id !== mine || msg.progress) return;
-          if (msg.error) return fail(new CoreError(msg.error));
-          const part = msg.response?.design;
-          if (!part) return fail(new CoreError({ field: '', message: 'the core answered without a “design” result' }));
-          parts[start] = part;
-          finished += 1;
-          onProgress?.(finished / rows, n);
-          if (finished === rows) {
-            this.job = null;
-            resolve({ ...parts[0], v: parts.flatMap((p) => p.v), designs: parts.flatMap((p) => p.designs) });
-          } else give(worker);
-        };
-        worker.onerror = (e) => {
-          e.preventDefault();
-          fail(new CoreError({ field: '', message: `a design worker failed: ${e.message || 'could not start (is www/pkg built?)'}` }));
-        };
-        worker.postMessage({ id: mine, request: block });
-      };
-      for (const w of this.workers.slice(0, n)) give(w);
-    });
-  }
-
-  terminate() {
-    for (const w of this.workers) w.terminate();
-    this.workers = [];
-  }
-
-  /** Stop the chart being computed: every worker is terminated (new ones start with the next chart). */
-  cancel() {
-    const job = this.job;
-    this.job = null;
-    if (!job) return;
-    this.terminate();
-    const err = new Error('cancelled');
-    err.cancelled = true;
-    job.reject(err);
-  }
-}
-
-/** The workers of the Design chart section. */
-export const designPool = new DesignPool();

@@ -4,12 +4,13 @@
 //! core draws of the `design` task's answer. The chart's workspace sweep
 //! is the map's (the form's mode, fixed input, region, grid and
 //! tolerances). The designs' rows are shared among a pool of workers
-//! (core.js `designPool`); this module only assembles what they answer
+//! (pool.js `designPool`); this module only assembles what they answer
 //! and hands it to the core to draw; the hover and the click read the
 //! core's hit test (design_cell).
 
 import { h, fill, byId as $ } from './dom.js';
-import { facts, designPool } from './core.js';
+import { facts } from './core.js';
+import { designPool } from './pool.js';
 import * as draw from './draw.js';
 import { readForm, setField } from './form.js';
 import { readSweepRequest } from './map.js';
@@ -91,7 +92,7 @@ export function computeChart() {
   $('design-cancel').disabled = false;
   status.textContent = `computing ${u.count} × ${v.count} designs…`;
   const t0 = performance.now();
-  const done = designPool.compute(req, (fraction, workers) => {
+  const done = designPool.designChart(req, (fraction, workers) => {
     if (run !== runs) return;
     $('design-progress').value = fraction;
     section.dataset.progress = String(fraction);

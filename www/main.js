@@ -1,6 +1,6 @@
 //! The page's boot: loads the wasm core and its describe facts, wires the
-//! controls to the modules (form, results, spec, budget, map, trajectory,
-//! link), runs
+//! controls to the modules (form, results, spec, budget, map and its
+//! sweeps, trajectory, link), runs
 //! the analysis of the form, and applies a link's state. No numerics live
 //! in the page: every number shown comes from the core, converted to mm
 //! and degrees by units.js; drawing goes through draw.js.
@@ -8,13 +8,14 @@
 import * as draw from './draw.js';
 import { byId as $, copyText, download } from './dom.js';
 import { describe } from './errors.js';
-import { load, loadFacts, call, callJson, sweeper } from './core.js';
+import { load, loadFacts, call, callJson } from './core.js';
 import * as form from './form.js';
 import { reportError, showNotice } from './marks.js';
 import { renderAnalysis, drawRobot } from './results.js';
 import * as status from './status.js';
 import * as units from './unitchoice.js';
 import * as map from './map.js';
+import * as sweep from './sweep.js';
 import * as design from './design.js';
 import * as spec from './spec.js';
 import * as budget from './budget.js';
@@ -74,7 +75,7 @@ function showAnalysis(res, req) {
   form.updateBranches(res);
   // Start the map and the spec check first: the workers compute them
   // while this thread renders.
-  map.maybeSweep();
+  sweep.maybeSweep();
   spec.maybeSpec();
   budget.maybeBudget();
   renderAnalysis(res);
@@ -285,6 +286,8 @@ function onModeChange() {
 const typing = (e) => e.type === 'input' && !e.judged && e.target.validity?.badInput === true;
 
 function wire() {
+  // A value changed continuously: the map follows with a coarse map, then the full one.
+  sweep.watchContinuous();
   const inputs = $('inputs');
   inputs.addEventListener('submit', (e) => e.preventDefault());
   inputs.addEventListener('input', (e) => {
@@ -327,13 +330,13 @@ function wire() {
   for (const id of mapInputs) {
     $(id).addEventListener('input', (e) => {
       if (typing(e)) return;
-      map.maybeSweep();
+      sweep.maybeSweep();
       writeHash();
     });
   }
   $('map-fixed').addEventListener('change', () => {
     map.setupMapAxes(form.currentMode(), { fixed: Number($('map-fixed').value) });
-    map.maybeSweep();
+    sweep.maybeSweep();
     writeHash();
   });
   $('map-field').addEventListener('change', () => { map.drawMap(); writeHash(); });
@@ -351,7 +354,7 @@ function wire() {
     budget.maybeBudget();
     // The sweep carries the spec (when the core's sweep takes one) and
     // the accuracy is the map's threshold.
-    map.maybeSweep();
+    sweep.maybeSweep();
     writeHash();
   };
   specInputs.addEventListener('input', onSpec);
@@ -364,14 +367,14 @@ function wire() {
     if (typing(e)) return;
     budget.maybeBudget();
     // The map's sweeps carry the tolerances (the budget's fields).
-    map.maybeSweep();
+    sweep.maybeSweep();
     writeHash();
   };
   budgetInputs.addEventListener('input', onBudget);
   budgetInputs.addEventListener('change', onBudget);
   $('budget-component').addEventListener('change', () => { budget.chooseComponent(); writeHash(); });
-  $('map-run').addEventListener('click', () => map.maybeSweep({ now: true }));
-  $('map-cancel').addEventListener('click', () => sweeper.cancel());
+  $('map-run').addEventListener('click', () => sweep.maybeSweep({ now: true }));
+  $('map-cancel').addEventListener('click', sweep.cancelSweep);
   const moveRobot = () => {
     commit();
     runAnalysis();
@@ -426,7 +429,7 @@ function wire() {
     cancelAnimationFrame(pending);
     pending = requestAnimationFrame(() => {
       drawRobot();
-      if (!sweeper.busy) map.drawMap();
+      if (!sweep.sweeping()) map.drawMap();
       traj.drawTrajectory();
       spec.drawHistogram();
       budget.drawBars();

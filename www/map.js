@@ -1,5 +1,5 @@
 //! The workspace map: its controls, the sweep request built from the
-//! current form, the sweep in the worker, the heatmap, the hover read-out
+//! current form (sweep.js runs it), the heatmap, the hover read-out
 //! and click (through the core's hit test), the extremes, the status
 //! legend and the exports. Fields, statuses and limits come from the
 //! core's describe facts. The Specification panel's spec and the Error
@@ -9,10 +9,9 @@
 
 import * as draw from './draw.js';
 import { h, fill, byId as $, table, download } from './dom.js';
-import { CoreError, describe } from './errors.js';
-import { facts, fieldInfo, statusMeaning, defaultFixedIndex, sweeper } from './core.js';
-import { readForm, readBase, setField, currentMode } from './form.js';
-import { reportError } from './marks.js';
+import { describe } from './errors.js';
+import { facts, fieldInfo, statusMeaning, defaultFixedIndex } from './core.js';
+import { readBase, setField, currentMode } from './form.js';
 import * as spec from './spec.js';
 import * as budget from './budget.js';
 import { state } from './state.js';
@@ -109,97 +108,6 @@ export function readSweepRequest(r) {
   if (a.branch) task.branch = a.branch;
   Object.assign(task, spec.sweepPart(), budget.sweepPart());
   return { geometry: base.geometry, limits: base.limits, task: { sweep: task } };
-}
-
-let sweepTimer = 0;
-
-/** Start a sweep if its request differs from the last one; else redraw. */
-export function maybeSweep({ now = false } = {}) {
-  clearTimeout(sweepTimer);
-  const maps = $('maps');
-  // A debounced start that is not coming any more.
-  if (maps.dataset.state === 'pending') maps.dataset.state = state.sweep ? 'drawn' : 'idle';
-  // While the form's analysis fails, the analysis marks the fields.
-  if (!state.formOk) return;
-  const req = readForm('sweep', readSweepRequest, $('map-status'), 'Some map fields need a number.');
-  if (!req) return;
-  const key = JSON.stringify(req);
-  if (key === state.sweepKey && !now) {
-    if (!sweeper.busy) drawMap();
-    return;
-  }
-  // Typing debounce only for sweeps slow enough to matter: a map that
-  // computes in a blink follows every keystroke.
-  const delay = state.lastSweepMs != null && state.lastSweepMs < 150 ? 0 : 400;
-  if (now || delay === 0) startSweep(req, key);
-  else {
-    // "drawn" means the map of the current request: not while it waits.
-    maps.dataset.state = 'pending';
-    sweepTimer = setTimeout(() => startSweep(req, key), delay);
-  }
-}
-
-let sweepRuns = 0;
-
-function startSweep(req, key) {
-  const maps = $('maps');
-  const status = $('map-status');
-  const { u, v } = req.task.sweep;
-  state.sweepKey = key;
-  // Which start this is: a cancelled earlier start (even of the same
-  // request) must not touch the page any more.
-  const run = ++sweepRuns;
-  maps.dataset.state = 'running';
-  $('map-progress').hidden = false;
-  $('map-cancel').disabled = false;
-  status.classList.remove('error');
-  status.textContent = `computing ${u.count} × ${v.count} cells…`;
-  const t0 = performance.now();
-  sweeper
-    .run(req, (progress) => {
-      const bar = $('map-progress');
-      if (typeof progress.fraction === 'number') {
-        bar.max = 1;
-        bar.value = progress.fraction;
-        status.textContent = `computing ${u.count} × ${v.count} cells in the worker… ${Math.round(100 * progress.fraction)} %`;
-      } else {
-        bar.removeAttribute('value');
-        status.textContent = `computing ${u.count} × ${v.count} cells in the worker…`;
-      }
-    })
-    .then((s) => {
-      if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
-      s.request = req.task.sweep;
-      state.sweep = s;
-      // The core's sweep takes a spec once its answer has a place for it.
-      const learned = s.packed.meta.guarantee !== undefined && !state.sweepTakesSpec;
-      if (learned) state.sweepTakesSpec = true;
-      const ms = Math.round(performance.now() - t0);
-      state.lastSweepMs = ms;
-      status.textContent = `${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms`;
-      drawMap();
-      maps.dataset.state = 'drawn';
-      if (learned) maybeSweep();
-    })
-    .catch((err) => {
-      if (err && err.cancelled) {
-        if (run === sweepRuns) {
-          status.textContent = 'cancelled';
-          state.sweepKey = '';
-          maps.dataset.state = state.sweep ? 'drawn' : 'idle';
-        }
-        return;
-      }
-      state.sweepKey = '';
-      maps.dataset.state = 'error';
-      reportError(err, 'sweep', status);
-    })
-    .finally(() => {
-      if (!sweeper.busy) {
-        $('map-progress').hidden = true;
-        $('map-cancel').disabled = true;
-      }
-    });
 }
 
 /** A per-cell value, or null where the sweep has none (NaN). */

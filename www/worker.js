@@ -1,42 +1,65 @@
-//! Module worker for workspace sweeps, specification checks and error
-//! budgets: loads its own copy of the wasm module and answers {id,
-//! request} with {id, progress} once it starts, then for a sweep {id, progress: {fraction}}
-//! after each grid row (from the core) and {id, packed: {meta, status,
-//! values}} with the typed arrays transferred, for any other request {id,
-//! response}, or {id, error: {field, message, bound}}. The page cancels a run by
-//! terminating this worker and starting a fresh one.
+//! Module worker for workspace sweeps (whole, or one part of a pool's),
+//! specification checks, error budgets and design rows: loads its own copy
+//! of the wasm module and answers every message kind (ARCHITECTURE.md,
+//! "Worker messages"):
+//!   {id, request}                 → {id, progress: {started}}, then for a sweep
+//!                                   {id, progress: {fraction}} after grid rows (the core's)
+//!                                   and {id, packed: {meta, status, values}, ms};
+//!                                   for any other task {id, response}
+//!   {id, request, part: {index, of}} → {id, part: Float64Array, ms} (run_sweep_part)
+//!   {id, request, parts}          → progress as above, then {id, packed, ms}
+//!                                   (run_sweep_assembled of every part)
+//! or {id, error: {field, message, bound}}. Typed arrays are transferred,
+//! not copied; `ms` is the core's time. The page cancels by terminating
+//! the worker and starting a fresh one.
 
-import init, { run, run_sweep_packed } from './pkg/psp3.js';
+import init, { run, run_sweep_packed, run_sweep_part, run_sweep_assembled } from './pkg/psp3.js';
 import { describe } from './errors.js';
 
 const ready = init();
 
+/** A progress callback posting at most ~50 messages a sweep. */
+function reporter(id) {
+  let last = 0;
+  return (fraction) => {
+    if (fraction - last >= 0.02 || fraction === 1) {
+      last = fraction;
+      self.postMessage({ id, progress: { fraction } });
+    }
+  };
+}
+
+/** Post a packed sweep with its two typed arrays handed over without a copy. */
+function postPacked(id, packed, t0) {
+  self.postMessage({ id, packed, ms: performance.now() - t0 }, [packed.status.buffer, packed.values.buffer]);
+}
+
 self.onmessage = async (event) => {
-  const { id, request } = event.data ?? {};
+  const { id, request, part, parts } = event.data ?? {};
   try {
     await ready;
   } catch (err) {
     self.postMessage({ id, error: { field: '', message: `could not load the wasm module: ${describe(err).message}` } });
     return;
   }
-  self.postMessage({ id, progress: { started: Date.now() } });
   try {
+    const t0 = performance.now();
+    if (part) {
+      const cells = run_sweep_part(request, part.index, part.of);
+      self.postMessage({ id, part: cells, ms: performance.now() - t0 }, [cells.buffer]);
+      return;
+    }
+    if (parts) {
+      postPacked(id, run_sweep_assembled(request, parts, reporter(id)), t0);
+      return;
+    }
+    self.postMessage({ id, progress: { started: Date.now() } });
     if (!request?.task?.sweep) {
-      // A specification check, an error budget (their Monte-Carlo) or any other task.
+      // A specification check, an error budget (their Monte-Carlo), a design row block or any other task.
       self.postMessage({ id, response: run(request) });
       return;
     }
-    let last = 0;
-    const progress = (fraction) => {
-      // At most ~50 messages a sweep.
-      if (fraction - last >= 0.02 || fraction === 1) {
-        last = fraction;
-        self.postMessage({ id, progress: { fraction } });
-      }
-    };
-    // Two typed arrays, handed over without a copy.
-    const packed = run_sweep_packed(request, progress);
-    self.postMessage({ id, packed }, [packed.status.buffer, packed.values.buffer]);
+    postPacked(id, run_sweep_packed(request, reporter(id)), t0);
   } catch (err) {
     self.postMessage({ id, error: describe(err) });
   }

@@ -23,6 +23,10 @@ pub const MAX_SAMPLES: usize = 100_001;
 pub const MAX_GRID: usize = 1000;
 /// Largest number of values on one design-chart axis.
 pub const MAX_DESIGN_GRID: usize = 101;
+/// Values per axis of the coarse map a client draws at once while an input
+/// changes continuously (a slider dragged, an arrow key held), before the
+/// full map when the value settles (`describe.defaults.coarseCount`).
+pub const COARSE_COUNT: usize = 51;
 /// Values per axis of a design chart the page starts with.
 pub const DESIGN_COUNT: usize = 11;
 /// The range a design chart over `p` starts with (m or rad): about the
@@ -43,10 +47,11 @@ pub fn design_range(p: DesignParameter) -> [f64; 2] {
 }
 /// Largest number of threads a design chart asks for.
 pub const MAX_THREADS: usize = 256;
-/// Most workers a client (the page) should share one design chart's rows
-/// among (`describe.design.maxWorkers`): each worker holds its own copy of
-/// the wasm module, so more than this costs memory for little speed.
-pub const MAX_DESIGN_WORKERS: usize = 8;
+/// Most workers a client (the page) should share one computation among — a
+/// map's sweep parts or a design chart's rows (`describe.limits.maxWorkers`):
+/// each worker holds its own copy of the wasm module, so more than this
+/// costs memory for little speed.
+pub const MAX_WORKERS: usize = 8;
 /// Threads a design chart runs on when a request gives none: every core
 /// the machine reports (1 in wasm).
 pub fn default_threads() -> usize {

@@ -9,6 +9,7 @@ use super::defaults::{
     default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_DURATION, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
     DEFAULT_SAMPLES, DEFAULT_TURNS, FIRST_ORDER_RATIO_LIMIT, MAX_GRID, MAX_SAMPLES,
 };
+use super::defaults::{COARSE_COUNT, MAX_WORKERS};
 use super::defaults::{
     DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
     HALF_WIDTH_RANGE, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
@@ -224,6 +225,9 @@ pub struct LimitsInfo {
     pub max_cells: usize,
     /// Largest number of trajectory samples.
     pub max_samples: usize,
+    /// The most workers a client should share one sweep's parts or one
+    /// design chart's rows among.
+    pub max_workers: usize,
     /// Above this exact/linear ratio a sweep's first-order figure is
     /// flagged unreliable (`firstOrderChecks`).
     pub first_order_ratio: f64,
@@ -245,6 +249,9 @@ pub struct DefaultsInfo {
     pub samples: usize,
     /// Turns of a circle or helix.
     pub turns: f64,
+    /// Values per axis of the coarse map drawn while an input changes
+    /// continuously (the full map follows when the value settles).
+    pub coarse_count: usize,
     /// The input a sweep holds fixed when a request names none, per mode
     /// (all 20, Table 1 order); `null` where the request must say.
     pub sweep_fixed_index: Vec<ModeFixedIndex>,
@@ -410,6 +417,7 @@ pub(crate) fn describe() -> DescribeResult {
             max_grid: MAX_GRID,
             max_cells: MAX_CELLS,
             max_samples: MAX_SAMPLES,
+            max_workers: MAX_WORKERS,
             first_order_ratio: FIRST_ORDER_RATIO_LIMIT,
         },
         defaults: DefaultsInfo {
@@ -419,6 +427,7 @@ pub(crate) fn describe() -> DescribeResult {
             duration: DEFAULT_DURATION,
             samples: DEFAULT_SAMPLES,
             turns: DEFAULT_TURNS,
+            coarse_count: COARSE_COUNT,
             sweep_fixed_index: Mode::all()
                 .into_iter()
                 .map(|m| ModeFixedIndex { mode: names(m), fixed_index: default_fixed_index(m) })

@@ -73,8 +73,6 @@ pub struct DesignInfo {
     pub max_grid: usize,
     /// The largest number of cells a chart sweeps in all.
     pub max_cells: usize,
-    /// The most workers a client should share one chart's rows among.
-    pub max_workers: usize,
     /// Values per axis a chart starts with.
     pub default_count: usize,
 }

@@ -284,14 +284,14 @@ export interface DescribeResult {
   design: {
     parameters: { name: string; kind: "length" | "angle"; defaultRange: [number, number] }[];
     indices: { name: DesignIndex; label: string; unit: "1" | "input" | "length" | "det"; meaning: string }[];
-    maxGrid: number; maxCells: number; maxWorkers: number; defaultCount: number;
+    maxGrid: number; maxCells: number; defaultCount: number;
   };
   variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
   units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
-  limits: { maxGrid: number; maxCells: number; maxSamples: number; firstOrderRatio: number };
+  limits: { maxGrid: number; maxCells: number; maxSamples: number; maxWorkers: number; firstOrderRatio: number };
   defaults: {
     rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;
-    samples: number; turns: number;
+    samples: number; turns: number; coarseCount: number;
     sweepFixedIndex: { mode: [string, string, string]; fixedIndex: number | null }[];
   };
   branches: { named: string[]; numberedPrefix: string };

@@ -1239,6 +1239,89 @@ test('design chart: the pool draws it, the hover reads the core\'s row, a click 
   await page.close();
 });
 
+/** The map's drawn sweep (CSV, every cell in SI at full precision) and its extremes, after the map is drawn. */
+async function drawnMap(page) {
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  return { csv: (await downloaded(page, '#map-csv')).toString('utf8'), extremes: await page.textContent('#map-extremes'), workers: await page.$eval('#maps', (e) => e.dataset.timing && JSON.parse(e.dataset.timing).workers) };
+}
+
+test('the map\'s sweep shared among 2 workers is the 1-worker map; cancel terminates every worker of it', async () => {
+  const maps = [];
+  for (const workers of [1, 2]) {
+    const { page, log } = await open(`${base}?workers=${workers}`);
+    // 61 × 61 cells with a spec: the assembly refines and checks too.
+    await page.fill('#spec-alpha', '0.01');
+    await page.$eval('#spec-alpha', (el) => el.dispatchEvent(new Event('input', { bubbles: true })));
+    await page.waitForFunction(() => document.querySelector('#maps').dataset.request?.includes('poseSpec'), null, { timeout: TIMEOUT });
+    maps.push(await drawnMap(page));
+    assert.equal(maps.at(-1).workers, workers, `the map ran on ${maps.at(-1).workers} workers`);
+    if (workers === 2) {
+      assert.equal(await page.$eval('#maps', (e) => e.dataset.workers), '2');
+      // Cancel: the largest grid, caught running, stops both workers.
+      await page.fill('#map-u-count', '1000');
+      await page.fill('#map-v-count', '1000');
+      await page.click('#map-run');
+      await page.waitForSelector('#maps[data-state="running"]', { timeout: TIMEOUT });
+      await page.click('#map-cancel');
+      await page.waitForFunction(() => document.querySelector('#maps').dataset.workers === '0', null, { timeout: TIMEOUT });
+      assert.equal(await page.textContent('#map-status'), 'cancelled');
+      // The next sweep starts fresh workers, and is the same map again.
+      await page.fill('#map-u-count', '61');
+      await page.fill('#map-v-count', '61');
+      await page.click('#map-run');
+      await page.waitForFunction(() => document.querySelector('#maps').dataset.workers === '2' && document.querySelector('#maps').dataset.state === 'drawn', null, { timeout: TIMEOUT });
+      assert.equal((await drawnMap(page)).csv, maps[0].csv, 'the map after a cancel differs');
+    }
+    assert.deepEqual(log.errors, []);
+    await page.close();
+  }
+  assert.ok(maps[0].csv.split('\n').length > 61 * 61, 'the CSV has every cell');
+  assert.equal(maps[1].csv, maps[0].csv, 'the 2-worker map differs from the 1-worker map');
+  assert.equal(maps[1].extremes, maps[0].extremes, 'the extremes differ');
+  assert.match(maps[0].extremes, /guaranteed tolerance/);
+});
+
+test('while an arrow key is held on a field the map follows coarse, then full when released, and never an older value', async () => {
+  const { page, log } = await open(base);
+  const coarse = await page.evaluate(async () => {
+    const wasm = await import('./pkg/psp3.js');
+    return wasm.run({ task: { describe: {} } }).describe.defaults.coarseCount;
+  });
+  await type(page, '#map-u-count', 121);
+  await type(page, '#map-v-count', 121);
+  await page.waitForFunction(() => document.querySelector('#maps').dataset.request?.includes('"count":121'), null, { timeout: TIMEOUT });
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  // Every map drawn from now on: coarse or not, its grid and tolerance.
+  await page.evaluate(() => {
+    const maps = document.querySelector('#maps');
+    window.__drawn = [];
+    new MutationObserver(() => {
+      const t = JSON.parse(maps.dataset.request).task.sweep;
+      window.__drawn.push({ coarse: maps.dataset.coarse, count: t.u.count, tol: t.actuatorTolerance[0] });
+    }).observe(maps, { attributes: true, attributeFilter: ['data-drawn'] });
+  });
+  await page.focus('#tol-q-0');
+  for (let k = 0; k < 12; k++) {
+    await page.keyboard.down('ArrowUp');
+    await page.waitForTimeout(25);
+  }
+  await page.keyboard.up('ArrowUp');
+  await page.waitForFunction(() => window.__drawn.at(-1)?.coarse === 'false', null, { timeout: TIMEOUT });
+  await page.waitForTimeout(600);
+  const drawn = await page.evaluate(() => window.__drawn);
+  const last = drawn.at(-1);
+  assert.ok(drawn.some((d) => d.coarse === 'true' && d.count === coarse), `no coarse map: ${JSON.stringify(drawn)}`);
+  // After the first coarse map, one full map: the settled value's.
+  const fromCoarse = drawn.slice(drawn.findIndex((d) => d.coarse === 'true'));
+  assert.equal(fromCoarse.filter((d) => d.coarse === 'false').length, 1, `full maps: ${JSON.stringify(drawn)}`);
+  assert.deepEqual([last.coarse, last.count], ['false', 121], 'the full map comes last');
+  // The field's last value (mm) is the last map's; no map is of an older value than the one before it.
+  assert.ok(Math.abs(last.tol * 1e3 - Number(await page.inputValue('#tol-q-0'))) < 1e-9, `${last.tol} m`);
+  for (let k = 1; k < drawn.length; k++) assert.ok(drawn[k].tol >= drawn[k - 1].tol, `a stale map after a newer one: ${JSON.stringify(drawn)}`);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
 test('screenshot', async () => {
   const { page } = await open(base);
   await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });

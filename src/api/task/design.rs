@@ -4,7 +4,7 @@
 
 use std::ops::Range;
 
-use super::super::defaults::{design_range, DESIGN_COUNT, MAX_DESIGN_CELLS, MAX_DESIGN_WORKERS};
+use super::super::defaults::{design_range, DESIGN_COUNT, MAX_DESIGN_CELLS};
 use super::super::design_response::{
     DesignIndex, DesignIndexInfo, DesignInfo, DesignParameterInfo, DesignResult, DesignRowOut,
 };
@@ -160,7 +160,6 @@ pub(crate) fn design_info() -> DesignInfo {
             .collect(),
         max_grid: super::super::defaults::MAX_DESIGN_GRID,
         max_cells: MAX_DESIGN_CELLS,
-        max_workers: MAX_DESIGN_WORKERS,
         default_count: DESIGN_COUNT,
     }
 }

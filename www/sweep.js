@@ -1,0 +1,201 @@
+//! The map's sweeps: when one starts (at once when sweeps are quick,
+//! debounced while typing when they are slow), on the map's worker pool
+//! (pool.js), and what is drawn. While an input changes continuously (a
+//! slider dragged, an arrow key held on a number field) the map follows
+//! with a coarse map (describe.defaults.coarseCount values per axis) at
+//! once and the full one when the value settles (no change for SETTLE_MS,
+//! the key or slider released). Sweeps are drawn in the order they were
+//! asked for and a superseded one is never drawn: a running full sweep is
+//! cancelled by the next request, a running coarse one (a few ms) is
+//! waited for, the latest request queued behind it.
+
+import { CoreError } from './errors.js';
+import { facts } from './core.js';
+import { mapPool } from './pool.js';
+import { readForm } from './form.js';
+import { readSweepRequest, drawMap } from './map.js';
+import { reportError } from './marks.js';
+import { state } from './state.js';
+import { byId as $ } from './dom.js';
+
+/** How long a continuously changed value must rest before the full map. */
+const SETTLE_MS = 150;
+/** Keys that step a number field. */
+const STEP_KEYS = new Set(['ArrowUp', 'ArrowDown', 'PageUp', 'PageDown']);
+
+let moving = false; // the last change was one of a continuous series, not settled yet
+let held = null; // the number field a step key is held (repeating) on
+let settleTimer = 0;
+let sweepTimer = 0;
+let sweepRuns = 0;
+let running = null; // {coarse} of the sweep running
+let queued = null; // {req, key, coarse}: the latest request, waiting for a running coarse sweep
+
+/** Whether a change of `el` can change the map (the form, the spec, the budget, the map's region). */
+const feedsMap = (el) => el instanceof HTMLInputElement && !el.id.endsWith('-count') && el.closest('#inputs, #spec-inputs, #budget-inputs, #maps');
+
+function settle() {
+  clearTimeout(settleTimer);
+  if (!moving) return;
+  moving = false;
+  maybeSweep();
+}
+
+/** Watch for continuous changes: a range slider's input events, a step key's repeats on a number field. */
+export function watchContinuous() {
+  document.addEventListener('keydown', (e) => {
+    held = e.repeat && STEP_KEYS.has(e.key) && feedsMap(e.target) ? e.target : null;
+  }, true);
+  document.addEventListener('keyup', () => {
+    if (held === null) return;
+    held = null;
+    settle();
+  }, true);
+  document.addEventListener('input', (e) => {
+    if (!feedsMap(e.target) || (e.target.type !== 'range' && e.target !== held)) return;
+    moving = true;
+    clearTimeout(settleTimer);
+    settleTimer = setTimeout(settle, SETTLE_MS);
+  }, true);
+  // A slider released (a number field stepped by a held key fires `change` on every step).
+  document.addEventListener('change', (e) => {
+    if (feedsMap(e.target) && e.target.type === 'range') settle();
+  }, true);
+}
+
+/** The coarse map of a sweep request: at most describe's coarse count of values per axis. */
+function coarsen(req) {
+  const n = facts().defaults.coarseCount;
+  const t = req.task.sweep;
+  const axis = (a) => ({ ...a, count: Math.min(a.count, n) });
+  return { ...req, task: { sweep: { ...t, u: axis(t.u), v: axis(t.v) } } };
+}
+
+/** Start a sweep if its request differs from the last one; else redraw. */
+export function maybeSweep({ now = false } = {}) {
+  clearTimeout(sweepTimer);
+  const maps = $('maps');
+  // A debounced start that is not coming any more.
+  if (maps.dataset.state === 'pending') maps.dataset.state = state.sweep ? 'drawn' : 'idle';
+  // While the form's analysis fails, the analysis marks the fields.
+  if (!state.formOk) return;
+  const full = readForm('sweep', readSweepRequest, $('map-status'), 'Some map fields need a number.');
+  if (!full) return;
+  const fullKey = JSON.stringify(full);
+  const req = moving && !now ? coarsen(full) : full;
+  const key = req === full ? fullKey : JSON.stringify(req);
+  const coarse = key !== fullKey;
+  if (key === (queued?.key ?? state.sweepKey) && !now) {
+    if (!mapPool.busy) drawMap();
+    return;
+  }
+  // Typing debounce only for sweeps slow enough to matter: a map that
+  // computes in a blink (and a coarse one) follows every change.
+  const delay = coarse || (state.lastSweepMs != null && state.lastSweepMs < 150) ? 0 : 400;
+  if (now || delay === 0) request(req, key, coarse);
+  else {
+    // "drawn" means the map of the current request: not while it waits.
+    maps.dataset.state = 'pending';
+    sweepTimer = setTimeout(() => request(req, key, coarse), delay);
+  }
+}
+
+/** Run a sweep now, or after the running coarse one (the latest request waits, the ones before it are dropped). */
+function request(req, key, coarse) {
+  if (running?.coarse && mapPool.busy) {
+    // Back at the running request's value: it is the latest.
+    queued = key === state.sweepKey ? null : { req, key, coarse };
+    return;
+  }
+  queued = null;
+  startSweep(req, key, coarse);
+}
+
+/** Stop the map's sweep (the Cancel control): every worker of it is terminated. */
+export function cancelSweep() {
+  queued = null;
+  mapPool.cancel();
+}
+
+/** Whether a sweep is running or waiting. */
+export const sweeping = () => mapPool.busy || queued !== null;
+
+function startSweep(req, key, coarse) {
+  const maps = $('maps');
+  const status = $('map-status');
+  const { u, v } = req.task.sweep;
+  state.sweepKey = key;
+  // Which start this is: a cancelled earlier start (even of the same
+  // request) must not touch the page any more.
+  const run = ++sweepRuns;
+  running = { coarse };
+  maps.dataset.state = 'running';
+  $('map-progress').hidden = false;
+  $('map-cancel').disabled = false;
+  status.classList.remove('error');
+  const what = `${coarse ? 'a coarse map, ' : ''}${u.count} × ${v.count} cells`;
+  status.textContent = `computing ${what}…`;
+  const t0 = performance.now();
+  mapPool
+    .sweep(req, (progress) => {
+      if (run !== sweepRuns) return;
+      const bar = $('map-progress');
+      if (typeof progress.fraction === 'number') {
+        bar.max = 1;
+        bar.value = progress.fraction;
+        status.textContent = `computing ${what} in the worker… ${Math.round(100 * progress.fraction)} %`;
+      } else if (typeof progress.parts === 'number') {
+        bar.removeAttribute('value');
+        status.textContent = `computing ${what} on ${progress.of} workers… ${progress.parts} of ${progress.of} parts done`;
+      } else {
+        bar.removeAttribute('value');
+        status.textContent = `computing ${what} in the worker…`;
+      }
+    })
+    .then((s) => {
+      if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
+      s.request = req.task.sweep;
+      state.sweep = s;
+      // The core's sweep takes a spec once its answer has a place for it.
+      const learned = s.packed.meta.guarantee !== undefined && !state.sweepTakesSpec;
+      if (learned) state.sweepTakesSpec = true;
+      const ms = Math.round(performance.now() - t0);
+      // A coarse map's time says nothing of the full map's.
+      if (!coarse) state.lastSweepMs = ms;
+      const workers = s.timing.workers > 1 ? ` on ${s.timing.workers} workers` : '';
+      status.textContent = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
+      drawMap();
+      // For tests and tools: what is drawn, how many maps were, and where the time went.
+      maps.dataset.coarse = String(coarse);
+      maps.dataset.request = key;
+      maps.dataset.drawn = String(Number(maps.dataset.drawn ?? 0) + 1);
+      maps.dataset.timing = JSON.stringify({ ...s.timing, total: performance.now() - t0, drawn: performance.now() });
+      maps.dataset.state = 'drawn';
+      if (learned) maybeSweep();
+    })
+    .catch((err) => {
+      if (err && err.cancelled) {
+        if (run === sweepRuns) {
+          status.textContent = 'cancelled';
+          state.sweepKey = '';
+          maps.dataset.state = state.sweep ? 'drawn' : 'idle';
+        }
+        return;
+      }
+      state.sweepKey = '';
+      maps.dataset.state = 'error';
+      reportError(err, 'sweep', status);
+    })
+    .finally(() => {
+      maps.dataset.workers = String(mapPool.alive);
+      if (run === sweepRuns) running = null;
+      if (queued && !mapPool.busy) {
+        const q = queued;
+        queued = null;
+        startSweep(q.req, q.key, q.coarse);
+      } else if (!mapPool.busy) {
+        $('map-progress').hidden = true;
+        $('map-cancel').disabled = true;
+      }
+    });
+}
