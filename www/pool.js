@@ -101,19 +101,22 @@ class Pool {
   }
 
   /**
-   * A map's sweep: resolves to its sweepView. On one worker the packed
+   * A map's sweep on at most `most` of the pool's workers (all by default):
+   * resolves to its sweepView. On one worker the packed
    * sweep (`run_sweep_packed`, one round trip); on n, part k of n on
    * worker k, then every part's buffer moved to one worker, which
    * assembles, refines and checks. `onProgress({parts, of})` as parts come
    * in, then `{fraction}` of the rows recorded (the core's); `timing` has
    * the core's milliseconds per part and for the assembly (or the whole
-   * sweep on one worker), and when it was posted and arrived (for the bench).
+   * sweep on one worker), when each started, and when it was posted and
+   * arrived (for the bench).
    */
-  sweep(request, onProgress) {
+  sweep(request, onProgress, { most = this.size() } = {}) {
     return new Promise((resolve, reject) => {
-      const n = this.size();
+      const n = Math.min(most, this.size());
       const { job, workers } = this.begin(n, reject);
-      const timing = { workers: n, parts: [], assemble: null, posted: performance.now() };
+      // This thread's clock (`origin`: its epoch time), the workers' starts in epoch time.
+      const timing = { workers: n, origin: performance.timeOrigin, parts: [], starts: [], assemble: null, posted: performance.now() };
       const packed = (onDone) => (msg) => {
         if (msg.progress) onProgress?.(msg.progress);
         else if (msg.packed) onDone(msg);
@@ -121,6 +124,7 @@ class Pool {
       const done = (msg) => {
         timing.assemble = msg.ms;
         timing.arrived = performance.now();
+        timing.assembleStart = msg.start;
         const s = sweepView(msg.packed);
         s.timing = timing;
         this.finish(job, resolve, s);
@@ -136,10 +140,12 @@ class Pool {
           if (!msg.part) return;
           parts[index] = msg.part;
           timing.parts[index] = msg.ms;
+          timing.starts[index] = msg.start;
           arrived += 1;
           onProgress?.({ parts: arrived, of: n });
           if (arrived < n) return;
           // Every worker is free now: the last to answer assembles.
+          timing.assemblePosted = performance.now();
           this.ask(job, worker, { request, parts }, parts.map((p) => p.buffer), packed(done));
         });
       });

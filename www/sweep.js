@@ -136,6 +136,8 @@ function startSweep(req, key, coarse) {
   const what = `${coarse ? 'a coarse map, ' : ''}${u.count} × ${v.count} cells`;
   status.textContent = `computing ${what}…`;
   const t0 = performance.now();
+  // A coarse map's cells take a millisecond or two: on one worker, without
+  // the pool's second round trip through this thread.
   mapPool
     .sweep(req, (progress) => {
       if (run !== sweepRuns) return;
@@ -151,7 +153,7 @@ function startSweep(req, key, coarse) {
         bar.removeAttribute('value');
         status.textContent = `computing ${what} in the worker…`;
       }
-    })
+    }, coarse ? { most: 1 } : {})
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
       s.request = req.task.sweep;

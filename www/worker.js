@@ -3,14 +3,15 @@
 //! of the wasm module and answers every message kind (ARCHITECTURE.md,
 //! "Worker messages"):
 //!   {id, request}                 → {id, progress: {started}}, then for a sweep
-//!                                   {id, progress: {fraction}} after grid rows (the core's)
-//!                                   and {id, packed: {meta, status, values}, ms};
+//!                                   {id, progress: {fraction}} (the core's, at most every 50 ms)
+//!                                   and {id, packed: {meta, status, values}, ms, start};
 //!                                   for any other task {id, response}
-//!   {id, request, part: {index, of}} → {id, part: Float64Array, ms} (run_sweep_part)
-//!   {id, request, parts}          → progress as above, then {id, packed, ms}
+//!   {id, request, part: {index, of}} → {id, part: Float64Array, ms, start} (run_sweep_part)
+//!   {id, request, parts}          → progress as above, then {id, packed, ms, start}
 //!                                   (run_sweep_assembled of every part)
 //! or {id, error: {field, message, bound}}. Typed arrays are transferred,
-//! not copied; `ms` is the core's time. The page cancels by terminating
+//! not copied; `ms` is the core's time and `start` when it started (ms
+//! since the epoch). The page cancels by terminating
 //! the worker and starting a fresh one.
 
 import init, { run, run_sweep_packed, run_sweep_part, run_sweep_assembled } from './pkg/psp3.js';
@@ -18,12 +19,20 @@ import { describe } from './errors.js';
 
 const ready = init();
 
-/** A progress callback posting at most ~50 messages a sweep. */
+/** The shortest time between two progress messages, ms (a progress bar needs no more). */
+const PROGRESS_MS = 50;
+
+/**
+ * A progress callback posting at most one message per PROGRESS_MS: each
+ * one costs the page a status and progress-bar update (style, layout,
+ * paint), so a sweep of a few milliseconds (a coarse map) posts none.
+ */
 function reporter(id) {
-  let last = 0;
+  let last = performance.now();
   return (fraction) => {
-    if (fraction - last >= 0.02 || fraction === 1) {
-      last = fraction;
+    const now = performance.now();
+    if (now - last >= PROGRESS_MS) {
+      last = now;
       self.postMessage({ id, progress: { fraction } });
     }
   };
@@ -31,8 +40,11 @@ function reporter(id) {
 
 /** Post a packed sweep with its two typed arrays handed over without a copy. */
 function postPacked(id, packed, t0) {
-  self.postMessage({ id, packed, ms: performance.now() - t0 }, [packed.status.buffer, packed.values.buffer]);
+  self.postMessage({ id, packed, ...times(t0) }, [packed.status.buffer, packed.values.buffer]);
 }
+
+/** The core's time since `t0`, and when it started (ms since the epoch: a worker's clock has its own origin). */
+const times = (t0) => ({ ms: performance.now() - t0, start: performance.timeOrigin + t0 });
 
 self.onmessage = async (event) => {
   const { id, request, part, parts } = event.data ?? {};
@@ -46,7 +58,7 @@ self.onmessage = async (event) => {
     const t0 = performance.now();
     if (part) {
       const cells = run_sweep_part(request, part.index, part.of);
-      self.postMessage({ id, part: cells, ms: performance.now() - t0 }, [cells.buffer]);
+      self.postMessage({ id, part: cells, ...times(t0) }, [cells.buffer]);
       return;
     }
     if (parts) {
