@@ -5,9 +5,10 @@
 //! with a coarse map (describe.defaults.coarseCount values per axis) at
 //! once and the full one when the value settles (no change for SETTLE_MS,
 //! the key or slider released). Sweeps are drawn in the order they were
-//! asked for and a superseded one is never drawn: a running full sweep is
-//! cancelled by the next request, a running coarse one (a few ms) is
-//! waited for, the latest request queued behind it.
+//! asked for and a superseded one is never drawn: a running sweep is
+//! cancelled by the next request, except one asked for while the value
+//! moves (a coarse map, a few ms: cancelling would cost its workers'
+//! restart), which is waited for, the latest request queued behind it.
 
 import { CoreError } from './errors.js';
 import { facts } from './core.js';
@@ -28,8 +29,8 @@ let held = null; // the number field a step key is held (repeating) on
 let settleTimer = 0;
 let sweepTimer = 0;
 let sweepRuns = 0;
-let running = null; // {coarse} of the sweep running
-let queued = null; // {req, key, coarse}: the latest request, waiting for a running coarse sweep
+let running = null; // {moved} of the sweep running: asked for while the value moved
+let queued = null; // {req, key, kind}: the latest request, waiting for a running sweep of a moving value
 
 /** Whether a change of `el` can change the map (the form, the spec, the budget, the map's region). */
 const feedsMap = (el) => el instanceof HTMLInputElement && !el.id.endsWith('-count') && el.closest('#inputs, #spec-inputs, #budget-inputs, #maps');
@@ -82,33 +83,35 @@ export function maybeSweep({ now = false } = {}) {
   const full = readForm('sweep', readSweepRequest, $('map-status'), 'Some map fields need a number.');
   if (!full) return;
   const fullKey = JSON.stringify(full);
-  const req = moving && !now ? coarsen(full) : full;
+  const moved = moving && !now;
+  const req = moved ? coarsen(full) : full;
   const key = req === full ? fullKey : JSON.stringify(req);
-  const coarse = key !== fullKey;
+  // Coarse: not the full map (a grid of at most the coarse count is its own coarse map).
+  const kind = { coarse: key !== fullKey, moved };
   if (key === (queued?.key ?? state.sweepKey) && !now) {
     if (!mapPool.busy) drawMap();
     return;
   }
   // Typing debounce only for sweeps slow enough to matter: a map that
   // computes in a blink (and a coarse one) follows every change.
-  const delay = coarse || (state.lastSweepMs != null && state.lastSweepMs < 150) ? 0 : 400;
-  if (now || delay === 0) request(req, key, coarse);
+  const delay = moved || (state.lastSweepMs != null && state.lastSweepMs < 150) ? 0 : 400;
+  if (now || delay === 0) request(req, key, kind);
   else {
     // "drawn" means the map of the current request: not while it waits.
     maps.dataset.state = 'pending';
-    sweepTimer = setTimeout(() => request(req, key, coarse), delay);
+    sweepTimer = setTimeout(() => request(req, key, kind), delay);
   }
 }
 
-/** Run a sweep now, or after the running coarse one (the latest request waits, the ones before it are dropped). */
-function request(req, key, coarse) {
-  if (running?.coarse && mapPool.busy) {
+/** Run a sweep now, or after the running one of a moving value (the latest request waits, the ones before it are dropped). */
+function request(req, key, kind) {
+  if (running?.moved && mapPool.busy) {
     // Back at the running request's value: it is the latest.
-    queued = key === state.sweepKey ? null : { req, key, coarse };
+    queued = key === state.sweepKey ? null : { req, key, kind };
     return;
   }
   queued = null;
-  startSweep(req, key, coarse);
+  startSweep(req, key, kind);
 }
 
 /** Stop the map's sweep (the Cancel control): every worker of it is terminated. */
@@ -120,7 +123,7 @@ export function cancelSweep() {
 /** Whether a sweep is running or waiting. */
 export const sweeping = () => mapPool.busy || queued !== null;
 
-function startSweep(req, key, coarse) {
+function startSweep(req, key, { coarse, moved }) {
   const maps = $('maps');
   const status = $('map-status');
   const { u, v } = req.task.sweep;
@@ -128,7 +131,7 @@ function startSweep(req, key, coarse) {
   // Which start this is: a cancelled earlier start (even of the same
   // request) must not touch the page any more.
   const run = ++sweepRuns;
-  running = { coarse };
+  running = { moved };
   maps.dataset.state = 'running';
   $('map-progress').hidden = false;
   $('map-cancel').disabled = false;
@@ -136,8 +139,8 @@ function startSweep(req, key, coarse) {
   const what = `${coarse ? 'a coarse map, ' : ''}${u.count} × ${v.count} cells`;
   status.textContent = `computing ${what}…`;
   const t0 = performance.now();
-  // A coarse map's cells take a millisecond or two: on one worker, without
-  // the pool's second round trip through this thread.
+  // While the value moves, the (coarse) map's cells take a millisecond or
+  // two: on one worker, without the pool's second round trip through this thread.
   mapPool
     .sweep(req, (progress) => {
       if (run !== sweepRuns) return;
@@ -153,7 +156,7 @@ function startSweep(req, key, coarse) {
         bar.removeAttribute('value');
         status.textContent = `computing ${what} in the worker…`;
       }
-    }, coarse ? { most: 1 } : {})
+    }, moved ? { most: 1 } : {})
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
       s.request = req.task.sweep;
@@ -194,7 +197,7 @@ function startSweep(req, key, coarse) {
       if (queued && !mapPool.busy) {
         const q = queued;
         queued = null;
-        startSweep(q.req, q.key, q.coarse);
+        startSweep(q.req, q.key, q.kind);
       } else if (!mapPool.busy) {
         $('map-progress').hidden = true;
         $('map-cancel').disabled = true;
