@@ -179,7 +179,7 @@ fn budget(wanted: &dyn Fn(&str) -> bool) {
         let t = best_of(5, || sweep(&with, &plane, plain).unwrap());
         println!("{name:<56} {:8.1} ms (the sweep alone {:6.1} ms)", t * 1e3, t0 * 1e3);
     }
-    let req = r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+    let req = r#"{"task": {"sweep": {"threads": 1, "mode": ["x","y","z"], "fixedValue": 0.2,
         "u": {"min": -0.06, "max": 0.06, "count": 201}, "v": {"min": -0.06, "max": 0.06, "count": 201},
         "refineBoundary": false, "refineExtremes": false, "exactChecks": false, "poseSpec": {"x": 1e-5, "y": 1e-5, "z": 1e-5},
         "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "basePoint.radial", "tolerance": 1e-5},
@@ -228,7 +228,7 @@ fn exact_checks() {
 fn json_sweeps() -> Vec<(&'static str, String)> {
     let sweep = |h: f64, mode: &str, r: f64| {
         format!(
-            r#"{{"geometry": {{"h": {h}}}, "task": {{"sweep": {{"mode": {mode}, "fixedValue": 0.2, "u": {{"min": {}, "max": {r}, "count": 201}}, "v": {{"min": {}, "max": {r}, "count": 201}}}}}}}}"#,
+            r#"{{"geometry": {{"h": {h}}}, "task": {{"sweep": {{"threads": 1, "mode": {mode}, "fixedValue": 0.2, "u": {{"min": {}, "max": {r}, "count": 201}}, "v": {{"min": {}, "max": {r}, "count": 201}}}}}}}}"#,
             -r, -r
         )
     };

@@ -1,10 +1,11 @@
 // The sweep requests shared by scripts/bench-wasm.mjs and
 // scripts/bench-page.mjs; benches/sweep.rs (json_sweeps) builds the same
-// ones natively — keep the three in step. 201×201 grids at z = 0.2 m.
+// ones natively — keep the three in step. 201×201 grids at z = 0.2 m, on
+// one thread natively (the wasm build has one): per core.
 const deg30 = (30 * Math.PI) / 180;
 const sweep = (h, mode, r) => ({
   geometry: { h },
-  task: { sweep: { mode, fixedValue: 0.2, u: { min: -r, max: r, count: 201 }, v: { min: -r, max: r, count: 201 } } },
+  task: { sweep: { threads: 1, mode, fixedValue: 0.2, u: { min: -r, max: r, count: 201 }, v: { min: -r, max: r, count: 201 } } },
 });
 
 /** [name, request object] per benchmark case. */
@@ -24,7 +25,7 @@ const g = (name, tolerance) => ({ name, tolerance });
 export const budgetCase = ['(h\'\') budget map XYZ h = 0, packed', {
   task: {
     sweep: {
-      mode: ['x', 'y', 'z'], fixedValue: 0.2,
+      threads: 1, mode: ['x', 'y', 'z'], fixedValue: 0.2,
       u: { min: -0.06, max: 0.06, count: 201 }, v: { min: -0.06, max: 0.06, count: 201 },
       refineBoundary: false, refineExtremes: false, exactChecks: false, poseSpec: { x: 1e-5, y: 1e-5, z: 1e-5 },
       budget: {

@@ -10,7 +10,20 @@
 /// A pool of threads (see the module docs).
 pub(crate) struct Pool {
     #[cfg(not(target_arch = "wasm32"))]
-    inner: Option<rayon::ThreadPool>,
+    inner: Inner,
+}
+
+/// Where a native pool runs.
+#[cfg(not(target_arch = "wasm32"))]
+enum Inner {
+    /// On the caller's thread.
+    Serial,
+    /// On rayon's global pool, whose threads live as long as the process
+    /// (when it has the number asked for: starting threads for every
+    /// sweep costs a short sweep a tenth of its time).
+    Global,
+    /// On a pool of its own.
+    Own(rayon::ThreadPool),
 }
 
 impl Pool {
@@ -19,8 +32,14 @@ impl Pool {
     pub(crate) fn new(threads: usize) -> Pool {
         #[cfg(not(target_arch = "wasm32"))]
         {
-            let inner = (threads > 1).then(|| rayon::ThreadPoolBuilder::new().num_threads(threads).build().ok());
-            Pool { inner: inner.flatten() }
+            let inner = if threads <= 1 {
+                Inner::Serial
+            } else if threads == rayon::current_num_threads() {
+                Inner::Global
+            } else {
+                rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_or(Inner::Serial, Inner::Own)
+            };
+            Pool { inner }
         }
         #[cfg(target_arch = "wasm32")]
         {
@@ -33,7 +52,7 @@ impl Pool {
     pub(crate) fn is_serial(&self) -> bool {
         #[cfg(not(target_arch = "wasm32"))]
         {
-            self.inner.is_none()
+            matches!(self.inner, Inner::Serial)
         }
         #[cfg(target_arch = "wasm32")]
         {
@@ -44,9 +63,13 @@ impl Pool {
     /// `f(0)`, …, `f(n − 1)`, in that order, on the pool's threads.
     pub(crate) fn map<R: Send>(&self, n: usize, f: &(dyn Fn(usize) -> R + Sync)) -> Vec<R> {
         #[cfg(not(target_arch = "wasm32"))]
-        if let Some(p) = &self.inner {
+        {
             use rayon::prelude::*;
-            return p.install(|| (0..n).into_par_iter().map(f).collect());
+            match &self.inner {
+                Inner::Serial => {}
+                Inner::Global => return (0..n).into_par_iter().map(f).collect(),
+                Inner::Own(p) => return p.install(|| (0..n).into_par_iter().map(f).collect()),
+            }
         }
         (0..n).map(f).collect()
     }

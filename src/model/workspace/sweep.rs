@@ -90,7 +90,9 @@ pub(super) const BLOCK_ROWS: usize = 8;
 
 /// Blocks handed to each thread at once on several threads: enough to
 /// balance the rows' unequal costs, few enough that the evaluated cells
-/// kept until they are recorded in order stay small.
+/// kept until they are recorded in order stay in the caches (a 201-row
+/// grid in batches of 8 blocks on two threads; 16 a thread, the whole grid
+/// at once, ran 1.5 times slower, 2 no faster: BENCHMARKS.md).
 const BLOCKS_PER_THREAD: usize = 4;
 
 /// Sweeps `plane` cell by cell on one thread, then refines as `refine`
