@@ -169,7 +169,7 @@ impl Sweep {
                     .iter()
                     .enumerate()
                     .map(|(k, v)| {
-                        SweepPart::from_values(&self.plane, v).map_err(|e| part_error(format!("parts[{k}]"), e))
+                        SweepPart::from_values(&spec, &self.plane, v).map_err(|e| part_error(format!("parts[{k}]"), e))
                     })
                     .collect::<Result<Vec<_>, _>>()?;
                 assemble(&spec, &self.plane, self.refine, &parts, progress)

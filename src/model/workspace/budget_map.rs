@@ -73,4 +73,37 @@ impl SweepBudget {
             }
         }
     }
+
+    /// Takes the fields of a block of cells `at` (`from`, indexed from 0)
+    /// into these, and merges the block's extremes by the rule of
+    /// [`SweepBudget::record`] (a strict improvement replaces), so that
+    /// blocks merged in grid order give the extremes of their cells
+    /// recorded in that order.
+    pub(crate) fn merge(&mut self, at: std::ops::Range<usize>, from: &SweepBudget) {
+        for c in 0..6 {
+            self.worst[c][at.clone()].copy_from_slice(&from.worst[c]);
+            self.statistical[c][at.clone()].copy_from_slice(&from.statistical[c]);
+            self.dominant[c][at.clone()].copy_from_slice(&from.dominant[c]);
+            for stack in 0..2 {
+                let slot = &mut self.maximax[stack][c];
+                if let Some(e) = from.maximax[stack][c] {
+                    if slot.is_none_or(|x| e.value > x.value) {
+                        *slot = Some(e);
+                    }
+                }
+            }
+        }
+        for stack in 0..2 {
+            if let Some(to) = self.scale[stack].get_mut(at.clone()) {
+                to.copy_from_slice(&from.scale[stack]);
+            }
+            let slot = &mut self.scale_min[stack];
+            if let Some(e) = from.scale_min[stack] {
+                if slot.is_none_or(|x| e.value < x.value) {
+                    *slot = Some(e);
+                    self.binding[stack] = from.binding[stack];
+                }
+            }
+        }
+    }
 }

@@ -91,7 +91,7 @@ impl Sweep {
         }
     }
 
-    fn extreme_mut(&mut self, o: Objective) -> &mut Option<Extreme> {
+    pub(super) fn extreme_mut(&mut self, o: Objective) -> &mut Option<Extreme> {
         match o {
             Objective::DirectMax(k) => &mut self.maximax[k],
             Objective::PlanarNorm => &mut self.maximax_planar_norm,

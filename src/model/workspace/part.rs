@@ -10,22 +10,13 @@
 
 use nalgebra::Vector2;
 
-use super::cell::{CellMetrics, CellSpec, CellStatus, FastCells};
+use super::cell::{CellSpec, CellStatus, FastCells};
+use super::extremes::{Extreme, Objective};
 use super::grid::Plane;
 use super::sweep::{blocks, Assembly, Block, Refinement, Sweep, BLOCK_ROWS};
-use crate::model::budget::BudgetCell;
 use crate::model::error::Error;
+use crate::model::parts::GROUPS;
 use crate::model::pose::PoseVar;
-
-/// Numbers per cell in [`SweepPart::to_values`]: status, det, directMax
-/// (3), planar norm, direct volume, inverseMax (3), inverse volume, s*,
-/// its binding component (index, NaN for none), κ, tilt (2, NaN for none).
-const CELL_VALUES: usize = 16;
-
-/// Numbers per cell's budget: present (1 or 0), worst (6), statistical
-/// (6), dominant group (6, NaN for none), synthesis present, then the
-/// worst-case and statistical scale with their binding components.
-const BUDGET_VALUES: usize = 24;
 
 /// The evaluated blocks of one part of a sweep.
 pub struct SweepPart {
@@ -89,28 +80,68 @@ pub fn assemble(
 
 impl SweepPart {
     /// The part as plain numbers: the number of blocks, then per block its
-    /// index, its number of cells, whether it has budgets (1 or 0) and its
-    /// cells (16 numbers each, then 24 per budget).
+    /// index, its number of cells n, and whether it has the guaranteed
+    /// scale, κ, a budget and the synthesis's scales (1 or 0); then its
+    /// cells column by column (status, det, directMax ×3, planar norm,
+    /// direct volume, inverseMax ×3, inverse volume, [s*], [κ], tilt ×2;
+    /// NaN for none), its extremes (value, u, v per objective, NaN for
+    /// none; s*'s binding component), and its budget (worst ×6,
+    /// statistical ×6, dominant ×6, [scale ×2] columns, then the maximax,
+    /// the scale minima and their bindings).
     pub fn to_values(&self) -> Vec<f64> {
-        let mut out = vec![self.blocks.len() as f64];
+        let mut w = vec![self.blocks.len() as f64];
         for (b, block) in &self.blocks {
-            out.extend([*b as f64, block.cells.len() as f64, f64::from(!block.budgets.is_empty())]);
-            for (_, _, _, m, tilt) in &block.cells {
-                out.extend(cell_values(m, *tilt));
+            let s = &block.sweep;
+            let n = s.status.len();
+            let syn = s.budget.as_ref().is_some_and(|sb| !sb.scale[0].is_empty());
+            let flags = [!s.guaranteed.is_empty(), !s.kappa.is_empty(), s.budget.is_some(), syn];
+            w.extend([*b as f64, n as f64]);
+            w.extend(flags.map(f64::from));
+            w.extend(s.status.iter().map(|&c| c as usize as f64));
+            for col in [&s.det, &s.direct_max[0], &s.direct_max[1], &s.direct_max[2], &s.planar_norm] {
+                w.extend(col);
             }
-            for budget in &block.budgets {
-                out.extend(budget_values(budget.as_ref()));
+            for col in [&s.direct_volume, &s.inverse_max[0], &s.inverse_max[1], &s.inverse_max[2], &s.inverse_volume] {
+                w.extend(col);
+            }
+            w.extend(&s.guaranteed);
+            w.extend(&s.kappa);
+            w.extend(block.tilts.iter().map(|t| t.map_or(f64::NAN, |t| t.x)));
+            w.extend(block.tilts.iter().map(|t| t.map_or(f64::NAN, |t| t.y)));
+            for o in Objective::ALL {
+                push_extreme(&mut w, s.extreme(o));
+            }
+            w.push(var_value(s.guaranteed_binding));
+            if let Some(sb) = &s.budget {
+                for c in 0..6 {
+                    w.extend(&sb.worst[c]);
+                }
+                for c in 0..6 {
+                    w.extend(&sb.statistical[c]);
+                }
+                for c in 0..6 {
+                    w.extend(sb.dominant[c].iter().map(|d| d.map_or(f64::NAN, f64::from)));
+                }
+                w.extend(sb.scale.iter().flatten());
+                for e in sb.maximax.iter().flatten() {
+                    push_extreme(&mut w, *e);
+                }
+                for e in sb.scale_min {
+                    push_extreme(&mut w, e);
+                }
+                w.extend(sb.binding.map(var_value));
             }
         }
-        out
+        w
     }
 
-    /// A part of the sweep of `plane` from [`SweepPart::to_values`].
+    /// A part of the sweep of `plane` for `spec` from
+    /// [`SweepPart::to_values`].
     ///
     /// # Errors
     /// [`Error::InvalidPart`] when `values` is not such a part of this
-    /// plane's sweep.
-    pub fn from_values(plane: &Plane, values: &[f64]) -> Result<SweepPart, Error> {
+    /// sweep (another grid, another spec's fields, cut short or too long).
+    pub fn from_values(spec: &CellSpec<'_>, plane: &Plane, values: &[f64]) -> Result<SweepPart, Error> {
         let bad = |why: &str| Error::InvalidPart { reason: format!("not a part of this sweep: {why}") };
         let mut r = Reader { values, at: 0 };
         let count = r.index(blocks(plane) + 1).ok_or_else(|| bad("block count"))?;
@@ -118,20 +149,60 @@ impl SweepPart {
         let mut parts = Vec::with_capacity(count);
         for _ in 0..count {
             let b = r.index(blocks(plane)).ok_or_else(|| bad("block index"))?;
-            let first = b * BLOCK_ROWS;
-            let rows = BLOCK_ROWS.min(plane.v.count - first);
-            let cells = r.index(rows * nu + 1).filter(|&c| c == rows * nu).ok_or_else(|| bad("cell count"))?;
-            let budgets = r.index(2).ok_or_else(|| bad("budget flag"))? == 1;
-            let mut block = Block { cells: Vec::with_capacity(cells), budgets: Vec::new() };
-            for j in 0..cells {
-                let k = first * nu + j;
-                let (u, v) = (plane.u.value(k % nu), plane.v.value(k / nu));
-                let (m, tilt) = r.cell().ok_or_else(|| bad("cell"))?;
-                block.cells.push((k, u, v, m, tilt));
+            let first = b * BLOCK_ROWS * nu;
+            let n = BLOCK_ROWS.min(plane.v.count - b * BLOCK_ROWS) * nu;
+            r.index(n + 1).filter(|&c| c == n).ok_or_else(|| bad("cell count"))?;
+            let mut block = Block::empty(spec, plane, first, n);
+            let s = &mut block.sweep;
+            let want = [
+                !s.guaranteed.is_empty(),
+                !s.kappa.is_empty(),
+                s.budget.is_some(),
+                s.budget.as_ref().is_some_and(|sb| !sb.scale[0].is_empty()),
+            ];
+            for want in want {
+                (r.index(2) == Some(usize::from(want))).then_some(()).ok_or_else(|| bad("fields"))?;
             }
-            if budgets {
-                for _ in 0..cells {
-                    block.budgets.push(r.budget().ok_or_else(|| bad("budget"))?);
+            for c in &mut s.status {
+                *c = *CellStatus::ALL
+                    .get(r.index(CellStatus::ALL.len()).ok_or_else(|| bad("status"))?)
+                    .ok_or_else(|| bad("status"))?;
+            }
+            let [d0, d1, d2] = &mut s.direct_max;
+            let [i0, i1, i2] = &mut s.inverse_max;
+            for col in [&mut s.det, d0, d1, d2, &mut s.planar_norm, &mut s.direct_volume, i0, i1, i2] {
+                r.column(col).ok_or_else(|| bad("cells"))?;
+            }
+            for col in [&mut s.inverse_volume, &mut s.guaranteed, &mut s.kappa] {
+                r.column(col).ok_or_else(|| bad("cells"))?;
+            }
+            let (mut tx, mut ty) = (vec![0.0; n], vec![0.0; n]);
+            r.column(&mut tx).and_then(|_| r.column(&mut ty)).ok_or_else(|| bad("tilts"))?;
+            for (t, (x, y)) in block.tilts.iter_mut().zip(tx.into_iter().zip(ty)) {
+                *t = (!x.is_nan()).then(|| Vector2::new(x, y));
+            }
+            let s = &mut block.sweep;
+            for o in Objective::ALL {
+                *s.extreme_mut(o) = r.extreme().ok_or_else(|| bad("extremes"))?;
+            }
+            s.guaranteed_binding = r.var().ok_or_else(|| bad("binding"))?;
+            if let Some(sb) = &mut s.budget {
+                for col in sb.worst.iter_mut().chain(sb.statistical.iter_mut()) {
+                    r.column(col).ok_or_else(|| bad("budget"))?;
+                }
+                for col in &mut sb.dominant {
+                    for d in col.iter_mut() {
+                        *d = r.group().ok_or_else(|| bad("dominant group"))?;
+                    }
+                }
+                for col in &mut sb.scale {
+                    r.column(col).ok_or_else(|| bad("budget"))?;
+                }
+                for e in sb.maximax.iter_mut().flatten().chain(sb.scale_min.iter_mut()) {
+                    *e = r.extreme().ok_or_else(|| bad("budget extremes"))?;
+                }
+                for b in &mut sb.binding {
+                    *b = r.var().ok_or_else(|| bad("budget binding"))?;
                 }
             }
             parts.push((b, block));
@@ -143,50 +214,13 @@ impl SweepPart {
     }
 }
 
-fn cell_values(m: &CellMetrics, tilt: Option<Vector2<f64>>) -> [f64; CELL_VALUES] {
-    let t = tilt.unwrap_or(Vector2::repeat(f64::NAN));
-    let [d0, d1, d2] = m.direct_max;
-    let [i0, i1, i2] = m.inverse_max;
-    let binding = m.binding.map_or(f64::NAN, |p| p.index() as f64);
-    [
-        m.status as usize as f64,
-        m.det,
-        d0,
-        d1,
-        d2,
-        m.planar_norm,
-        m.direct_volume,
-        i0,
-        i1,
-        i2,
-        m.inverse_volume,
-        m.guaranteed,
-        binding,
-        m.kappa,
-        t.x,
-        t.y,
-    ]
+fn push_extreme(w: &mut Vec<f64>, e: Option<Extreme>) {
+    let e = e.unwrap_or(Extreme { value: f64::NAN, u: f64::NAN, v: f64::NAN });
+    w.extend([e.value, e.u, e.v]);
 }
 
-fn budget_values(b: Option<&BudgetCell>) -> [f64; BUDGET_VALUES] {
-    let mut out = [f64::NAN; BUDGET_VALUES];
-    out[0] = 0.0;
-    let Some(b) = b else { return out };
-    out[0] = 1.0;
-    out[1..7].copy_from_slice(&b.worst);
-    out[7..13].copy_from_slice(&b.statistical);
-    for (o, d) in out[13..19].iter_mut().zip(b.dominant) {
-        *o = d.map_or(f64::NAN, |g| g as f64);
-    }
-    out[19] = 0.0;
-    if let Some(syn) = b.synthesis {
-        out[19] = 1.0;
-        for (k, (scale, binding)) in syn.into_iter().enumerate() {
-            out[20 + 2 * k] = scale;
-            out[21 + 2 * k] = binding.map_or(f64::NAN, |p| p.index() as f64);
-        }
-    }
-    out
+fn var_value(p: Option<PoseVar>) -> f64 {
+    p.map_or(f64::NAN, |p| p.index() as f64)
 }
 
 /// Reads [`SweepPart::to_values`] back.
@@ -196,59 +230,48 @@ struct Reader<'a> {
 }
 
 impl Reader<'_> {
-    fn take<const N: usize>(&mut self) -> Option<[f64; N]> {
-        let x = self.values.get(self.at..self.at + N)?.try_into().ok()?;
-        self.at += N;
+    fn next(&mut self) -> Option<f64> {
+        let x = *self.values.get(self.at)?;
+        self.at += 1;
         Some(x)
     }
 
     /// A whole number below `below`.
     fn index(&mut self, below: usize) -> Option<usize> {
-        let [x] = self.take()?;
+        let x = self.next()?;
         (x >= 0.0 && x.fract() == 0.0 && x < below as f64).then_some(x as usize)
     }
 
-    fn cell(&mut self) -> Option<(CellMetrics, Option<Vector2<f64>>)> {
-        let v: [f64; CELL_VALUES] = self.take()?;
-        let status = *CellStatus::ALL.get(whole(v[0])?)?;
-        let binding = if v[12].is_nan() { None } else { Some(*PoseVar::ALL.get(whole(v[12])?)?) };
-        let tilt = (!v[14].is_nan()).then(|| Vector2::new(v[14], v[15]));
-        let m = CellMetrics {
-            status,
-            det: v[1],
-            direct_max: [v[2], v[3], v[4]],
-            planar_norm: v[5],
-            direct_volume: v[6],
-            inverse_max: [v[7], v[8], v[9]],
-            inverse_volume: v[10],
-            guaranteed: v[11],
-            binding,
-            kappa: v[13],
-        };
-        Some((m, tilt))
+    /// `col.len()` numbers into `col`.
+    fn column(&mut self, col: &mut [f64]) -> Option<()> {
+        let from = self.values.get(self.at..self.at + col.len())?;
+        col.copy_from_slice(from);
+        self.at += col.len();
+        Some(())
     }
 
-    fn budget(&mut self) -> Option<Option<BudgetCell>> {
-        let v: [f64; BUDGET_VALUES] = self.take()?;
-        if v[0] == 0.0 {
+    fn extreme(&mut self) -> Option<Option<Extreme>> {
+        let (value, u, v) = (self.next()?, self.next()?, self.next()?);
+        Some((!value.is_nan()).then_some(Extreme { value, u, v }))
+    }
+
+    /// A pose component's index, NaN for none.
+    fn var(&mut self) -> Option<Option<PoseVar>> {
+        let x = self.next()?;
+        if x.is_nan() {
             return Some(None);
         }
-        let pose_var = |x: f64| if x.is_nan() { Some(None) } else { PoseVar::ALL.get(whole(x)?).map(|p| Some(*p)) };
-        let mut dominant = [None; 6];
-        for (d, x) in dominant.iter_mut().zip(&v[13..19]) {
-            *d = if x.is_nan() { None } else { Some(whole(*x)?) };
-        }
-        let synthesis = if v[19] == 1.0 { Some([(v[20], pose_var(v[21])?), (v[22], pose_var(v[23])?)]) } else { None };
-        Some(Some(BudgetCell {
-            worst: v[1..7].try_into().ok()?,
-            statistical: v[7..13].try_into().ok()?,
-            dominant,
-            synthesis,
-        }))
+        self.at -= 1;
+        Some(Some(PoseVar::ALL[self.index(6)?]))
     }
-}
 
-/// `x` as an index, if it is a whole number ≥ 0.
-fn whole(x: f64) -> Option<usize> {
-    (x >= 0.0 && x.fract() == 0.0 && x < usize::MAX as f64).then_some(x as usize)
+    /// A source group's index, NaN for none.
+    fn group(&mut self) -> Option<Option<u8>> {
+        let x = self.next()?;
+        if x.is_nan() {
+            return Some(None);
+        }
+        self.at -= 1;
+        Some(Some(u8::try_from(self.index(GROUPS.len())?).ok()?))
+    }
 }

@@ -181,29 +181,12 @@ pub(super) struct Assembly {
 impl Assembly {
     /// An empty sweep of `plane` for `spec`; `fast`: by the fast route.
     pub(super) fn new(spec: &CellSpec<'_>, plane: &Plane, refine: Refinement, fast: bool) -> Assembly {
-        let n = plane.cells();
-        let nan = || vec![f64::NAN; n];
-        let s = Sweep {
-            plane: *plane,
-            status: vec![CellStatus::NoSolution; n],
-            det: nan(),
-            direct_max: [nan(), nan(), nan()],
-            planar_norm: nan(),
-            direct_volume: nan(),
-            inverse_max: [nan(), nan(), nan()],
-            inverse_volume: nan(),
-            maximax: [None; 3],
-            maximax_planar_norm: None,
-            minimax: [None; 3],
-            guaranteed: if spec.guarantee.is_some() { nan() } else { Vec::new() },
-            kappa: if spec.conditioning { nan() } else { Vec::new() },
-            guaranteed_min: None,
-            guaranteed_binding: None,
-            refined: [None; 8],
-            budget: spec.budget.map(|b| SweepBudget::new(n, b.synthesis.is_some())),
-        };
-        let tilts = if (refine.boundary || refine.extremes) && fast { vec![None; n] } else { Vec::new() };
-        Assembly { s, refine, tilts }
+        let tilts = (refine.boundary || refine.extremes) && fast;
+        Assembly {
+            s: empty(spec, plane, plane.cells()),
+            refine,
+            tilts: if tilts { vec![None; plane.cells()] } else { Vec::new() },
+        }
     }
 
     /// Records cell `k` at (u, v): metrics `m`, tilt, budget.
@@ -222,10 +205,44 @@ impl Assembly {
         self.s.record(k, u, v, m, budget);
     }
 
-    /// Records every cell of `block` (the blocks must come in grid order).
+    /// Records `block` (the blocks must come in grid order): its cells'
+    /// arrays copied in place, its extremes merged into the sweep's by the
+    /// rule [`Sweep::record`] applies cell by cell (a strict improvement
+    /// replaces), so that the blocks recorded in order give the extremes
+    /// of the cells recorded in order.
     pub(super) fn record_block(&mut self, block: &Block) {
-        for (j, (k, u, v, m, tilt)) in block.cells.iter().enumerate() {
-            self.record(*k, *u, *v, m, *tilt, block.budgets.get(j).and_then(Option::as_ref));
+        let (s, b) = (&mut self.s, &block.sweep);
+        let at = block.first..block.first + b.status.len();
+        let copy = |to: &mut Vec<f64>, from: &Vec<f64>| {
+            if let Some(to) = to.get_mut(at.clone()) {
+                to.copy_from_slice(from);
+            }
+        };
+        s.status[at.clone()].copy_from_slice(&b.status);
+        copy(&mut s.det, &b.det);
+        copy(&mut s.planar_norm, &b.planar_norm);
+        copy(&mut s.direct_volume, &b.direct_volume);
+        copy(&mut s.inverse_volume, &b.inverse_volume);
+        copy(&mut s.guaranteed, &b.guaranteed);
+        copy(&mut s.kappa, &b.kappa);
+        for k in 0..3 {
+            copy(&mut s.direct_max[k], &b.direct_max[k]);
+            copy(&mut s.inverse_max[k], &b.inverse_max[k]);
+        }
+        if let Some(t) = self.tilts.get_mut(at.clone()) {
+            t.copy_from_slice(&block.tilts);
+        }
+        for o in Objective::ALL {
+            let Some(e) = b.extreme(o) else { continue };
+            if o.better(e.value, s.extreme(o).map(|x| x.value)) {
+                *s.extreme_mut(o) = Some(e);
+                if o == Objective::Guaranteed {
+                    s.guaranteed_binding = b.guaranteed_binding;
+                }
+            }
+        }
+        if let (Some(to), Some(from)) = (&mut s.budget, &b.budget) {
+            to.merge(at, from);
         }
     }
 
@@ -295,35 +312,61 @@ fn evaluate_rows(
     }
 }
 
-/// A cell as a [`Block`] keeps it: index, u, v, metrics, tilt.
-type Evaluated = (usize, f64, f64, CellMetrics, Option<Vector2<f64>>);
-
-/// A block of rows evaluated on a pool thread, kept until it is recorded
-/// in order: per cell its index, (u, v), metrics and tilt; the budgets
-/// apart (empty without a budget), so that a sweep without one does not
-/// move them.
+/// A block of rows evaluated and recorded on its own (on a pool thread, or
+/// by another worker), to be recorded into the whole sweep in order: its
+/// cells as a sweep of its own (arrays over the block's cells, the
+/// block's extremes, budget fields) and their tilts on the fast route.
 pub(super) struct Block {
-    pub(super) cells: Vec<Evaluated>,
-    pub(super) budgets: Vec<Option<BudgetCell>>,
+    /// The index of the block's first cell in the whole grid.
+    pub(super) first: usize,
+    /// The block's cells, indexed from 0.
+    pub(super) sweep: Sweep,
+    /// The tilt of each of its cells (`None` off the fast route).
+    pub(super) tilts: Vec<Option<Vector2<f64>>>,
 }
 
 impl Block {
-    /// Block `b` of `plane` by [`evaluate_rows`].
+    /// Block `b` of `plane`, evaluated by [`evaluate_rows`] and recorded.
     pub(super) fn evaluate(spec: &CellSpec<'_>, plane: &Plane, fast: Option<&FastCells>, b: usize) -> Block {
         let rows = block_rows(plane, b);
-        let n = rows.len() * plane.u.count;
-        let with_budget = spec.budget.is_some();
-        let mut block = Block {
-            cells: Vec::with_capacity(n),
-            budgets: if with_budget { Vec::with_capacity(n) } else { Vec::new() },
-        };
+        let (first, n) = (rows.start * plane.u.count, rows.len() * plane.u.count);
+        let mut block = Block { first, sweep: empty(spec, plane, n), tilts: vec![None; n] };
         evaluate_rows(spec, plane, fast, rows, &mut |k, u, v, m, tilt, budget| {
-            block.cells.push((k, u, v, *m, tilt));
-            if with_budget {
-                block.budgets.push(budget.copied());
-            }
+            block.tilts[k - first] = tilt;
+            block.sweep.record(k - first, u, v, m, budget);
         });
         block
+    }
+
+    /// An empty block of `n` cells from cell `first`, its arrays shaped as
+    /// `spec` asks.
+    pub(super) fn empty(spec: &CellSpec<'_>, plane: &Plane, first: usize, n: usize) -> Block {
+        Block { first, sweep: empty(spec, plane, n), tilts: vec![None; n] }
+    }
+}
+
+/// An empty sweep of `plane` for `spec` over `n` cells (all of the plane's,
+/// or a block's).
+fn empty(spec: &CellSpec<'_>, plane: &Plane, n: usize) -> Sweep {
+    let nan = || vec![f64::NAN; n];
+    Sweep {
+        plane: *plane,
+        status: vec![CellStatus::NoSolution; n],
+        det: nan(),
+        direct_max: [nan(), nan(), nan()],
+        planar_norm: nan(),
+        direct_volume: nan(),
+        inverse_max: [nan(), nan(), nan()],
+        inverse_volume: nan(),
+        maximax: [None; 3],
+        maximax_planar_norm: None,
+        minimax: [None; 3],
+        guaranteed: if spec.guarantee.is_some() { nan() } else { Vec::new() },
+        kappa: if spec.conditioning { nan() } else { Vec::new() },
+        guaranteed_min: None,
+        guaranteed_binding: None,
+        refined: [None; 8],
+        budget: spec.budget.map(|b| SweepBudget::new(n, b.synthesis.is_some())),
     }
 }
 
