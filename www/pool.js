@@ -11,10 +11,20 @@
 import { CoreError } from './errors.js';
 import { facts, sweepView } from './core.js';
 
+/** The workers asked for in the address (`?workers=k`), if any. */
+function asked() {
+  const k = Number.parseInt(new URLSearchParams(location.search).get('workers') ?? '', 10);
+  return Number.isInteger(k) && k >= 1 ? k : null;
+}
+
 /** The cores the page may use: the machine's, or a test's `?workers=k`. */
 function cores() {
-  const asked = Number.parseInt(new URLSearchParams(location.search).get('workers') ?? '', 10);
-  return Number.isInteger(asked) && asked >= 1 ? asked : navigator.hardwareConcurrency || 1;
+  return asked() ?? (navigator.hardwareConcurrency || 1);
+}
+
+/** Workers a map's sweep is shared among: the core's default (describe.defaults.mapWorkers), or as many as `?workers=k` asks (held to the pool's size). */
+export function mapWorkers(pool) {
+  return asked() === null ? Math.min(pool.size(), facts().defaults.mapWorkers) : pool.size();
 }
 
 const failed = (what, e) => new CoreError({ field: '', message: `a ${what} worker failed: ${e.message || 'could not start (is www/pkg built?)'}` });

@@ -12,7 +12,7 @@
 
 import { CoreError } from './errors.js';
 import { facts } from './core.js';
-import { mapPool } from './pool.js';
+import { mapPool, mapWorkers } from './pool.js';
 import { readForm } from './form.js';
 import { readSweepRequest, drawMap } from './map.js';
 import { reportError } from './marks.js';
@@ -156,7 +156,7 @@ function startSweep(req, key, { coarse, moved }) {
         bar.removeAttribute('value');
         status.textContent = `computing ${what} in the worker…`;
       }
-    }, moved ? { most: 1 } : {})
+    }, { most: moved ? 1 : mapWorkers(mapPool) })
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
       s.request = req.task.sweep;

@@ -27,6 +27,14 @@ pub const MAX_DESIGN_GRID: usize = 101;
 /// changes continuously (a slider dragged, an arrow key held), before the
 /// full map when the value settles (`describe.defaults.coarseCount`).
 pub const COARSE_COUNT: usize = 51;
+/// Workers a client's map shares its sweep among unless told otherwise:
+/// one. Sharing a 201² map between two workers (parts, then one worker
+/// assembles, refines and runs the exact checks) took 0.85–0.91 × the
+/// time of one on a 2-core machine (BENCHMARKS.md, "The page"): the
+/// serial assembly and the extra round trips cost more than the halved
+/// cells save. Design charts share their rows among every worker
+/// (independent rows, nothing to assemble).
+pub const MAP_WORKERS: usize = 1;
 /// Values per axis of a design chart the page starts with.
 pub const DESIGN_COUNT: usize = 11;
 /// The range a design chart over `p` starts with (m or rad): about the

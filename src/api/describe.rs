@@ -9,7 +9,7 @@ use super::defaults::{
     default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_DURATION, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
     DEFAULT_SAMPLES, DEFAULT_TURNS, FIRST_ORDER_RATIO_LIMIT, MAX_GRID, MAX_SAMPLES,
 };
-use super::defaults::{COARSE_COUNT, MAX_WORKERS};
+use super::defaults::{COARSE_COUNT, MAP_WORKERS, MAX_WORKERS};
 use super::defaults::{
     DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
     HALF_WIDTH_RANGE, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
@@ -252,6 +252,9 @@ pub struct DefaultsInfo {
     /// Values per axis of the coarse map drawn while an input changes
     /// continuously (the full map follows when the value settles).
     pub coarse_count: usize,
+    /// Workers a client's map shares its sweep among unless asked for
+    /// more (the cap is `limits.maxWorkers`).
+    pub map_workers: usize,
     /// The input a sweep holds fixed when a request names none, per mode
     /// (all 20, Table 1 order); `null` where the request must say.
     pub sweep_fixed_index: Vec<ModeFixedIndex>,
@@ -428,6 +431,7 @@ pub(crate) fn describe() -> DescribeResult {
             samples: DEFAULT_SAMPLES,
             turns: DEFAULT_TURNS,
             coarse_count: COARSE_COUNT,
+            map_workers: MAP_WORKERS,
             sweep_fixed_index: Mode::all()
                 .into_iter()
                 .map(|m| ModeFixedIndex { mode: names(m), fixed_index: default_fixed_index(m) })

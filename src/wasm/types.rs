@@ -291,7 +291,7 @@ export interface DescribeResult {
   limits: { maxGrid: number; maxCells: number; maxSamples: number; maxWorkers: number; firstOrderRatio: number };
   defaults: {
     rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;
-    samples: number; turns: number; coarseCount: number;
+    samples: number; turns: number; coarseCount: number; mapWorkers: number;
     sweepFixedIndex: { mode: [string, string, string]; fixedIndex: number | null }[];
   };
   branches: { named: string[]; numberedPrefix: string };
