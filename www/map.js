@@ -50,10 +50,9 @@ function sweptIndices() {
   return [0, 1, 2].filter((i) => i !== fixed);
 }
 
-/** Default extents for a swept variable (the page's choice, written in the kind's default unit, mm or °), SI. */
+/** The range a map over `name` starts with (the core's describe.variables[].mapRange), SI. */
 function defaultExtent(name) {
-  const shown = name === 'z' ? [50, 350] : U.kindOf(name) === 'length' ? [-150, 150] : [-40, 40];
-  return shown.map((x) => U.fromDefaultUnit(name, x));
+  return facts().variables.find((v) => v.name === name).mapRange;
 }
 
 /** Label the map's axis fields with their variables and units. */
@@ -76,7 +75,7 @@ export function setupMapAxes(mode, { fixed = defaultFixedIndex(mode) ?? 0, keepC
     const [lo, hi] = defaultExtent(name);
     setField(`map-${axis}-min`, name, lo);
     setField(`map-${axis}-max`, name, hi);
-    if (!keepCounts || !$(`map-${axis}-count`).value) $(`map-${axis}-count`).value = '61';
+    if (!keepCounts || !$(`map-${axis}-count`).value) $(`map-${axis}-count`).value = String(facts().defaults.mapCount);
   });
   labelMapAxes(mode);
   controls.markDefault('map-fixed', ['u', 'v'].flatMap((a) => [`map-${a}-min`, `map-${a}-max`]));

@@ -35,6 +35,19 @@ pub const COARSE_COUNT: usize = 51;
 /// cells save. Design charts share their rows among every worker
 /// (independent rows, nothing to assemble).
 pub const MAP_WORKERS: usize = 1;
+/// Values per axis of a map a client starts with (`describe.defaults.mapCount`).
+pub const MAP_COUNT: usize = 61;
+/// The range a map over pose variable `v` starts with, m or rad
+/// (`describe.variables[k].mapRange`): z from 50 to 350 mm (about the
+/// paper's figures' heights), x and y within ±150 mm, the angles within
+/// ±40°.
+pub fn map_range(v: PoseVar) -> [f64; 2] {
+    match v {
+        PoseVar::Z => [0.05, 0.35],
+        PoseVar::X | PoseVar::Y => [-0.15, 0.15],
+        PoseVar::Alpha | PoseVar::Beta | PoseVar::Gamma => [-40f64.to_radians(), 40f64.to_radians()],
+    }
+}
 /// Values per axis of a design chart the page starts with.
 pub const DESIGN_COUNT: usize = 11;
 /// The range a design chart over `p` starts with (m or rad): about the

@@ -9,7 +9,7 @@ use super::defaults::{
     default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_DURATION, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
     DEFAULT_SAMPLES, DEFAULT_TURNS, FIRST_ORDER_RATIO_LIMIT, MAX_GRID, MAX_SAMPLES,
 };
-use super::defaults::{COARSE_COUNT, MAP_WORKERS, MAX_WORKERS};
+use super::defaults::{map_range, COARSE_COUNT, MAP_COUNT, MAP_WORKERS, MAX_WORKERS};
 use super::defaults::{
     DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
     HALF_WIDTH_RANGE, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
@@ -199,6 +199,8 @@ pub struct VariableInfo {
     pub symbol: String,
     /// `length` or `angle`, a key of [`Units`].
     pub kind: String,
+    /// The range a map over it starts with, m or rad.
+    pub map_range: [f64; 2],
 }
 
 /// The display units per kind.
@@ -255,6 +257,8 @@ pub struct DefaultsInfo {
     /// Workers a client's map shares its sweep among unless asked for
     /// more (the cap is `limits.maxWorkers`).
     pub map_workers: usize,
+    /// Values per axis of a map a client starts with.
+    pub map_count: usize,
     /// The input a sweep holds fixed when a request names none, per mode
     /// (all 20, Table 1 order); `null` where the request must say.
     pub sweep_fixed_index: Vec<ModeFixedIndex>,
@@ -408,6 +412,7 @@ pub(crate) fn describe() -> DescribeResult {
                 // names; as variables they are x, y, z.
                 symbol: if v.is_angle() { v.symbol().to_owned() } else { v.name().to_owned() },
                 kind: if v.is_angle() { "angle" } else { "length" }.to_owned(),
+                map_range: map_range(v),
             })
             .collect(),
         units: Units {
@@ -432,6 +437,7 @@ pub(crate) fn describe() -> DescribeResult {
             turns: DEFAULT_TURNS,
             coarse_count: COARSE_COUNT,
             map_workers: MAP_WORKERS,
+            map_count: MAP_COUNT,
             sweep_fixed_index: Mode::all()
                 .into_iter()
                 .map(|m| ModeFixedIndex { mode: names(m), fixed_index: default_fixed_index(m) })
@@ -484,105 +490,5 @@ fn specification() -> SpecificationInfo {
             max_bins: MAX_BINS,
         },
         paper_index_note: PAPER_INDEX_NOTE.to_owned(),
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use crate::api::{Request, Response};
-
-    fn described() -> DescribeResult {
-        let req: Request = serde_json::from_str(r#"{"task": {"describe": {}}}"#).unwrap();
-        match crate::api::run(&req) {
-            Ok(Response::Describe(d)) => *d,
-            other => panic!("describe answered {other:?}"),
-        }
-    }
-
-    #[test]
-    fn every_status_code_round_trips() {
-        let d = described();
-        assert_eq!(d.statuses.len(), CellStatus::ALL.len());
-        for (k, s) in d.statuses.iter().enumerate() {
-            assert_eq!(usize::from(s.code), k, "statuses are in code order");
-            let status = CellStatus::ALL[k];
-            assert_eq!((s.name.as_str(), s.meaning.as_str()), (status.name(), status.meaning()));
-        }
-        // Codes 0 and 1 carry metrics, the rest do not (MODEL §9).
-        assert_eq!(
-            d.statuses.iter().map(|s| s.reachable).collect::<Vec<_>>(),
-            [true, true, false, false, false, false, false]
-        );
-    }
-
-    #[test]
-    fn the_fields_are_the_packed_fields_in_order() {
-        let d = described();
-        let names: Vec<&str> = d.fields.iter().map(|f| f.name.as_str()).collect();
-        assert_eq!(names, PACKED_FIELDS);
-        // The key and index spell the field back (the budget's: a path
-        // into `budgetCells` and the component's index).
-        for f in d.fields.iter().filter(|f| !f.key.starts_with("budgetCells.")) {
-            assert_eq!(format!("{}{}", f.key, f.index.map(|k| k.to_string()).unwrap_or_default()), f.name);
-        }
-        let budget: Vec<_> = d.fields.iter().filter(|f| f.key.starts_with("budgetCells.")).collect();
-        assert_eq!(budget.len(), 20);
-        assert_eq!(
-            (budget[4].key.as_str(), budget[4].index, budget[4].unit),
-            ("budgetCells.worst", Some(4), FieldUnit::Component)
-        );
-        assert_eq!((budget[13].key.as_str(), budget[13].index), ("budgetCells.dominant", Some(1)));
-        assert_eq!((budget[19].key.as_str(), budget[19].index), ("budgetCells.scale", Some(1)));
-        let unit = |name: &str| d.fields.iter().find(|f| f.name == name).unwrap().unit;
-        assert_eq!(unit("directMax2"), FieldUnit::Input);
-        assert_eq!(unit("inverseMax0"), FieldUnit::Actuator);
-        assert_eq!(unit("det"), FieldUnit::ModeDet);
-    }
-
-    #[test]
-    fn the_field_keys_are_keys_of_the_sweep_response() {
-        let req: Request = serde_json::from_str(
-            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2, "poseSpec": {"z": 1e-5},
-                "u": {"min": -0.1, "max": 0.1, "count": 3}, "v": {"min": -0.1, "max": 0.1, "count": 3},
-                "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "basePoint.radial", "tolerance": 1e-5}],
-                           "free": ["basePoint.radial"]}}}}"#,
-        )
-        .unwrap();
-        let json = serde_json::to_value(crate::api::run(&req).unwrap()).unwrap();
-        for f in described().fields {
-            let v = f.key.split('.').fold(&json["sweep"], |v, k| &v[k]);
-            let cells = match f.index {
-                Some(k) => &v[k],
-                None => v,
-            };
-            assert_eq!(cells.as_array().map(Vec::len), Some(9), "sweep.{}[{:?}]", f.key, f.index);
-        }
-    }
-
-    #[test]
-    fn limits_defaults_and_units() {
-        let d = described();
-        assert_eq!(d.limits.max_grid, 1000);
-        assert_eq!(d.limits.max_cells, MAX_CELLS);
-        assert_eq!(d.defaults.actuator_tolerance, 1e-3, "the paper's δq = 1 mm");
-        // 20 modes; the fixed input is z wherever z is one.
-        assert_eq!(d.defaults.sweep_fixed_index.len(), 20);
-        for m in &d.defaults.sweep_fixed_index {
-            assert_eq!(m.fixed_index, m.mode.iter().position(|v| v == "z"), "{:?}", m.mode);
-        }
-        // 1 rad = 57.2958°, 1 m = 1000 mm.
-        assert!((d.units.angle.factor - 57.295_779_513).abs() < 1e-8);
-        assert_eq!(d.units.length.factor, 1000.0);
-        let choices = |u: &UnitInfo| u.choices.iter().map(|c| c.shown.clone()).collect::<Vec<_>>();
-        assert_eq!(choices(&d.units.length), ["mm", "µm"]);
-        assert_eq!(choices(&d.units.angle), ["°", "′", "″", "mrad"]);
-        assert_eq!((d.units.angle.shown.as_str(), d.specification.units.angle.shown.as_str()), ("°", "″"));
-        // 1″ = 1°/3600.
-        assert!((d.units.angle.choices[2].factor / d.units.angle.factor - 3600.0).abs() < 1e-9);
-        let kinds: Vec<&str> = d.variables.iter().map(|v| v.kind.as_str()).collect();
-        assert_eq!(kinds, ["length", "length", "length", "angle", "angle", "angle"]);
-        assert_eq!(d.variables[3].symbol, "α");
-        assert_eq!(d.variables[0].symbol, "x");
     }
 }

@@ -286,12 +286,12 @@ export interface DescribeResult {
     indices: { name: DesignIndex; label: string; unit: "1" | "input" | "length" | "det"; meaning: string }[];
     maxGrid: number; maxCells: number; defaultCount: number;
   };
-  variables: { name: PoseVariable; symbol: string; kind: "length" | "angle" }[];
+  variables: { name: PoseVariable; symbol: string; kind: "length" | "angle"; mapRange: [number, number] }[];
   units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
   limits: { maxGrid: number; maxCells: number; maxSamples: number; maxWorkers: number; firstOrderRatio: number };
   defaults: {
     rankTolerance: number; actuatorTolerance: number; poseTolerance: number; duration: number;
-    samples: number; turns: number; coarseCount: number; mapWorkers: number;
+    samples: number; turns: number; coarseCount: number; mapWorkers: number; mapCount: number;
     sweepFixedIndex: { mode: [string, string, string]; fixedIndex: number | null }[];
   };
   branches: { named: string[]; numberedPrefix: string };
