@@ -5,28 +5,11 @@
 // key is held on a field (the coarse map). Needs www/pkg
 // (scripts/build-wasm.sh) and Debian's chromium. Usage:
 //   node scripts/bench-page.mjs        (serves www/ itself on a free port)
-import http from 'node:http';
-import { readFile } from 'node:fs/promises';
-import { extname, join, dirname } from 'node:path';
-import { fileURLToPath } from 'node:url';
 import { sweepCases, cells } from './bench-cases.mjs';
+import { serveWww } from './serve-www.mjs';
 import { chromium } from '../tests/page/node_modules/playwright-core/index.mjs';
 
-const root = join(dirname(fileURLToPath(import.meta.url)), '..', 'www');
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm', '.png': 'image/png' };
-const server = http.createServer(async (req, res) => {
-  const url = new URL(req.url, 'http://x').pathname;
-  const path = url === '/' ? 'index.html' : url.slice(1);
-  try {
-    const body = await readFile(join(root, path));
-    res.writeHead(200, { 'content-type': types[extname(path)] ?? 'application/octet-stream' });
-    res.end(body);
-  } catch {
-    res.writeHead(404).end();
-  }
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
-const url = `http://127.0.0.1:${server.address().port}/`;
+const { url, close } = await serveWww();
 const browser = await chromium.launch({
   executablePath: '/usr/bin/chromium',
   args: ['--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-background-networking', '--disable-component-update', '--disable-sync'],
@@ -206,4 +189,4 @@ for (const [name, ms] of engine) {
   console.log(`wasm in Chromium, ${name.padEnd(22)} packed ${ms.toFixed(1).padStart(7)} ms  ${Math.round(cells / (ms / 1000))} cells/s`);
 }
 await browser.close();
-server.close();
+close();

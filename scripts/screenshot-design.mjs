@@ -5,32 +5,18 @@
 // 260 mm, h from 0 to 100 mm, every design swept on 101 × 101 cells.
 // Needs www/pkg (scripts/build-wasm.sh) and tests/page's node_modules
 // (npm ci there). Usage: node scripts/screenshot-design.mjs [out.png]
-import http from 'node:http';
-import { readFile } from 'node:fs/promises';
-import { extname, join, dirname } from 'node:path';
+import { join, dirname } from 'node:path';
 import { fileURLToPath } from 'node:url';
+import { serveWww } from './serve-www.mjs';
 import { chromium } from '../tests/page/node_modules/playwright-core/index.mjs';
 
 const here = dirname(fileURLToPath(import.meta.url));
-const root = join(here, '..', 'www');
 const out = process.argv[2] ?? join(here, '..', 'docs', 'screenshots', 'design-chart.png');
-const types = { '.html': 'text/html', '.js': 'text/javascript', '.css': 'text/css', '.wasm': 'application/wasm', '.png': 'image/png' };
-const server = http.createServer(async (req, res) => {
-  const url = new URL(req.url, 'http://x').pathname;
-  const path = url === '/' ? 'index.html' : url.slice(1);
-  try {
-    const body = await readFile(join(root, path));
-    res.writeHead(200, { 'content-type': types[extname(path)] ?? 'application/octet-stream' });
-    res.end(body);
-  } catch {
-    res.writeHead(404).end();
-  }
-});
-await new Promise((r) => server.listen(0, '127.0.0.1', r));
+const { url, close } = await serveWww();
 const browser = await chromium.launch({ executablePath: '/usr/bin/chromium', args: ['--no-sandbox', '--disable-gpu'] });
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 1000 } });
-  await page.goto(`http://127.0.0.1:${server.address().port}/`);
+  await page.goto(url);
   await page.waitForSelector('#results[data-state="ready"]');
   await page.waitForSelector('#maps[data-state="drawn"]');
   const set = async (sel, value) => {
@@ -66,5 +52,5 @@ try {
   console.log(`${out}: ${await page.textContent('#design-status')}; hover: ${await page.textContent('#design-hover-text')}`);
 } finally {
   await browser.close();
-  server.close();
+  close();
 }
