@@ -122,3 +122,25 @@ fn the_default_map_of_every_mode_is_a_valid_sweep() {
         assert!(out.is_ok(), "{mode:?}: {:?}", out.err());
     }
 }
+
+#[test]
+fn the_default_trajectories_around_the_home_pose_are_solved() {
+    // What the page starts a trajectory with: a helix of pathRadius along
+    // the first two inputs and pathPitch along the third, around the home
+    // pose, in Zαβ and XYZ; every sample must be solved (no failure).
+    let d = described();
+    let var = |name: &str| d.variables.iter().find(|v| v.name == name).unwrap().clone();
+    assert!(var("x").path_radius > 0.0 && var("alpha").path_pitch > 0.0);
+    for (mode, centre, axes) in
+        [(["z", "alpha", "beta"], [0.2, 0.0, 0.0], [1, 2]), (["x", "y", "z"], [0.0, 0.0, 0.2], [0, 1])]
+    {
+        let third = mode[3 - axes[0] - axes[1]];
+        let req = serde_json::json!({"task": {"trajectory": {"mode": mode, "samples": 21,
+            "path": {"helix": {"center": centre, "radius": var(mode[axes[0]]).path_radius, "axes": axes,
+                               "pitch": var(third).path_pitch}}}}});
+        let out: serde_json::Value = serde_json::from_str(&psp3::run_json(&req.to_string()).unwrap()).unwrap();
+        let failures = out["trajectory"]["failures"].as_array().expect("failures");
+        assert_eq!(failures.len(), 21, "{mode:?}");
+        assert!(failures.iter().all(|f| f.is_null()), "{mode:?}: {failures:?}");
+    }
+}

@@ -44,10 +44,13 @@ export function movedByUser() {
   moved = true;
 }
 
-/** The path's default size: radius along the first turning axis (the page's choice, written in mm or °), SI. */
+/** The core's facts about pose variable `name` (describe.variables). */
+const variable = (name) => facts().variables.find((v) => v.name === name);
+
+/** The path's default size along the first turning axis (describe.variables[].pathRadius), SI. */
 function defaultRadius(mode) {
   const [a] = trajectoryAxes();
-  return U.fromDefaultUnit(mode[a], U.kindOf(mode[a]) === 'length' ? 20 : 10);
+  return variable(mode[a]).pathRadius;
 }
 
 /** Put the path around `inputs` (SI): the centre, a line's start there and its end a radius along the turning axes. */
@@ -76,7 +79,7 @@ export function setupTrajectory(mode, inputs) {
   // The core's defaults for what the request may leave out.
   const d = facts().defaults;
   $('traj-turns').value = String(d.turns);
-  setField('traj-pitch', mode[third], U.fromDefaultUnit(mode[third], U.kindOf(mode[third]) === 'length' ? 20 : 5));
+  setField('traj-pitch', mode[third], variable(mode[third]).pathPitch);
   if (!$('traj-duration').value) $('traj-duration').value = String(d.duration);
   if (!$('traj-samples').value) $('traj-samples').value = String(d.samples);
   controls.markDefault('traj-axes', 'traj-radius', 'traj-turns', 'traj-pitch');

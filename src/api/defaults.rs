@@ -48,6 +48,25 @@ pub fn map_range(v: PoseVar) -> [f64; 2] {
         PoseVar::Alpha | PoseVar::Beta | PoseVar::Gamma => [-40f64.to_radians(), 40f64.to_radians()],
     }
 }
+/// A trajectory's starting size along pose variable `v`, m or rad
+/// (`describe.variables[k].pathRadius`): a line's length or a circle's
+/// radius, 20 mm for a position, 10° for an angle.
+pub fn path_radius(v: PoseVar) -> f64 {
+    if v.is_angle() {
+        10f64.to_radians()
+    } else {
+        0.02
+    }
+}
+/// A helix's starting rise per turn along pose variable `v`, m or rad
+/// (`describe.variables[k].pathPitch`): 20 mm, or 5° for an angle.
+pub fn path_pitch(v: PoseVar) -> f64 {
+    if v.is_angle() {
+        5f64.to_radians()
+    } else {
+        0.02
+    }
+}
 /// Values per axis of a design chart the page starts with.
 pub const DESIGN_COUNT: usize = 11;
 /// The range a design chart over `p` starts with (m or rad): about the

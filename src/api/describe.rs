@@ -9,7 +9,7 @@ use super::defaults::{
     default_fixed_index, DEFAULT_ACTUATOR_TOLERANCE, DEFAULT_DURATION, DEFAULT_POSE_TOLERANCE, DEFAULT_RANK_TOLERANCE,
     DEFAULT_SAMPLES, DEFAULT_TURNS, FIRST_ORDER_RATIO_LIMIT, MAX_GRID, MAX_SAMPLES,
 };
-use super::defaults::{map_range, COARSE_COUNT, MAP_COUNT, MAP_WORKERS, MAX_WORKERS};
+use super::defaults::{map_range, path_pitch, path_radius, COARSE_COUNT, MAP_COUNT, MAP_WORKERS, MAX_WORKERS};
 use super::defaults::{
     DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, DEFAULT_WEIGHT,
     HALF_WIDTH_RANGE, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
@@ -201,6 +201,11 @@ pub struct VariableInfo {
     pub kind: String,
     /// The range a map over it starts with, m or rad.
     pub map_range: [f64; 2],
+    /// A trajectory's starting size along it (a line's length, a
+    /// circle's radius), m or rad.
+    pub path_radius: f64,
+    /// A helix's starting rise per turn along it, m or rad.
+    pub path_pitch: f64,
 }
 
 /// The display units per kind.
@@ -413,6 +418,8 @@ pub(crate) fn describe() -> DescribeResult {
                 symbol: if v.is_angle() { v.symbol().to_owned() } else { v.name().to_owned() },
                 kind: if v.is_angle() { "angle" } else { "length" }.to_owned(),
                 map_range: map_range(v),
+                path_radius: path_radius(v),
+                path_pitch: path_pitch(v),
             })
             .collect(),
         units: Units {

@@ -286,7 +286,7 @@ export interface DescribeResult {
     indices: { name: DesignIndex; label: string; unit: "1" | "input" | "length" | "det"; meaning: string }[];
     maxGrid: number; maxCells: number; defaultCount: number;
   };
-  variables: { name: PoseVariable; symbol: string; kind: "length" | "angle"; mapRange: [number, number] }[];
+  variables: { name: PoseVariable; symbol: string; kind: "length" | "angle"; mapRange: [number, number]; pathRadius: number; pathPitch: number }[];
   units: { length: UnitInfo; angle: UnitInfo; force: UnitInfo; moment: UnitInfo };
   limits: { maxGrid: number; maxCells: number; maxSamples: number; maxWorkers: number; firstOrderRatio: number };
   defaults: {

@@ -83,11 +83,12 @@ impl SweepPart {
     /// index, its number of cells n, and whether it has the guaranteed
     /// scale, κ, a budget and the synthesis's scales (1 or 0); then its
     /// cells column by column (status, det, directMax ×3, planar norm,
-    /// direct volume, inverseMax ×3, inverse volume, [s*], [κ], tilt ×2;
-    /// NaN for none), its extremes (value, u, v per objective, NaN for
-    /// none; s*'s binding component), and its budget (worst ×6,
-    /// statistical ×6, dominant ×6, [scale ×2] columns, then the maximax,
-    /// the scale minima and their bindings).
+    /// direct volume, inverseMax ×3, inverse volume, s* if it has it, κ if
+    /// it has it, tilt ×2; NaN for none), its extremes (value, u, v per
+    /// objective, NaN for none; s*'s binding component), and with a budget
+    /// its columns (worst ×6, statistical ×6, dominant ×6, the scale ×2
+    /// with a synthesis), then the maximax, the scale minima and their
+    /// bindings.
     pub fn to_values(&self) -> Vec<f64> {
         let mut w = vec![self.blocks.len() as f64];
         for (b, block) in &self.blocks {
