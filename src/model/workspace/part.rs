@@ -165,9 +165,7 @@ impl SweepPart {
                 (r.index(2) == Some(usize::from(want))).then_some(()).ok_or_else(|| bad("fields"))?;
             }
             for c in &mut s.status {
-                *c = *CellStatus::ALL
-                    .get(r.index(CellStatus::ALL.len()).ok_or_else(|| bad("status"))?)
-                    .ok_or_else(|| bad("status"))?;
+                *c = CellStatus::ALL[r.index(CellStatus::ALL.len()).ok_or_else(|| bad("status"))?];
             }
             let [d0, d1, d2] = &mut s.direct_max;
             let [i0, i1, i2] = &mut s.inverse_max;
@@ -239,8 +237,17 @@ impl Reader<'_> {
 
     /// A whole number below `below`.
     fn index(&mut self, below: usize) -> Option<usize> {
+        self.optional_index(below)?
+    }
+
+    /// A whole number below `below`, or NaN for none (`Some(None)`);
+    /// `None` for anything else.
+    fn optional_index(&mut self, below: usize) -> Option<Option<usize>> {
         let x = self.next()?;
-        (x >= 0.0 && x.fract() == 0.0 && x < below as f64).then_some(x as usize)
+        if x.is_nan() {
+            return Some(None);
+        }
+        (x >= 0.0 && x.fract() == 0.0 && x < below as f64).then_some(Some(x as usize))
     }
 
     /// `col.len()` numbers into `col`.
@@ -256,23 +263,14 @@ impl Reader<'_> {
         Some((!value.is_nan()).then_some(Extreme { value, u, v }))
     }
 
-    /// A pose component's index, NaN for none.
+    /// A pose component, NaN for none.
     fn var(&mut self) -> Option<Option<PoseVar>> {
-        let x = self.next()?;
-        if x.is_nan() {
-            return Some(None);
-        }
-        self.at -= 1;
-        Some(Some(PoseVar::ALL[self.index(6)?]))
+        Some(self.optional_index(PoseVar::ALL.len())?.map(|k| PoseVar::ALL[k]))
     }
 
     /// A source group's index, NaN for none.
     fn group(&mut self) -> Option<Option<u8>> {
-        let x = self.next()?;
-        if x.is_nan() {
-            return Some(None);
-        }
-        self.at -= 1;
-        Some(Some(u8::try_from(self.index(GROUPS.len())?).ok()?))
+        // 16 groups: every index fits a u8.
+        Some(self.optional_index(GROUPS.len())?.map(|k| k as u8))
     }
 }

@@ -330,7 +330,7 @@ impl Block {
     pub(super) fn evaluate(spec: &CellSpec<'_>, plane: &Plane, fast: Option<&FastCells>, b: usize) -> Block {
         let rows = block_rows(plane, b);
         let (first, n) = (rows.start * plane.u.count, rows.len() * plane.u.count);
-        let mut block = Block { first, sweep: empty(spec, plane, n), tilts: vec![None; n] };
+        let mut block = Block::empty(spec, plane, first, n);
         evaluate_rows(spec, plane, fast, rows, &mut |k, u, v, m, tilt, budget| {
             block.tilts[k - first] = tilt;
             block.sweep.record(k - first, u, v, m, budget);
