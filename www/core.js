@@ -66,18 +66,20 @@ export function defaultFixedIndex(mode) {
 /**
  * A packed sweep (run_sweep_packed, run_sweep_assembled) as a SweepResult-shaped object whose
  * per-cell fields are views into the one Float64Array (NaN = no value),
- * laid out as describe's `fields` say; `cells[name]` is the view of a
- * field by its packed name, `packed` keeps the arrays for drawing.
+ * laid out as the core's `packed.fields` say; `cells[name]` is the view of a
+ * field by its packed name (absent for a field the sweep did not compute),
+ * `packed` keeps the arrays for drawing.
  */
 export function sweepView(packed) {
   const n = packed.status.length;
   const out = { ...packed.meta, status: packed.status, cells: {}, packed };
-  for (const f of facts().fields) if (f.index !== null) out[f.key] = [];
-  facts().fields.forEach((f, k) => {
+  const info = new Map(facts().fields.map((f) => [f.name, f]));
+  packed.fields.forEach((name, k) => {
+    const f = info.get(name);
     const view = packed.values.subarray(k * n, (k + 1) * n);
-    out.cells[f.name] = view;
+    out.cells[name] = view;
     if (f.index === null) out[f.key] = view;
-    else out[f.key][f.index] = view;
+    else (out[f.key] ??= [])[f.index] = view;
   });
   return out;
 }

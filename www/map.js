@@ -380,7 +380,7 @@ export function showCell(c = null) {
   const [nu, nv] = s.axisNames;
   const code = s.status[cell.index];
   const shown = (f) => {
-    const v = cellValue(s.cells[f.name][cell.index]);
+    const v = cellValue(s.cells[f.name]?.[cell.index]);
     const u = U.fieldUnit(f, s.mode, s.planarPair);
     return v == null ? '—' : `${U.showIn(u, v)} ${u.unit}`.trim();
   };
@@ -403,12 +403,13 @@ function csvHead(f, s) {
   return `${f.key}${which}${si ? ` (${si})` : ''}`;
 }
 
-/** Download the whole sweep as CSV, in SI units. */
+/** Download the whole sweep as CSV, in SI units: a column per field the sweep computed. */
 export function exportCsv() {
   const s = state.sweep;
   if (!s) return;
   const [nu, nv] = s.axisNames;
-  const fields = facts().fields;
+  // The fields the sweep computed (its packed ones), in describe's order.
+  const fields = facts().fields.filter((f) => s.cells[f.name]);
   const head = [`${nu} (${U.unitOf(nu).si})`, `${nv} (${U.unitOf(nv).si})`, 'status', ...fields.map((f) => csvHead(f, s))];
   const legend = facts().statuses.map((st) => `${st.code} ${st.name}: ${st.meaning}`).join('; ');
   const lines = [`# psp3 sweep: ${s.mode.join(' ')}, ${s.mode[s.fixedIndex]} = ${s.fixedValue}; status: ${legend}`, head.join(',')];

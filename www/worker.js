@@ -4,7 +4,7 @@
 //! "Worker messages"):
 //!   {id, request}                 → {id, progress: {started}}, then for a sweep
 //!                                   {id, progress: {fraction}} (the core's, at most every 50 ms)
-//!                                   and {id, packed: {meta, status, values}, ms, start};
+//!                                   and {id, packed: {meta, fields, status, values}, ms, start};
 //!                                   for any other task {id, response}
 //!   {id, request, part: {index, of}} → {id, part: Float64Array, ms, start} (run_sweep_part)
 //!   {id, request, parts}          → progress as above, then {id, packed, ms, start}

@@ -27,8 +27,9 @@ use crate::model::{Distribution, Mode, PoseVar, NORMAL_SIGMAS_PER_TOLERANCE, QUA
 pub struct DescribeResult {
     /// Every sweep cell status, in code order (`statuses[k].code == k`).
     pub statuses: Vec<StatusInfo>,
-    /// The sweep's per-cell fields in the packed order of
-    /// `run_sweep_packed` (`values` holds field `k` at `k·cells..`).
+    /// Every per-cell field a sweep may have, in the packed order of
+    /// `run_sweep_packed` (a packed sweep's `fields` name those it holds,
+    /// in this order).
     pub fields: Vec<FieldInfo>,
     /// The six pose variables in pose-vector order.
     pub variables: Vec<VariableInfo>,

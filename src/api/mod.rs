@@ -30,7 +30,7 @@ pub use describe::{
 pub use design_response::*;
 pub use error::ApiError;
 pub use json_path::{from_json, JsonError};
-pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};
+pub use packed::{check_lengths as check_packed_lengths, packed_fields, PackedSweep, PACKED_FIELDS};
 pub use request::*;
 pub use response::*;
 pub use run::{

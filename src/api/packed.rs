@@ -3,8 +3,9 @@
 //! statuses as bytes, and the per-cell fields ([`PACKED_FIELDS`]) as one
 //! `f64` array in which NaN stands for `null`.
 //!
-//! The budget's fields (with a `budget` request) come after the eleven of
-//! every sweep: the worst-case and the statistical error per pose
+//! A sweep packs only the fields it computes ([`packed_fields`]): the ten
+//! of every sweep, `guaranteed` with a pose spec, and with a `budget`
+//! request the budget's: the worst-case and the statistical error per pose
 //! component, the dominant group per component (its index into
 //! `budget.groups`, as a number) and the synthesis scales.
 
@@ -13,10 +14,11 @@ use super::error::ApiError;
 use super::response::{SweepMeta, SweepResult};
 use crate::model::Sweep;
 
-/// The per-cell fields of [`SweepResult`] in the packed order, each
-/// `cells` long: det, directMax[0..3], planarNorm, directVolume,
-/// inverseMax[0..3], inverseVolume, guaranteed (all NaN without a pose
-/// spec), then the budget's 20 (module docs; NaN without a budget).
+/// The per-cell fields of [`SweepResult`] in the packed order: det,
+/// directMax[0..3], planarNorm, directVolume, inverseMax[0..3],
+/// inverseVolume, guaranteed, then the budget's 20 (module docs). A packed
+/// sweep holds those of them its sweep computes ([`packed_fields`]), each
+/// `cells` long.
 pub const PACKED_FIELDS: [&str; 31] = [
     "det",
     "directMax0",
@@ -51,27 +53,56 @@ pub const PACKED_FIELDS: [&str; 31] = [
     "synthesisScaleStatistical",
 ];
 
-/// The fields every sweep has, before the budget's.
-const SWEEP_FIELDS: usize = 11;
+/// The fields every sweep has: det to inverseVolume.
+const SWEEP_FIELDS: usize = 10;
+/// The budget's fields without the synthesis: worst case, statistical,
+/// dominant group, six each.
+const BUDGET_FIELDS: usize = 18;
 
-/// The budget's 20 columns of `cells` values (NaN without a budget).
-fn budget_columns(b: Option<&SweepBudgetCells>, cells: usize) -> Vec<Vec<f64>> {
-    let nan = || vec![f64::NAN; cells];
-    let Some(b) = b else { return (SWEEP_FIELDS..PACKED_FIELDS.len()).map(|_| nan()).collect() };
-    let col =
-        |v: &Vec<Option<f64>>| if v.is_empty() { nan() } else { v.iter().map(|x| x.unwrap_or(f64::NAN)).collect() };
-    let dom = |v: &Vec<Option<u8>>| v.iter().map(|x| x.map_or(f64::NAN, f64::from)).collect();
-    b.worst
-        .iter()
-        .chain(&b.statistical)
-        .map(col)
-        .chain(b.dominant.iter().map(dom))
-        .chain(b.scale.iter().map(col))
-        .collect()
+/// The names of the fields a packed sweep under `meta` holds, in the order
+/// of [`PACKED_FIELDS`]: the ten of every sweep, then `guaranteed` with a
+/// pose spec (`meta.guarantee`), the budget's eighteen with a budget, and
+/// the synthesis's two scales with a synthesis. A field a sweep does not
+/// compute is not packed.
+pub fn packed_fields(meta: &SweepMeta) -> Vec<&'static str> {
+    let budget = meta.budget.as_ref();
+    let groups = [
+        (true, 0..SWEEP_FIELDS),
+        (meta.guarantee.is_some(), SWEEP_FIELDS..SWEEP_FIELDS + 1),
+        (budget.is_some(), SWEEP_FIELDS + 1..SWEEP_FIELDS + 1 + BUDGET_FIELDS),
+        (budget.is_some_and(|b| b.synthesis.is_some()), SWEEP_FIELDS + 1 + BUDGET_FIELDS..PACKED_FIELDS.len()),
+    ];
+    groups.into_iter().filter(|(has, _)| *has).flat_map(|(_, r)| PACKED_FIELDS[r].iter().copied()).collect()
 }
 
-/// The budget's cells back from its 20 columns (`synthesis`: the scale
-/// columns hold values).
+/// A value as packed: itself if finite, else NaN.
+fn finite_or_nan(v: f64) -> f64 {
+    if v.is_finite() {
+        v
+    } else {
+        f64::NAN
+    }
+}
+
+/// The budget's columns of `cells` values, 18, or 20 with a `synthesis`
+/// (NaN where a column is absent).
+fn budget_columns(b: Option<&SweepBudgetCells>, synthesis: bool, cells: usize) -> Vec<Vec<f64>> {
+    let n = BUDGET_FIELDS + if synthesis { 2 } else { 0 };
+    let Some(b) = b else { return vec![vec![f64::NAN; cells]; n] };
+    let col = |v: &Vec<Option<f64>>| {
+        if v.is_empty() {
+            vec![f64::NAN; cells]
+        } else {
+            v.iter().map(|x| x.unwrap_or(f64::NAN)).collect()
+        }
+    };
+    let dom = |v: &Vec<Option<u8>>| v.iter().map(|x| x.map_or(f64::NAN, f64::from)).collect();
+    let scales = b.scale.iter().take(if synthesis { 2 } else { 0 }).map(col);
+    b.worst.iter().chain(&b.statistical).map(col).chain(b.dominant.iter().map(dom)).chain(scales).collect()
+}
+
+/// The budget's cells back from its columns (`synthesis`: the two scale
+/// columns follow the eighteen).
 fn budget_cells(columns: &[f64], cells: usize, synthesis: bool) -> SweepBudgetCells {
     let col = |k: usize| -> Vec<Option<f64>> {
         columns[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect()
@@ -91,29 +122,24 @@ pub struct PackedSweep {
     pub meta: SweepMeta,
     /// Status per cell (as `SweepResult::status`).
     pub status: Vec<u8>,
-    /// [`PACKED_FIELDS`] one after the other, NaN for `null`.
+    /// The fields of [`packed_fields`]`(&meta)` one after the other, NaN
+    /// for `null`.
     pub values: Vec<f64>,
 }
 
-fn fields_mut(s: &mut SweepResult) -> [&mut Vec<Option<f64>>; 11] {
+fn fields_mut(s: &mut SweepResult) -> [&mut Vec<Option<f64>>; SWEEP_FIELDS] {
     let [d0, d1, d2] = &mut s.direct_max;
     let [i0, i1, i2] = &mut s.inverse_max;
-    [
-        &mut s.det,
-        d0,
-        d1,
-        d2,
-        &mut s.planar_norm,
-        &mut s.direct_volume,
-        i0,
-        i1,
-        i2,
-        &mut s.inverse_volume,
-        &mut s.guaranteed,
-    ]
+    [&mut s.det, d0, d1, d2, &mut s.planar_norm, &mut s.direct_volume, i0, i1, i2, &mut s.inverse_volume]
 }
 
 impl PackedSweep {
+    /// The names of the fields [`values`](Self::values) holds, in order:
+    /// [`packed_fields`] of the meta.
+    pub fn fields(&self) -> Vec<&'static str> {
+        packed_fields(&self.meta)
+    }
+
     /// Packs the core's sweep `s` under its `meta`; non-finite values
     /// become NaN (`null`).
     pub(crate) fn from_core(meta: SweepMeta, s: &Sweep) -> PackedSweep {
@@ -121,39 +147,53 @@ impl PackedSweep {
         let [i0, i1, i2] = &s.inverse_max;
         let fields = [&s.det, d0, d1, d2, &s.planar_norm, &s.direct_volume, i0, i1, i2, &s.inverse_volume];
         let cells = s.status.len();
-        let mut values = Vec::with_capacity(PACKED_FIELDS.len() * cells);
+        let mut values = Vec::with_capacity(packed_fields(&meta).len() * cells);
         for field in fields {
-            values.extend(field.iter().map(|&v| if v.is_finite() { v } else { f64::NAN }));
+            values.extend(field.iter().map(|&v| finite_or_nan(v)));
         }
-        // Without a guarantee the core keeps no s* grid.
-        match s.guaranteed.len() {
-            0 => values.resize(values.len() + cells, f64::NAN),
-            _ => values.extend(s.guaranteed.iter().map(|&v| if v.is_finite() { v } else { f64::NAN })),
-        }
-        let b = s.budget.as_ref().map(|b| {
-            let col = |v: &Vec<f64>| v.iter().map(|&x| x.is_finite().then_some(x)).collect::<Vec<_>>();
-            SweepBudgetCells {
-                worst: b.worst.each_ref().map(col),
-                statistical: b.statistical.each_ref().map(col),
-                dominant: b.dominant.clone(),
-                scale: b.scale.each_ref().map(col),
+        if meta.guarantee.is_some() {
+            match s.guaranteed.len() {
+                0 => values.resize(values.len() + cells, f64::NAN),
+                _ => values.extend(s.guaranteed.iter().map(|&v| finite_or_nan(v))),
             }
-        });
-        values.extend(budget_columns(b.as_ref(), cells).into_iter().flatten());
+        }
+        if let Some(out) = &meta.budget {
+            let cells_of = s.budget.as_ref().map(|b| {
+                let col = |v: &Vec<f64>| v.iter().map(|&x| x.is_finite().then_some(x)).collect::<Vec<_>>();
+                SweepBudgetCells {
+                    worst: b.worst.each_ref().map(col),
+                    statistical: b.statistical.each_ref().map(col),
+                    dominant: b.dominant.clone(),
+                    scale: b.scale.each_ref().map(col),
+                }
+            });
+            let columns = budget_columns(cells_of.as_ref(), out.synthesis.is_some(), cells);
+            values.extend(columns.into_iter().flatten());
+        }
         PackedSweep { meta, status: s.status.iter().map(|&c| c as u8).collect(), values }
     }
 
     /// Packs a sweep.
     pub fn pack(mut sweep: SweepResult) -> PackedSweep {
         let status = std::mem::take(&mut sweep.status);
-        let mut values = Vec::with_capacity(PACKED_FIELDS.len() * status.len());
-        for field in fields_mut(&mut sweep) {
+        let cells = status.len();
+        let mut values = Vec::with_capacity(packed_fields(&sweep.meta).len() * cells);
+        let mut column = |field: Vec<Option<f64>>| {
             let start = values.len();
-            values.extend(std::mem::take(field).into_iter().map(|v| v.unwrap_or(f64::NAN)));
-            // An absent grid (`guaranteed` without a pose spec) packs as NaN.
-            values.resize(start + status.len(), f64::NAN);
+            values.extend(field.into_iter().map(|v| v.unwrap_or(f64::NAN)));
+            values.resize(start + cells, f64::NAN);
+        };
+        for field in fields_mut(&mut sweep) {
+            column(std::mem::take(field));
         }
-        values.extend(budget_columns(sweep.budget_cells.as_ref(), status.len()).into_iter().flatten());
+        if sweep.meta.guarantee.is_some() {
+            // An s* grid left out of the JSON packs as NaN.
+            column(std::mem::take(&mut sweep.guaranteed));
+        }
+        if let Some(out) = &sweep.meta.budget {
+            let synthesis = out.synthesis.is_some();
+            values.extend(budget_columns(sweep.budget_cells.as_ref(), synthesis, cells).into_iter().flatten());
+        }
         PackedSweep { meta: sweep.meta, status, values }
     }
 
@@ -163,8 +203,9 @@ impl PackedSweep {
     /// When the lengths do not match the grid of `meta` (`field` names the
     /// array at fault).
     pub fn unpack(self) -> Result<SweepResult, ApiError> {
+        let fields = self.fields().len();
         let PackedSweep { meta, status, values } = self;
-        let cells = check_lengths(meta.u.count, meta.v.count, status.len(), values.len())?;
+        let cells = check_lengths(meta.u.count, meta.v.count, fields, status.len(), values.len())?;
         let mut sweep = SweepResult {
             meta,
             status,
@@ -177,34 +218,45 @@ impl PackedSweep {
             guaranteed: Vec::new(),
             budget_cells: None,
         };
+        let column =
+            |k: usize| values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
         for (k, field) in fields_mut(&mut sweep).into_iter().enumerate() {
-            *field = values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
+            *field = column(k);
         }
         // Without a pose spec the s* grid is absent, as in `SweepResult`.
-        if sweep.meta.guarantee.is_none() {
-            sweep.guaranteed.clear();
+        let mut next = SWEEP_FIELDS;
+        if sweep.meta.guarantee.is_some() {
+            sweep.guaranteed = column(next);
+            next += 1;
         }
         if let Some(b) = &sweep.meta.budget {
             let synthesis = b.synthesis.is_some();
-            sweep.budget_cells = Some(budget_cells(&values[SWEEP_FIELDS * cells..], cells, synthesis));
+            sweep.budget_cells = Some(budget_cells(&values[next * cells..], cells, synthesis));
         }
         Ok(sweep)
     }
 }
 
 /// Checks packed arrays of `status_len` statuses and `values_len` values
-/// against a `nu` × `nv` grid; returns the number of cells.
+/// against a `nu` × `nv` grid of `fields` packed fields; returns the
+/// number of cells.
 ///
 /// # Errors
 /// `status` or `values` (the array at fault) with the lengths found and
 /// needed.
-pub fn check_lengths(nu: usize, nv: usize, status_len: usize, values_len: usize) -> Result<usize, ApiError> {
+pub fn check_lengths(
+    nu: usize,
+    nv: usize,
+    fields: usize,
+    status_len: usize,
+    values_len: usize,
+) -> Result<usize, ApiError> {
     let cells = nu.saturating_mul(nv);
     if status_len != cells {
         return Err(ApiError::new("status", format!("{status_len} statuses for a grid of {cells} cells")));
     }
-    if values_len != PACKED_FIELDS.len().saturating_mul(cells) {
-        return Err(ApiError::new("values", format!("{values_len} values; need {} × {cells}", PACKED_FIELDS.len())));
+    if values_len != fields.saturating_mul(cells) {
+        return Err(ApiError::new("values", format!("{values_len} values; need {fields} fields × {cells} cells")));
     }
     Ok(cells)
 }
@@ -233,7 +285,10 @@ mod tests {
             assert!(s.status.contains(&0) && s.status.contains(&1) && s.status.iter().any(|&c| c >= 2));
             assert_eq!(s.guaranteed.is_empty(), spec.is_empty());
             let packed = PackedSweep::pack((*s).clone());
-            assert_eq!(packed.values.len(), PACKED_FIELDS.len() * 63);
+            // The ten fields of every sweep, and s* with a pose spec.
+            let want = if spec.is_empty() { 10 } else { 11 };
+            assert_eq!(packed.fields(), PACKED_FIELDS[..want]);
+            assert_eq!(packed.values.len(), want * 63);
             assert_eq!(packed.meta, s.meta);
             // The direct route from the core packs the same arrays.
             let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
@@ -241,6 +296,44 @@ mod tests {
             assert_eq!(direct.status, packed.status);
             let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
             assert!(direct.values.iter().zip(&packed.values).all(|(&a, &b)| same(a, b)));
+            assert_eq!(packed.unpack().unwrap(), *s);
+        }
+    }
+
+    #[test]
+    fn a_budget_packs_its_columns_and_a_synthesis_its_scales() {
+        // A budget without a synthesis (no pose spec), then with one.
+        let tolerances = r#""tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "basePoint.radial", "tolerance": 1e-5}]"#;
+        for (extra, want) in [
+            (format!(r#""budget": {{{tolerances}}}"#), 10 + 18),
+            (format!(r#""poseSpec": {{"x": 1e-5}}, "budget": {{{tolerances}, "free": ["basePoint.radial"]}}"#), 31),
+        ] {
+            let task = format!(
+                r#"{{"mode": ["x","y","z"], "fixedValue": 0.2, {extra},
+                    "u": {{"min": -0.07, "max": 0.07, "count": 5}}, "v": {{"min": -0.07, "max": 0.07, "count": 4}}}}"#
+            );
+            let req = crate::api::Request {
+                geometry: Default::default(),
+                limits: Default::default(),
+                task: Task::Sweep(serde_json::from_str(&task).unwrap()),
+            };
+            let Ok(Response::Sweep(s)) = crate::run(&req) else { panic!("sweep failed") };
+            let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
+            let names = direct.fields();
+            assert_eq!(names.len(), want, "{extra}");
+            assert_eq!(direct.values.len(), want * 20);
+            // The budget's columns follow the sweep's in PACKED_FIELDS order.
+            let at = |name: &str| PACKED_FIELDS.iter().position(|n| *n == name).unwrap();
+            assert!(names.windows(2).all(|w| at(w[0]) < at(w[1])));
+            assert!(names.contains(&"dominantGamma"));
+            assert_eq!(names.contains(&"synthesisScale"), want == 31);
+            // The worst x error of cell 7 sits in its column.
+            let k = names.iter().position(|n| *n == "budgetWorstX").unwrap();
+            let cells = s.budget_cells.as_ref().unwrap();
+            let same = |a: f64, b: Option<f64>| b.map_or(a.is_nan(), |b| a == b);
+            assert!(same(direct.values[k * 20 + 7], cells.worst[0][7]));
+            let packed = PackedSweep::pack((*s).clone());
+            assert_eq!(packed.fields(), names);
             assert_eq!(packed.unpack().unwrap(), *s);
         }
     }
@@ -256,5 +349,8 @@ mod tests {
         let mut p = PackedSweep::pack(*s);
         p.values.pop();
         assert_eq!(p.unpack().unwrap_err().field, "values");
+        assert_eq!(check_lengths(3, 3, 10, 9, 90), Ok(9));
+        assert_eq!(check_lengths(3, 3, 11, 9, 90).unwrap_err().field, "values");
+        assert_eq!(check_lengths(3, 3, 10, 8, 90).unwrap_err().field, "status");
     }
 }

@@ -13,6 +13,9 @@
 
 mod types;
 
+use std::cell::RefCell;
+use std::collections::HashMap;
+
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters_canvas::CanvasBackend;
@@ -143,12 +146,33 @@ fn with_canvas<T>(
 /// Text size by the canvas' `measureText` (plotters' own measure builds a
 /// styled `<span>`, which the page's CSP forbids). Height: the font size,
 /// as the canvas backend lays text out by it. The font is left set: the
-/// canvas backend sets its own before every text it draws, and setting a
-/// font (parsing CSS) is what a measure costs.
+/// canvas backend sets its own before every text it draws.
+///
+/// Setting a font (parsing CSS) is what a measure costs, and a redraw
+/// measures the same labels again (2 ms of a map's redraw), so sizes are
+/// kept by (font, text): the plots use the generic CSS families, whose
+/// metrics do not change while the page lives.
 fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option<(u32, u32)> {
+    /// Sizes kept at most; the cache starts over when full.
+    const KEPT: usize = 4096;
+    thread_local! {
+        static MEASURED: RefCell<HashMap<(String, String), (u32, u32)>> = RefCell::new(HashMap::new());
+    }
+    let key = (font.to_owned(), text.to_owned());
+    if let Some(size) = MEASURED.with(|m| m.borrow().get(&key).copied()) {
+        return Some(size);
+    }
     context.set_font(font);
     let width = context.measure_text(text).ok().map(|m| m.width());
-    Some((width?.ceil() as u32, plot::font_px(font)?))
+    let size = (width?.ceil() as u32, plot::font_px(font)?);
+    MEASURED.with(|m| {
+        let mut m = m.borrow_mut();
+        if m.len() >= KEPT {
+            m.clear();
+        }
+        m.insert(key, size);
+    });
+    Some(size)
 }
 
 /// Puts an RGB image on the canvas at `pos`; false if the browser refuses.
@@ -188,11 +212,13 @@ pub fn draw_heatmap(
 }
 
 /// Runs a sweep request and returns it packed for transfer without copying
-/// per cell: `{meta, status, values}`, where `meta` is the `SweepResult`
-/// with its per-cell arrays empty, `status` a `Uint8Array` of the cell
-/// statuses and `values` a `Float64Array` of the per-cell fields one
-/// after another in the order of [`PACKED_FIELDS`] (the `describe` task's
-/// `fields`), NaN where the JSON would hold `null`.
+/// per cell: `{meta, fields, status, values}`, where `meta` is the
+/// `SweepResult` with its per-cell arrays empty, `fields` the names of the
+/// fields the sweep computed ([`PackedSweep::fields`]: some of
+/// [`PACKED_FIELDS`], the `describe` task's `fields`, in their order),
+/// `status` a `Uint8Array` of the cell statuses and `values` a
+/// `Float64Array` of those fields one after another, NaN where the JSON
+/// would hold `null`.
 /// A worker can post both arrays as transferables.
 ///
 /// # Errors
@@ -211,11 +237,13 @@ pub fn run_sweep_packed(
     packed_to_js(&packed)
 }
 
-/// `{meta, status, values}` of a packed sweep, its arrays typed.
+/// `{meta, fields, status, values}` of a packed sweep, its arrays typed.
 fn packed_to_js(packed: &crate::api::PackedSweep) -> Result<JsValue, JsError> {
     let out = js_sys::Object::new();
     let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
     set("meta", &to_js(&packed.meta)?).map_err(|_| error("", "cannot build the result"))?;
+    let fields: js_sys::Array = packed.fields().into_iter().map(JsValue::from_str).collect();
+    set("fields", &fields).map_err(|_| error("", "cannot build the result"))?;
     set("status", &js_sys::Uint8Array::from(&packed.status[..])).map_err(|_| error("", "cannot build the result"))?;
     set("values", &js_sys::Float64Array::from(&packed.values[..])).map_err(|_| error("", "cannot build the result"))?;
     Ok(out.into())
@@ -298,33 +326,55 @@ pub fn draw_heatmap_packed(
     let values = get("values")
         .dyn_into::<js_sys::Float64Array>()
         .map_err(|_| error("packed.values", "must be a Float64Array"))?;
+    let fields = packed_field_names(&get("fields"))?;
     let options: HeatmapOptions = from_js(&options, "options")?;
-    let sweep = unpack(meta, status, &values, &[options.field, HeatmapField::Det])?;
+    let sweep = unpack(meta, status, &values, &fields, &[options.field, HeatmapField::Det])?;
     let frame = with_canvas(canvas, |area| plot::draw_heatmap(area, &sweep, &options))?;
     to_js(&frame)
 }
 
-/// The grids of a packed sweep (see [`PackedSweep`]: [`PACKED_FIELDS`]
-/// one after the other, NaN for `null`) that a heatmap of `fields` reads,
-/// put into its meta; only those are copied out of JavaScript (the drawn
-/// field and det for the IKS contour), the other grids stay empty.
+/// The names of a packed sweep's `fields` (what [`run_sweep_packed`]
+/// made: some of [`PACKED_FIELDS`], in their order).
+///
+/// # Errors
+/// `packed.fields` when it is not an array of field names.
+fn packed_field_names(fields: &JsValue) -> Result<Vec<&'static str>, JsError> {
+    let bad = || error("packed.fields", "must be the array of field names run_sweep_packed made");
+    if !js_sys::Array::is_array(fields) {
+        return Err(bad());
+    }
+    js_sys::Array::from(fields)
+        .iter()
+        .map(|f| f.as_string().and_then(|name| PACKED_FIELDS.iter().copied().find(|n| *n == name)).ok_or_else(bad))
+        .collect()
+}
+
+/// The grids of a packed sweep (see [`PackedSweep`]: its `fields` one
+/// after the other, NaN for `null`) that a heatmap of `fields` reads, put
+/// into its meta; only those are copied out of JavaScript (the drawn field
+/// and det for the IKS contour), the other grids stay empty. A field the
+/// sweep did not compute (not packed) has no value in any cell.
 fn unpack(
     mut sweep: HeatmapData,
     status: Vec<u8>,
     values: &js_sys::Float64Array,
+    packed: &[&str],
     fields: &[HeatmapField],
 ) -> Result<HeatmapData, JsError> {
-    let cells = check_packed_lengths(sweep.u.count, sweep.v.count, status.len(), values.length() as usize)
-        .map_err(|e| error(&format!("packed.{}", e.field), &e.message))?;
+    let cells =
+        check_packed_lengths(sweep.u.count, sweep.v.count, packed.len(), status.len(), values.length() as usize)
+            .map_err(|e| error(&format!("packed.{}", e.field), &e.message))?;
     sweep.status = status;
     for &field in fields {
-        let k = PACKED_FIELDS
-            .iter()
-            .position(|name| HeatmapField::from_name(name) == Some(field))
-            .ok_or_else(|| error("options.field", &format!("{} is not a packed field", field.name())))?;
-        let grid = values.subarray((k * cells) as u32, ((k + 1) * cells) as u32).to_vec();
+        let grid = match packed.iter().position(|name| HeatmapField::from_name(name) == Some(field)) {
+            Some(k) => values.subarray((k * cells) as u32, ((k + 1) * cells) as u32).to_vec(),
+            None => Vec::new(),
+        };
         let into = sweep.grid_mut(field).ok_or_else(|| error("options.field", &format!("no grid {}", field.name())))?;
-        *into = grid.into_iter().map(|v| v.is_finite().then_some(v)).collect();
+        *into = match grid.len() {
+            0 => vec![None; cells],
+            _ => grid.into_iter().map(|v| v.is_finite().then_some(v)).collect(),
+        };
     }
     Ok(sweep)
 }
@@ -445,15 +495,16 @@ fn get(object: &JsValue, key: &str) -> Option<JsValue> {
 }
 
 /// Cell `i`'s status and SI value of `field` in a packed sweep
-/// (`{meta, status, values}`) or a `SweepResult` (the field at describe's
-/// key path); `None` without a status.
+/// (`{meta, fields, status, values}`; no value where it has no such
+/// field) or a `SweepResult` (the field at describe's key path); `None`
+/// without a status.
 fn cell_of(sweep: &JsValue, field: Option<&str>, i: usize) -> Option<(u8, Option<f64>)> {
     let at = |array: &JsValue, k: usize| js_sys::Reflect::get_u32(array, k as u32).ok().and_then(|v| v.as_f64());
     let status_array = get(sweep, "status")?;
     let status = at(&status_array, i)?;
     let value = field.and_then(|name| match get(sweep, "values") {
         Some(values) => {
-            let k = PACKED_FIELDS.iter().position(|n| *n == name)?;
+            let k = packed_field_names(&get(sweep, "fields")?).ok()?.iter().position(|n| *n == name)?;
             let cells = js_sys::Reflect::get(&status_array, &JsValue::from_str("length")).ok()?.as_f64()? as usize;
             at(&values, k * cells + i)
         }

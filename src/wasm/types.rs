@@ -259,9 +259,9 @@ export interface MonteCarloOut {
                 histogram: { min: number; max: number; counts: number[] } }[];
 }
 /** A sweep from run_sweep_packed (or run_sweep_assembled): the per-cell arrays of `meta` are empty;
- *  `values` holds the fields of DescribeResult.fields one after another
- *  (each status.length long), NaN for null. */
-export interface PackedSweep { meta: SweepResult; status: Uint8Array; values: Float64Array }
+ *  `fields` names the fields the sweep computed (some of DescribeResult.fields, in their order)
+ *  and `values` holds them one after another (each status.length long), NaN for null. */
+export interface PackedSweep { meta: SweepResult; fields: string[]; status: Uint8Array; values: Float64Array }
 export interface StatusInfo { code: number; name: string; meaning: string; reachable: boolean }
 export type FieldUnit =
   | "modeDet" | "input" | "planarPair" | "inputProduct" | "actuator" | "actuatorProduct"

@@ -281,6 +281,9 @@ test('a running sweep can be cancelled, and the map exports', async () => {
   const lines = csv.toString('utf8').trim().split('\n');
   assert.equal(lines.length, 2 + 61 * 61, 'CSV: comment, header, one line per cell');
   assert.match(lines[1], /^alpha \(rad\),beta \(rad\),status,det,/);
+  // A column per field the sweep computed: without a pose spec or a budget, no s* and no budget's.
+  assert.equal(lines[1].split(',').length, 3 + 10, `CSV header: ${lines[1]}`);
+  assert.doesNotMatch(lines[1], /guaranteed|budget/i);
   const png = await downloaded(page, '#map-png');
   assert.deepEqual([...png.subarray(0, 4)], [0x89, 0x50, 0x4e, 0x47], 'PNG signature');
   const json = JSON.parse((await downloaded(page, '#export-json')).toString('utf8'));

@@ -120,15 +120,27 @@ pub(super) fn constant_value(values: impl Iterator<Item = f64>) -> Option<f64> {
     (spread <= 1e-300 || spread <= 1e-12 * lo.abs().max(hi.abs())).then_some(lo + spread / 2.0)
 }
 
-/// The p-quantile (0 ≤ p ≤ 1) of `sorted` (ascending, not empty): linear
-/// interpolation between order statistics at h = (n − 1) p.
-pub(super) fn quantile(sorted: &[f64], p: f64) -> f64 {
-    let h = (sorted.len() - 1) as f64 * p.clamp(0.0, 1.0);
+/// The p-quantile (0 ≤ p ≤ 1) of `values` (not empty, in any order; they
+/// are reordered): linear interpolation between the order statistics
+/// x₍ᵢ₎ and x₍ᵢ₊₁₎, i = ⌊h⌋ at h = (n − 1) p, found by selection rather
+/// than a sort (a map's 40 401 values are fitted at every draw).
+pub(super) fn quantile(values: &mut [f64], p: f64) -> f64 {
+    let h = (values.len() - 1) as f64 * p.clamp(0.0, 1.0);
     let i = h.floor() as usize;
-    match sorted.get(i + 1) {
-        Some(next) => sorted[i] + (h - i as f64) * (next - sorted[i]),
-        None => sorted[i],
+    let (_, x, above) = values.select_nth_unstable_by(i, f64::total_cmp);
+    let x = *x;
+    match above.iter().copied().min_by(f64::total_cmp) {
+        Some(next) => x + (h - i as f64) * (next - x),
+        None => x,
     }
+}
+
+/// The least and the greatest of `values` (not empty) by
+/// [`f64::total_cmp`] (−0 below +0, as a sort puts them).
+fn min_max(values: &[f64]) -> (f64, f64) {
+    let min = values.iter().copied().min_by(f64::total_cmp);
+    let max = values.iter().copied().max_by(f64::total_cmp);
+    (min.unwrap_or(f64::NAN), max.unwrap_or(f64::NAN))
 }
 
 /// The lower and upper robust ends: the 2nd and 98th percentiles.
@@ -154,28 +166,26 @@ impl ColourScale {
         if values.is_empty() {
             return None;
         }
-        values.sort_by(f64::total_cmp);
-        let (min, max) = (values[0], values[values.len() - 1]);
-        let ends = |sorted: &[f64]| {
+        let (min, max) = min_max(&values);
+        let ends = |v: &mut [f64]| {
             if robust {
-                (quantile(sorted, ROBUST.0), quantile(sorted, ROBUST.1))
+                (quantile(v, ROBUST.0), quantile(v, ROBUST.1))
             } else {
-                (sorted[0], sorted[sorted.len() - 1])
+                min_max(v)
             }
         };
         if diverging {
             let mut abs: Vec<f64> = values.iter().map(|x| x.abs()).collect();
-            abs.sort_by(f64::total_cmp);
-            let m = ends(&abs).1;
+            let m = ends(&mut abs).1;
             let m = if m > 0.0 { m } else { 1.0 };
             return Some(Fit { scale: ColourScale::Diverging { m }, clipped_low: min < -m, clipped_high: max > m });
         }
         if log {
-            let logs: Vec<f64> = values.iter().filter(|x| **x > 0.0).map(|x| x.log10()).collect();
+            let mut logs: Vec<f64> = values.iter().filter(|x| **x > 0.0).map(|x| x.log10()).collect();
             if !logs.is_empty() {
-                let (lo, hi) = ends(&logs);
+                let (lmin, lmax) = min_max(&logs);
+                let (lo, hi) = ends(&mut logs);
                 let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) };
-                let (lmin, lmax) = (logs[0], logs[logs.len() - 1]);
                 return Some(Fit {
                     scale: ColourScale::Log { lo, hi },
                     clipped_low: lmin < lo,
@@ -183,7 +193,7 @@ impl ColourScale {
                 });
             }
         }
-        let (lo, hi) = ends(&values);
+        let (lo, hi) = ends(&mut values);
         let (lo, hi) = padded(lo, hi);
         Some(Fit { scale: ColourScale::Linear { lo, hi }, clipped_low: min < lo, clipped_high: max > hi })
     }
@@ -269,10 +279,14 @@ mod tests {
     #[test]
     fn quantiles_and_constants_by_hand() {
         // 0, 1, …, 10: h = 10 p, so q(0.02) = 0.2 and q(0.98) = 9.8.
-        let xs: Vec<f64> = (0..=10).map(f64::from).collect();
-        assert!((quantile(&xs, 0.02) - 0.2).abs() < 1e-12);
-        assert!((quantile(&xs, 0.98) - 9.8).abs() < 1e-12);
-        assert_eq!((quantile(&xs, 0.0), quantile(&xs, 1.0), quantile(&[3.0], 0.5)), (0.0, 10.0, 3.0));
+        // In any order: selection finds the order statistics.
+        let mut xs: Vec<f64> = (0..=10).map(|k| f64::from((7 * k) % 11)).collect();
+        assert!((quantile(&mut xs, 0.02) - 0.2).abs() < 1e-12);
+        assert!((quantile(&mut xs, 0.98) - 9.8).abs() < 1e-12);
+        assert!((quantile(&mut xs, 0.55) - 5.5).abs() < 1e-12);
+        assert_eq!((quantile(&mut xs, 0.0), quantile(&mut xs, 1.0), quantile(&mut [3.0], 0.5)), (0.0, 10.0, 3.0));
+        assert_eq!(min_max(&[0.0, 2.0, -0.0, -1.5, 7.0]), (-1.5, 7.0));
+        assert!(min_max(&[0.0, -0.0]).0.is_sign_negative());
         let c = constant_value([1e-3, 1e-3 * (1.0 + 1e-13), f64::NAN].into_iter()).unwrap();
         assert!((c / 1e-3 - 1.0).abs() < 1e-12);
         assert_eq!(constant_value([1e-3, 1.001e-3].into_iter()), None);
