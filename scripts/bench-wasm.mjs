@@ -28,6 +28,9 @@ for (const [name, req] of cases) {
   // What the page's worker does (request as an object, typed arrays out).
   const obj = JSON.parse(req);
   row(name, 'packed', time(() => pkg.run_sweep_packed(obj, () => {})));
+  // As the page does it: the last answer's arrays handed back and filled (`spare`).
+  let last = pkg.run_sweep_packed(obj, () => {});
+  row(name, 'packed, arrays reused', time(() => { last = pkg.run_sweep_packed(obj, () => {}, last); }));
 }
 
 // Issue 10: the specification task of benches/sweep.rs case (f) (Zαβ home,

@@ -3,7 +3,8 @@
 //! `Float64Array`) assembled by `run_sweep_assembled` are `run_sweep_packed`
 //! bit for bit — meta, statuses and the bits of every value — in any order
 //! and for any number of parts; parts that are not typed arrays are
-//! refused by name.
+//! refused by name; a spare packed sweep's arrays are filled when they
+//! fit and left alone when they do not.
 
 #![cfg(target_arch = "wasm32")]
 
@@ -39,7 +40,7 @@ const REQUEST: &str = r#"{"task": {"sweep": {"mode": ["z", "alpha", "beta"], "fi
 #[wasm_bindgen_test]
 fn assembled_parts_are_the_packed_sweep_bit_for_bit() {
     let none = js_sys::Function::new_no_args("");
-    let whole = psp3::wasm::run_sweep_packed(js(REQUEST), &none).unwrap();
+    let whole = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED).unwrap();
     assert!(fingerprint(&whole).1.contains(&0), "no reachable cell");
     for of in [1, 2, 3, 7] {
         // In reverse: the order of the parts does not matter.
@@ -49,7 +50,8 @@ fn assembled_parts_are_the_packed_sweep_bit_for_bit() {
         }
         let seen = js_sys::Array::new();
         let record = js_sys::Function::new_with_args("f", "this.push(f)").bind0(&seen);
-        let assembled = psp3::wasm::run_sweep_assembled(js(REQUEST), parts.into(), &record).unwrap();
+        let assembled =
+            psp3::wasm::run_sweep_assembled(js(REQUEST), parts.into(), &record, JsValue::UNDEFINED).unwrap();
         assert!(fingerprint(&assembled) == fingerprint(&whole), "{of} parts differ from the packed sweep");
         assert_eq!(seen.pop().as_f64(), Some(1.0), "{of} parts: progress ends at 1");
     }
@@ -59,14 +61,47 @@ fn assembled_parts_are_the_packed_sweep_bit_for_bit() {
 fn parts_that_are_not_typed_arrays_are_refused_by_name() {
     let none = js_sys::Function::new_no_args("");
     let part = psp3::wasm::run_sweep_part(js(REQUEST), 0, 2).unwrap();
-    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), js(r#"{"a": 1}"#), &none).unwrap_err();
+    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), js(r#"{"a": 1}"#), &none, JsValue::UNDEFINED).unwrap_err();
     assert_eq!(error_field(e), "parts");
     let parts = js_sys::Array::of2(&part, &js("[1, 2]"));
-    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), parts.into(), &none).unwrap_err();
+    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), parts.into(), &none, JsValue::UNDEFINED).unwrap_err();
     assert_eq!(error_field(e), "parts[1]");
     // A missing part: the core names `parts`.
-    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), js_sys::Array::of1(&part).into(), &none).unwrap_err();
+    let e = psp3::wasm::run_sweep_assembled(js(REQUEST), js_sys::Array::of1(&part).into(), &none, JsValue::UNDEFINED)
+        .unwrap_err();
     assert_eq!(error_field(e), "parts");
     let e = psp3::wasm::run_sweep_part(js(REQUEST), 2, 2).unwrap_err();
     assert_eq!(error_field(e), "part");
+}
+
+#[wasm_bindgen_test]
+fn a_spare_sweeps_arrays_are_filled_when_they_fit() {
+    let none = js_sys::Function::new_no_args("");
+    let want = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED).unwrap();
+    // A spare of the same grid, its arrays overwritten with junk first.
+    let spare = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED).unwrap();
+    get(&spare, "values").dyn_into::<js_sys::Float64Array>().unwrap().fill(-7.0, 0, u32::MAX);
+    get(&spare, "status").dyn_into::<js_sys::Uint8Array>().unwrap().fill(9, 0, u32::MAX);
+    let again = psp3::wasm::run_sweep_packed(js(REQUEST), &none, spare.clone()).unwrap();
+    for key in ["status", "values"] {
+        assert!(js_sys::Object::is(&get(&again, key), &get(&spare, key)), "{key}: the spare's array is not reused");
+    }
+    assert!(fingerprint(&again) == fingerprint(&want), "the filled spare differs from a fresh sweep");
+    // The assembled sweep fills a spare too.
+    let parts = js_sys::Array::of2(
+        &psp3::wasm::run_sweep_part(js(REQUEST), 0, 2).unwrap(),
+        &psp3::wasm::run_sweep_part(js(REQUEST), 1, 2).unwrap(),
+    );
+    let assembled = psp3::wasm::run_sweep_assembled(js(REQUEST), parts.into(), &none, again.clone()).unwrap();
+    assert!(js_sys::Object::is(&get(&assembled, "values"), &get(&again, "values")));
+    assert!(fingerprint(&assembled) == fingerprint(&want));
+    // A spare of another grid is left alone: new arrays, the spare's unchanged.
+    let small = REQUEST.replace(r#""count": 37"#, r#""count": 5"#);
+    let before = fingerprint(&spare);
+    let other = psp3::wasm::run_sweep_packed(js(&small), &none, spare.clone()).unwrap();
+    for key in ["status", "values"] {
+        assert!(!js_sys::Object::is(&get(&other, key), &get(&spare, key)), "{key}: a spare of another size was used");
+    }
+    assert!(fingerprint(&spare) == before, "a spare that does not fit was written to");
+    assert_eq!(get(&other, "status").dyn_into::<js_sys::Uint8Array>().unwrap().length(), 23 * 5);
 }

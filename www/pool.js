@@ -96,6 +96,19 @@ class Pool {
     resolve(value);
   }
 
+  /**
+   * Hand the arrays of a packed sweep the page is done with to the first
+   * worker (the one a map's packed sweep runs on, and often the
+   * assembler): its next answer of the same size fills them instead of
+   * new arrays of megabytes. They are transferred: `packed` must not be
+   * read again.
+   */
+  recycle(packed) {
+    const w = this.workers[0];
+    if (!w || !packed?.values?.buffer.byteLength || !packed.status?.buffer.byteLength) return;
+    w.postMessage({ spare: { status: packed.status, values: packed.values } }, [packed.status.buffer, packed.values.buffer]);
+  }
+
   terminate() {
     for (const w of this.workers) w.terminate();
     this.workers = [];

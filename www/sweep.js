@@ -160,6 +160,7 @@ function startSweep(req, key, { coarse, moved }) {
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
       s.request = req.task.sweep;
+      const old = state.sweep;
       state.sweep = s;
       // The core's sweep takes a spec once its answer has a place for it.
       const learned = s.packed.meta.guarantee !== undefined && !state.sweepTakesSpec;
@@ -176,6 +177,8 @@ function startSweep(req, key, { coarse, moved }) {
       maps.dataset.drawn = String(Number(maps.dataset.drawn ?? 0) + 1);
       maps.dataset.timing = JSON.stringify({ ...s.timing, total: performance.now() - t0, drawn: performance.now() });
       maps.dataset.state = 'drawn';
+      // Nothing reads a sweep but through state.sweep: the last one's arrays go back to be filled.
+      if (old && old !== s) mapPool.recycle(old.packed);
       if (learned) maybeSweep();
     })
     .catch((err) => {

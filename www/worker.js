@@ -9,6 +9,9 @@
 //!   {id, request, part: {index, of}} → {id, part: Float64Array, ms, start} (run_sweep_part)
 //!   {id, request, parts}          → progress as above, then {id, packed, ms, start}
 //!                                   (run_sweep_assembled of every part)
+//!   {spare: {status, values}}     → nothing: a packed sweep the page is done with,
+//!                                   whose arrays the next packed answer of the same
+//!                                   size fills (run_sweep_packed's `spare`)
 //! or {id, error: {field, message, bound}}. Typed arrays are transferred,
 //! not copied; `ms` is the core's time and `start` when it started (ms
 //! since the epoch). The page cancels by terminating
@@ -43,11 +46,25 @@ function postPacked(id, packed, t0) {
   self.postMessage({ id, packed, ...times(t0) }, [packed.status.buffer, packed.values.buffer]);
 }
 
+/** The arrays the page handed back, for the next packed answer (undefined when none). */
+let spare;
+
+/** The spare arrays, given away once. */
+function takeSpare() {
+  const s = spare;
+  spare = undefined;
+  return s;
+}
+
 /** The core's time since `t0`, and when it started (ms since the epoch: a worker's clock has its own origin). */
 const times = (t0) => ({ ms: performance.now() - t0, start: performance.timeOrigin + t0 });
 
 self.onmessage = async (event) => {
   const { id, request, part, parts } = event.data ?? {};
+  if (event.data?.spare) {
+    spare = event.data.spare;
+    return;
+  }
   try {
     await ready;
   } catch (err) {
@@ -62,7 +79,7 @@ self.onmessage = async (event) => {
       return;
     }
     if (parts) {
-      postPacked(id, run_sweep_assembled(request, parts, reporter(id)), t0);
+      postPacked(id, run_sweep_assembled(request, parts, reporter(id), takeSpare()), t0);
       return;
     }
     self.postMessage({ id, progress: { started: Date.now() } });
@@ -71,7 +88,7 @@ self.onmessage = async (event) => {
       self.postMessage({ id, response: run(request) });
       return;
     }
-    postPacked(id, run_sweep_packed(request, reporter(id)), t0);
+    postPacked(id, run_sweep_packed(request, reporter(id), takeSpare()), t0);
   } catch (err) {
     self.postMessage({ id, error: describe(err) });
   }

@@ -219,7 +219,10 @@ pub fn draw_heatmap(
 /// `status` a `Uint8Array` of the cell statuses and `values` a
 /// `Float64Array` of those fields one after another, NaN where the JSON
 /// would hold `null`.
-/// A worker can post both arrays as transferables.
+/// A worker can post both arrays as transferables. With `spare` (a packed
+/// sweep of the same grid and fields that the caller is done with, e.g.
+/// handed back by the page), its arrays are filled and returned instead of
+/// new ones; `spare` is then no longer the caller's.
 ///
 /// # Errors
 ///
@@ -228,24 +231,50 @@ pub fn draw_heatmap(
 pub fn run_sweep_packed(
     #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
     #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
+    #[wasm_bindgen(unchecked_optional_param_type = "PackedSweep")] spare: JsValue,
 ) -> Result<JsValue, JsError> {
     let req: crate::api::Request = from_js(&request, "request")?;
     let mut report = |f: f64| {
         let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
     };
     let packed = crate::api::run_sweep_packed(&req, &mut report).map_err(|e| api_error(&e))?;
-    packed_to_js(&packed)
+    packed_to_js(&packed, &spare)
 }
 
-/// `{meta, fields, status, values}` of a packed sweep, its arrays typed.
-fn packed_to_js(packed: &crate::api::PackedSweep) -> Result<JsValue, JsError> {
+/// `{meta, fields, status, values}` of a packed sweep, its arrays typed:
+/// `spare`'s `status` and `values` (a packed sweep done with) when they
+/// are of the right length, else new arrays.
+///
+/// A new array of megabytes costs its pages (4 ms for 5 MB in Chromium,
+/// against 0.2 ms for filling one already in use), so a worker that gets
+/// its last answer's arrays back fills them.
+fn packed_to_js(packed: &crate::api::PackedSweep, spare: &JsValue) -> Result<JsValue, JsError> {
+    let reuse = |key: &str, len: usize| {
+        get(spare, key).filter(|a| {
+            js_sys::Reflect::get(a, &JsValue::from_str("length")).ok().and_then(|n| n.as_f64()) == Some(len as f64)
+        })
+    };
+    let status = match reuse("status", packed.status.len()).and_then(|a| a.dyn_into::<js_sys::Uint8Array>().ok()) {
+        Some(a) => {
+            a.copy_from(&packed.status);
+            a
+        }
+        None => js_sys::Uint8Array::from(&packed.status[..]),
+    };
+    let values = match reuse("values", packed.values.len()).and_then(|a| a.dyn_into::<js_sys::Float64Array>().ok()) {
+        Some(a) => {
+            a.copy_from(&packed.values);
+            a
+        }
+        None => js_sys::Float64Array::from(&packed.values[..]),
+    };
     let out = js_sys::Object::new();
     let set = |k: &str, v: &JsValue| js_sys::Reflect::set(&out, &JsValue::from_str(k), v).map(|_| ());
     set("meta", &to_js(&packed.meta)?).map_err(|_| error("", "cannot build the result"))?;
     let fields: js_sys::Array = packed.fields().into_iter().map(JsValue::from_str).collect();
     set("fields", &fields).map_err(|_| error("", "cannot build the result"))?;
-    set("status", &js_sys::Uint8Array::from(&packed.status[..])).map_err(|_| error("", "cannot build the result"))?;
-    set("values", &js_sys::Float64Array::from(&packed.values[..])).map_err(|_| error("", "cannot build the result"))?;
+    set("status", &status).map_err(|_| error("", "cannot build the result"))?;
+    set("values", &values).map_err(|_| error("", "cannot build the result"))?;
     Ok(out.into())
 }
 
@@ -272,7 +301,8 @@ pub fn run_sweep_part(
 /// [`run_sweep_packed`] assembled from `parts` (every part
 /// [`run_sweep_part`] made of the same request, in any order): the blocks
 /// recorded in grid order, then refined and checked, the same answer bit
-/// for bit. Progress as [`run_sweep_packed`]'s, over the rows recorded.
+/// for bit. Progress and `spare` as [`run_sweep_packed`]'s, progress over
+/// the rows recorded.
 ///
 /// # Errors
 ///
@@ -284,6 +314,7 @@ pub fn run_sweep_assembled(
     #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
     #[wasm_bindgen(unchecked_param_type = "Float64Array[]")] parts: JsValue,
     #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
+    #[wasm_bindgen(unchecked_optional_param_type = "PackedSweep")] spare: JsValue,
 ) -> Result<JsValue, JsError> {
     let req: crate::api::Request = from_js(&request, "request")?;
     if !js_sys::Array::is_array(&parts) {
@@ -302,7 +333,7 @@ pub fn run_sweep_assembled(
         let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
     };
     let packed = crate::api::run_sweep_assembled(&req, &parts, &mut report).map_err(|e| api_error(&e))?;
-    packed_to_js(&packed)
+    packed_to_js(&packed, &spare)
 }
 
 /// [`draw_heatmap`] for a sweep packed by [`run_sweep_packed`].
