@@ -2,8 +2,11 @@
 //! number, because serde_json would silently turn such a number into
 //! `null`. The rule lives in one place, `finite_json`'s guard: it rides on
 //! serde_json as a JSON response is written, and on [`Discard`] here to
-//! check a response that is handed over as a value (`run`, the packed
-//! sweep's meta).
+//! check a response that is handed over as a value (`run`). The packed
+//! sweep's meta, handed over as a value too, is checked by writing it
+//! (`run::meta_finite`): the wasm face writes it by that serializer
+//! anyway, and a second instance of its `Serialize` would cost the module
+//! more than the short text costs the sweep.
 
 use serde::ser::{self, Serialize};
 
@@ -11,7 +14,7 @@ use super::finite_json::guarded;
 
 /// Path of the first non-finite number in `value`, if any.
 pub(crate) fn first_non_finite<T: Serialize>(value: &T) -> Option<String> {
-    guarded(value, Discard).err()
+    guarded(value, Discard, true).err()
 }
 
 /// One step of the path to a number, formatted only when a non-finite one

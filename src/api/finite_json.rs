@@ -1,8 +1,11 @@
 //! The guard against non-finite numbers, applied while a serializer
 //! runs: [`to_json`] refuses the first NaN or infinite number while
 //! serde_json writes the text, instead of writing `null`; a JSON response
-//! is then walked once, and each type's `Serialize` is compiled once for
-//! the wasm module (BENCHMARKS.md, "Shipped size").
+//! is then walked once. [`to_json_with_nulls`] writes what
+//! `serde_json::to_string` writes (`null` for such a number) through the
+//! same serializer with the guard off, so that each type's `Serialize` is
+//! compiled once for the wasm module, whatever writes it (BENCHMARKS.md,
+//! "Shipped size").
 //! [`first_non_finite`](super::finite::first_non_finite) runs the same
 //! guard over a serializer that writes nothing.
 
@@ -24,8 +27,33 @@ pub(crate) enum Refused {
 /// `serde_json::to_string(value)`, refusing the first non-finite number
 /// instead of writing `null`.
 pub(crate) fn to_json<T: Serialize + ?Sized>(value: &T) -> Result<String, Refused> {
+    write(value, true)
+}
+
+/// `serde_json::to_string(value)`, the same text to the byte (a
+/// non-finite number written as `null`), by [`to_json`]'s serializer:
+/// for what may hold such a number and is not a response (the draw
+/// exports' frames, an error), or is checked apart (the packed sweep's
+/// meta).
+///
+/// # Errors
+///
+/// serde_json's error (none for the api's types, whose map keys are
+/// strings).
+#[cfg(any(target_arch = "wasm32", test))]
+pub(crate) fn to_json_with_nulls<T: Serialize + ?Sized>(value: &T) -> Result<String, serde_json::Error> {
+    write(value, false).map_err(|e| match e {
+        Refused::Json(e) => e,
+        // The guard off refuses nothing.
+        Refused::NonFinite(path) => ser::Error::custom(format!("non-finite number at {path}")),
+    })
+}
+
+/// The text of `value`; `refuse`: the guard refuses a non-finite number.
+/// One function for both, so that both write through one serializer type.
+fn write<T: Serialize + ?Sized>(value: &T, refuse: bool) -> Result<String, Refused> {
     let mut out = Vec::with_capacity(128);
-    match guarded(value, &mut serde_json::Serializer::new(&mut out)) {
+    match guarded(value, &mut serde_json::Serializer::new(&mut out), refuse) {
         // serde_json writes only UTF-8.
         Ok(Ok(())) => Ok(String::from_utf8(out).unwrap_or_default()),
         Ok(Err(e)) => Err(Refused::Json(e)),
@@ -34,14 +62,17 @@ pub(crate) fn to_json<T: Serialize + ?Sized>(value: &T) -> Result<String, Refuse
 }
 
 /// `value` serialised by `ser` through the guard: `Err(path)` of the first
-/// non-finite number (in serialisation order), else what `ser` answered.
-/// The one home of the rule; [`first_non_finite`](super::finite::first_non_finite)
-/// runs it over a serializer that writes nothing.
+/// non-finite number (in serialisation order) when `refuse`, else what
+/// `ser` answered (with `refuse` false, every number goes through to
+/// `ser`). The one home of the rule;
+/// [`first_non_finite`](super::finite::first_non_finite) runs it over a
+/// serializer that writes nothing.
 pub(super) fn guarded<T: Serialize + ?Sized, S: ser::Serializer>(
     value: &T,
     ser: S,
+    refuse: bool,
 ) -> Result<Result<S::Ok, S::Error>, String> {
-    let state = Path::default();
+    let state = Path { refuse, found: RefCell::default() };
     let r = value.serialize(Guard { ser, path: &state });
     match state.into_path() {
         Some(path) => Err(path),
@@ -53,15 +84,16 @@ pub(super) fn guarded<T: Serialize + ?Sized, S: ser::Serializer>(
 /// through the wrappers of every level (serde hands each level its own
 /// serializer): nothing is kept on the way down, so the walk costs the
 /// text nothing until a number is refused.
-#[derive(Default)]
 struct Path {
+    /// Whether a non-finite number is refused (else it goes through).
+    refuse: bool,
     /// Innermost first; `Some` once a number is refused.
     found: RefCell<Option<Vec<Segment>>>,
 }
 
 impl Path {
     fn number<E: ser::Error>(&self, v: f64) -> Result<(), E> {
-        if v.is_finite() {
+        if v.is_finite() || !self.refuse {
             Ok(())
         } else {
             *self.found.borrow_mut() = Some(Vec::new());
@@ -330,6 +362,15 @@ mod tests {
             t: (7, -8, true, 'é', "s".to_owned()),
         };
         assert_eq!(to_json(&v).ok(), serde_json::to_string(&v).ok());
+    }
+
+    #[test]
+    fn to_json_with_nulls_writes_what_serde_json_writes() {
+        let v = Inner { ok: f64::NAN, bad: vec![Some(f64::INFINITY), None, Some(-0.5)] };
+        let text = to_json_with_nulls(&v).unwrap();
+        assert_eq!(text, serde_json::to_string(&v).unwrap());
+        assert_eq!(text, r#"{"ok":null,"bad":[null,null,-0.5]}"#);
+        assert!(matches!(to_json(&v), Err(Refused::NonFinite(path)) if path == ".ok"));
     }
 
     #[test]

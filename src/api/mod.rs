@@ -29,6 +29,8 @@ pub use describe::{
 };
 pub use design_response::*;
 pub use error::ApiError;
+#[cfg(target_arch = "wasm32")]
+pub(crate) use finite_json::to_json_with_nulls;
 pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};
 pub use request::*;

@@ -5,7 +5,7 @@ use super::error::ApiError;
 use super::finite_json::Refused;
 use super::packed::PackedSweep;
 use super::request::{Request, Task};
-use super::response::Response;
+use super::response::{Response, SweepMeta};
 use super::task::analysis::Analysis;
 use super::task::budget::BudgetAtPose;
 use super::task::design::Design;
@@ -44,7 +44,7 @@ pub fn run_with_progress(request: &Request, progress: &mut dyn FnMut(f64)) -> Re
 /// As [`run`]; `task` when the request is not a sweep.
 pub fn run_sweep_packed(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<PackedSweep, ApiError> {
     let (sweep, g, l) = sweep_request(request)?;
-    sweep.run_packed(&g, &l, None, progress, all_finite)
+    sweep.run_packed(&g, &l, None, progress, meta_finite)
 }
 
 /// Part `index` of `of` of a sweep request's cells, as plain numbers: what
@@ -72,7 +72,7 @@ pub fn run_sweep_assembled(
     progress: &mut dyn FnMut(f64),
 ) -> Result<PackedSweep, ApiError> {
     let (sweep, g, l) = sweep_request(request)?;
-    sweep.run_packed(&g, &l, Some(parts), progress, all_finite)
+    sweep.run_packed(&g, &l, Some(parts), progress, meta_finite)
 }
 
 /// The validated sweep of a sweep request, with its robot.
@@ -135,6 +135,21 @@ fn all_finite<T: serde::Serialize>(response: T) -> Result<T, ApiError> {
     match super::finite::first_non_finite(&response) {
         None => Ok(response),
         Some(path) => Err(non_finite(&path)),
+    }
+}
+
+/// [`all_finite`] for a packed sweep's meta, by [`to_json`]'s guard (its
+/// text dropped; the meta's per-cell arrays are empty, so it is short):
+/// the wasm face writes the meta by that serializer too, so the module
+/// holds one `Serialize` instance of it, not a second one for the guard
+/// (BENCHMARKS.md, "Shipped size").
+///
+/// [`to_json`]: super::finite_json::to_json
+fn meta_finite(meta: SweepMeta) -> Result<SweepMeta, ApiError> {
+    match super::finite_json::to_json(&meta) {
+        Ok(_) => Ok(meta),
+        Err(Refused::NonFinite(path)) => Err(non_finite(&path)),
+        Err(Refused::Json(e)) => Err(ApiError::new("response", e.to_string())),
     }
 }
 

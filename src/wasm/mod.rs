@@ -22,7 +22,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::{Clamped, JsCast};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
-use crate::api::{check_packed_lengths, ApiError, PACKED_FIELDS};
+use crate::api::{check_packed_lengths, to_json_with_nulls, ApiError, PACKED_FIELDS};
 use crate::api::{DesignResult, DesignRowOut};
 use crate::plot::{
     self, BudgetBarsData, BudgetBarsOptions, DesignChartOptions, HeatmapData, HeatmapField, HeatmapOptions,
@@ -41,7 +41,7 @@ fn error(field: &str, message: &str) -> JsError {
 }
 
 fn api_error(e: &ApiError) -> JsError {
-    match serde_json::to_string(e) {
+    match to_json_with_nulls(e) {
         Ok(text) => JsError::new(&text),
         Err(_) => JsError::new(&e.message),
     }
@@ -88,9 +88,10 @@ fn result_from_js<T: DeserializeOwned>(value: JsValue, key: &str) -> Result<T, J
 }
 
 /// A plain JS object of `value`, through JSON text (`JSON.parse` of
-/// serde_json's output), so every type has one `Serialize` instance.
+/// serde_json's output, by [`to_json_with_nulls`]: the serializer that
+/// writes the responses, so every type has one `Serialize` instance).
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
-    let text = serde_json::to_string(value).map_err(|e| error("", &e.to_string()))?;
+    let text = to_json_with_nulls(value).map_err(|e| error("", &e.to_string()))?;
     js_sys::JSON::parse(&text).map_err(|_| error("", "result is not JSON"))
 }
 
