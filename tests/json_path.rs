@@ -9,7 +9,7 @@
 #![cfg(not(target_arch = "wasm32"))]
 
 use proptest::prelude::*;
-use psp3::api::{from_json, Request};
+use psp3::api::{from_json, Objects, Request};
 use psp3::{HeatmapData, HeatmapOptions, RobotData, RobotView, SeriesData, SeriesOptions};
 use serde::de::DeserializeOwned;
 use serde_json::{json, Value};
@@ -17,10 +17,11 @@ use serde_json::{json, Value};
 /// The path serde_path_to_error gives ("" for the root, its `?` for a key
 /// not read yet left out), or `None` if the text deserialises.
 /// Like `serde_json::from_str`, trailing characters are an error of the
-/// whole text.
+/// whole text. It reads through `from_json`'s [`Objects`], so that both
+/// refuse a struct given as an array.
 fn reference<T: DeserializeOwned>(text: &str) -> Option<String> {
     let mut de = serde_json::Deserializer::from_str(text);
-    let e = match serde_path_to_error::deserialize::<_, T>(&mut de) {
+    let e = match serde_path_to_error::deserialize::<_, T>(Objects(&mut de)) {
         Ok(_) => return de.end().err().map(|_| String::new()),
         Err(e) => e,
     };

@@ -12,6 +12,8 @@
 use serde::de::DeserializeOwned;
 use serde_json::error::Category;
 
+use super::json_objects::Objects;
+
 /// Why a JSON text did not deserialise.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct JsonError {
@@ -22,13 +24,17 @@ pub struct JsonError {
     pub message: String,
 }
 
-/// Deserialises `text`; on error, the path of the value at fault.
+/// Deserialises `text` as `serde_json::from_str` does, but for a struct
+/// given as a JSON array (the api takes objects): refused, as a value of
+/// the wrong type, by [`Objects`]. On error, the path of the value at
+/// fault.
 ///
 /// # Errors
 ///
 /// A [`JsonError`] when `text` is not JSON or not a `T`.
 pub fn from_json<T: DeserializeOwned>(text: &str) -> Result<T, JsonError> {
-    serde_json::from_str(text).map_err(|e| json_error(text, &e))
+    let mut de = serde_json::Deserializer::from_str(text);
+    T::deserialize(Objects(&mut de)).and_then(|value| de.end().map(|()| value)).map_err(|e| json_error(text, &e))
 }
 
 /// The [`JsonError`] of serde_json's error `e` reading `text`. Out of line:

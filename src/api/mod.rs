@@ -9,6 +9,7 @@ mod design_response;
 mod error;
 mod finite;
 mod finite_json;
+mod json_objects;
 mod json_path;
 mod packed;
 mod request;
@@ -31,6 +32,7 @@ pub use design_response::*;
 pub use error::ApiError;
 #[cfg(target_arch = "wasm32")]
 pub(crate) use finite_json::to_json_with_nulls;
+pub use json_objects::Objects;
 pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, PackedSweep, PACKED_FIELDS};
 pub use request::*;
