@@ -83,6 +83,15 @@ fn api_error_cases_name_the_same_field() {
         r#"{"task": {"forward": {"q": [0.1, 0.2"#,
         r#"{"geometry": {"h": "é€😀"}, "task": {"modes": {}}}"#,
         "{\"geometry\": {\"h\": \"é\u{1}\"}, \"task\": {\"modes\": {}}}",
+        // Structs and struct variants given as arrays, whatever they hold.
+        r#"[{"task": {"modes": {}}}]"#,
+        r#"{"geometry": [[1]], "task": {"modes": {}}}"#,
+        r#"{"geometry": [], "task": {"modes": {}}}"#,
+        r#"{"task": {"modes": [{}]}}"#,
+        r#"{"task": {"modes": [[]]}}"#,
+        r#"{"task": {"modes": []}}"#,
+        r#"{"task": {"forward": [[0.1, 0.2, 0.2]]}}"#,
+        r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2, "u": [{"min": 0}]}}}"#,
     ] {
         same_path::<Request>(text).unwrap();
     }

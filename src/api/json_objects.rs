@@ -91,13 +91,18 @@ impl<'de, D: Deserializer<'de>> Deserializer<'de> for Objects<D> {
     ) -> Result<V::Value, D::Error> {
         self.0.deserialize_tuple_struct(name, len, Visit(visitor))
     }
+    /// Read as a map (for a self-describing format such as JSON, where a
+    /// struct is an object): serde_json then refuses anything else at its
+    /// first byte, before reading into it, as it refuses a value of the
+    /// wrong type for a map; a struct variant's value, which serde_json
+    /// reads as a struct itself, is refused by its visitor instead.
     fn deserialize_struct<V: Visitor<'de>>(
         self,
-        name: &'static str,
-        fields: &'static [&'static str],
+        _name: &'static str,
+        _fields: &'static [&'static str],
         visitor: V,
     ) -> Result<V::Value, D::Error> {
-        self.0.deserialize_struct(name, fields, StructVisit(visitor))
+        self.0.deserialize_map(StructVisit(visitor))
     }
     fn deserialize_enum<V: Visitor<'de>>(
         self,
@@ -269,7 +274,7 @@ mod tests {
         assert!(serde_json::from_str::<Axis>("[0.5, 3]").is_ok());
         assert_eq!(
             read::<Axis>("[0.5, 3]").unwrap_err(),
-            "invalid type: sequence, expected struct Axis at line 1 column 1"
+            "invalid type: sequence, expected struct Axis at line 1 column 0"
         );
         let text = r#"{"task": {"modes": {}}, "axes": [[0.5]], "pair": [1, [{"min": 0}]]}"#;
         assert!(serde_json::from_str::<Outer>(text).is_ok());

@@ -71,9 +71,15 @@ fn json_error(text: &str, e: &serde_json::Error) -> JsonError {
             scan.read(bytes);
             // An array or object of the wrong type is entered when read
             // through `deserialize_any`: the opened container is the
-            // value at fault, unless the error is about what follows.
+            // value at fault, unless the error is about what follows;
+            // except an array refused as a struct variant's value, which
+            // serde_json enters before `Objects` refuses it (a struct's
+            // is refused before it is entered), at fault whatever it holds.
             let next = text.as_bytes()[bytes.len()..].iter().find(|b| !b.is_ascii_whitespace());
-            let entered = scan.opened && message.starts_with("invalid type") && !matches!(next, Some(b'[' | b'{'));
+            let entered = scan.opened
+                && message.starts_with("invalid type")
+                && (!matches!(next, Some(b'[' | b'{'))
+                    || message.starts_with("invalid type: sequence, expected struct variant"));
             scan.path(entered, message.starts_with("unknown variant") || message.starts_with("invalid length"))
         }
     };
@@ -266,5 +272,22 @@ mod tests {
         assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1} {}]").unwrap_err().path, "");
         assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1}, {\"count\": }]").unwrap_err().path, "[1].count");
         assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1}, {}]").unwrap_err().path, "[1]");
+        // A struct or struct variant given as an array (refused by
+        // `Objects`) is at fault itself, whatever the array holds.
+        for text in ["[[1]]", "[[]]", "[[{\"count\": 1}]]", "[[[1]]]", "[{\"count\": 1}, [{}]]"] {
+            let e = from_json::<Vec<Axis>>(text).unwrap_err();
+            assert!(e.message.starts_with("invalid type: sequence, expected struct Axis"), "{text}: {e:?}");
+            assert_eq!(e.path, if text.starts_with("[{") { "[1]" } else { "[0]" }, "{text}: {e:?}");
+        }
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        enum Task {
+            Modes { count: u8 },
+        }
+        for text in [r#"[{"Modes": [1]}]"#, r#"[{"Modes": [[1]]}]"#, r#"[{"Modes": [{"count": 1}]}]"#] {
+            let e = from_json::<Vec<Task>>(text).unwrap_err();
+            assert!(e.message.starts_with("invalid type: sequence, expected struct variant"), "{text}: {e:?}");
+            assert_eq!(e.path, "[0].Modes", "{text}: {e:?}");
+        }
     }
 }
