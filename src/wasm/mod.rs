@@ -62,10 +62,15 @@ fn json_of(value: &JsValue, what: &str) -> Result<String, JsError> {
 /// as `what.path`.
 fn from_js<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsError> {
     let text = json_of(value, what)?;
-    crate::api::from_json(&text).map_err(|e| {
-        let field = if e.path.is_empty() { what.to_owned() } else { format!("{what}.{}", e.path) };
-        error(&field, &e.message)
-    })
+    crate::api::from_json(&text).map_err(|e| json_error(what, &e))
+}
+
+/// The `JsError` of `e`, a JSON error in the value named `what`. Out of
+/// line: inlined, it would be copied into every type's [`from_js`].
+#[inline(never)]
+fn json_error(what: &str, e: &crate::api::JsonError) -> JsError {
+    let field = if e.path.is_empty() { what.to_owned() } else { format!("{what}.{}", e.path) };
+    error(&field, &e.message)
 }
 
 /// A response part: the bare result, or the `{"<key>": result}` response
@@ -73,6 +78,13 @@ fn from_js<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsErro
 /// the result (unknown fields are ignored), so error paths read
 /// `sweep.u.count` either way.
 fn result_from_js<T: DeserializeOwned>(value: JsValue, key: &str) -> Result<T, JsError> {
+    from_js(&result_of(value, key)?, key)
+}
+
+/// The result in `value` (see [`result_from_js`]): `value[key]` if that
+/// is an object, else `value`, JSON text parsed first. Not generic, so
+/// not copied into every type's [`result_from_js`].
+fn result_of(value: JsValue, key: &str) -> Result<JsValue, JsError> {
     let value = match value.as_string() {
         Some(text) => js_sys::JSON::parse(&text).map_err(|_| error(key, "is not JSON text"))?,
         None => value,
@@ -80,18 +92,24 @@ fn result_from_js<T: DeserializeOwned>(value: JsValue, key: &str) -> Result<T, J
     if value.is_object() {
         if let Ok(inner) = js_sys::Reflect::get(&value, &JsValue::from_str(key)) {
             if inner.is_object() {
-                return from_js(&inner, key);
+                return Ok(inner);
             }
         }
     }
-    from_js(&value, key)
+    Ok(value)
 }
 
 /// A plain JS object of `value`, through JSON text (`JSON.parse` of
 /// serde_json's output, by [`to_json_with_nulls`]: the serializer that
 /// writes the responses, so every type has one `Serialize` instance).
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
-    let text = to_json_with_nulls(value).map_err(|e| error("", &e.to_string()))?;
+    js_of(to_json_with_nulls(value))
+}
+
+/// The JS value of JSON text, or the error that gave none. Not generic,
+/// so not copied into every type's [`to_js`].
+fn js_of(text: Result<String, serde_json::Error>) -> Result<JsValue, JsError> {
+    let text = text.map_err(|e| error("", &e.to_string()))?;
     js_sys::JSON::parse(&text).map_err(|_| error("", "result is not JSON"))
 }
 
