@@ -141,6 +141,16 @@ fn with_canvas<T>(
     canvas: HtmlCanvasElement,
     draw: impl FnOnce(&DrawingArea<PlotBackend<'_, CanvasBackend>, Shift>) -> Result<T, PlotError>,
 ) -> Result<T, JsError> {
+    let root = canvas_area(canvas)?;
+    let fail = |e: PlotError| error("plot", &e.to_string());
+    let out = draw(&root).map_err(fail)?;
+    root.present().map_err(|e| fail(e.into()))?;
+    Ok(out)
+}
+
+/// The drawing area of [`with_canvas`]. Not generic, so not copied into
+/// every draw export.
+fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<PlotBackend<'static, CanvasBackend>, Shift>, JsError> {
     let context = canvas
         .get_context("2d")
         .ok()
@@ -152,11 +162,7 @@ fn with_canvas<T>(
     let backend = PlotBackend::new(backend)
         .blit_hook(move |pos, size, rgb| put_rgb(&context, pos, size, rgb))
         .measure_text(move |text, font| measure(&measurer, text, font));
-    let root = backend.into_drawing_area();
-    let fail = |e: PlotError| error("plot", &e.to_string());
-    let out = draw(&root).map_err(fail)?;
-    root.present().map_err(|e| fail(e.into()))?;
-    Ok(out)
+    Ok(backend.into_drawing_area())
 }
 
 /// Text size by the canvas' `measureText` (plotters' own measure builds a
