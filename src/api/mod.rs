@@ -9,6 +9,7 @@ mod design_response;
 mod error;
 mod finite;
 mod finite_json;
+mod json_objects;
 mod json_path;
 mod packed;
 mod request;
@@ -29,6 +30,9 @@ pub use describe::{
 };
 pub use design_response::*;
 pub use error::ApiError;
+#[cfg(target_arch = "wasm32")]
+pub(crate) use finite_json::to_json_with_nulls;
+pub use json_objects::Objects;
 pub use json_path::{from_json, JsonError};
 pub use packed::{check_lengths as check_packed_lengths, packed_fields, PackedSweep, PACKED_FIELDS};
 pub use request::*;

@@ -25,7 +25,7 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::{Clamped, JsCast};
 use web_sys::{CanvasRenderingContext2d, HtmlCanvasElement, ImageData};
 
-use crate::api::{check_packed_lengths, ApiError, PACKED_FIELDS};
+use crate::api::{check_packed_lengths, to_json_with_nulls, ApiError, PACKED_FIELDS};
 use crate::api::{DesignResult, DesignRowOut};
 use crate::plot::{
     self, BudgetBarsData, BudgetBarsOptions, DesignChartOptions, HeatmapData, HeatmapField, HeatmapOptions,
@@ -44,7 +44,7 @@ fn error(field: &str, message: &str) -> JsError {
 }
 
 fn api_error(e: &ApiError) -> JsError {
-    match serde_json::to_string(e) {
+    match to_json_with_nulls(e) {
         Ok(text) => JsError::new(&text),
         Err(_) => JsError::new(&e.message),
     }
@@ -65,10 +65,15 @@ fn json_of(value: &JsValue, what: &str) -> Result<String, JsError> {
 /// as `what.path`.
 fn from_js<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsError> {
     let text = json_of(value, what)?;
-    crate::api::from_json(&text).map_err(|e| {
-        let field = if e.path.is_empty() { what.to_owned() } else { format!("{what}.{}", e.path) };
-        error(&field, &e.message)
-    })
+    crate::api::from_json(&text).map_err(|e| json_error(what, &e))
+}
+
+/// The `JsError` of `e`, a JSON error in the value named `what`. Out of
+/// line: inlined, it would be copied into every type's [`from_js`].
+#[inline(never)]
+fn json_error(what: &str, e: &crate::api::JsonError) -> JsError {
+    let field = if e.path.is_empty() { what.to_owned() } else { format!("{what}.{}", e.path) };
+    error(&field, &e.message)
 }
 
 /// A response part: the bare result, or the `{"<key>": result}` response
@@ -76,6 +81,13 @@ fn from_js<T: DeserializeOwned>(value: &JsValue, what: &str) -> Result<T, JsErro
 /// the result (unknown fields are ignored), so error paths read
 /// `sweep.u.count` either way.
 fn result_from_js<T: DeserializeOwned>(value: JsValue, key: &str) -> Result<T, JsError> {
+    from_js(&result_of(value, key)?, key)
+}
+
+/// The result in `value` (see [`result_from_js`]): `value[key]` if that
+/// is an object, else `value`, JSON text parsed first. Not generic, so
+/// not copied into every type's [`result_from_js`].
+fn result_of(value: JsValue, key: &str) -> Result<JsValue, JsError> {
     let value = match value.as_string() {
         Some(text) => js_sys::JSON::parse(&text).map_err(|_| error(key, "is not JSON text"))?,
         None => value,
@@ -83,17 +95,24 @@ fn result_from_js<T: DeserializeOwned>(value: JsValue, key: &str) -> Result<T, J
     if value.is_object() {
         if let Ok(inner) = js_sys::Reflect::get(&value, &JsValue::from_str(key)) {
             if inner.is_object() {
-                return from_js(&inner, key);
+                return Ok(inner);
             }
         }
     }
-    from_js(&value, key)
+    Ok(value)
 }
 
 /// A plain JS object of `value`, through JSON text (`JSON.parse` of
-/// serde_json's output), so every type has one `Serialize` instance.
+/// serde_json's output, by [`to_json_with_nulls`]: the serializer that
+/// writes the responses, so every type has one `Serialize` instance).
 fn to_js<T: Serialize>(value: &T) -> Result<JsValue, JsError> {
-    let text = serde_json::to_string(value).map_err(|e| error("", &e.to_string()))?;
+    js_of(to_json_with_nulls(value))
+}
+
+/// The JS value of JSON text, or the error that gave none. Not generic,
+/// so not copied into every type's [`to_js`].
+fn js_of(text: Result<String, serde_json::Error>) -> Result<JsValue, JsError> {
+    let text = text.map_err(|e| error("", &e.to_string()))?;
     js_sys::JSON::parse(&text).map_err(|_| error("", "result is not JSON"))
 }
 
@@ -125,6 +144,16 @@ fn with_canvas<T>(
     canvas: HtmlCanvasElement,
     draw: impl FnOnce(&DrawingArea<PlotBackend<'_, CanvasBackend>, Shift>) -> Result<T, PlotError>,
 ) -> Result<T, JsError> {
+    let root = canvas_area(canvas)?;
+    let fail = |e: PlotError| error("plot", &e.to_string());
+    let out = draw(&root).map_err(fail)?;
+    root.present().map_err(|e| fail(e.into()))?;
+    Ok(out)
+}
+
+/// The drawing area of [`with_canvas`]. Not generic, so not copied into
+/// every draw export.
+fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<PlotBackend<'static, CanvasBackend>, Shift>, JsError> {
     let context = canvas
         .get_context("2d")
         .ok()
@@ -136,11 +165,7 @@ fn with_canvas<T>(
     let backend = PlotBackend::new(backend)
         .blit_hook(move |pos, size, rgb| put_rgb(&context, pos, size, rgb))
         .measure_text(move |text, font| measure(&measurer, text, font));
-    let root = backend.into_drawing_area();
-    let fail = |e: PlotError| error("plot", &e.to_string());
-    let out = draw(&root).map_err(fail)?;
-    root.present().map_err(|e| fail(e.into()))?;
-    Ok(out)
+    Ok(backend.into_drawing_area())
 }
 
 /// Text size by the canvas' `measureText` (plotters' own measure builds a
