@@ -1,5 +1,5 @@
 //! Deserialisation that names the field at fault: serde_json reports where
-//! in the text it stopped, and [`path_at`] turns that position into the
+//! in the text it stopped, and `json_error` turns that position into the
 //! JSON path of the value there (`task.sweep.u.count`,
 //! `task.analysis.inputs[1]`).
 //!
