@@ -18,7 +18,7 @@ use packed::{packed_field_names, unpack};
 pub use packed::{run_sweep_assembled, run_sweep_packed, run_sweep_part};
 
 use std::cell::RefCell;
-use std::collections::HashMap;
+use std::collections::BTreeMap;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -185,7 +185,7 @@ fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option
     /// Sizes kept at most; the cache starts over when full.
     const KEPT: usize = 4096;
     thread_local! {
-        static MEASURED: RefCell<HashMap<(String, String), (u32, u32)>> = RefCell::new(HashMap::new());
+        static MEASURED: RefCell<BTreeMap<(String, String), (u32, u32)>> = const { RefCell::new(BTreeMap::new()) };
     }
     let key = (font.to_owned(), text.to_owned());
     if let Some(size) = MEASURED.with(|m| m.borrow().get(&key).copied()) {
