@@ -393,14 +393,15 @@ export function showCell(c = null) {
   out.hidden = false;
 }
 
-/** The CSV column of a field: its key, variable and SI unit. */
+/** The CSV column of a field: its key and variable (an input's, an actuator's; else the field's name: budgetWorstX), and its SI unit. */
 function csvHead(f, s) {
   const which = f.unit === 'input' ? ` ${s.mode[f.index]}` : f.unit === 'actuator' ? ` q${f.index + 1}` : '';
+  const key = f.index !== null && !which ? f.name : f.key;
   // det's SI unit depends on the mode: the core's, on the frame of the drawn det.
   const frame = state.sweepFrame;
   const drawnDet = f.unit === 'modeDet' && frame?.field === f.name && !frame.categories;
   const si = drawnDet ? frame.valueUnit : U.fieldUnit(f, s.mode, s.planarPair).si;
-  return `${f.key}${which}${si ? ` (${si})` : ''}`;
+  return `${key}${which}${si ? ` (${si})` : ''}`;
 }
 
 /** Download the whole sweep as CSV, in SI units: a column per field the sweep computed. */

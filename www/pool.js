@@ -34,6 +34,7 @@ class Pool {
     this.what = what; // for messages: "sweep", "design"
     this.workers = [];
     this.job = null; // {reject} of the computation running
+    this.packer = null; // the worker that answered the last packed sweep (run_sweep_packed or the assembly)
     this.nextId = 1;
   }
 
@@ -97,14 +98,14 @@ class Pool {
   }
 
   /**
-   * Hand the arrays of a packed sweep the page is done with to the first
-   * worker (the one a map's packed sweep runs on, and often the
-   * assembler): its next answer of the same size fills them instead of
-   * new arrays of megabytes. They are transferred: `packed` must not be
-   * read again.
+   * Hand the arrays of a packed sweep the page is done with to the worker
+   * that answered the last map (on one worker the packed sweep's, on n
+   * the assembler): its next answer of the same size fills them instead
+   * of new arrays of megabytes. They are transferred: `packed` must not
+   * be read again.
    */
   recycle(packed) {
-    const w = this.workers[0];
+    const w = this.workers.includes(this.packer) ? this.packer : this.workers[0];
     if (!w || !packed?.values?.buffer.byteLength || !packed.status?.buffer.byteLength) return;
     w.postMessage({ spare: { status: packed.status, values: packed.values } }, [packed.status.buffer, packed.values.buffer]);
   }
@@ -153,6 +154,7 @@ class Pool {
         this.finish(job, resolve, s);
       };
       if (n === 1) {
+        this.packer = workers[0];
         this.ask(job, workers[0], { request }, [], packed(done));
         return;
       }
@@ -169,6 +171,7 @@ class Pool {
           if (arrived < n) return;
           // Every worker is free now: the last to answer assembles.
           timing.assemblePosted = performance.now();
+          this.packer = worker;
           this.ask(job, worker, { request, parts }, parts.map((p) => p.buffer), packed(done));
         });
       });

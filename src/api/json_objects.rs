@@ -7,7 +7,11 @@
 //! derives for a struct has a sequence visitor besides its map visitor:
 //! as large again, and compiled for every struct read through serde_json
 //! (BENCHMARKS.md, "Shipped size"). Through [`Objects`] no sequence
-//! visitor of a struct is ever called, and none is compiled. Everything
+//! visitor of a struct is ever called, and none is compiled, with one
+//! exception: the structs under a `#[serde(flatten)]` field (the `meta`
+//! of a `SweepResult`) are read by serde from its own buffered values,
+//! which `Objects` does not wrap, so they still take an array (no
+//! request holds one; the plot inputs read `SweepResult`s). Everything
 //! else is handed through unchanged, errors included: a struct read from
 //! anything but an array or an object fails with serde_json's own message
 //! and position.

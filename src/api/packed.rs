@@ -332,8 +332,12 @@ mod tests {
             let cells = s.budget_cells.as_ref().unwrap();
             let same = |a: f64, b: Option<f64>| b.map_or(a.is_nan(), |b| a == b);
             assert!(same(direct.values[k * 20 + 7], cells.worst[0][7]));
+            // The core's direct packing writes what packing the response writes, column by column.
             let packed = PackedSweep::pack((*s).clone());
             assert_eq!(packed.fields(), names);
+            let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
+            assert!(direct.values.iter().zip(&packed.values).all(|(&a, &b)| same(a, b)), "{extra}");
+            assert_eq!(direct.unpack().unwrap(), *s);
             assert_eq!(packed.unpack().unwrap(), *s);
         }
     }

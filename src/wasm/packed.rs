@@ -18,10 +18,11 @@ use crate::plot::{HeatmapData, HeatmapField};
 /// `status` a `Uint8Array` of the cell statuses and `values` a
 /// `Float64Array` of those fields one after another, NaN where the JSON
 /// would hold `null`.
-/// A worker can post both arrays as transferables. With `spare` (a packed
-/// sweep of the same grid and fields that the caller is done with, e.g.
+/// A worker can post both arrays as transferables. With `spare` (the
+/// `{status, values}` of a packed sweep the caller is done with, e.g.
 /// handed back by the page), its arrays are filled and returned instead of
-/// new ones; `spare` is then no longer the caller's.
+/// new ones when their lengths fit this sweep's; they are then no longer
+/// the caller's.
 ///
 /// # Errors
 ///
@@ -30,7 +31,7 @@ use crate::plot::{HeatmapData, HeatmapField};
 pub fn run_sweep_packed(
     #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
     #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
-    #[wasm_bindgen(unchecked_optional_param_type = "PackedSweep")] spare: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "Pick<PackedSweep, \"status\" | \"values\">")] spare: JsValue,
 ) -> Result<JsValue, JsError> {
     let req: crate::api::Request = from_js(&request, "request")?;
     let mut report = |f: f64| {
@@ -113,7 +114,7 @@ pub fn run_sweep_assembled(
     #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
     #[wasm_bindgen(unchecked_param_type = "Float64Array[]")] parts: JsValue,
     #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
-    #[wasm_bindgen(unchecked_optional_param_type = "PackedSweep")] spare: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "Pick<PackedSweep, \"status\" | \"values\">")] spare: JsValue,
 ) -> Result<JsValue, JsError> {
     let req: crate::api::Request = from_js(&request, "request")?;
     if !js_sys::Array::is_array(&parts) {

@@ -617,6 +617,15 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   await page.mouse.move(box.x + ((f.left + f.right) / 2) * ratio, box.y + ((f.top + f.bottom) / 2) * ratio);
   const labels = groups.map((g) => g.label);
   await page.waitForFunction((labels) => labels.includes(document.querySelector('#map-hover-text')?.dataset.category), labels, { timeout: TIMEOUT });
+  // The CSV has a column per field the budget map computed (the budget's 18, s* with a spec), each named once.
+  const csv = (await downloaded(page, '#map-csv')).toString('utf8').trim().split('\n');
+  const head = csv[1].split(',').map((c) => c.replace(/ \(.*\)$/, ''));
+  assert.equal(new Set(head).size, head.length, `a CSV column named twice: ${csv[1]}`);
+  assert.ok(head.includes('dominantX') && head.includes('budgetStatisticalGamma'), csv[1]);
+  assert.ok([3 + 28, 3 + 29].includes(head.length), `${head.length} CSV columns: ${csv[1]}`);
+  const domCol = head.indexOf('dominantX');
+  const reachable = csv.slice(2).map((l) => l.split(',')).find((c) => c[2] === '0');
+  assert.ok(reachable[domCol] !== '' && Number.isInteger(Number(reachable[domCol])) && Number(reachable[domCol]) < groups.length, `dominant group ${reachable[domCol]}`);
   await page.selectOption('#map-field', 'det');
   // A bad tolerance is marked at its field.
   await page.fill('#budget-tol-0', '-1');
