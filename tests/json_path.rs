@@ -106,6 +106,33 @@ fn api_error_cases_name_the_same_field() {
     }
 }
 
+/// Every example request (tests/data/api: each kind of task), and a sweep
+/// with a pose spec and a budget synthesis, reads through `from_json`
+/// (its `Objects`) exactly as serde_json reads it: `Objects` changes what
+/// is refused (a struct given as an array), never what a request says.
+#[test]
+fn from_json_reads_every_example_request_as_serde_json_does() {
+    let mut texts: Vec<String> = ["analysis", "budget", "design", "forward", "modes", "sweep", "trajectory"]
+        .iter()
+        .map(|kind| {
+            let path = format!("{}/tests/data/api/{kind}.request.json", env!("CARGO_MANIFEST_DIR"));
+            std::fs::read_to_string(path).unwrap()
+        })
+        .collect();
+    texts.push(
+        r#"{"geometry": {"h": 0.08}, "task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
+            "u": {"min": -0.06, "max": 0.06, "count": 9}, "v": {"min": -0.06, "max": 0.06, "count": 9},
+            "poseSpec": {"x": 1e-5, "y": 1e-5}, "actuatorTolerance": [1e-3, 2e-3, 1e-3],
+            "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "tool.x", "tolerance": 2e-5}],
+                "free": ["tool.x"]}}}}"#
+            .to_owned(),
+    );
+    for text in &texts {
+        let theirs: Request = serde_json::from_str(text).unwrap();
+        assert_eq!(from_json::<Request>(text).unwrap(), theirs, "{text}");
+    }
+}
+
 /// The example requests of tests/data/api.
 fn requests() -> Vec<Value> {
     ["analysis", "forward", "modes", "sweep", "trajectory"]
