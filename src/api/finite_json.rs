@@ -1,7 +1,7 @@
 //! The guard against non-finite numbers, applied while a serializer
 //! runs: [`to_json`] refuses the first NaN or infinite number while
 //! serde_json writes the text, instead of writing `null`; a JSON response
-//! is then walked once. [`to_json_with_nulls`] writes what
+//! is then walked once. `to_json_with_nulls` (wasm) writes what
 //! `serde_json::to_string` writes (`null` for such a number) through the
 //! same serializer with the guard off, so that each type's `Serialize` is
 //! compiled once for the wasm module, whatever writes it (BENCHMARKS.md,

@@ -1,5 +1,5 @@
 //! The api ring: JSON request/response types, validation, and the one entry
-//! point [`run`]. Only this module (and the faces above it) knows serde.
+//! point [`run()`]. Only this module (and the faces above it) knows serde.
 
 mod analysis_response;
 mod budget_response;

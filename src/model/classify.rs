@@ -25,7 +25,7 @@ pub struct ModeClass {
 }
 
 /// Rank of the mode's 9×9 inverse-position system at `c`, by the rule of
-/// [`rank`](crate::model::rank) at its default tolerance.
+/// [`rank`] at its default tolerance.
 pub fn system_rank(g: &Geometry, mode: Mode, c: &Configuration) -> usize {
     rank(&block(&jacobian(g, c), &mode.unknown_coords()), DEFAULT_TOLERANCE)
 }

@@ -6,7 +6,7 @@
 //!
 //! The XYZ inverse position is the 2-unknown root problem
 //! tip_xy(α, β) = (x, y), continued from the flat pose by the rule of
-//! [`Branch`](crate::model::Branch) ([`xyz_tilt`]). The actuator Jacobian
+//! [`Branch`] ([`xyz_tilt`]). The actuator Jacobian
 //! K = ∂q/∂(z, α, β) follows from q_i = t_z + b_i (R u_i)_z ([`kernel`]);
 //! its inverse, with the tip Jacobian and ∂γ/∂(α, β), gives the 6×3
 //! ∂pose/∂q that every downstream formula reads ([`Kernel::pose_jacobian`]).
@@ -62,7 +62,7 @@ pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> 
 }
 
 /// XYZ tilt (α, β) on `branch` for the tip at `target` (symmetric
-/// layout), by the rule of [`Branch`](crate::model::Branch): continuation along
+/// layout), by the rule of [`Branch`]: continuation along
 /// the ray from the centre (`None` where the branch has no solution).
 ///
 /// h = 0: `principal`/`mirror` are ±(α, β), the principal one oriented by

@@ -12,7 +12,7 @@ use super::parts::{
 
 /// Geometry of a 3-PSP robot: the design (a, θ_i, φ_i, h) and, for a built
 /// machine, the deviations of its 39 part parameters from it (MODEL.md §12,
-/// [`Deviations`](crate::model::Deviations)). Build it with [`Geometry::new`] and
+/// [`Deviations`]). Build it with [`Geometry::new`] and
 /// [`Geometry::built`], which check every parameter; the fields are
 /// read-only afterwards.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -119,7 +119,7 @@ impl Geometry {
     }
 
     /// The machine of this design built with part deviations `deviations`
-    /// (the 39 parameters of [`Deviations`](crate::model::Deviations), m and rad), replacing
+    /// (the 39 parameters of [`Deviations`], m and rad), replacing
     /// any this geometry has. Zero deviations give the design back, bit for
     /// bit.
     ///
@@ -221,7 +221,7 @@ impl Geometry {
         self.branch_dirs[i].1
     }
     /// Leg i's frame in {B}: radial r̂_i, tangential t̂_i, axial z_B
-    /// ([`Deviations`](crate::model::Deviations)).
+    /// ([`Deviations`]).
     pub fn leg_frame(&self, i: usize) -> [Vector3<f64>; 3] {
         self.leg_frames[i]
     }

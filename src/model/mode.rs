@@ -1,6 +1,6 @@
 //! Operational modes (MODEL.md §2): which three pose variables are the
 //! inputs. A value type; whether a mode is feasible is
-//! [`classify`](super::classify).
+//! [`classify`](super::classify()).
 
 use super::closure::{complement, Coord};
 use super::error::Error;

@@ -14,7 +14,7 @@ use super::numeric::{is_singular, DEFAULT_TOLERANCE};
 use super::pose::{euler_rate_matrix, euler_rate_matrix_dot};
 
 /// Solves the 9×9 rate system, or `None` when `j` is singular by the rule
-/// of [`is_singular`](crate::model::is_singular) at its default tolerance (the solution
+/// of [`is_singular`] at its default tolerance (the solution
 /// would be noise amplified by 1/σ_min). Whether rates are *given* at a
 /// pose is the caller's rule, [`Conditioning::rates_given`](crate::model::Conditioning::rates_given).
 fn solve_regular(j: SMatrix<f64, 9, 9>, rhs: &SVector<f64, 9>) -> Option<SVector<f64, 9>> {
@@ -27,7 +27,7 @@ fn solve_regular(j: SMatrix<f64, 9, 9>, rhs: &SVector<f64, 9>) -> Option<SVector
 /// All 12 coordinate rates given the rates of the coordinates `known`
 /// (3 distinct indices). `None` where that 9×9 system is singular (for mode
 /// inputs: an IKS of the mode; for q: a direct singularity), judged by the
-/// rule of [`is_singular`](crate::model::is_singular).
+/// rule of [`is_singular`].
 pub fn coordinate_rates(
     g: &super::geometry::Geometry,
     c: &Configuration,

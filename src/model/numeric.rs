@@ -332,7 +332,7 @@ where
 /// c_j² = Σ_i m_ij² / r_i² and det = det m / (Π r_i Π c_j); no root, one
 /// reciprocal per row and one division. `None` when a sum of squares is
 /// not a normal number (a zero, tiny or huge row or column), where only
-/// the guarded scaling of [`unit`] is exact enough.
+/// the guarded scaling of [`unit()`] is exact enough.
 fn equilibrated_det_squared<const N: usize>(m: &SMatrix<f64, N, N>) -> Option<f64>
 where
     Const<N>: DimMin<Const<N>, Output = Const<N>>,

@@ -2,7 +2,7 @@
 //! §8), by the generic route (the inverse position and JDJM of an analysis)
 //! or by the closed-form route ([`FastCells`]). Both routes hand their mode
 //! matrix to the same [`metrics`], which calls the sensitivity formulas of
-//! [`box_max`](crate::model::box_max), [`planar_norm`](crate::model::planar_norm) and [`box_volume`](crate::model::box_volume).
+//! [`box_max`], [`planar_norm`] and [`box_volume`].
 
 use nalgebra::{Matrix3, Vector2, Vector3};
 
@@ -258,8 +258,8 @@ fn cell_budget(spec: &CellSpec<'_>, at: &LoopPoint, pose: &Matrix6x3, slot: Opti
 
 /// Cell metrics from the mode matrix `m` (q̇ → input rates): the direct
 /// and inverse sensitivity of MODEL.md §8, by the formulas of
-/// [`box_max`](crate::model::box_max), [`planar_norm`](crate::model::planar_norm) and [`box_volume`](crate::model::box_volume); the inverse ones only where
-/// `m` is regular by the rule of [`is_singular`](crate::model::is_singular).
+/// [`box_max`], [`planar_norm`] and [`box_volume`]; the inverse ones only where
+/// `m` is regular by the rule of [`is_singular`].
 /// With a guarantee in `spec` and the 6×3 ∂pose/∂q `pose`, also the
 /// guaranteed tolerance ([`Guarantee::at`](crate::model::Guarantee::at)).
 pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>, pose: Option<&Matrix6x3>) -> CellMetrics {

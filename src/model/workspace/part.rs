@@ -6,7 +6,7 @@
 //! thread, bit for bit: each block of rows is warm-started on its own
 //! whichever worker evaluates it.
 //!
-//! [`sweep`]: super::sweep
+//! [`sweep`]: super::sweep()
 
 use nalgebra::Vector2;
 
