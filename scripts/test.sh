@@ -5,7 +5,7 @@
 #    3 clippy       cargo clippy --all-targets -- -D warnings
 #    4 clippy-wasm  cargo clippy --lib --target wasm32-unknown-unknown -- -D warnings
 #    5 test         cargo test   (native: lib, bins, tests/, doc tests)
-#    6 doc          RUSTDOCFLAGS=-D warnings cargo doc --no-deps
+#    6 doc          RUSTDOCFLAGS=-D warnings cargo doc --no-deps --document-private-items
 #    7 wasm-node    tests/wasm_*.rs (except wasm_browser*) under Node
 #    8 wasm-browser tests/wasm_browser*.rs in headless Chromium (chromedriver)
 #    9 build-wasm   scripts/build-wasm.sh -> www/pkg
@@ -92,8 +92,8 @@ stage "test (native)" "cargo test: unit, integration, binary and doc tests"
 run cargo test
 ok
 
-stage "doc" "RUSTDOCFLAGS='-D warnings' cargo doc --no-deps"
-RUSTDOCFLAGS="-D warnings" run cargo doc --no-deps
+stage "doc" "RUSTDOCFLAGS='-D warnings' cargo doc --no-deps --document-private-items (every item's links)"
+RUSTDOCFLAGS="-D warnings" run cargo doc --no-deps --document-private-items
 ok
 
 export CARGO_TARGET_WASM32_UNKNOWN_UNKNOWN_RUNNER=wasm-bindgen-test-runner
