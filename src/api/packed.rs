@@ -12,6 +12,7 @@
 use super::budget_response::SweepBudgetCells;
 use super::error::ApiError;
 use super::response::{SweepMeta, SweepResult};
+use super::task::finite;
 use crate::model::Sweep;
 
 /// The per-cell fields of [`SweepResult`] in the packed order: det,
@@ -59,29 +60,48 @@ const SWEEP_FIELDS: usize = 10;
 /// dominant group, six each.
 const BUDGET_FIELDS: usize = 18;
 
+/// Which of the optional groups of fields a sweep under its meta computed:
+/// the one rule [`packed_fields`], the packing and the unpacking follow.
+struct Groups {
+    /// `guaranteed`, with a pose spec (`meta.guarantee`).
+    guaranteed: bool,
+    /// The budget's eighteen, with a budget.
+    budget: bool,
+    /// The synthesis's two scales, with a synthesis.
+    synthesis: bool,
+}
+
+impl Groups {
+    fn of(meta: &SweepMeta) -> Groups {
+        let budget = meta.budget.as_ref();
+        Groups {
+            guaranteed: meta.guarantee.is_some(),
+            budget: budget.is_some(),
+            synthesis: budget.is_some_and(|b| b.synthesis.is_some()),
+        }
+    }
+}
+
 /// The names of the fields a packed sweep under `meta` holds, in the order
 /// of [`PACKED_FIELDS`]: the ten of every sweep, then `guaranteed` with a
 /// pose spec (`meta.guarantee`), the budget's eighteen with a budget, and
 /// the synthesis's two scales with a synthesis. A field a sweep does not
 /// compute is not packed.
 pub fn packed_fields(meta: &SweepMeta) -> Vec<&'static str> {
-    let budget = meta.budget.as_ref();
+    let g = Groups::of(meta);
     let groups = [
         (true, 0..SWEEP_FIELDS),
-        (meta.guarantee.is_some(), SWEEP_FIELDS..SWEEP_FIELDS + 1),
-        (budget.is_some(), SWEEP_FIELDS + 1..SWEEP_FIELDS + 1 + BUDGET_FIELDS),
-        (budget.is_some_and(|b| b.synthesis.is_some()), SWEEP_FIELDS + 1 + BUDGET_FIELDS..PACKED_FIELDS.len()),
+        (g.guaranteed, SWEEP_FIELDS..SWEEP_FIELDS + 1),
+        (g.budget, SWEEP_FIELDS + 1..SWEEP_FIELDS + 1 + BUDGET_FIELDS),
+        (g.synthesis, SWEEP_FIELDS + 1 + BUDGET_FIELDS..PACKED_FIELDS.len()),
     ];
     groups.into_iter().filter(|(has, _)| *has).flat_map(|(_, r)| PACKED_FIELDS[r].iter().copied()).collect()
 }
 
-/// A value as packed: itself if finite, else NaN.
-fn finite_or_nan(v: f64) -> f64 {
-    if v.is_finite() {
-        v
-    } else {
-        f64::NAN
-    }
+/// A value as packed: NaN for a value a response holds as `null`
+/// ([`finite`]).
+fn packed(v: f64) -> f64 {
+    finite(v).unwrap_or(f64::NAN)
 }
 
 /// The budget's columns of `cells` values, 18, or 20 with a `synthesis`
@@ -104,9 +124,8 @@ fn budget_columns(b: Option<&SweepBudgetCells>, synthesis: bool, cells: usize) -
 /// The budget's cells back from its columns (`synthesis`: the two scale
 /// columns follow the eighteen).
 fn budget_cells(columns: &[f64], cells: usize, synthesis: bool) -> SweepBudgetCells {
-    let col = |k: usize| -> Vec<Option<f64>> {
-        columns[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect()
-    };
+    let col =
+        |k: usize| -> Vec<Option<f64>> { columns[k * cells..(k + 1) * cells].iter().copied().map(finite).collect() };
     SweepBudgetCells {
         worst: std::array::from_fn(col),
         statistical: std::array::from_fn(|k| col(6 + k)),
@@ -148,18 +167,19 @@ impl PackedSweep {
         let fields = [&s.det, d0, d1, d2, &s.planar_norm, &s.direct_volume, i0, i1, i2, &s.inverse_volume];
         let cells = s.status.len();
         let mut values = Vec::with_capacity(packed_fields(&meta).len() * cells);
+        let g = Groups::of(&meta);
         for field in fields {
-            values.extend(field.iter().map(|&v| finite_or_nan(v)));
+            values.extend(field.iter().copied().map(packed));
         }
-        if meta.guarantee.is_some() {
+        if g.guaranteed {
             match s.guaranteed.len() {
                 0 => values.resize(values.len() + cells, f64::NAN),
-                _ => values.extend(s.guaranteed.iter().map(|&v| finite_or_nan(v))),
+                _ => values.extend(s.guaranteed.iter().copied().map(packed)),
             }
         }
-        if let Some(out) = &meta.budget {
+        if g.budget {
             let cells_of = s.budget.as_ref().map(|b| {
-                let col = |v: &Vec<f64>| v.iter().map(|&x| x.is_finite().then_some(x)).collect::<Vec<_>>();
+                let col = |v: &Vec<f64>| v.iter().copied().map(finite).collect::<Vec<_>>();
                 SweepBudgetCells {
                     worst: b.worst.each_ref().map(col),
                     statistical: b.statistical.each_ref().map(col),
@@ -167,7 +187,7 @@ impl PackedSweep {
                     scale: b.scale.each_ref().map(col),
                 }
             });
-            let columns = budget_columns(cells_of.as_ref(), out.synthesis.is_some(), cells);
+            let columns = budget_columns(cells_of.as_ref(), g.synthesis, cells);
             values.extend(columns.into_iter().flatten());
         }
         PackedSweep { meta, status: s.status.iter().map(|&c| c as u8).collect(), values }
@@ -186,13 +206,13 @@ impl PackedSweep {
         for field in fields_mut(&mut sweep) {
             column(std::mem::take(field));
         }
-        if sweep.meta.guarantee.is_some() {
+        let g = Groups::of(&sweep.meta);
+        if g.guaranteed {
             // An s* grid left out of the JSON packs as NaN.
             column(std::mem::take(&mut sweep.guaranteed));
         }
-        if let Some(out) = &sweep.meta.budget {
-            let synthesis = out.synthesis.is_some();
-            values.extend(budget_columns(sweep.budget_cells.as_ref(), synthesis, cells).into_iter().flatten());
+        if g.budget {
+            values.extend(budget_columns(sweep.budget_cells.as_ref(), g.synthesis, cells).into_iter().flatten());
         }
         PackedSweep { meta: sweep.meta, status, values }
     }
@@ -218,20 +238,19 @@ impl PackedSweep {
             guaranteed: Vec::new(),
             budget_cells: None,
         };
-        let column =
-            |k: usize| values[k * cells..(k + 1) * cells].iter().map(|v| v.is_finite().then_some(*v)).collect();
+        let column = |k: usize| values[k * cells..(k + 1) * cells].iter().copied().map(finite).collect();
         for (k, field) in fields_mut(&mut sweep).into_iter().enumerate() {
             *field = column(k);
         }
         // Without a pose spec the s* grid is absent, as in `SweepResult`.
+        let g = Groups::of(&sweep.meta);
         let mut next = SWEEP_FIELDS;
-        if sweep.meta.guarantee.is_some() {
+        if g.guaranteed {
             sweep.guaranteed = column(next);
             next += 1;
         }
-        if let Some(b) = &sweep.meta.budget {
-            let synthesis = b.synthesis.is_some();
-            sweep.budget_cells = Some(budget_cells(&values[next * cells..], cells, synthesis));
+        if g.budget {
+            sweep.budget_cells = Some(budget_cells(&values[next * cells..], cells, g.synthesis));
         }
         Ok(sweep)
     }

@@ -169,14 +169,13 @@ pub(super) fn unpack(
             .map_err(|e| error(&format!("packed.{}", e.field), &e.message))?;
     sweep.status = status;
     for &field in fields {
-        let grid = match packed.iter().position(|name| HeatmapField::from_name(name) == Some(field)) {
-            Some(k) => values.subarray((k * cells) as u32, ((k + 1) * cells) as u32).to_vec(),
-            None => Vec::new(),
-        };
         let into = sweep.grid_mut(field).ok_or_else(|| error("options.field", &format!("no grid {}", field.name())))?;
-        *into = match grid.len() {
-            0 => vec![None; cells],
-            _ => grid.into_iter().map(|v| v.is_finite().then_some(v)).collect(),
+        *into = match packed.iter().position(|name| HeatmapField::from_name(name) == Some(field)) {
+            Some(k) => {
+                let grid = values.subarray((k * cells) as u32, ((k + 1) * cells) as u32).to_vec();
+                grid.into_iter().map(|v| v.is_finite().then_some(v)).collect()
+            }
+            None => vec![None; cells],
         };
     }
     Ok(sweep)
