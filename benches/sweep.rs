@@ -107,9 +107,24 @@ fn main() {
         // What the page's worker does: parse, sweep, pack into flat arrays.
         let t = best_of(5, || {
             let r: psp3::api::Request = serde_json::from_str(&req).unwrap();
-            psp3::api::run_sweep_packed(&r, &mut |_| {}).unwrap()
+            psp3::api::run_sweep_packed(&r, &mut |_| {}, None).unwrap()
         });
         println!("{name:<46} packed                {:8.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
+        // The page's worker after a change of the actuator tolerance: the
+        // kinematics kept from the sweep before (api::SweepCache).
+        let with_tolerance = |t: f64| -> psp3::api::Request {
+            let mut v: serde_json::Value = serde_json::from_str(&req).unwrap();
+            v["task"]["sweep"]["actuatorTolerance"] = serde_json::json!([t, 1e-3, 1e-3]);
+            serde_json::from_value(v).unwrap()
+        };
+        let (one, two) = (with_tolerance(1e-3), with_tolerance(2e-3));
+        let mut cache = psp3::api::SweepCache::new();
+        let mut flip = false;
+        let t = best_of(5, || {
+            flip = !flip;
+            psp3::api::run_sweep_packed(if flip { &one } else { &two }, &mut |_| {}, Some(&mut cache)).unwrap()
+        });
+        println!("{name:<46} packed, tolerance changed {:5.1} ms  {:>12.0} cells/s", t * 1e3, (n * n) as f64 / t);
     }
     let analyses = [
         (
@@ -192,7 +207,7 @@ fn budget(wanted: &dyn Fn(&str) -> bool) {
     }
     let t = best_of(5, || {
         let r: psp3::api::Request = serde_json::from_str(req).unwrap();
-        psp3::api::run_sweep_packed(&r, &mut |_| {}).unwrap()
+        psp3::api::run_sweep_packed(&r, &mut |_| {}, None).unwrap()
     });
     println!("{name} {:8.1} ms", t * 1e3);
 }

@@ -31,6 +31,15 @@ for (const [name, req] of cases) {
   // As the page does it: the last answer's arrays handed back and filled (`spare`).
   let last = pkg.run_sweep_packed(obj, () => {});
   row(name, 'packed, arrays reused', time(() => { last = pkg.run_sweep_packed(obj, () => {}, last); }));
+  // As the page's worker answers a change of the actuator tolerance: the
+  // kinematics kept from the sweep before (`keep`), arrays reused.
+  const tolerance = (t) => ({ ...obj, task: { sweep: { ...obj.task.sweep, actuatorTolerance: [t, 1e-3, 1e-3] } } });
+  const [one, two] = [tolerance(1e-3), tolerance(2e-3)];
+  let flip = false;
+  row(name, 'packed, tolerance changed', time(() => {
+    flip = !flip;
+    last = pkg.run_sweep_packed(flip ? one : two, () => {}, last, true);
+  }));
 }
 
 // Issue 10: the specification task of benches/sweep.rs case (f) (Zαβ home,

@@ -99,7 +99,7 @@ fn fingerprint(p: &psp3::api::PackedSweep) -> (String, Vec<u8>, Vec<u64>) {
 
 fn assert_parts_assemble_to_the_sweep(name: &str, v: Value) {
     let r = request(&v);
-    let whole = psp3::api::run_sweep_packed(&r, &mut |_| {}).unwrap();
+    let whole = psp3::api::run_sweep_packed(&r, &mut |_| {}, None).unwrap();
     assert!(whole.status.contains(&0), "{name}: no reachable cell");
     for of in [1, 2, 3, 7] {
         // In reverse: the order of the parts does not matter.

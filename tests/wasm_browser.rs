@@ -163,7 +163,13 @@ fn budget_bars_and_the_dominant_source_map_are_drawn() {
     let request = js(r#"{"task": {"sweep": {"mode": ["x","y","z"], "fixedValue": 0.2,
         "u": {"min": -0.03, "max": 0.03, "count": 9}, "v": {"min": -0.03, "max": 0.03, "count": 9},
         "budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-5}, {"name": "tool.x", "tolerance": 5e-5}]}}}}"#);
-    let packed = psp3::wasm::run_sweep_packed(request, &js_sys::Function::new_no_args(""), JsValue::UNDEFINED).unwrap();
+    let packed = psp3::wasm::run_sweep_packed(
+        request,
+        &js_sys::Function::new_no_args(""),
+        JsValue::UNDEFINED,
+        JsValue::UNDEFINED,
+    )
+    .unwrap();
     let c = canvas(640, 480);
     let frame = psp3::wasm::draw_heatmap_packed(c.clone(), packed, js(r#"{"field": "dominantX"}"#)).unwrap();
     let categories = js_sys::Array::from(&js_sys::Reflect::get(&frame, &"categories".into()).unwrap());

@@ -4,7 +4,8 @@
 //! bit for bit — meta, statuses and the bits of every value — in any order
 //! and for any number of parts; parts that are not typed arrays are
 //! refused by name; a spare packed sweep's arrays are filled when they
-//! fit and left alone when they do not.
+//! fit and left alone when they do not; with `keep`, a tolerance change is
+//! answered from the kept kinematics bit for bit.
 
 #![cfg(target_arch = "wasm32")]
 
@@ -40,7 +41,7 @@ const REQUEST: &str = r#"{"task": {"sweep": {"mode": ["z", "alpha", "beta"], "fi
 #[wasm_bindgen_test]
 fn assembled_parts_are_the_packed_sweep_bit_for_bit() {
     let none = js_sys::Function::new_no_args("");
-    let whole = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED).unwrap();
+    let whole = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
     assert!(fingerprint(&whole).1.contains(&0), "no reachable cell");
     for of in [1, 2, 3, 7] {
         // In reverse: the order of the parts does not matter.
@@ -77,12 +78,12 @@ fn parts_that_are_not_typed_arrays_are_refused_by_name() {
 #[wasm_bindgen_test]
 fn a_spare_sweeps_arrays_are_filled_when_they_fit() {
     let none = js_sys::Function::new_no_args("");
-    let want = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED).unwrap();
+    let want = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
     // A spare of the same grid, its arrays overwritten with junk first.
-    let spare = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED).unwrap();
+    let spare = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
     get(&spare, "values").dyn_into::<js_sys::Float64Array>().unwrap().fill(-7.0, 0, u32::MAX);
     get(&spare, "status").dyn_into::<js_sys::Uint8Array>().unwrap().fill(9, 0, u32::MAX);
-    let again = psp3::wasm::run_sweep_packed(js(REQUEST), &none, spare.clone()).unwrap();
+    let again = psp3::wasm::run_sweep_packed(js(REQUEST), &none, spare.clone(), JsValue::UNDEFINED).unwrap();
     for key in ["status", "values"] {
         assert!(js_sys::Object::is(&get(&again, key), &get(&spare, key)), "{key}: the spare's array is not reused");
     }
@@ -98,10 +99,35 @@ fn a_spare_sweeps_arrays_are_filled_when_they_fit() {
     // A spare of another grid is left alone: new arrays, the spare's unchanged.
     let small = REQUEST.replace(r#""count": 37"#, r#""count": 5"#);
     let before = fingerprint(&spare);
-    let other = psp3::wasm::run_sweep_packed(js(&small), &none, spare.clone()).unwrap();
+    let other = psp3::wasm::run_sweep_packed(js(&small), &none, spare.clone(), JsValue::UNDEFINED).unwrap();
     for key in ["status", "values"] {
         assert!(!js_sys::Object::is(&get(&other, key), &get(&spare, key)), "{key}: a spare of another size was used");
     }
     assert!(fingerprint(&spare) == before, "a spare that does not fit was written to");
     assert_eq!(get(&other, "status").dyn_into::<js_sys::Uint8Array>().unwrap().length(), 23 * 5);
+}
+
+/// `keep`: a sweep that changes only its tolerances or its spec's values
+/// after a kept one is the sweep without `keep`, bit for bit; `keep` that
+/// is not a boolean is refused by name.
+#[wasm_bindgen_test]
+fn a_kept_sweeps_kinematics_answer_a_tolerance_change_bit_for_bit() {
+    let none = js_sys::Function::new_no_args("");
+    let keep = JsValue::TRUE;
+    let first = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED, keep.clone()).unwrap();
+    let fresh = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED, JsValue::UNDEFINED).unwrap();
+    assert!(fingerprint(&first) == fingerprint(&fresh), "a kept sweep differs from one not kept");
+    let changed = [
+        REQUEST.replace(r#""fixedValue": 0.2,"#, r#""fixedValue": 0.2, "actuatorTolerance": [2e-3, 1e-4, 5e-4],"#),
+        REQUEST.replace(r#""alpha": 1e-4, "beta": 1e-4"#, r#""alpha": 3e-5, "z": 2e-5"#),
+        REQUEST.replace(r#""fixedValue": 0.2,"#, r#""fixedValue": 0.21,"#),
+        REQUEST.to_string(),
+    ];
+    for r in &changed {
+        let kept = psp3::wasm::run_sweep_packed(js(r), &none, JsValue::UNDEFINED, keep.clone()).unwrap();
+        let fresh = psp3::wasm::run_sweep_packed(js(r), &none, JsValue::UNDEFINED, JsValue::FALSE).unwrap();
+        assert!(fingerprint(&kept) == fingerprint(&fresh), "kept and fresh differ for {r}");
+    }
+    let refused = psp3::wasm::run_sweep_packed(js(REQUEST), &none, JsValue::UNDEFINED, JsValue::from_str("yes"));
+    assert_eq!(error_field(refused.unwrap_err()), "keep");
 }

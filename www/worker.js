@@ -9,6 +9,9 @@
 //!   {id, request, part: {index, of}} → {id, part: Float64Array, ms, start} (run_sweep_part)
 //!   {id, request, parts}          → progress as above, then {id, packed, ms, start}
 //!                                   (run_sweep_assembled of every part)
+//!   (a whole sweep keeps its kinematics in this worker's module: the next
+//!   that differs only in its tolerances is answered without solving its
+//!   cells again — run_sweep_packed's `keep`)
 //!   {spare: {status, values}}     → nothing: a packed sweep the page is done with,
 //!                                   whose arrays the next packed answer of the same
 //!                                   size fills (run_sweep_packed's `spare`)
@@ -88,7 +91,8 @@ self.onmessage = async (event) => {
       self.postMessage({ id, response: run(request) });
       return;
     }
-    postPacked(id, run_sweep_packed(request, reporter(id), takeSpare()), t0);
+    // keep: a later sweep that changes only tolerances reuses this one's kinematics.
+    postPacked(id, run_sweep_packed(request, reporter(id), takeSpare(), true), t0);
   } catch (err) {
     self.postMessage({ id, error: describe(err) });
   }

@@ -20,6 +20,9 @@ mod task;
 pub mod units;
 mod validate;
 
+/// The kinematics [`run_sweep_packed`] keeps for a sweep that differs from
+/// a kept one only in its tolerances (the core's).
+pub use crate::model::SweepCache;
 pub use budget_response::*;
 pub use defaults::{MAX_GRID, MAX_SAMPLES};
 #[cfg(target_arch = "wasm32")]

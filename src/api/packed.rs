@@ -310,7 +310,7 @@ mod tests {
             assert_eq!(packed.values.len(), want * 63);
             assert_eq!(packed.meta, s.meta);
             // The direct route from the core packs the same arrays.
-            let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
+            let direct = crate::api::run_sweep_packed(&req, &mut |_| {}, None).unwrap();
             assert_eq!(direct.meta, packed.meta);
             assert_eq!(direct.status, packed.status);
             let same = |a: f64, b: f64| a == b || (a.is_nan() && b.is_nan());
@@ -337,7 +337,7 @@ mod tests {
                 task: Task::Sweep(serde_json::from_str(&task).unwrap()),
             };
             let Ok(Response::Sweep(s)) = crate::run(&req) else { panic!("sweep failed") };
-            let direct = crate::api::run_sweep_packed(&req, &mut |_| {}).unwrap();
+            let direct = crate::api::run_sweep_packed(&req, &mut |_| {}, None).unwrap();
             let names = direct.fields();
             assert_eq!(names.len(), want, "{extra}");
             assert_eq!(direct.values.len(), want * 20);

@@ -15,7 +15,7 @@ use super::task::specification::Specification;
 use super::task::sweep::Sweep;
 use super::task::trajectory::Trajectory;
 use super::validate;
-use crate::model::{Geometry, Limits};
+use crate::model::{Geometry, Limits, SweepCache};
 
 /// Answers a request.
 ///
@@ -40,11 +40,21 @@ pub fn run_with_progress(request: &Request, progress: &mut dyn FnMut(f64)) -> Re
 /// without building a `null`-able array per field. Progress as in
 /// [`run_with_progress`].
 ///
+/// With a `cache`, a sweep on one thread without a budget keeps its
+/// kinematics there, and a later request that differs from a kept one only
+/// in its tolerances, pose spec, actuator weights or IKS tolerance is
+/// answered from them ([`SweepCache`]): the same answer bit for bit,
+/// without solving the cells again.
+///
 /// # Errors
 /// As [`run`]; `task` when the request is not a sweep.
-pub fn run_sweep_packed(request: &Request, progress: &mut dyn FnMut(f64)) -> Result<PackedSweep, ApiError> {
+pub fn run_sweep_packed(
+    request: &Request,
+    progress: &mut dyn FnMut(f64),
+    cache: Option<&mut SweepCache>,
+) -> Result<PackedSweep, ApiError> {
     let (sweep, g, l) = sweep_request(request)?;
-    sweep.run_packed(&g, &l, None, progress, meta_finite)
+    sweep.run_packed(&g, &l, None, progress, cache, meta_finite)
 }
 
 /// Part `index` of `of` of a sweep request's cells, as plain numbers: what
@@ -72,7 +82,7 @@ pub fn run_sweep_assembled(
     progress: &mut dyn FnMut(f64),
 ) -> Result<PackedSweep, ApiError> {
     let (sweep, g, l) = sweep_request(request)?;
-    sweep.run_packed(&g, &l, Some(parts), progress, meta_finite)
+    sweep.run_packed(&g, &l, Some(parts), progress, None, meta_finite)
 }
 
 /// The validated sweep of a sweep request, with its robot.

@@ -97,8 +97,9 @@ pub use tolerance::{
 };
 pub use trajectory::{sample_path, solve_path, InputPath, PathSample, TimeLaw, TrajectoryPoint};
 pub use workspace::{
-    assemble, evaluate, evaluate_config, metrics, sweep, sweep_part, sweep_with_progress, Axis, CellMetrics, CellSpec,
-    CellStatus, Extreme, Objective, Plane, Refined, Refinement, Sweep, SweepBudget, SweepPart, MAX_CELLS,
+    assemble, evaluate, evaluate_config, metrics, sweep, sweep_cached, sweep_part, sweep_with_progress, Axis,
+    CellMetrics, CellSpec, CellStatus, Extreme, Objective, Plane, Refined, Refinement, Sweep, SweepBudget, SweepCache,
+    SweepPart, MAX_CELLS,
 };
 
 /// The closed-form route's building blocks, for benchmarks and tests that

@@ -24,21 +24,49 @@ use crate::plot::{HeatmapData, HeatmapField};
 /// new ones when their lengths fit this sweep's; they are then no longer
 /// the caller's.
 ///
+/// With `keep` true, the module keeps the sweep's kinematics (about 9 MB
+/// for a 201² grid; the last two sweeps'), and a later call with `keep`
+/// whose request differs from a kept one only in its tolerances, pose spec,
+/// actuator weights or IKS tolerance is answered from them without solving
+/// the cells again ([`SweepCache`](crate::api::SweepCache)), the same answer bit for bit.
+/// What a page's worker asks; without `keep` nothing is kept.
+///
 /// # Errors
 ///
-/// The [`ApiError`](crate::api::ApiError) JSON; `task` when the request is not a sweep.
+/// The [`ApiError`](crate::api::ApiError) JSON; `task` when the request is not a sweep, `keep`
+/// when it is neither a boolean nor undefined.
 #[wasm_bindgen(unchecked_return_type = "PackedSweep")]
 pub fn run_sweep_packed(
     #[wasm_bindgen(unchecked_param_type = "ApiRequest | string")] request: JsValue,
     #[wasm_bindgen(unchecked_param_type = "(fraction: number) => void")] progress: &js_sys::Function,
     #[wasm_bindgen(unchecked_optional_param_type = "Pick<PackedSweep, \"status\" | \"values\">")] spare: JsValue,
+    #[wasm_bindgen(unchecked_optional_param_type = "boolean")] keep: JsValue,
 ) -> Result<JsValue, JsError> {
     let req: crate::api::Request = from_js(&request, "request")?;
+    let keep = match keep.as_bool() {
+        Some(k) => k,
+        None if keep.is_undefined() || keep.is_null() => false,
+        None => return Err(error("keep", "must be true, false or undefined")),
+    };
     let mut report = |f: f64| {
         let _ = progress.call1(&JsValue::NULL, &JsValue::from_f64(f));
     };
-    let packed = crate::api::run_sweep_packed(&req, &mut report).map_err(|e| api_error(&e))?;
-    packed_to_js(&packed, &spare)
+    let packed = if keep {
+        // A progress callback that calls back in finds the cache in use
+        // and runs without it.
+        KEPT.with(|kept| match kept.try_borrow_mut() {
+            Ok(mut cache) => crate::api::run_sweep_packed(&req, &mut report, Some(&mut cache)),
+            Err(_) => crate::api::run_sweep_packed(&req, &mut report, None),
+        })
+    } else {
+        crate::api::run_sweep_packed(&req, &mut report, None)
+    };
+    packed_to_js(&packed.map_err(|e| api_error(&e))?, &spare)
+}
+
+thread_local! {
+    /// The kinematics [`run_sweep_packed`] keeps when asked to (`keep`).
+    static KEPT: std::cell::RefCell<crate::api::SweepCache> = std::cell::RefCell::new(crate::api::SweepCache::new());
 }
 
 /// `{meta, fields, status, values}` of a packed sweep, its arrays typed:

@@ -20,8 +20,8 @@ use super::specification::{exact_out, monte_carlo_out};
 use super::{arr3, echo, finite, mode_names, planar_pair};
 use crate::model::{
     self, assemble, error_jacobian, exact_worst, linear_map, monte_carlo_sources, solve_branch, source_jacobian,
-    sweep_part, sweep_with_progress, Branch, Budget, CellSpec, CellStatus, ExactWorst, Geometry, Guarantee, Limits,
-    Mode, MonteCarloOptions, Objective, Plane, PoseVar, Refinement, SweepPart, GROUPS,
+    sweep_cached, sweep_part, sweep_with_progress, Branch, Budget, CellSpec, CellStatus, ExactWorst, Geometry,
+    Guarantee, Limits, Mode, MonteCarloOptions, Objective, Plane, PoseVar, Refinement, SweepCache, SweepPart, GROUPS,
 };
 
 const F: &str = "task.sweep";
@@ -142,8 +142,9 @@ impl Sweep {
     }
 
     /// Runs the sweep: its small part and the core's per-cell arrays, the
-    /// cells evaluated here (on `self.threads`) or, given `parts`,
-    /// assembled from them ([`model::assemble`]).
+    /// cells evaluated here (on `self.threads`; on one thread, from and
+    /// into `cache` when given: [`model::sweep_cached`]) or, given
+    /// `parts`, assembled from them ([`model::assemble`]).
     ///
     /// # Errors
     /// `task.sweep.u` / `task.sweep.v` when the core refuses the grid;
@@ -155,16 +156,20 @@ impl Sweep {
         l: &Limits,
         parts: Option<&[Vec<f64>]>,
         progress: &mut dyn FnMut(f64),
+        cache: Option<&mut SweepCache>,
     ) -> Result<(SweepMeta, model::Sweep), ApiError> {
         let spec = self.cell_spec(g, l);
         let part_error = |field: String, e: model::Error| match e {
             model::Error::InvalidPart { reason } => ApiError::new(field, reason),
             e => ApiError::from_core(F, e),
         };
-        let s = match parts {
-            None => sweep_with_progress(&spec, &self.plane, self.refine, self.threads, progress)
+        let s = match (parts, cache) {
+            (None, Some(cache)) if self.threads == 1 => {
+                sweep_cached(&spec, &self.plane, self.refine, progress, cache).map_err(|e| ApiError::from_core(F, e))?
+            }
+            (None, _) => sweep_with_progress(&spec, &self.plane, self.refine, self.threads, progress)
                 .map_err(|e| ApiError::from_core(F, e))?,
-            Some(values) => {
+            (Some(values), _) => {
                 let parts = values
                     .iter()
                     .enumerate()
@@ -393,7 +398,7 @@ impl Sweep {
     /// # Errors
     /// As [`Sweep::parts`].
     pub(crate) fn run(&self, g: &Geometry, l: &Limits, progress: &mut dyn FnMut(f64)) -> Result<SweepResult, ApiError> {
-        let (meta, s) = self.parts(g, l, None, progress)?;
+        let (meta, s) = self.parts(g, l, None, progress, None)?;
         let opt = |v: &Vec<f64>| v.iter().map(|&x| finite(x)).collect::<Vec<_>>();
         Ok(SweepResult {
             meta,
@@ -419,16 +424,18 @@ impl Sweep {
     ///
     /// # Errors
     /// As [`Sweep::parts`], or the guard's error.
-    /// [`Sweep::run`] packed flat; with `parts`, assembled from them.
+    /// [`Sweep::run`] packed flat; with `parts`, assembled from them, else
+    /// with `cache` as [`Sweep::parts`] uses it.
     pub(crate) fn run_packed(
         &self,
         g: &Geometry,
         l: &Limits,
         parts: Option<&[Vec<f64>]>,
         progress: &mut dyn FnMut(f64),
+        cache: Option<&mut SweepCache>,
         guard: impl FnOnce(SweepMeta) -> Result<SweepMeta, ApiError>,
     ) -> Result<PackedSweep, ApiError> {
-        let (meta, s) = self.parts(g, l, parts, progress)?;
+        let (meta, s) = self.parts(g, l, parts, progress, cache)?;
         Ok(PackedSweep::from_core(guard(meta)?, &s))
     }
 }

@@ -214,35 +214,74 @@ pub(crate) fn evaluate_with_budget(
     inputs: [f64; 3],
     slot: Option<&mut BudgetSlot>,
 ) -> CellMetrics {
+    cell_kinematics(spec, inputs, slot).metrics(spec)
+}
+
+/// [`evaluate_with_budget`] up to the cell's [`CellKinematics`].
+pub(crate) fn cell_kinematics(spec: &CellSpec<'_>, inputs: [f64; 3], slot: Option<&mut BudgetSlot>) -> CellKinematics {
     let Ok(sol) = solve_branch(spec.geometry, spec.mode, inputs, Some(spec.branch())) else {
-        return CellMetrics::empty(CellStatus::NoSolution);
+        return CellKinematics::Unreachable(CellStatus::NoSolution);
     };
-    config_metrics(spec, &sol.solved.config, slot)
+    config_kinematics(spec, &sol.solved.config, slot)
 }
 
 /// Evaluates one cell at a solved configuration by the generic route
 /// (JDJM from the 6×6 JFIJM, then the mode matrix).
 pub fn evaluate_config(spec: &CellSpec<'_>, c: &Configuration) -> CellMetrics {
-    config_metrics(spec, c, None)
+    config_kinematics(spec, c, None).metrics(spec)
 }
 
-/// [`evaluate_config`], with the budget as in [`evaluate_with_budget`].
-fn config_metrics(spec: &CellSpec<'_>, c: &Configuration, slot: Option<&mut BudgetSlot>) -> CellMetrics {
+/// The [`CellKinematics`] of a solved configuration by the generic route,
+/// with the budget as in [`evaluate_with_budget`].
+fn config_kinematics(spec: &CellSpec<'_>, c: &Configuration, slot: Option<&mut BudgetSlot>) -> CellKinematics {
     let cos_tilt = c.pose.alpha.cos() * c.pose.beta.cos();
     let min_cos_tilt = spec.limits.min_cos_tilt();
     if let Some(kind) = first_violation(spec.limits, &c.q, &c.b, cos_tilt, min_cos_tilt) {
-        return CellMetrics::empty(kind.into());
+        return CellKinematics::Unreachable(kind.into());
     }
     let lv = LegVectors::new(spec.geometry, c);
-    let Some(jd) = jdjm(&lv) else { return CellMetrics::empty(CellStatus::DirectSingular) };
+    let Some(jd) = jdjm(&lv) else { return CellKinematics::Unreachable(CellStatus::DirectSingular) };
     let pose = (spec.guarantee.is_some() || spec.budget.is_some()).then(|| pose_jacobian(&jd, c)).flatten();
     let Some(m) = mode_matrix(&jd, c, spec.mode, spec.pose_rates) else {
-        return CellMetrics::empty(CellStatus::DirectSingular);
+        return CellKinematics::Unreachable(CellStatus::DirectSingular);
     };
     if let Some(p) = &pose {
         cell_budget(spec, &LoopPoint::of(c), p, slot);
     }
-    metrics(spec, &m, pose.as_ref())
+    CellKinematics::Reached { m, pose }
+}
+
+/// What a cell's metrics are computed from, before any tolerance enters:
+/// the status of a cell without metrics, or the mode matrix and, where the
+/// route computed it, ∂pose/∂q. A sweep that differs from another only in
+/// its tolerances has the same cell kinematics ([`SweepCache`]).
+///
+/// [`SweepCache`]: super::SweepCache
+// Unboxed: a sweep holds one per cell in a Vec and hands them on by
+// reference; a box would be an allocation per cell.
+#[allow(clippy::large_enum_variant)]
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum CellKinematics {
+    /// Not reachable, for this reason.
+    Unreachable(CellStatus),
+    /// Reachable (regular or at an IKS, which [`metrics`] decides).
+    Reached {
+        /// The mode matrix (q̇ → input rates).
+        m: Matrix3<f64>,
+        /// ∂pose/∂q (6×3), where the route computed it: always on the fast
+        /// route, with a guarantee or a budget on the generic one.
+        pose: Option<Matrix6x3>,
+    },
+}
+
+impl CellKinematics {
+    /// The cell's metrics for `spec`'s tolerances ([`metrics`]).
+    pub(crate) fn metrics(&self, spec: &CellSpec<'_>) -> CellMetrics {
+        match self {
+            CellKinematics::Unreachable(status) => CellMetrics::empty(*status),
+            CellKinematics::Reached { m, pose } => metrics(spec, m, pose.as_ref()),
+        }
+    }
 }
 
 /// The cell's error budget into `slot` when `spec` asks for one: [J | G]
@@ -328,6 +367,19 @@ impl FastCells {
         warm: Option<Vector2<f64>>,
         slot: Option<&mut BudgetSlot>,
     ) -> (CellMetrics, Option<Vector2<f64>>) {
+        let (kin, tilt) = self.kinematics(spec, inputs, warm, slot);
+        (kin.metrics(spec), tilt)
+    }
+
+    /// [`FastCells::evaluate`] up to the cell's [`CellKinematics`].
+    pub(crate) fn kinematics(
+        &self,
+        spec: &CellSpec<'_>,
+        inputs: [f64; 3],
+        warm: Option<Vector2<f64>>,
+        slot: Option<&mut BudgetSlot>,
+    ) -> (CellKinematics, Option<Vector2<f64>>) {
+        use CellKinematics::Unreachable;
         let g = spec.geometry;
         let at = |v| spec.mode.position(v).map(|k| inputs[k]).unwrap_or(0.0);
         let tilt = if spec.mode.is_zab() {
@@ -335,17 +387,17 @@ impl FastCells {
         } else {
             let target = Vector2::new(at(PoseVar::X), at(PoseVar::Y));
             if self.fold.as_ref().is_some_and(|f| f.surely_outside(target)) {
-                return (CellMetrics::empty(CellStatus::NoSolution), None);
+                return (Unreachable(CellStatus::NoSolution), None);
             }
             xyz_tilt(g, target, self.branch, warm)
         };
-        let Some(tilt) = tilt else { return (CellMetrics::empty(CellStatus::NoSolution), None) };
+        let Some(tilt) = tilt else { return (Unreachable(CellStatus::NoSolution), None) };
         let kern = kernel(g, at(PoseVar::Z), tilt.x, tilt.y);
         if let Some(kind) = first_violation(spec.limits, &kern.q, &kern.b, kern.cos_tilt, self.min_cos_tilt) {
-            return (CellMetrics::empty(kind.into()), Some(tilt));
+            return (Unreachable(kind.into()), Some(tilt));
         }
         let Some(p) = kern.pose_jacobian() else {
-            return (CellMetrics::empty(CellStatus::DirectSingular), Some(tilt));
+            return (Unreachable(CellStatus::DirectSingular), Some(tilt));
         };
         if spec.budget.is_some() {
             // The kernel's R, trigonometry, actuators and passive lengths:
@@ -355,6 +407,6 @@ impl FastCells {
                 LoopPoint { r: rotation_from(t, sg, cg), e: euler_rate_from(t.sb, t.cb, sg, cg), q: kern.q, b: kern.b };
             cell_budget(spec, &point, &p, slot);
         }
-        (metrics(spec, &mode_rows(&p, spec.mode), Some(&p)), Some(tilt))
+        (CellKinematics::Reached { m: mode_rows(&p, spec.mode), pose: Some(p) }, Some(tilt))
     }
 }

@@ -6,7 +6,7 @@
 
 use nalgebra::Vector2;
 
-use super::cell::{evaluate, CellMetrics, CellSpec, FastCells};
+use super::cell::{cell_kinematics, CellKinematics, CellMetrics, CellSpec, FastCells};
 use super::grid::Plane;
 use super::sweep::Sweep;
 
@@ -19,6 +19,15 @@ pub struct Extreme {
     pub u: f64,
     /// v there.
     pub v: f64,
+}
+
+/// A boundary point found by the boundary refinement: (u, v) and its
+/// kinematics.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BoundaryPoint {
+    pub(crate) u: f64,
+    pub(crate) v: f64,
+    pub(crate) kinematics: CellKinematics,
 }
 
 /// What an extreme of a sweep is of, and whether it is a maximum.
@@ -117,16 +126,17 @@ impl Sweep {
         }
     }
 
-    /// Refines the extremes along the workspace boundary: between every
-    /// reachable cell and each unreachable neighbour, the last reachable
-    /// point by bisection. `tilts` holds every cell's tilt on the fast
-    /// route (empty otherwise), to warm-start the bisections.
-    pub(crate) fn refine_boundary(
-        &mut self,
+    /// The boundary points for refining the extremes along the workspace
+    /// boundary: between every reachable cell and each unreachable
+    /// neighbour, the last reachable point by bisection. `tilts` holds every
+    /// cell's tilt on the fast route (empty otherwise), to warm-start the
+    /// bisections.
+    pub(crate) fn boundary_points(
+        &self,
         spec: &CellSpec<'_>,
         fast: Option<&FastCells>,
         tilts: &[Option<Vector2<f64>>],
-    ) {
+    ) -> Vec<BoundaryPoint> {
         let plane = self.plane;
         let (nu, nv) = (plane.u.count, plane.v.count);
         let mut pairs = Vec::new();
@@ -145,11 +155,10 @@ impl Sweep {
                 }
             }
         }
-        for ((inside, outside), warm) in pairs {
-            if let Some((m, u, v)) = boundary_point(spec, fast, &plane, inside, outside, warm) {
-                self.consider(&m, u, v);
-            }
-        }
+        pairs
+            .into_iter()
+            .filter_map(|((inside, outside), warm)| boundary_point(spec, fast, &plane, inside, outside, warm))
+            .collect()
     }
 }
 
@@ -167,20 +176,20 @@ fn boundary_point(
     inside: (f64, f64),
     outside: (f64, f64),
     mut warm: Option<Vector2<f64>>,
-) -> Option<(CellMetrics, f64, f64)> {
+) -> Option<BoundaryPoint> {
     let (mut lo, mut hi) = (0.0, 1.0);
     let at = |t: f64| (inside.0 + (outside.0 - inside.0) * t, inside.1 + (outside.1 - inside.1) * t);
     let mut best = None;
     for _ in 0..BISECTIONS {
         let mid = 0.5 * (lo + hi);
         let (u, v) = at(mid);
-        let (m, tilt) = match fast {
-            Some(f) => f.evaluate(spec, plane.inputs(u, v), warm, None),
-            None => (evaluate(spec, plane.inputs(u, v)), None),
+        let (kinematics, tilt) = match fast {
+            Some(f) => f.kinematics(spec, plane.inputs(u, v), warm, None),
+            None => (cell_kinematics(spec, plane.inputs(u, v), None), None),
         };
-        if m.status.reachable() {
+        if matches!(kinematics, CellKinematics::Reached { .. }) {
             lo = mid;
-            best = Some((m, u, v));
+            best = Some(BoundaryPoint { u, v, kinematics });
             warm = tilt;
         } else {
             hi = mid;

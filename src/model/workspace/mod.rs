@@ -3,6 +3,7 @@
 //! The limits themselves are [`limits`](super::limits).
 
 mod budget_map;
+mod cache;
 mod cell;
 mod extremes;
 mod grid;
@@ -11,6 +12,7 @@ mod refine;
 mod sweep;
 
 pub use budget_map::SweepBudget;
+pub use cache::{sweep_cached, SweepCache};
 pub use cell::{evaluate, evaluate_config, metrics, CellMetrics, CellSpec, CellStatus};
 pub use extremes::{Extreme, Objective};
 pub use grid::{Axis, Plane, MAX_CELLS};

@@ -75,7 +75,7 @@ pub fn assemble(
         a.record_block(block);
         progress((b + 1) as f64 / n as f64);
     }
-    Ok(a.finish(spec, fast.as_ref()))
+    Ok(a.finish(spec, fast.as_ref(), None).0)
 }
 
 impl SweepPart {

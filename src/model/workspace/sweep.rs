@@ -10,8 +10,9 @@ use std::ops::Range;
 use nalgebra::Vector2;
 
 use super::budget_map::SweepBudget;
-use super::cell::{evaluate_with_budget, BudgetSlot, CellMetrics, CellSpec, CellStatus, FastCells};
-use super::extremes::{Extreme, Objective};
+use super::cache::Recording;
+use super::cell::{cell_kinematics, BudgetSlot, CellKinematics, CellMetrics, CellSpec, CellStatus, FastCells};
+use super::extremes::{BoundaryPoint, Extreme, Objective};
 use super::grid::Plane;
 use super::refine::{refine as refine_extreme, Refined};
 use crate::model::budget::BudgetCell;
@@ -122,23 +123,24 @@ pub fn sweep_with_progress(
     threads: usize,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Sweep, Error> {
-    sweep_by(spec, plane, refine, threads, progress, FastCells::new(spec))
+    sweep_by(spec, plane, refine, threads, progress, FastCells::new(spec), None)
 }
 
 /// [`sweep_with_progress`] by the fast route `fast` (`None`: the generic
-/// route).
-fn sweep_by(
+/// route); given `recording`, on one thread, its cells recorded into it.
+pub(super) fn sweep_by(
     spec: &CellSpec<'_>,
     plane: &Plane,
     refine: Refinement,
     threads: usize,
     progress: &mut dyn FnMut(f64),
     fast: Option<FastCells>,
+    mut recording: Option<&mut Recording>,
 ) -> Result<Sweep, Error> {
     plane.check()?;
     let nv = plane.v.count;
     let mut a = Assembly::new(spec, plane, refine, fast.is_some());
-    let pool = Pool::new(threads);
+    let pool = Pool::new(if recording.is_some() { 1 } else { threads });
     let at_once = if pool.is_serial() { 1 } else { BLOCKS_PER_THREAD * threads };
     let blocks = blocks(plane);
     let mut first = 0;
@@ -146,9 +148,19 @@ fn sweep_by(
         let count = at_once.min(blocks - first);
         if pool.is_serial() {
             // Straight into the sweep, in grid order.
-            evaluate_rows(spec, plane, fast.as_ref(), block_rows(plane, first), &mut |k, u, v, m, tilt, budget| {
-                a.record(k, u, v, m, tilt, budget)
-            });
+            evaluate_rows(
+                spec,
+                plane,
+                fast.as_ref(),
+                block_rows(plane, first),
+                &mut |k, u, v, m, kin, tilt, budget| {
+                    if let Some(r) = recording.as_deref_mut() {
+                        r.cells.push(*kin);
+                        r.tilts.push(tilt);
+                    }
+                    a.record(k, u, v, m, tilt, budget)
+                },
+            );
         } else {
             let done = pool.map(count, &|b| Block::evaluate(spec, plane, fast.as_ref(), first + b));
             done.iter().for_each(|block| a.record_block(block));
@@ -156,7 +168,11 @@ fn sweep_by(
         first += count;
         progress((first * BLOCK_ROWS).min(nv) as f64 / nv as f64);
     }
-    Ok(a.finish(spec, fast.as_ref()))
+    let (s, boundary) = a.finish(spec, fast.as_ref(), None);
+    if let Some(r) = recording {
+        r.boundary = boundary;
+    }
+    Ok(s)
 }
 
 /// The number of blocks of rows of `plane`.
@@ -171,7 +187,7 @@ fn block_rows(plane: &Plane, b: usize) -> Range<usize> {
 
 /// A sweep being recorded, cell by cell in grid order, and then refined.
 pub(super) struct Assembly {
-    s: Sweep,
+    pub(super) s: Sweep,
     refine: Refinement,
     /// Every cell's tilt on the fast route, kept to warm-start the
     /// refinements (empty without them or the fast route).
@@ -190,7 +206,7 @@ impl Assembly {
     }
 
     /// Records cell `k` at (u, v): metrics `m`, tilt, budget.
-    fn record(
+    pub(super) fn record(
         &mut self,
         k: usize,
         u: f64,
@@ -246,14 +262,27 @@ impl Assembly {
         }
     }
 
-    /// The sweep, refined as asked (by the fast route `fast` if any).
-    pub(super) fn finish(self, spec: &CellSpec<'_>, fast: Option<&FastCells>) -> Sweep {
+    /// The sweep, refined as asked (by the fast route `fast` if any), and
+    /// the boundary points its extremes considered: `boundary` when given
+    /// (a [`Recording`]'s, of the same sweep), else those the boundary
+    /// refinement found (none without it).
+    pub(super) fn finish(
+        self,
+        spec: &CellSpec<'_>,
+        fast: Option<&FastCells>,
+        boundary: Option<Vec<BoundaryPoint>>,
+    ) -> (Sweep, Vec<BoundaryPoint>) {
         let Assembly { mut s, refine, tilts } = self;
         let plane = s.plane;
         // The refinements need no budget.
         let spec = &CellSpec { budget: None, ..*spec };
-        if refine.boundary {
-            s.refine_boundary(spec, fast, &tilts);
+        let boundary = match boundary {
+            Some(points) => points,
+            None if refine.boundary => s.boundary_points(spec, fast, &tilts),
+            None => Vec::new(),
+        };
+        for p in &boundary {
+            s.consider(&p.kinematics.metrics(spec), p.u, p.v);
         }
         if refine.extremes {
             for o in Objective::ALL {
@@ -266,13 +295,14 @@ impl Assembly {
                 s.refined[o.index()] = Some(r);
             }
         }
-        s
+        (s, boundary)
     }
 }
 
 /// One evaluated cell handed to a sink: its index and (u, v), metrics,
-/// tilt on the fast route and budget.
-type Sink<'s> = dyn FnMut(usize, f64, f64, &CellMetrics, Option<Vector2<f64>>, Option<&BudgetCell>) + 's;
+/// kinematics, tilt on the fast route and budget.
+type Sink<'s> =
+    dyn FnMut(usize, f64, f64, &CellMetrics, &CellKinematics, Option<Vector2<f64>>, Option<&BudgetCell>) + 's;
 
 /// Evaluates `rows` of `plane` in grid order into `sink`, by the fast
 /// route `fast` (`None`: the generic route). On the fast route a cell's
@@ -293,21 +323,21 @@ fn evaluate_rows(
         let (mut left, mut left2): (Option<Vector2<f64>>, Option<Vector2<f64>>) = (None, None);
         for (iu, up) in above.iter_mut().enumerate() {
             let (u, v) = (plane.u.value(iu), plane.v.value(iv));
-            let (m, tilt) = match fast {
+            let (kin, tilt) = match fast {
                 Some(f) => {
                     let warm = match (left, left2) {
                         (Some(l), Some(l2)) => Some(2.0 * l - l2),
                         (l, _) => l.or(*up),
                     };
-                    let cell = f.evaluate(spec, plane.inputs(u, v), warm, slot.as_mut());
+                    let cell = f.kinematics(spec, plane.inputs(u, v), warm, slot.as_mut());
                     (left, left2) = (cell.1, left);
                     *up = cell.1;
                     cell
                 }
-                None => (evaluate_with_budget(spec, plane.inputs(u, v), slot.as_mut()), None),
+                None => (cell_kinematics(spec, plane.inputs(u, v), slot.as_mut()), None),
             };
             let budget = slot.as_mut().and_then(|b| b.cell.take());
-            sink(iv * nu + iu, u, v, &m, tilt, budget.as_ref());
+            sink(iv * nu + iu, u, v, &kin.metrics(spec), &kin, tilt, budget.as_ref());
         }
     }
 }
@@ -331,7 +361,7 @@ impl Block {
         let rows = block_rows(plane, b);
         let (first, n) = (rows.start * plane.u.count, rows.len() * plane.u.count);
         let mut block = Block::empty(spec, plane, first, n);
-        evaluate_rows(spec, plane, fast, rows, &mut |k, u, v, m, tilt, budget| {
+        evaluate_rows(spec, plane, fast, rows, &mut |k, u, v, m, _, tilt, budget| {
             block.tilts[k - first] = tilt;
             block.sweep.record(k - first, u, v, m, budget);
         });
@@ -494,11 +524,12 @@ mod tests {
             };
             let axis = Axis { min: -range, max: range * 0.93, count: 13 };
             let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
-            let fast = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, FastCells::new(&spec)).unwrap();
-            let slow = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, None).unwrap();
+            let fast = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, FastCells::new(&spec), None).unwrap();
+            let slow = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, None, None).unwrap();
             assert_eq!(fast.status, slow.status, "h = {h}, {}", mode.name());
             assert!(fast.status.iter().any(|c| !c.reachable()), "no boundary to refine");
-            let coarse = sweep_by(&spec, &plane, Refinement::default(), 1, &mut |_| {}, FastCells::new(&spec)).unwrap();
+            let coarse =
+                sweep_by(&spec, &plane, Refinement::default(), 1, &mut |_| {}, FastCells::new(&spec), None).unwrap();
             assert_ne!(coarse.maximax, fast.maximax, "h = {h}: the refinement found nothing beyond the grid");
             let pairs = fast.maximax.iter().zip(&slow.maximax).chain(fast.minimax.iter().zip(&slow.minimax));
             for (f, s) in pairs.chain([(&fast.maximax_planar_norm, &slow.maximax_planar_norm)]) {
