@@ -27,11 +27,11 @@ pub use api::{run, run_json, ApiError};
 pub use plot::{
     design_cell, draw_bars, draw_budget_bars, draw_categorical_heatmap, draw_design_chart, draw_heatmap,
     draw_histogram, draw_robot, draw_series, field_value, Bar, BarsData, BarsFrame, BarsKind, BarsOptions, BlitHook,
-    BudgetBarsData, BudgetBarsOptions, CategoricalField, CategoricalOptions, CellReadout, ColourRange, DesignCell,
-    DesignChartOptions, DisplayUnits, HeatmapData, HeatmapField, HeatmapOptions, HistogramBins, HistogramComponent,
-    HistogramData, HistogramExact, HistogramFrame, HistogramGuaranteed, HistogramMonteCarlo, HistogramOptions,
-    HistogramSpec, Marks, PlotBackend, PlotError, PlotFrame, RobotData, RobotView, SeriesData, SeriesOptions,
-    SeriesQuantity, ValueRange, BAR_RGB, CATEGORY_RGB, DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB, LINEAR_RGB,
-    NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, SPEC_RGB, STATISTICAL_RGB, THRESHOLD_RGB, TOTAL_RGB,
+    BudgetBarsData, BudgetBarsOptions, CanvasText, CategoricalField, CategoricalOptions, CellReadout, ColourRange,
+    DesignCell, DesignChartOptions, DisplayUnits, HeatmapData, HeatmapField, HeatmapOptions, HistogramBins,
+    HistogramComponent, HistogramData, HistogramExact, HistogramFrame, HistogramGuaranteed, HistogramMonteCarlo,
+    HistogramOptions, HistogramSpec, Marks, PlotBackend, PlotError, PlotFrame, RobotData, RobotView, SeriesData,
+    SeriesOptions, SeriesQuantity, ValueRange, BAR_RGB, CATEGORY_RGB, DIRECT_SINGULAR_RGB, EXTREME_RGB, FAIL_RGB,
+    LINEAR_RGB, NO_VALUE_RGB, PASS_RGB, POSE_RGB, SINGULAR_RGB, SPEC_RGB, STATISTICAL_RGB, THRESHOLD_RGB, TOTAL_RGB,
     UNREACHABLE_RGB,
 };

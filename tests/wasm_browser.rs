@@ -3,8 +3,8 @@
 //! through chromedriver): a heatmap of a real sweep, the robot and a
 //! trajectory plot leave pixels of several colours, so do an error
 //! budget's bars and a packed sweep's dominant-source map, `heatmap_cell` finds
-//! the cell under a pixel, and bad options are JSON errors that name the
-//! option.
+//! the cell under a pixel, bad options are JSON errors that name the
+//! option, and labels do not depend on the text state a canvas was left in.
 
 #![cfg(target_arch = "wasm32")]
 
@@ -182,4 +182,32 @@ fn budget_bars_and_the_dominant_source_map_are_drawn() {
     let label = |k: u32| js_sys::Reflect::get(&groups.get(k), &"label".into()).unwrap().as_string().unwrap();
     assert_eq!(categories.get(0).as_string().unwrap(), label(0));
     assert!(colours(&c) >= 4, "only {} colours", colours(&c));
+}
+
+/// The canvas text drawer sets the font, baseline and alignment only when
+/// they change: a canvas whose text state was left otherwise (by other
+/// code, or by the last drawing) gets the same pixels as a fresh one.
+#[wasm_bindgen_test]
+fn labels_do_not_depend_on_the_canvas_text_state_left_before() {
+    let sweep = response(
+        r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
+            "u": {"min": -0.5, "max": 0.5, "count": 21}, "v": {"min": -0.5, "max": 0.5, "count": 21}}}}"#,
+    );
+    let pixels = |c: &HtmlCanvasElement| {
+        let ctx: CanvasRenderingContext2d = c.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+        ctx.get_image_data(0.0, 0.0, f64::from(c.width()), f64::from(c.height())).unwrap().data().0
+    };
+    let options = js(r#"{"field": "det"}"#);
+    let fresh = canvas(500, 400);
+    psp3::wasm::draw_heatmap(fresh.clone(), sweep.clone(), options.clone()).unwrap();
+    let left = canvas(500, 400);
+    let ctx: CanvasRenderingContext2d = left.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+    ctx.set_font("bold 40px serif");
+    ctx.set_text_baseline("hanging");
+    ctx.set_text_align("right");
+    psp3::wasm::draw_heatmap(left.clone(), sweep.clone(), options.clone()).unwrap();
+    assert!(pixels(&left) == pixels(&fresh), "another text state left on the canvas changed the drawing");
+    // Drawn again over the last drawing (its text state left, the sizes measured).
+    psp3::wasm::draw_heatmap(fresh.clone(), sweep, options).unwrap();
+    assert!(pixels(&left) == pixels(&fresh), "a second drawing differs from the first");
 }

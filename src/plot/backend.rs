@@ -20,6 +20,36 @@ pub type BlitHook<'h> = Box<dyn FnMut(BackendCoord, (u32, u32), &[u8]) -> bool +
 /// (width, height) in pixels, or `None` to fall back to the inner backend.
 type TextMeasure<'h> = Box<dyn Fn(&str, &str) -> Option<(u32, u32)> + 'h>;
 
+/// A text as a 2D canvas draws it, for a [`PlotBackend::text_hook`]: the
+/// CSS font, the canvas's `textBaseline` (`top`, `middle`, `bottom`) and
+/// `textAlign` (`start`, `end`, `center`), its colour, its quarter turns
+/// clockwise (0 to 3) about `pos`.
+#[derive(Clone, Copy)]
+pub struct CanvasText<'a> {
+    /// The text.
+    pub text: &'a str,
+    /// The CSS font, as `normal 12px sans-serif`.
+    pub font: &'a str,
+    /// The canvas `textBaseline` of the style's vertical anchor.
+    pub baseline: &'static str,
+    /// The canvas `textAlign` of the style's horizontal anchor.
+    pub align: &'static str,
+    /// The colour.
+    pub color: BackendColor,
+    /// Quarter turns clockwise about `pos`.
+    pub quarter_turns: u8,
+    /// Where the anchor is.
+    pub pos: BackendCoord,
+}
+
+/// A custom text drawer: returns `false` to let the inner backend draw it.
+type TextHook<'h> = Box<dyn FnMut(&CanvasText<'_>) -> bool + 'h>;
+
+/// The CSS font of a text style: `style size px family`.
+fn css_font<S: BackendTextStyle>(style: &S) -> String {
+    format!("{} {}px {}", style.style().as_str(), style.size(), style.family().as_str())
+}
+
 enum Blit<'h> {
     Native,
     Rects,
@@ -27,7 +57,8 @@ enum Blit<'h> {
 }
 
 /// Wraps any [`DrawingBackend`]; every call goes to the inner backend
-/// except `blit_bitmap` (and `draw_text` after [`PlotBackend::skip_text`]).
+/// except `blit_bitmap` (and `draw_text` after [`PlotBackend::skip_text`]
+/// or with a [`PlotBackend::text_hook`]).
 ///
 /// Use [`PlotBackend::vector`] around `SVGBackend`,
 /// [`PlotBackend::without_text`] around `BitMapBackend` on native, and
@@ -49,12 +80,13 @@ pub struct PlotBackend<'h, DB> {
     text: bool,
     blit: Blit<'h>,
     measure: Option<TextMeasure<'h>>,
+    draw_text: Option<TextHook<'h>>,
 }
 
 impl<'h, DB: DrawingBackend> PlotBackend<'h, DB> {
     /// Passes everything through unchanged.
     pub fn new(inner: DB) -> Self {
-        PlotBackend { inner, text: true, blit: Blit::Native, measure: None }
+        PlotBackend { inner, text: true, blit: Blit::Native, measure: None, draw_text: None }
     }
 
     /// For vector backends (SVG): `PlotBackend::new(inner).rects_for_bitmaps()`.
@@ -97,6 +129,14 @@ impl<'h, DB: DrawingBackend> PlotBackend<'h, DB> {
     /// measures with the canvas' `measureText` instead.
     pub fn measure_text(mut self, measure: impl Fn(&str, &str) -> Option<(u32, u32)> + 'h) -> Self {
         self.measure = Some(Box::new(measure));
+        self
+    }
+
+    /// Draws texts with `hook` (the wasm module's canvas text, which sets
+    /// the canvas's font, baseline and alignment only when they change);
+    /// a text it returns `false` for goes to the inner backend.
+    pub fn text_hook(mut self, hook: impl FnMut(&CanvasText<'_>) -> bool + 'h) -> Self {
+        self.draw_text = Some(Box::new(hook));
         self
     }
 
@@ -180,11 +220,41 @@ impl<DB: DrawingBackend> DrawingBackend for PlotBackend<'_, DB> {
         style: &TStyle,
         pos: BackendCoord,
     ) -> Result<(), DrawingErrorKind<Self::ErrorType>> {
-        if self.text {
-            self.inner.draw_text(text, style, pos)
-        } else {
-            Ok(())
+        if !self.text {
+            return Ok(());
         }
+        if let Some(hook) = &mut self.draw_text {
+            use plotters_backend::text_anchor::{HPos, VPos};
+            use plotters_backend::FontTransform;
+            let anchor = style.anchor();
+            let font = css_font(style);
+            let t = CanvasText {
+                text,
+                font: &font,
+                baseline: match anchor.v_pos {
+                    VPos::Top => "top",
+                    VPos::Center => "middle",
+                    VPos::Bottom => "bottom",
+                },
+                align: match anchor.h_pos {
+                    HPos::Left => "start",
+                    HPos::Right => "end",
+                    HPos::Center => "center",
+                },
+                color: style.color(),
+                quarter_turns: match style.transform() {
+                    FontTransform::None => 0,
+                    FontTransform::Rotate90 => 1,
+                    FontTransform::Rotate180 => 2,
+                    FontTransform::Rotate270 => 3,
+                },
+                pos,
+            };
+            if hook(&t) {
+                return Ok(());
+            }
+        }
+        self.inner.draw_text(text, style, pos)
     }
 
     fn estimate_text_size<TStyle: BackendTextStyle>(
@@ -193,8 +263,7 @@ impl<DB: DrawingBackend> DrawingBackend for PlotBackend<'_, DB> {
         style: &TStyle,
     ) -> Result<(u32, u32), DrawingErrorKind<Self::ErrorType>> {
         if let Some(measure) = &self.measure {
-            let font = format!("{} {}px {}", style.style().as_str(), style.size(), style.family().as_str());
-            if let Some(size) = measure(text, &font) {
+            if let Some(size) = measure(text, &css_font(style)) {
                 return Ok(size);
             }
         }

@@ -31,7 +31,7 @@ pub use units::DisplayUnits;
 
 #[cfg(target_arch = "wasm32")]
 pub(crate) use backend::font_px;
-pub use backend::{BlitHook, PlotBackend};
+pub use backend::{BlitHook, CanvasText, PlotBackend};
 pub use bars::{
     draw_bars, draw_budget_bars, Bar, BarsData, BarsFrame, BarsKind, BarsOptions, BudgetBarsData, BudgetBarsOptions,
     STATISTICAL_RGB, TOTAL_RGB,

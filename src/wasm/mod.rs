@@ -19,6 +19,7 @@ pub use packed::{run_sweep_assembled, run_sweep_packed, run_sweep_part};
 
 use std::cell::RefCell;
 use std::collections::BTreeMap;
+use std::f64::consts::FRAC_PI_2;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -165,23 +166,81 @@ fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<PlotBackend<'sta
         .and_then(|c| c.dyn_into::<CanvasRenderingContext2d>().ok())
         .ok_or_else(|| error("canvas", "has no 2d context"))?;
     let backend = CanvasBackend::with_canvas_object(canvas).ok_or_else(|| error("canvas", "has no 2d context"))?;
-    let measurer = context.clone();
+    // What the canvas's text state is, as far as this drawing knows.
+    let text_state = std::rc::Rc::new(RefCell::new(TextState::default()));
+    let (measurer, writer, state) = (context.clone(), context.clone(), text_state.clone());
     let backend = PlotBackend::new(backend)
         .blit_hook(move |pos, size, rgb| put_rgb(&context, pos, size, rgb))
-        .measure_text(move |text, font| measure(&measurer, text, font));
+        .measure_text(move |text, font| measure(&measurer, text, font, &state))
+        .text_hook(move |t| fill_text(&writer, t, &text_state));
     Ok(backend.into_drawing_area())
+}
+
+/// The canvas's font, `textBaseline` and `textAlign` as last set by this
+/// drawing (empty: not known).
+#[derive(Default, Clone)]
+struct TextState {
+    font: String,
+    baseline: &'static str,
+    align: &'static str,
+}
+
+/// Draws `t` as plotters' canvas backend does (rotated about its anchor,
+/// `rgba(…)` fill), setting the font, baseline and alignment only when
+/// they differ from `state`: setting a font parses CSS, and plotters sets
+/// all three before every label (1.5 ms of a map's redraw).
+fn fill_text(context: &CanvasRenderingContext2d, t: &plot::CanvasText<'_>, state: &RefCell<TextState>) -> bool {
+    if t.color.alpha == 0.0 {
+        return true;
+    }
+    let (mut x, mut y) = (f64::from(t.pos.0), f64::from(t.pos.1));
+    // A restore brings back the state of the save.
+    let saved = (t.quarter_turns != 0).then(|| {
+        context.save();
+        let turned = context.translate(x, y).and_then(|_| context.rotate(f64::from(t.quarter_turns) * FRAC_PI_2));
+        (x, y) = (0.0, 0.0);
+        (state.borrow().clone(), turned.is_ok())
+    });
+    {
+        let mut s = state.borrow_mut();
+        if s.baseline != t.baseline {
+            context.set_text_baseline(t.baseline);
+            s.baseline = t.baseline;
+        }
+        if s.align != t.align {
+            context.set_text_align(t.align);
+            s.align = t.align;
+        }
+        if s.font != t.font {
+            context.set_font(t.font);
+            s.font = t.font.to_owned();
+        }
+    }
+    let (r, g, b) = t.color.rgb;
+    context.set_fill_style_str(&format!("rgba({r},{g},{b},{})", t.color.alpha));
+    let drawn = saved.as_ref().is_none_or(|s| s.1) && context.fill_text(t.text, x, y).is_ok();
+    if let Some((before, _)) = saved {
+        context.restore();
+        *state.borrow_mut() = before;
+    }
+    drawn
 }
 
 /// Text size by the canvas' `measureText` (plotters' own measure builds a
 /// styled `<span>`, which the page's CSP forbids). Height: the font size,
-/// as the canvas backend lays text out by it. The font is left set: the
-/// canvas backend sets its own before every text it draws.
+/// as the canvas backend lays text out by it. The font is left set, and
+/// `state` says so ([`fill_text`] sets its own when it differs).
 ///
 /// Setting a font (parsing CSS) is what a measure costs, and a redraw
 /// measures the same labels again (2 ms of a map's redraw), so sizes are
 /// kept by (font, text): the plots use the generic CSS families, whose
 /// metrics do not change while the page lives.
-fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option<(u32, u32)> {
+fn measure(
+    context: &CanvasRenderingContext2d,
+    text: &str,
+    font: &str,
+    state: &RefCell<TextState>,
+) -> Option<(u32, u32)> {
     /// Sizes kept at most; the cache starts over when full.
     const KEPT: usize = 4096;
     thread_local! {
@@ -192,6 +251,7 @@ fn measure(context: &CanvasRenderingContext2d, text: &str, font: &str) -> Option
         return Some(size);
     }
     context.set_font(font);
+    state.borrow_mut().font = font.to_owned();
     let width = context.measure_text(text).ok().map(|m| m.width());
     let size = (width?.ceil() as u32, plot::font_px(font)?);
     MEASURED.with(|m| {
