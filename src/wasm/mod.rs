@@ -228,13 +228,14 @@ fn fill_text(context: &CanvasRenderingContext2d, t: &plot::CanvasText<'_>, state
 
 /// Text size by the canvas' `measureText` (plotters' own measure builds a
 /// styled `<span>`, which the page's CSP forbids). Height: the font size,
-/// as the canvas backend lays text out by it. The font is left set, and
-/// `state` says so ([`fill_text`] sets its own when it differs).
+/// as the canvas backend lays text out by it.
 ///
 /// Setting a font (parsing CSS) is what a measure costs, and a redraw
 /// measures the same labels again (2 ms of a map's redraw), so sizes are
 /// kept by (font, text): the plots use the generic CSS families, whose
-/// metrics do not change while the page lives.
+/// metrics do not change while the page lives. A text not measured
+/// before (a colour bar's new values) sets the font only when `state`
+/// says it differs, and leaves it set for [`fill_text`].
 fn measure(
     context: &CanvasRenderingContext2d,
     text: &str,
@@ -250,8 +251,13 @@ fn measure(
     if let Some(size) = MEASURED.with(|m| m.borrow().get(&key).copied()) {
         return Some(size);
     }
-    context.set_font(font);
-    state.borrow_mut().font = font.to_owned();
+    {
+        let mut s = state.borrow_mut();
+        if s.font != font {
+            context.set_font(font);
+            font.clone_into(&mut s.font);
+        }
+    }
     let width = context.measure_text(text).ok().map(|m| m.width());
     let size = (width?.ceil() as u32, plot::font_px(font)?);
     MEASURED.with(|m| {

@@ -75,7 +75,9 @@ fn ramp(stops: &[[u8; 3]], t: f64) -> [u8; 3] {
     let x = t * (stops.len() - 1) as f64;
     let i = (x.floor() as usize).min(stops.len() - 2);
     let f = x - i as f64;
-    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a))).round() as u8;
+    // Rounded half up by adding ½ (the mix is ≥ 0): `round` is a library
+    // call in wasm, three per cell of every map.
+    let mix = |a: u8, b: u8| (f64::from(a) + f * (f64::from(b) - f64::from(a)) + 0.5) as u8;
     let (a, b) = (stops[i], stops[i + 1]);
     [mix(a[0], b[0]), mix(a[1], b[1]), mix(a[2], b[2])]
 }
