@@ -1,5 +1,7 @@
 // Page timings in headless Chromium (issue "Speed"): first load to first
-// results and to the first map, input change → recomputed and redrawn
+// results and to the first map, input change (a tolerance: the worker
+// keeps the cells' kinematics; the fixed input z on 1 worker: it keeps
+// nothing) → recomputed and redrawn
 // 201×201 map for the Zαβ and XYZ modes on 1 and 2 workers (where the time
 // goes, by the page's marks), and maps drawn per second while an arrow
 // key is held on a field (the coarse map). Needs www/pkg
@@ -84,15 +86,22 @@ async function setMode(page, mode) {
  * − assembly: structured clone, transfer, worker scheduling), and the
  * draw (the sweep view, the heatmap, the extremes).
  */
-async function changeTimes(workers, mode) {
+async function changeTimes(workers, mode, what = 'tolerance') {
   const { page, firstResults, firstMap } = await open(`?workers=${workers}`);
-  if (mode === 'Zαβ' && workers === 1) console.log(`first load: results after ${firstResults} ms, first map after ${firstMap} ms`);
+  if (mode === 'Zαβ' && workers === 1 && what === 'tolerance') console.log(`first load: results after ${firstResults} ms, first map after ${firstMap} ms`);
   await setMode(page, mode);
   await grid(page, 201);
   // The user watches the map while changing an input.
   await page.evaluate(() => document.getElementById('map-canvas').scrollIntoView({ block: 'center' }));
   const times = [];
-  for (const v of ['1.5', '2', '1.2', '0.8', '1', '1.6', '2.2', '0.9', '1.1']) times.push(await timeChange(page, 'tol-q-0', v));
+  if (what === 'tolerance') {
+    for (const v of ['1.5', '2', '1.2', '0.8', '1', '1.6', '2.2', '0.9', '1.1']) times.push(await timeChange(page, 'tol-q-0', v));
+  } else {
+    // The map's fixed input (z): every cell solved again, none kept.
+    const id = mode === 'XYZ' ? 'input-2' : 'input-0';
+    const z = Number(await page.inputValue(`#${id}`));
+    for (const f of [1.01, 0.99, 1.02, 0.98, 1.005, 0.995, 1.015, 0.985, 1]) times.push(await timeChange(page, id, String(z * f)));
+  }
   await page.close();
   const m = (f) => median(times.map(f));
   // The page's clock of a worker's epoch start time.
@@ -107,7 +116,7 @@ async function changeTimes(workers, mode) {
   const drawMs = m((t) => t.timing.drawn - t.timing.arrived);
   const toPost = m((t) => t.timing.posted - t.start);
   console.log(
-    `${mode}, ${workers} worker${workers > 1 ? 's' : ''}: tolerance changed → 201×201 map recomputed and redrawn: median ${f0(m((t) => t.total))} ms ` +
+    `${mode}, ${workers} worker${workers > 1 ? 's' : ''}: ${what === 'tolerance' ? 'tolerance' : 'fixed input z'} changed → 201×201 map recomputed and redrawn: median ${f0(m((t) => t.total))} ms ` +
       `(input → sweep posted ${f1(toPost)} ms; ${parts}; messages and waits ${f1(messages)} ms; draw ${f1(drawMs)} ms), ` +
       `all: ${times.map((t) => f0(t.total)).join(', ')}`,
   );
@@ -165,6 +174,8 @@ for (const mode of ['Zαβ', 'XYZ']) {
   const one = await changeTimes(1, mode);
   const two = await changeTimes(2, mode);
   console.log(`${mode}: speed-up from 1 to 2 workers ${(one / two).toFixed(2)}×`);
+  // A change that keeps nothing: every cell solved again.
+  await changeTimes(1, mode, 'z');
 }
 for (const workers of [1, 2]) await dragRate(workers);
 

@@ -181,13 +181,15 @@ macro_rules! discard_fields {
 discard_fields!(SerializeStruct, SerializeStructVariant);
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::*;
 
+    /// A struct with a number and an array of optional numbers, for the
+    /// guards' tests (this walk's and `finite_json`'s).
     #[derive(serde::Serialize)]
-    struct Inner {
-        ok: f64,
-        bad: Vec<Option<f64>>,
+    pub(in crate::api) struct Inner {
+        pub(in crate::api) ok: f64,
+        pub(in crate::api) bad: Vec<Option<f64>>,
     }
 
     #[test]

@@ -328,13 +328,8 @@ guard_struct_like!(SerializeStruct, SerializeStructVariant);
 #[cfg(test)]
 mod tests {
     use super::super::finite::first_non_finite;
+    use super::super::finite::tests::Inner;
     use super::*;
-
-    #[derive(serde::Serialize)]
-    struct Inner {
-        ok: f64,
-        bad: Vec<Option<f64>>,
-    }
 
     #[test]
     fn to_json_writes_what_serde_json_writes() {
