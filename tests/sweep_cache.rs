@@ -2,9 +2,9 @@
 //! that differs only in its tolerances) is the sweep computed afresh, bit
 //! for bit: on the closed-form route (Zαβ; XYZ past the fold of the flat
 //! branch, with warm starts) and the generic one (twist mode matrix), with
-//! both refinements, the exact checks, a guarantee; and a request that
+//! both refinements, the exact checks, a guarantee; a request that
 //! differs in anything the kinematics depend on is not answered from a
-//! kept sweep.
+//! kept sweep; a budget sweep and one on two threads are not kept.
 //!
 //! The packed answers are compared by their meta's JSON text (serde_json
 //! writes the shortest text that reads back as the same f64) and their
@@ -93,9 +93,10 @@ fn the_generic_route() {
     assert_tolerances_served_from_the_cache("Zαβ, twist mode matrix", base);
 }
 
-/// Each change of what the kinematics depend on is swept afresh (and kept
-/// beside the last, at most two): were it answered from the kept sweep,
-/// it would differ from the sweep without a cache.
+/// Each change of what the kinematics depend on is swept afresh and kept
+/// beside the kept sweep (a miss: the cache goes from one sweep to two);
+/// were it answered from the kept sweep, it would also differ from the
+/// sweep without a cache.
 #[test]
 fn a_change_of_the_kinematics_is_not_answered_from_the_cache() {
     let base = sweep(json!({"h": 0.08}), ["x", "y", "z"], 0.075, json!({}));
@@ -103,36 +104,52 @@ fn a_change_of_the_kinematics_is_not_answered_from_the_cache() {
     geometry["geometry"]["h"] = json!(0.07);
     let mut limits = base.clone();
     limits["limits"]["stroke"] = json!([0.05, 0.25]);
+    // The generic route computes ∂pose/∂q only for a guarantee.
+    let generic = with(&base, json!({"modeMatrix": "twist"}));
     let changes = [
-        geometry,
-        limits,
-        with(&base, json!({"fixedValue": 0.21})),
-        with(&base, json!({"u": {"min": -0.075, "max": 0.07, "count": 41}})),
-        with(&base, json!({"v": {"min": -0.075, "max": 0.07, "count": 36}})),
-        with(&base, json!({"branch": "mirror"})),
-        with(&base, json!({"modeMatrix": "twist"})),
-        with(&base, json!({"refineBoundary": false})),
-        with(&base, json!({"mode": ["y", "x", "z"]})),
-        with(&base, json!({"poseSpec": {"x": 1e-5}})),
+        (base.clone(), geometry),
+        (base.clone(), limits),
+        (base.clone(), with(&base, json!({"fixedValue": 0.21}))),
+        (base.clone(), with(&base, json!({"u": {"min": -0.075, "max": 0.07, "count": 41}}))),
+        (base.clone(), with(&base, json!({"v": {"min": -0.075, "max": 0.07, "count": 36}}))),
+        (base.clone(), with(&base, json!({"branch": "mirror"}))),
+        (base.clone(), generic.clone()),
+        (base.clone(), with(&base, json!({"refineBoundary": false}))),
+        (base.clone(), with(&base, json!({"mode": ["y", "x", "z"]}))),
+        (generic.clone(), with(&generic, json!({"poseSpec": {"x": 1e-5}}))),
     ];
-    let mut cache = SweepCache::new();
-    packed(&base, Some(&mut cache));
-    for (k, r) in changes.iter().enumerate() {
+    for (k, (before, r)) in changes.iter().enumerate() {
+        let mut cache = SweepCache::new();
+        packed(before, Some(&mut cache));
         let want = packed(r, None);
         assert_same(&format!("change {k}: {}", r["task"]["sweep"]), &packed(r, Some(&mut cache)), &want);
-        assert_eq!(cache.len(), 2, "change {k}: the cache keeps the last two sweeps");
-        packed(&base, Some(&mut cache));
+        assert_eq!(cache.len(), 2, "change {k}: answered from the kept sweep");
     }
 }
 
-/// A budget's cells need more than their matrices: such a sweep is
-/// computed and not kept.
+/// The closed-form route always has ∂pose/∂q: a pose spec added is
+/// answered from the kept sweep, as the sweep without a cache.
 #[test]
-fn a_budget_sweep_is_not_kept() {
+fn a_pose_spec_added_on_the_closed_form_route_is_answered_from_the_cache() {
+    let base = sweep(json!({"h": 0.08}), ["x", "y", "z"], 0.075, json!({}));
+    let r = with(&base, json!({"poseSpec": {"x": 1e-5, "z": 2e-5}}));
+    let mut cache = SweepCache::new();
+    packed(&base, Some(&mut cache));
+    assert_same("a pose spec added", &packed(&r, Some(&mut cache)), &packed(&r, None));
+    assert_eq!(cache.len(), 1, "swept afresh");
+}
+
+/// A budget's cells need more than their matrices, and a sweep on two
+/// threads is computed on them: neither is kept.
+#[test]
+fn a_budget_sweep_and_one_on_two_threads_are_not_kept() {
     let budget = json!({"budget": {"tolerances": [{"name": "actuator", "tolerance": 1e-6},
                                                   {"name": "tool.y", "tolerance": 1e-5}]}});
     let r = sweep(json!({"h": 0.0}), ["x", "y", "z"], 0.06, budget);
-    let mut cache = SweepCache::new();
-    assert_same("budget", &packed(&r, Some(&mut cache)), &packed(&r, None));
-    assert!(cache.is_empty(), "a budget sweep was kept");
+    let two = with(&sweep(json!({"h": 0.0}), ["x", "y", "z"], 0.06, json!({})), json!({"threads": 2}));
+    for (name, r) in [("budget", r), ("two threads", two)] {
+        let mut cache = SweepCache::new();
+        assert_same(name, &packed(&r, Some(&mut cache)), &packed(&r, None));
+        assert!(cache.is_empty(), "{name}: kept");
+    }
 }

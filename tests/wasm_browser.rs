@@ -4,7 +4,8 @@
 //! trajectory plot leave pixels of several colours, so do an error
 //! budget's bars and a packed sweep's dominant-source map, `heatmap_cell` finds
 //! the cell under a pixel, bad options are JSON errors that name the
-//! option, and labels do not depend on the text state a canvas was left in.
+//! option, and labels are drawn as plotters' canvas backend draws them,
+//! whatever text state a canvas was left in.
 
 #![cfg(target_arch = "wasm32")]
 
@@ -210,4 +211,49 @@ fn labels_do_not_depend_on_the_canvas_text_state_left_before() {
     // Drawn again over the last drawing (its text state left, the sizes measured).
     psp3::wasm::draw_heatmap(fresh.clone(), sweep, options).unwrap();
     assert!(pixels(&left) == pixels(&fresh), "a second drawing differs from the first");
+}
+
+/// The page's canvas text ([`psp3::wasm::canvas_area`]: the font, baseline
+/// and alignment set only when they change) draws every anchor, rotation
+/// and colour as plotters' canvas backend does, pixel for pixel, with
+/// measures of other fonts in between.
+#[wasm_bindgen_test]
+fn labels_are_drawn_as_plotters_draws_them() {
+    use plotters::prelude::*;
+    use plotters::style::text_anchor::{HPos, Pos, VPos};
+    use plotters_canvas::CanvasBackend;
+
+    let (w, h) = (640, 480);
+    let (ours, theirs) = (canvas(w, h), canvas(w, h));
+    let hooked = psp3::wasm::canvas_area(ours.clone()).unwrap();
+    let plain = psp3::PlotBackend::new(CanvasBackend::with_canvas_object(theirs.clone()).unwrap()).into_drawing_area();
+    let rotations = [FontTransform::None, FontTransform::Rotate90, FontTransform::Rotate180, FontTransform::Rotate270];
+    let mut k = 0;
+    for (ih, hp) in [HPos::Left, HPos::Center, HPos::Right].into_iter().enumerate() {
+        for (iv, vp) in [VPos::Top, VPos::Center, VPos::Bottom].into_iter().enumerate() {
+            for (ir, rot) in rotations.iter().enumerate() {
+                let size = if k % 3 == 0 { 15 } else { 12 };
+                let colour = RGBColor(40 * ih as u8, 60 * iv as u8, 50 * ir as u8);
+                let style = TextStyle::from(("sans-serif", size).into_font())
+                    .pos(Pos::new(hp, vp))
+                    .transform(rot.clone())
+                    .color(&colour);
+                let at = (40 + 150 * (k % 4), 40 + 40 * (k / 4));
+                // A measure of another font between two labels.
+                let other = TextStyle::from(("serif", 20).into_font());
+                hooked.estimate_text_size(&format!("m{k}"), &other).unwrap();
+                hooked.draw_text(&format!("Ag {k} µm"), &style, at).unwrap();
+                plain.draw_text(&format!("Ag {k} µm"), &style, at).unwrap();
+                k += 1;
+            }
+        }
+    }
+    hooked.present().unwrap();
+    plain.present().unwrap();
+    let pixels = |c: &HtmlCanvasElement| {
+        let ctx: CanvasRenderingContext2d = c.get_context("2d").unwrap().unwrap().dyn_into().unwrap();
+        ctx.get_image_data(0.0, 0.0, f64::from(w), f64::from(h)).unwrap().data().0
+    };
+    assert!(colours(&ours) > 10, "no labels drawn");
+    assert!(pixels(&ours) == pixels(&theirs), "the labels differ from plotters' canvas backend's");
 }

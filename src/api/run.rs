@@ -42,9 +42,10 @@ pub fn run_with_progress(request: &Request, progress: &mut dyn FnMut(f64)) -> Re
 ///
 /// With a `cache`, a sweep on one thread without a budget keeps its
 /// kinematics there, and a later request that differs from a kept one only
-/// in its tolerances, pose spec, actuator weights or IKS tolerance is
-/// answered from them ([`SweepCache`]): the same answer bit for bit,
-/// without solving the cells again.
+/// in what enters after the cells' kinematics (the tolerances, the pose
+/// spec's values, the actuator weights, `refineExtremes`, `exactChecks`,
+/// `requireReachable`) is answered from them ([`SweepCache`]): the same
+/// answer bit for bit, without solving the cells again.
 ///
 /// # Errors
 /// As [`run`]; `task` when the request is not a sweep.

@@ -32,7 +32,7 @@ impl Pool {
     pub(crate) fn new(threads: usize) -> Pool {
         #[cfg(not(target_arch = "wasm32"))]
         {
-            let inner = if threads <= 1 {
+            let inner = if Pool::surely_serial(threads) {
                 Inner::Serial
             } else if threads == rayon::current_num_threads() {
                 Inner::Global
@@ -46,6 +46,12 @@ impl Pool {
             let _ = threads;
             Pool {}
         }
+    }
+
+    /// True when a pool of `threads` threads runs on the caller's thread
+    /// whatever the machine (0 or 1 thread, or the wasm build).
+    pub(crate) fn surely_serial(threads: usize) -> bool {
+        threads <= 1 || cfg!(target_arch = "wasm32")
     }
 
     /// True when the pool runs everything on the caller's thread.

@@ -157,8 +157,12 @@ fn with_canvas<T>(
 }
 
 /// The drawing area of [`with_canvas`]. Not generic, so not copied into
-/// every draw export.
-fn canvas_area(canvas: HtmlCanvasElement) -> Result<DrawingArea<PlotBackend<'static, CanvasBackend>, Shift>, JsError> {
+/// every draw export. Public for `tests/wasm_browser.rs`, which holds its
+/// text drawing to plotters' canvas backend; not part of the api.
+#[doc(hidden)]
+pub fn canvas_area(
+    canvas: HtmlCanvasElement,
+) -> Result<DrawingArea<PlotBackend<'static, CanvasBackend>, Shift>, JsError> {
     let context = canvas
         .get_context("2d")
         .ok()

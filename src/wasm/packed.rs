@@ -24,12 +24,15 @@ use crate::plot::{HeatmapData, HeatmapField};
 /// new ones when their lengths fit this sweep's; they are then no longer
 /// the caller's.
 ///
-/// With `keep` true, the module keeps the sweep's kinematics (about 9 MB
+/// With `keep` true, the module keeps the sweep's kinematics (about 10 MB
 /// for a 201² grid; the last two sweeps'), and a later call with `keep`
-/// whose request differs from a kept one only in its tolerances, pose spec,
-/// actuator weights or IKS tolerance is answered from them without solving
-/// the cells again ([`SweepCache`](crate::api::SweepCache)), the same answer bit for bit.
-/// What a page's worker asks; without `keep` nothing is kept.
+/// whose request differs from a kept one only in what enters after them
+/// (the tolerances, the pose spec's values, the actuator weights,
+/// `refineExtremes`, `exactChecks`, `requireReachable`) is answered from
+/// them without solving the cells again
+/// ([`run_sweep_packed`](crate::api::run_sweep_packed)'s cache), the same
+/// answer bit for bit. What a page's worker asks; without `keep` nothing
+/// is kept.
 ///
 /// # Errors
 ///

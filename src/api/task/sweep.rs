@@ -142,8 +142,8 @@ impl Sweep {
     }
 
     /// Runs the sweep: its small part and the core's per-cell arrays, the
-    /// cells evaluated here (on `self.threads`; on one thread, from and
-    /// into `cache` when given: [`model::sweep_cached`]) or, given
+    /// cells evaluated here (on `self.threads`; with `cache`, from and
+    /// into it on one thread: [`model::sweep_cached`]) or, given
     /// `parts`, assembled from them ([`model::assemble`]).
     ///
     /// # Errors
@@ -164,9 +164,8 @@ impl Sweep {
             e => ApiError::from_core(F, e),
         };
         let s = match (parts, cache) {
-            (None, Some(cache)) if self.threads == 1 => {
-                sweep_cached(&spec, &self.plane, self.refine, progress, cache).map_err(|e| ApiError::from_core(F, e))?
-            }
+            (None, Some(cache)) => sweep_cached(&spec, &self.plane, self.refine, self.threads, progress, cache)
+                .map_err(|e| ApiError::from_core(F, e))?,
             (None, _) => sweep_with_progress(&spec, &self.plane, self.refine, self.threads, progress)
                 .map_err(|e| ApiError::from_core(F, e))?,
             (Some(values), _) => {

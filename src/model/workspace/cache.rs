@@ -18,6 +18,7 @@ use crate::model::error::Error;
 use crate::model::geometry::Geometry;
 use crate::model::limits::Limits;
 use crate::model::mode::Mode;
+use crate::model::parallel::Pool;
 
 /// How many sweeps a [`SweepCache`] keeps: the page's map and its coarse
 /// version while a value is dragged.
@@ -34,15 +35,18 @@ pub(super) struct Recording {
 }
 
 /// The kinematics of the last sweeps, most recent first (at most 2; about
-/// 230 bytes a cell).
+/// 250 bytes a cell: 10 MB for a 201² grid).
 #[derive(Debug, Clone, Default)]
 pub struct SweepCache {
     kept: Vec<(Basis, Recording)>,
 }
 
 /// Everything a sweep's kinematics depend on: not the tolerances, the pose
-/// spec, the actuator weights, the IKS tolerance or κ, which enter only
-/// the metrics. ∂pose/∂q is kept where a guarantee asks for it.
+/// spec's values, the actuator weights, the IKS tolerance or κ, which
+/// enter only the metrics, nor what is computed after the cells (the
+/// extremes' refinement, the exact checks). The generic route computes
+/// ∂pose/∂q only for a guarantee, so there whether one is asked for is part
+/// of the basis; the fast route always has it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Basis {
     geometry: Geometry,
@@ -56,14 +60,14 @@ struct Basis {
 }
 
 impl Basis {
-    fn of(spec: &CellSpec<'_>, plane: &Plane, refine: Refinement) -> Basis {
+    fn of(spec: &CellSpec<'_>, plane: &Plane, refine: Refinement, fast: bool) -> Basis {
         Basis {
             geometry: *spec.geometry,
             limits: *spec.limits,
             mode: spec.mode,
             branch: spec.branch(),
             pose_rates: spec.pose_rates,
-            pose_jacobian: spec.guarantee.is_some(),
+            pose_jacobian: fast || spec.guarantee.is_some(),
             plane: *plane,
             boundary: refine.boundary,
         }
@@ -87,11 +91,12 @@ impl SweepCache {
     }
 }
 
-/// [`sweep_with_progress`](super::sweep_with_progress) on one thread, from
-/// `cache` where it holds this sweep's kinematics (then `progress` is
-/// called once, with 1), else computed and kept there. A sweep with a
-/// budget is computed and not kept: its cells need more than their
-/// matrices.
+/// [`sweep_with_progress`](super::sweep_with_progress), from `cache` where
+/// it holds this sweep's kinematics (then `progress` is called once, with
+/// 1), else computed on one thread and kept there. Not kept, and computed
+/// as [`sweep_with_progress`](super::sweep_with_progress) computes it: a
+/// sweep on more than one thread (natively; the wasm build has one), and a
+/// sweep with a budget (its cells need more than their matrices).
 ///
 /// # Errors
 /// As [`sweep`](super::sweep()).
@@ -99,15 +104,16 @@ pub fn sweep_cached(
     spec: &CellSpec<'_>,
     plane: &Plane,
     refine: Refinement,
+    threads: usize,
     progress: &mut dyn FnMut(f64),
     cache: &mut SweepCache,
 ) -> Result<Sweep, Error> {
     let fast = FastCells::new(spec);
-    if spec.budget.is_some() {
-        return sweep_by(spec, plane, refine, 1, progress, fast, None);
+    if spec.budget.is_some() || !Pool::surely_serial(threads) {
+        return sweep_by(spec, plane, refine, threads, progress, fast, None);
     }
     plane.check()?;
-    let basis = Basis::of(spec, plane, refine);
+    let basis = Basis::of(spec, plane, refine, fast.is_some());
     if let Some(k) = cache.kept.iter().position(|(b, _)| *b == basis) {
         let (basis, recording) = cache.kept.remove(k);
         let (s, recording) = replay(spec, plane, refine, fast.as_ref(), recording);
@@ -115,7 +121,8 @@ pub fn sweep_cached(
         progress(1.0);
         return Ok(s);
     }
-    let mut recording = Recording::default();
+    let n = plane.cells();
+    let mut recording = Recording { cells: Vec::with_capacity(n), tilts: Vec::with_capacity(n), boundary: Vec::new() };
     let s = sweep_by(spec, plane, refine, 1, progress, fast, Some(&mut recording))?;
     cache.kept.truncate(KEPT - 1);
     cache.kept.insert(0, (basis, recording));
