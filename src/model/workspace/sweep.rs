@@ -187,7 +187,7 @@ fn block_rows(plane: &Plane, b: usize) -> Range<usize> {
 
 /// A sweep being recorded, cell by cell in grid order, and then refined.
 pub(super) struct Assembly {
-    pub(super) s: Sweep,
+    s: Sweep,
     refine: Refinement,
     /// Every cell's tilt on the fast route, kept to warm-start the
     /// refinements (empty without them or the fast route).
