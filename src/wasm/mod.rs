@@ -197,14 +197,20 @@ fn fill_text(context: &CanvasRenderingContext2d, t: &plot::CanvasText<'_>, state
     if t.color.alpha == 0.0 {
         return true;
     }
-    let (mut x, mut y) = (f64::from(t.pos.0), f64::from(t.pos.1));
-    // A restore brings back the state of the save.
-    let saved = (t.quarter_turns != 0).then(|| {
+    let (x, y) = (f64::from(t.pos.0), f64::from(t.pos.1));
+    // Rotated about the anchor between a save and a restore, which brings
+    // back the text state of the save: `before`.
+    let before = (t.quarter_turns != 0).then(|| state.borrow().clone());
+    let at = if before.is_some() {
         context.save();
-        let turned = context.translate(x, y).and_then(|_| context.rotate(f64::from(t.quarter_turns) * FRAC_PI_2));
-        (x, y) = (0.0, 0.0);
-        (state.borrow().clone(), turned.is_ok())
-    });
+        if context.translate(x, y).and_then(|_| context.rotate(f64::from(t.quarter_turns) * FRAC_PI_2)).is_err() {
+            context.restore();
+            return false;
+        }
+        (0.0, 0.0)
+    } else {
+        (x, y)
+    };
     {
         let mut s = state.borrow_mut();
         if s.baseline != t.baseline {
@@ -217,13 +223,13 @@ fn fill_text(context: &CanvasRenderingContext2d, t: &plot::CanvasText<'_>, state
         }
         if s.font != t.font {
             context.set_font(t.font);
-            s.font = t.font.to_owned();
+            t.font.clone_into(&mut s.font);
         }
     }
     let (r, g, b) = t.color.rgb;
     context.set_fill_style_str(&format!("rgba({r},{g},{b},{})", t.color.alpha));
-    let drawn = saved.as_ref().is_none_or(|s| s.1) && context.fill_text(t.text, x, y).is_ok();
-    if let Some((before, _)) = saved {
+    let drawn = context.fill_text(t.text, at.0, at.1).is_ok();
+    if let Some(before) = before {
         context.restore();
         *state.borrow_mut() = before;
     }

@@ -25,8 +25,9 @@ use crate::model::parallel::Pool;
 const KEPT: usize = 2;
 
 /// What a sweep's cells were before any tolerance entered, in grid order,
-/// recorded for [`SweepCache`]: each cell's kinematics and tilt (on the
-/// fast route), and the boundary points that the boundary refinement found.
+/// recorded for [`SweepCache`]: each cell's kinematics, its tilt (on the
+/// fast route only; empty on the generic one), and the boundary points
+/// that the boundary refinement found.
 #[derive(Debug, Clone, Default)]
 pub(super) struct Recording {
     pub(super) cells: Vec<CellKinematics>,
@@ -122,7 +123,8 @@ pub fn sweep_cached(
         return Ok(s);
     }
     let n = plane.cells();
-    let mut recording = Recording { cells: Vec::with_capacity(n), tilts: Vec::with_capacity(n), boundary: Vec::new() };
+    let tilts = Vec::with_capacity(if fast.is_some() { n } else { 0 });
+    let mut recording = Recording { cells: Vec::with_capacity(n), tilts, boundary: Vec::new() };
     let s = sweep_by(spec, plane, refine, 1, progress, fast, Some(&mut recording))?;
     cache.kept.truncate(KEPT - 1);
     cache.kept.insert(0, (basis, recording));

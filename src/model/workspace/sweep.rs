@@ -141,6 +141,7 @@ pub(super) fn sweep_by(
     let nv = plane.v.count;
     let mut a = Assembly::new(spec, plane, refine, fast.is_some());
     let pool = Pool::new(if recording.is_some() { 1 } else { threads });
+    let on_fast_route = fast.is_some();
     let at_once = if pool.is_serial() { 1 } else { BLOCKS_PER_THREAD * threads };
     let blocks = blocks(plane);
     let mut first = 0;
@@ -156,7 +157,9 @@ pub(super) fn sweep_by(
                 &mut |k, u, v, m, kin, tilt, budget| {
                     if let Some(r) = recording.as_deref_mut() {
                         r.cells.push(*kin);
-                        r.tilts.push(tilt);
+                        if on_fast_route {
+                            r.tilts.push(tilt);
+                        }
                     }
                     a.record(k, u, v, m, tilt, budget)
                 },
