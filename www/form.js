@@ -270,11 +270,11 @@ export function updateBranches(res, keep) {
   const sel = $('branch');
   const current = keep ?? sel.value;
   const chosen = res.solutions[res.chosen];
-  const options = [h('option', { value: '', text: `default (${chosen ? chosen.branch : '—'})` })];
-  for (const s of res.solutions) {
-    options.push(h('option', { value: s.branch, text: `${s.branch}${s.inWorkspace ? '' : ' (outside limits)'}` }));
-  }
-  fill(sel, options);
+  const options = [['', `default (${chosen ? chosen.branch : '—'})`]];
+  for (const s of res.solutions) options.push([s.branch, `${s.branch}${s.inWorkspace ? '' : ' (outside limits)'}`]);
+  // Options are always new nodes (dom.js): only when they differ, not on every keystroke.
+  const same = sel.options.length === options.length && options.every(([value, text], i) => sel.options[i].value === value && sel.options[i].text === text);
+  if (!same) fill(sel, options.map(([value, text]) => h('option', { value, text })));
   sel.value = res.solutions.some((s) => s.branch === current) ? current : '';
 }
 

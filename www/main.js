@@ -27,11 +27,19 @@ import * as U from './units.js';
 
 // -------------------------------------------------------------- analysis --
 
-let analysisTimer = 0;
+let analysisQueued = false;
 
-function scheduleAnalysis(delay = 150) {
-  clearTimeout(analysisTimer);
-  analysisTimer = setTimeout(() => runAnalysis(), delay);
+/**
+ * Run the analysis once the event's handlers are done (however many of
+ * them ask), in the same task: before the browser renders, so that the
+ * map's sweep is posted before a frame is drawn for the keystroke.
+ */
+function analysisSoon() {
+  if (analysisQueued) return;
+  analysisQueued = true;
+  queueMicrotask(() => {
+    if (analysisQueued) runAnalysis();
+  });
 }
 
 function setAnalysisStatus(text, kind) {
@@ -43,7 +51,7 @@ function setAnalysisStatus(text, kind) {
 
 /** Read the form, run the analysis, show it; false on invalid input. */
 function runAnalysis() {
-  clearTimeout(analysisTimer);
+  analysisQueued = false;
   const formStatus = $('form-status');
   formStatus.textContent = '';
   state.formOk = false;
@@ -293,7 +301,7 @@ function wire() {
   inputs.addEventListener('input', (e) => {
     if (e.target.id === 'mode' || e.target.dataset.unitKind || typing(e)) return;
     // An analysis takes well under a millisecond: follow every keystroke.
-    scheduleAnalysis(0);
+    analysisSoon();
   });
   inputs.addEventListener('change', (e) => {
     if (e.target.dataset.unitKind) {
@@ -308,12 +316,12 @@ function wire() {
         $('tol-q-1').value = $('tol-q-0').value;
         $('tol-q-2').value = $('tol-q-0').value;
       }
-      scheduleAnalysis(0);
+      analysisSoon();
     } else if (e.target.id === 'geo-branch-same') {
       form.syncBranchAngles();
       if ($('geo-branch-same').checked) for (let i = 0; i < 3; i++) $(`geo-branch-${i}`).value = $(`geo-leg-${i}`).value;
-      scheduleAnalysis(0);
-    } else scheduleAnalysis(0);
+      analysisSoon();
+    } else analysisSoon();
   });
   $('reset').addEventListener('click', () => {
     // A committed change: Back brings the state before the reset back.

@@ -124,7 +124,7 @@ export function drawMap() {
   }
   // The user's actuator accuracy is a threshold of the actuator fields.
   const accuracy = fieldInfo($('map-field').value)?.unit === 'actuator' ? spec.accuracy() : null;
-  $('map-passfail').disabled = accuracy === null;
+  if ($('map-passfail').disabled !== (accuracy === null)) $('map-passfail').disabled = accuracy === null;
   try {
     state.sweepFrame = draw.heatmap($('map-canvas'), s, {
       field: $('map-field').value,

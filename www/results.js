@@ -239,17 +239,32 @@ function renderMatrices(res) {
   );
 }
 
-/** Show an analysis result in every results panel. */
+// What each panel last showed: the part of the analysis it reads and the
+// units, as JSON. A change of one input changes a few panels (a tolerance:
+// the sensitivities); the others are not built again, and the browser
+// lays out and paints only what changed.
+const shown = new WeakMap();
+
+/** Run `render` unless `panel` shows `data` in the current units already. */
+function renderChanged(panel, data, render) {
+  const key = JSON.stringify([data, U.displayUnits()]);
+  if (shown.get(panel) === key) return;
+  shown.set(panel, key);
+  render();
+}
+
+/** Show an analysis result in every results panel (the ones whose part of it changed). */
 export function renderAnalysis(res) {
-  renderPose(res);
-  renderLegs(res);
-  renderSingularity(res);
-  renderDirect(res);
-  renderInverse(res);
-  renderMotion(res);
-  renderSolutions(res);
+  const conf = res.solutions[res.chosen];
+  renderChanged($('pose-out'), [res.mode, conf.pose], () => renderPose(res));
+  renderChanged($('legs-out'), conf, () => renderLegs(res));
+  renderChanged($('singularity-out'), res.singularity, () => renderSingularity(res));
+  renderChanged($('direct-out'), [res.mode, res.sensitivity.direct], () => renderDirect(res));
+  renderChanged($('inverse-out'), [res.mode, res.sensitivity.inverse], () => renderInverse(res));
+  renderChanged($('statics-out'), [res.statics, res.velocity, res.acceleration, res.status.ratesUndefined, res.status.conditioning.grade], () => renderMotion(res));
+  renderChanged($('solutions-out'), [res.solutions, res.chosen], () => renderSolutions(res));
   // Off screen until scrolled to: drawn when they come into view.
-  whenVisible($('jacobians'), () => renderMatrices(res));
+  whenVisible($('jacobians'), () => renderChanged($('matrices-out'), res.jacobians, () => renderMatrices(res)));
   whenVisible($('view'), drawRobot);
 }
 

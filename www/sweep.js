@@ -21,6 +21,13 @@ import { byId as $ } from './dom.js';
 
 /** How long a continuously changed value must rest before the full map. */
 const SETTLE_MS = 150;
+/**
+ * How long a sweep runs before its progress shows (the bar, Cancel, the
+ * map dimmed, "computing…"): a map that comes sooner replaces the last
+ * one without the page flickering through a busy state, or laying out
+ * and painting twice for it.
+ */
+const PROGRESS_AFTER_MS = 100;
 /** Keys that step a number field. */
 const STEP_KEYS = new Set(['ArrowUp', 'ArrowDown', 'PageUp', 'PageDown']);
 
@@ -29,6 +36,7 @@ let held = null; // the number field a step key is held (repeating) on
 let settleTimer = 0;
 let sweepTimer = 0;
 let sweepRuns = 0;
+let busyTimer = 0;
 let running = null; // {moved} of the sweep running: asked for while the value moved
 let queued = null; // {req, key, kind}: the latest request, waiting for a running sweep of a moving value
 
@@ -133,17 +141,25 @@ function startSweep(req, key, { coarse, moved }) {
   const run = ++sweepRuns;
   running = { moved };
   maps.dataset.state = 'running';
-  $('map-progress').hidden = false;
-  $('map-cancel').disabled = false;
-  status.classList.remove('error');
   const what = `${coarse ? 'a coarse map, ' : ''}${u.count} × ${v.count} cells`;
-  status.textContent = `computing ${what}…`;
+  // The progress, once the sweep has run PROGRESS_AFTER_MS.
+  let busy = maps.dataset.busy !== undefined;
+  clearTimeout(busyTimer);
+  busyTimer = setTimeout(() => {
+    if (run !== sweepRuns || !mapPool.busy) return;
+    busy = true;
+    maps.dataset.busy = '';
+    $('map-progress').hidden = false;
+    $('map-cancel').disabled = false;
+    status.classList.remove('error');
+    status.textContent = `computing ${what}…`;
+  }, PROGRESS_AFTER_MS);
   const t0 = performance.now();
   // While the value moves, the (coarse) map's cells take a millisecond or
   // two: on one worker, without the pool's second round trip through this thread.
   mapPool
     .sweep(req, (progress) => {
-      if (run !== sweepRuns) return;
+      if (run !== sweepRuns || !busy) return;
       const bar = $('map-progress');
       if (typeof progress.fraction === 'number') {
         bar.max = 1;
@@ -168,9 +184,13 @@ function startSweep(req, key, { coarse, moved }) {
       const ms = Math.round(performance.now() - t0);
       // A coarse map's time says nothing of the full map's.
       if (!coarse) state.lastSweepMs = ms;
-      const workers = s.timing.workers > 1 ? ` on ${s.timing.workers} workers` : '';
-      status.textContent = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
+      // Drawn before the page is written to: the canvas's first font
+      // resolves the page's style, which a change before it makes a
+      // recalculation (2–3 ms) that the next frame would do anyway.
       drawMap();
+      const workers = s.timing.workers > 1 ? ` on ${s.timing.workers} workers` : '';
+      status.classList.remove('error');
+      status.textContent = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
       // For tests and tools: what is drawn, how many maps were, and where the time went.
       maps.dataset.coarse = String(coarse);
       maps.dataset.request = key;
@@ -202,8 +222,10 @@ function startSweep(req, key, { coarse, moved }) {
         queued = null;
         startSweep(q.req, q.key, q.kind);
       } else if (!mapPool.busy) {
-        $('map-progress').hidden = true;
-        $('map-cancel').disabled = true;
+        clearTimeout(busyTimer);
+        delete maps.dataset.busy;
+        if (!$('map-progress').hidden) $('map-progress').hidden = true;
+        if (!$('map-cancel').disabled) $('map-cancel').disabled = true;
       }
     });
 }

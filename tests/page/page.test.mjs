@@ -269,13 +269,19 @@ test('a running sweep can be cancelled, and the map exports', async () => {
   await page.fill('#map-v-count', '1000');
   await page.click('#map-run');
   await page.waitForSelector('#maps[data-state="running"]', { timeout: TIMEOUT });
-  assert.equal(await page.isVisible('#map-progress'), true, 'progress bar shown while running');
+  // Its progress shows once it has run a while (sweep.js): the bar, Cancel, the map dimmed.
+  await page.waitForSelector('#map-progress', { state: 'visible', timeout: TIMEOUT });
+  assert.match(await page.textContent('#map-status'), /^computing 1000 × 1000 cells/);
+  assert.equal(await page.$eval('#map-canvas', (e) => getComputedStyle(e).opacity), '0.6', 'the map dimmed while it is computed');
   await page.click('#map-cancel');
   await page.waitForFunction(() => document.querySelector('#map-status').textContent === 'cancelled', null, { timeout: TIMEOUT });
   await page.fill('#map-u-count', '61');
   await page.fill('#map-v-count', '61');
   await page.click('#map-run');
   await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.equal(await page.isVisible('#map-progress'), false, 'the progress bar hidden once the map is drawn');
+  assert.equal(await page.isDisabled('#map-cancel'), true, 'Cancel disabled once the map is drawn');
+  assert.equal(await page.$eval('#map-canvas', (e) => getComputedStyle(e).opacity), '1', 'the map not dimmed once drawn');
 
   const csv = await downloaded(page, '#map-csv');
   const lines = csv.toString('utf8').trim().split('\n');
