@@ -54,9 +54,15 @@ pub(super) fn level_contour(sweep: &CellGrid<'_>, grid: &[Option<f64>], level: f
                 let (pa, pb) = (at(k), at((k + 1) % 4));
                 Some((pa.0 + t * (pb.0 - pa.0), pa.1 + t * (pb.1 - pa.1)))
             };
-            let e: Vec<Option<(f64, f64)>> = (0..4).map(crossing).collect();
-            let found: Vec<(f64, f64)> = e.iter().flatten().copied().collect();
-            match found.len() {
+            // On the stack: a map's 40 000 squares are drawn on every redraw.
+            let e: [Option<(f64, f64)>; 4] = std::array::from_fn(crossing);
+            let mut found = [(0.0, 0.0); 4];
+            let mut n = 0;
+            for p in e.iter().flatten() {
+                found[n] = *p;
+                n += 1;
+            }
+            match n {
                 2 => segments.push([found[0], found[1]]),
                 4 => {
                     // Saddle: the centre's sign decides which corners join.
@@ -73,4 +79,63 @@ pub(super) fn level_contour(sweep: &CellGrid<'_>, grid: &[Option<f64>], level: f
         }
     }
     segments
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::api::AxisInput;
+    use crate::plot::units::Kind;
+
+    /// A grid over u, v ∈ {0, 1, …} (count values each, step 1) with
+    /// `values` per cell (row v = 0 first) and statuses `status`.
+    fn grid<'a>(count: usize, status: &'a [u8]) -> CellGrid<'a> {
+        let axis = AxisInput { min: 0.0, max: (count - 1) as f64, count };
+        CellGrid {
+            names: ["u".into(), "v".into()],
+            kinds: [Kind::Length, Kind::Length],
+            u: axis,
+            v: axis,
+            status,
+            det: None,
+            context: String::new(),
+        }
+    }
+
+    #[test]
+    fn a_straight_crossing_is_one_segment_per_square_at_the_interpolated_point() {
+        // values = u − 0.5 on a 3 × 3 grid: the level 0 at u = 0.5, by hand.
+        let values: Vec<Option<f64>> = (0..9).map(|i| Some((i % 3) as f64 - 0.5)).collect();
+        let status = [0u8; 9];
+        let segments = level_contour(&grid(3, &status), &values, 0.0);
+        assert_eq!(segments, vec![[(0.5, 0.0), (0.5, 1.0)], [(0.5, 1.0), (0.5, 2.0)]]);
+        // At level 1 the crossing moves to u = 1.5.
+        let segments = level_contour(&grid(3, &status), &values, 1.0);
+        assert_eq!(segments, vec![[(1.5, 0.0), (1.5, 1.0)], [(1.5, 1.0), (1.5, 2.0)]]);
+    }
+
+    #[test]
+    fn a_saddle_joins_the_corners_by_the_centres_sign_and_unreachable_corners_draw_nothing() {
+        // Corners (0,0) = 1, (1,0) = −1, (0,1) = −1, (1,1) = 1: centre 0,
+        // which counts as the sign of corner (0,0), so edges 0–1 and 2–3
+        // join (corners in the order (0,0), (1,0), (1,1), (0,1)).
+        let values = [Some(1.0), Some(-1.0), Some(-1.0), Some(1.0)];
+        let status = [0u8; 4];
+        let segments = level_contour(&grid(2, &status), &values, 0.0);
+        assert_eq!(segments, vec![[(0.5, 0.0), (1.0, 0.5)], [(0.5, 1.0), (0.0, 0.5)]]);
+        // With (1,1) = 0.9 the centre is −0.025: edges 3–0 and 1–2 join,
+        // edge 1 crossed at v = 1/1.9 and edge 2 at u = 1/1.9 (by hand).
+        let values = [Some(1.0), Some(-1.0), Some(-1.0), Some(0.9)];
+        let segments = level_contour(&grid(2, &status), &values, 0.0);
+        let expected = [[(0.0, 0.5), (0.5, 0.0)], [(1.0, 1.0 / 1.9), (1.0 / 1.9, 1.0)]];
+        assert_eq!(segments.len(), 2);
+        for (got, want) in segments.iter().zip(&expected) {
+            for (p, q) in got.iter().zip(want) {
+                assert!((p.0 - q.0).abs() < 1e-15 && (p.1 - q.1).abs() < 1e-15, "{got:?} against {want:?}");
+            }
+        }
+        // An unreachable corner (status 2) leaves its square out.
+        let status = [0, 2, 0, 0];
+        assert!(level_contour(&grid(2, &status), &values, 0.0).is_empty());
+    }
 }
