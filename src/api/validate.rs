@@ -17,9 +17,9 @@ use super::request::{
 };
 use super::units::Quantity;
 use crate::model::{
-    classify_all, group_sources, source_leg, Axis, Branch, Budget, DesignAxis, DesignParameter, Deviations, Geometry,
-    Guarantee, Limits, Mode, ModeClass, PoseSpec, PoseVar, SourceVector, Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS,
-    MAX_ANGLE, MAX_DEVIATION, SOURCE_COUNT,
+    classify, classify_all, generic_configuration, group_sources, source_leg, Axis, Branch, Budget, DesignAxis,
+    DesignParameter, Deviations, Geometry, Guarantee, Limits, Mode, ModeClass, PoseSpec, PoseVar, SourceVector,
+    Synthesis, FUM_A, FUM_LEG_ANGLES, GROUPS, MAX_ANGLE, MAX_DEVIATION, SOURCE_COUNT,
 };
 
 /// The geometry, FUM defaults filled in, built with its deviations
@@ -64,7 +64,19 @@ pub(crate) fn limits(l: &LimitsInput) -> Result<Limits, ApiError> {
 
 /// The classification of all 20 modes of `g`.
 pub(crate) fn mode_classes(g: &Geometry) -> Result<Vec<ModeClass>, ApiError> {
-    classify_all(g).map_err(|e| ApiError::new("geometry", format!("cannot classify the modes of this geometry: {e}")))
+    classify_all(g).map_err(unclassified)
+}
+
+/// The classification of `mode` of `g`: what [`mode_classes`] says of it,
+/// at the same generic configuration, without the other 19 rank checks
+/// (every analysis and sweep validates its mode).
+fn mode_class(g: &Geometry, mode: Mode) -> Result<ModeClass, ApiError> {
+    generic_configuration(g).map(|c| classify(g, mode, &c)).map_err(unclassified)
+}
+
+/// A geometry whose modes cannot be classified.
+fn unclassified(e: crate::model::Error) -> ApiError {
+    ApiError::new("geometry", format!("cannot classify the modes of this geometry: {e}"))
 }
 
 /// A feasible mode from its variable names.
@@ -83,13 +95,11 @@ pub(crate) fn mode(field: &str, names: &[String], g: &Geometry) -> Result<Mode, 
         })?;
     }
     let m = Mode::new(vars).map_err(|e| ApiError::new(field, e.to_string()))?;
-    match mode_classes(g)?.into_iter().find(|c| c.mode.vars().iter().all(|v| vars.contains(v))) {
-        Some(c) if c.feasible => Ok(m),
-        Some(c) => Err(ApiError::new(
-            field,
-            format!("mode {} is not feasible: {}; feasible modes contain z", m.name(), c.reason),
-        )),
-        None => Err(ApiError::new(field, "unknown mode")),
+    let c = mode_class(g, m)?;
+    if c.feasible {
+        Ok(m)
+    } else {
+        Err(ApiError::new(field, format!("mode {} is not feasible: {}; feasible modes contain z", m.name(), c.reason)))
     }
 }
 
@@ -508,4 +518,40 @@ pub(crate) fn budget(
         }
     };
     Ok(Budget { tolerances: tol, synthesis })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every mode, its inputs in every order, on the paper's robot and a
+    /// tilted, offset one: `mode` accepts exactly the modes that the full
+    /// classification (the `modes` task's) calls feasible, and refuses the
+    /// others with its reason.
+    #[test]
+    fn a_mode_is_accepted_exactly_when_the_full_classification_calls_it_feasible() {
+        let tilted = Geometry::new(0.2, [0.0, 2.0, 4.3], [0.3, 2.2, 4.1], 0.05).unwrap();
+        for g in [Geometry::fum(0.0), tilted] {
+            let classes = mode_classes(&g).unwrap();
+            assert_eq!(classes.len(), 20);
+            for c in &classes {
+                let [a, b, d] = c.mode.vars();
+                for vars in [[a, b, d], [a, d, b], [b, a, d], [b, d, a], [d, a, b], [d, b, a]] {
+                    let names: Vec<String> = vars.iter().map(|v| v.name().to_owned()).collect();
+                    match mode("task.mode", &names, &g) {
+                        Ok(m) => assert!(c.feasible && m.vars() == vars, "{names:?} accepted, classified {c:?}"),
+                        Err(e) => {
+                            assert!(!c.feasible, "{names:?} refused ({e:?}), classified feasible");
+                            assert!(
+                                e.message.contains(&c.reason),
+                                "{names:?}: {} without the reason {}",
+                                e.message,
+                                c.reason
+                            );
+                        }
+                    }
+                }
+            }
+        }
+    }
 }
