@@ -1,5 +1,6 @@
 // Page timings in headless Chromium (issue "Speed"): first load to first
-// results and to the first map, input change (a tolerance: the worker
+// results and to the first map, input change (a tolerance, right after
+// load and in the steady state: the worker
 // keeps the cells' kinematics; the fixed input z on 1 worker: it keeps
 // nothing) → recomputed and redrawn
 // 201×201 map for the Zαβ and XYZ modes on 1 and 2 workers (where the time
@@ -79,12 +80,9 @@ async function setMode(page, mode) {
 
 /**
  * Input change → 201×201 map recomputed and redrawn, on `workers`
- * workers: the median of 9 changes, and where its time goes by the
- * page's performance.now() marks (maps.dataset.timing): input → sweep
- * posted, the core's time per part and for the assembly (on one worker:
- * the whole packed sweep), the messages (arrived − posted − slowest part
- * − assembly: structured clone, transfer, worker scheduling), and the
- * draw (the sweep view, the heatmap, the extremes).
+ * workers: the median of 9 changes (`report`); for a tolerance, the 9
+ * right after load and 9 more in the steady state. Returns the last
+ * median.
  */
 async function changeTimes(workers, mode, what = 'tolerance') {
   const { page, firstResults, firstMap } = await open(`?workers=${workers}`);
@@ -93,16 +91,40 @@ async function changeTimes(workers, mode, what = 'tolerance') {
   await grid(page, 201);
   // The user watches the map while changing an input.
   await page.evaluate(() => document.getElementById('map-canvas').scrollIntoView({ block: 'center' }));
-  const times = [];
+  const label = `${mode}, ${workers} worker${workers > 1 ? 's' : ''}: ${what === 'tolerance' ? 'tolerance' : 'fixed input z'} changed → 201×201 map recomputed and redrawn`;
+  let times = [];
   if (what === 'tolerance') {
     for (const v of ['1.5', '2', '1.2', '0.8', '1', '1.6', '2.2', '0.9', '1.1']) times.push(await timeChange(page, 'tol-q-0', v));
+    report(`${label} (the first changes after load)`, times, workers);
+    // The steady state: V8 compiles a module's hot functions with its
+    // optimising tier in the background, for the first seconds of use
+    // (10 ms of compiling per change on a thread-pool thread in a trace
+    // of the changes above), so the same changes are timed again after
+    // 30 more.
+    for (let w = 0; w < 30; w++) await timeChange(page, 'tol-q-0', String(1.01 + w / 100));
+    times = [];
+    for (const v of ['1.5', '2', '1.2', '0.8', '1', '1.6', '2.2', '0.9', '1.1']) times.push(await timeChange(page, 'tol-q-0', v));
+    report(`${label} (steady state, after 30 more)`, times, workers);
   } else {
     // The map's fixed input (z): every cell solved again, none kept.
     const id = mode === 'XYZ' ? 'input-2' : 'input-0';
     const z = Number(await page.inputValue(`#${id}`));
     for (const f of [1.01, 0.99, 1.02, 0.98, 1.005, 0.995, 1.015, 0.985, 1]) times.push(await timeChange(page, id, String(z * f)));
+    report(label, times, workers);
   }
   await page.close();
+  return median(times.map((t) => t.total));
+}
+
+/**
+ * Print the median of `times` and where its time goes by the page's
+ * performance.now() marks (maps.dataset.timing): input → sweep posted,
+ * the core's time per part and for the assembly (on one worker: the
+ * whole packed sweep), the messages (arrived − posted − slowest part −
+ * assembly: structured clone, transfer, worker scheduling, the main
+ * thread busy), and the draw (the sweep view, the heatmap, the extremes).
+ */
+function report(label, times, workers) {
   const m = (f) => median(times.map(f));
   // The page's clock of a worker's epoch start time.
   const local = (t, epoch) => epoch - t.timing.origin;
@@ -116,11 +138,10 @@ async function changeTimes(workers, mode, what = 'tolerance') {
   const drawMs = m((t) => t.timing.drawn - t.timing.arrived);
   const toPost = m((t) => t.timing.posted - t.start);
   console.log(
-    `${mode}, ${workers} worker${workers > 1 ? 's' : ''}: ${what === 'tolerance' ? 'tolerance' : 'fixed input z'} changed → 201×201 map recomputed and redrawn: median ${f0(m((t) => t.total))} ms ` +
+    `${label}: median ${f0(m((t) => t.total))} ms ` +
       `(input → sweep posted ${f1(toPost)} ms; ${parts}; messages and waits ${f1(messages)} ms; draw ${f1(drawMs)} ms), ` +
       `all: ${times.map((t) => f0(t.total)).join(', ')}`,
   );
-  return m((t) => t.total);
 }
 
 /**

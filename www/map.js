@@ -103,6 +103,10 @@ export function readSweepRequest(r) {
     modeMatrix: a.modeMatrix,
     actuatorTolerance: a.actuatorTolerance,
     poseTolerance: a.poseTolerance,
+    // The map shows no exact checks of its extremes (the Specification
+    // and Error budget panels check the pose): not computed, they are not
+    // on every change's critical path (1–4 ms of the worker's 8–11).
+    exactChecks: false,
   };
   if (a.branch) task.branch = a.branch;
   Object.assign(task, spec.sweepPart(), budget.sweepPart());
