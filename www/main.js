@@ -28,17 +28,21 @@ import * as U from './units.js';
 // -------------------------------------------------------------- analysis --
 
 let analysisQueued = false;
+/** The request of the last analysis shown, as JSON ('' after a failure). */
+let lastShown = '';
 
 /**
- * Run the analysis once the event's handlers are done (however many of
- * them ask), in the same task: before the browser renders, so that the
- * map's sweep is posted before a frame is drawn for the keystroke.
+ * Run the analysis when the listener that asks returns (a microtask, so
+ * in the same task: the map's sweep is posted before the browser renders
+ * a frame for the keystroke), unless the form's request is the one shown:
+ * an `input` and a `change` fired in one task (a checkbox, a select, a
+ * stepped number field) analyse once.
  */
 function analysisSoon() {
   if (analysisQueued) return;
   analysisQueued = true;
   queueMicrotask(() => {
-    if (analysisQueued) runAnalysis();
+    if (analysisQueued) runAnalysis({ unlessShown: true });
   });
 }
 
@@ -49,13 +53,19 @@ function setAnalysisStatus(text, kind) {
   $('results').dataset.state = kind === 'error' ? 'error' : 'ready';
 }
 
-/** Read the form, run the analysis, show it; false on invalid input. */
-function runAnalysis() {
+/**
+ * Read the form, run the analysis, show it; false on invalid input. With
+ * `unlessShown`, a request equal to the one shown is not run again.
+ */
+function runAnalysis({ unlessShown = false } = {}) {
   analysisQueued = false;
   const formStatus = $('form-status');
   formStatus.textContent = '';
-  state.formOk = false;
   const req = form.readForm('analysis', form.readAnalysisRequest, formStatus, 'Some fields need a number.');
+  const key = req ? JSON.stringify(req) : '';
+  if (unlessShown && state.formOk && key === lastShown) return true;
+  state.formOk = false;
+  lastShown = '';
   if (!req) {
     setAnalysisStatus('invalid input', 'error');
     $('results').classList.add('stale');
@@ -71,6 +81,7 @@ function runAnalysis() {
     return false;
   }
   showAnalysis(res, req);
+  lastShown = key;
   return true;
 }
 

@@ -116,10 +116,10 @@ export function readSweepRequest(r) {
 /** A per-cell value, or null where the sweep has none (NaN). */
 const cellValue = (x) => (typeof x === 'number' && Number.isFinite(x) ? x : null);
 
-/** Draw the last sweep's map of the selected field. */
+/** Draw the last sweep's map of the selected field; false when it could not be drawn (the status says why). */
 export function drawMap() {
   const s = state.sweep;
-  if (!s) return;
+  if (!s) return false;
   const a = state.analysis;
   let current = null;
   if (a && a.mode.join(',') === s.mode.join(',') && a.inputs[s.fixedIndex] === s.fixedValue) {
@@ -150,8 +150,11 @@ export function drawMap() {
   } catch (err) {
     $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
     $('map-status').classList.add('error');
+    renderExtremes(s, state.sweepFrame);
+    return false;
   }
   renderExtremes(s, state.sweepFrame);
+  return true;
 }
 
 /** The tolerances a sweep assumed (its request's, else the core's defaults), SI. */

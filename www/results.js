@@ -249,8 +249,9 @@ const shown = new WeakMap();
 function renderChanged(panel, data, render) {
   const key = JSON.stringify([data, U.displayUnits()]);
   if (shown.get(panel) === key) return;
-  shown.set(panel, key);
   render();
+  // After the render: one that threw is tried again with the same data.
+  shown.set(panel, key);
 }
 
 /** Show an analysis result in every results panel (the ones whose part of it changed). */

@@ -142,36 +142,48 @@ function startSweep(req, key, { coarse, moved }) {
   running = { moved };
   maps.dataset.state = 'running';
   const what = `${coarse ? 'a coarse map, ' : ''}${u.count} × ${v.count} cells`;
-  // The progress, once the sweep has run PROGRESS_AFTER_MS.
-  let busy = maps.dataset.busy !== undefined;
-  clearTimeout(busyTimer);
-  busyTimer = setTimeout(() => {
-    if (run !== sweepRuns || !mapPool.busy) return;
+  // The progress, shown once the sweep has run PROGRESS_AFTER_MS (at
+  // once when the sweep before it showed its own): the latest report is
+  // kept until then.
+  let latest = null;
+  const showProgress = () => {
+    const bar = $('map-progress');
+    if (typeof latest?.fraction === 'number') {
+      bar.max = 1;
+      bar.value = latest.fraction;
+      status.textContent = `computing ${what} in the worker… ${Math.round(100 * latest.fraction)} %`;
+    } else if (typeof latest?.parts === 'number') {
+      bar.removeAttribute('value');
+      status.textContent = `computing ${what} on ${latest.of} workers… ${latest.parts} of ${latest.of} parts done`;
+    } else {
+      bar.removeAttribute('value');
+      status.textContent = `computing ${what}${latest ? ' in the worker' : ''}…`;
+    }
+  };
+  let busy = false;
+  const showBusy = () => {
     busy = true;
     maps.dataset.busy = '';
     $('map-progress').hidden = false;
     $('map-cancel').disabled = false;
     status.classList.remove('error');
-    status.textContent = `computing ${what}…`;
-  }, PROGRESS_AFTER_MS);
+    showProgress();
+  };
+  clearTimeout(busyTimer);
+  if (maps.dataset.busy !== undefined) showBusy();
+  else {
+    busyTimer = setTimeout(() => {
+      if (run === sweepRuns && mapPool.busy) showBusy();
+    }, PROGRESS_AFTER_MS);
+  }
   const t0 = performance.now();
   // While the value moves, the (coarse) map's cells take a millisecond or
   // two: on one worker, without the pool's second round trip through this thread.
   mapPool
     .sweep(req, (progress) => {
-      if (run !== sweepRuns || !busy) return;
-      const bar = $('map-progress');
-      if (typeof progress.fraction === 'number') {
-        bar.max = 1;
-        bar.value = progress.fraction;
-        status.textContent = `computing ${what} in the worker… ${Math.round(100 * progress.fraction)} %`;
-      } else if (typeof progress.parts === 'number') {
-        bar.removeAttribute('value');
-        status.textContent = `computing ${what} on ${progress.of} workers… ${progress.parts} of ${progress.of} parts done`;
-      } else {
-        bar.removeAttribute('value');
-        status.textContent = `computing ${what} in the worker…`;
-      }
+      if (run !== sweepRuns) return;
+      latest = progress;
+      if (busy) showProgress();
     }, { most: moved ? 1 : mapWorkers(mapPool) })
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });
@@ -187,10 +199,13 @@ function startSweep(req, key, { coarse, moved }) {
       // Drawn before the page is written to: the canvas's first font
       // resolves the page's style, which a change before it makes a
       // recalculation (2–3 ms) that the next frame would do anyway.
-      drawMap();
-      const workers = s.timing.workers > 1 ? ` on ${s.timing.workers} workers` : '';
-      status.classList.remove('error');
-      status.textContent = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
+      const drawn = drawMap();
+      // A map that could not be drawn keeps the draw's error in the status.
+      if (drawn) {
+        const workers = s.timing.workers > 1 ? ` on ${s.timing.workers} workers` : '';
+        status.classList.remove('error');
+        status.textContent = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
+      }
       // For tests and tools: what is drawn, how many maps were, and where the time went.
       maps.dataset.coarse = String(coarse);
       maps.dataset.request = key;

@@ -271,7 +271,7 @@ test('a running sweep can be cancelled, and the map exports', async () => {
   await page.waitForSelector('#maps[data-state="running"]', { timeout: TIMEOUT });
   // Its progress shows once it has run a while (sweep.js): the bar, Cancel, the map dimmed.
   await page.waitForSelector('#map-progress', { state: 'visible', timeout: TIMEOUT });
-  assert.match(await page.textContent('#map-status'), /^computing 1000 × 1000 cells/);
+  await page.waitForFunction(() => /^computing 1000 × 1000 cells/.test(document.querySelector('#map-status').textContent), null, { timeout: TIMEOUT });
   assert.equal(await page.$eval('#map-canvas', (e) => getComputedStyle(e).opacity), '0.6', 'the map dimmed while it is computed');
   await page.click('#map-cancel');
   await page.waitForFunction(() => document.querySelector('#map-status').textContent === 'cancelled', null, { timeout: TIMEOUT });
@@ -282,6 +282,29 @@ test('a running sweep can be cancelled, and the map exports', async () => {
   assert.equal(await page.isVisible('#map-progress'), false, 'the progress bar hidden once the map is drawn');
   assert.equal(await page.isDisabled('#map-cancel'), true, 'Cancel disabled once the map is drawn');
   assert.equal(await page.$eval('#map-canvas', (e) => getComputedStyle(e).opacity), '1', 'the map not dimmed once drawn');
+  // A map that comes quickly (a tolerance changed: the worker keeps the
+  // cells' kinematics) replaces the last one without showing a busy state.
+  const tolerance = await page.inputValue('#tol-q-0');
+  const flashed = await page.evaluate(() => new Promise((resolve) => {
+    const maps = document.getElementById('maps');
+    const seen = [];
+    const watch = new MutationObserver(() => {
+      if (maps.dataset.busy !== undefined) seen.push('busy');
+      if (!document.getElementById('map-progress').hidden) seen.push('progress');
+      if (maps.dataset.state === 'drawn') {
+        watch.disconnect();
+        resolve(seen);
+      }
+    });
+    watch.observe(maps, { attributes: true, subtree: true, attributeFilter: ['data-busy', 'data-state', 'hidden'] });
+    const tol = document.getElementById('tol-q-0');
+    tol.value = String(Number(tol.value) * 1.5);
+    tol.dispatchEvent(new Event('input', { bubbles: true }));
+  }));
+  assert.deepEqual(flashed, [], 'a quick map showed a busy state');
+  const drawn = await page.$eval('#maps', (e) => Number(e.dataset.drawn));
+  await page.fill('#tol-q-0', tolerance);
+  await page.waitForFunction((n) => Number(document.querySelector('#maps').dataset.drawn) > n && document.querySelector('#maps').dataset.state === 'drawn', drawn, { timeout: TIMEOUT });
 
   const csv = await downloaded(page, '#map-csv');
   const lines = csv.toString('utf8').trim().split('\n');

@@ -115,6 +115,16 @@ mod tests {
     }
 
     #[test]
+    fn a_corner_at_the_level_counts_as_above_it() {
+        // One corner at the level, three below: it is above, so the two
+        // edges from it are crossed at it (t = 0 and t = 1): a segment of
+        // length 0 at (0, 0). Were it below, no corner would be above.
+        let values = [Some(0.0), Some(-1.0), Some(-1.0), Some(-1.0)];
+        let status = [0u8; 4];
+        assert_eq!(level_contour(&grid(2, &status), &values, 0.0), vec![[(0.0, 0.0), (0.0, 0.0)]]);
+    }
+
+    #[test]
     fn a_saddle_joins_the_corners_by_the_centres_sign_and_unreachable_corners_draw_nothing() {
         // Corners (0,0) = 1, (1,0) = −1, (0,1) = −1, (1,1) = 1: centre 0,
         // which counts as the sign of corner (0,0), so edges 0–1 and 2–3
