@@ -239,7 +239,12 @@ impl Kernel {
 /// Derivatives of b̂_i = R u_i use ∂R/∂α = R `[x̂]×`, ∂R/∂β = R `[Rxᵀŷ]×`,
 /// ∂R/∂γ = `[ẑ]×` R for R = Rz Ry Rx.
 pub fn kernel(g: &Geometry, z_tip: f64, alpha: f64, beta: f64) -> Kernel {
-    let trig = Trig::new(alpha, beta);
+    kernel_at(g, z_tip, Trig::new(alpha, beta))
+}
+
+/// The [`Kernel`] of [`kernel`] from the tilt's sines and cosines `trig`
+/// (a sweep's cells look them up: their angles are the grid's values).
+pub(crate) fn kernel_at(g: &Geometry, z_tip: f64, trig: Trig) -> Kernel {
     let Trig { sa, ca, sb, cb } = trig;
     let (sg, cg) = gamma_sin_cos(&trig);
     let r = rotation_from(&trig, sg, cg);

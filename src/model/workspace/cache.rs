@@ -109,7 +109,7 @@ pub fn sweep_cached(
     progress: &mut dyn FnMut(f64),
     cache: &mut SweepCache,
 ) -> Result<Sweep, Error> {
-    let fast = FastCells::new(spec);
+    let fast = FastCells::new(spec, plane);
     if spec.budget.is_some() || !Pool::surely_serial(threads) {
         return sweep_by(spec, plane, refine, threads, progress, fast, None);
     }

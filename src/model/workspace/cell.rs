@@ -9,7 +9,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 use crate::model::branch::Branch;
 use crate::model::budget::{write_source_jacobian, Budget, BudgetCell, LoopPoint, Matrix6x42};
 use crate::model::closure::Configuration;
-use crate::model::fast::{kernel, xyz_tilt, FoldTable};
+use crate::model::fast::{kernel, kernel_at, xyz_tilt, FoldTable};
 use crate::model::geometry::Geometry;
 use crate::model::inverse::solve_branch;
 use crate::model::jacobian::{
@@ -18,10 +18,12 @@ use crate::model::jacobian::{
 use crate::model::limits::{first_violation, LimitKind, Limits};
 use crate::model::mode::Mode;
 use crate::model::numeric::{condition3, is_singular};
-use crate::model::pose::{euler_rate_from, rotation_from, PoseVar};
+use crate::model::pose::{euler_rate_from, rotation_from, PoseVar, Trig};
 use crate::model::route::{continued_branches, default_branch, route, Route};
 use crate::model::sensitivity::{box_max, box_volume, planar_norm};
 use crate::model::tolerance::Guarantee;
+
+use super::grid::Plane;
 
 /// The state of one sweep cell. The discriminant is the JSON status code.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -339,11 +341,13 @@ pub(crate) struct FastCells {
     fold: Option<FoldTable>,
     /// [`Limits::min_cos_tilt`], once per sweep.
     min_cos_tilt: f64,
+    /// Zαβ: the sines and cosines of the plane's tilt angles.
+    angles: Option<AngleTable>,
 }
 
 impl FastCells {
-    /// The fast route for `spec`, if it serves it.
-    pub(crate) fn new(spec: &CellSpec<'_>) -> Option<FastCells> {
+    /// The fast route for `spec`'s cells on `plane`, if it serves it.
+    pub(crate) fn new(spec: &CellSpec<'_>, plane: &Plane) -> Option<FastCells> {
         let (g, branch) = (spec.geometry, spec.branch());
         let serves = route(g, spec.mode) == Route::ClosedForm
             && spec.pose_rates
@@ -353,6 +357,7 @@ impl FastCells {
             branch,
             fold: flat.then(|| FoldTable::new(g.a(), g.h())),
             min_cos_tilt: spec.limits.min_cos_tilt(),
+            angles: spec.mode.is_zab().then(|| AngleTable::new(plane, spec.mode)),
         })
     }
 
@@ -392,7 +397,13 @@ impl FastCells {
             xyz_tilt(g, target, self.branch, warm)
         };
         let Some(tilt) = tilt else { return (Unreachable(CellStatus::NoSolution), None) };
-        let kern = kernel(g, at(PoseVar::Z), tilt.x, tilt.y);
+        let kern = match &self.angles {
+            Some(t) => {
+                let ((sa, ca), (sb, cb)) = (t.sin_cos(tilt.x), t.sin_cos(tilt.y));
+                kernel_at(g, at(PoseVar::Z), Trig { sa, ca, sb, cb })
+            }
+            None => kernel(g, at(PoseVar::Z), tilt.x, tilt.y),
+        };
         if let Some(kind) = first_violation(spec.limits, &kern.q, &kern.b, kern.cos_tilt, self.min_cos_tilt) {
             return (Unreachable(kind.into()), Some(tilt));
         }
@@ -408,5 +419,114 @@ impl FastCells {
             cell_budget(spec, &point, &p, slot);
         }
         (CellKinematics::Reached { m: mode_rows(&p, spec.mode), pose: Some(p) }, Some(tilt))
+    }
+}
+
+/// The sines and cosines of a plane's tilt angles (α, β of a Zαβ sweep):
+/// every cell's kernel needs them, and its angles take one of the axis's
+/// few hundred values or the fixed one, so they are computed once per
+/// sweep (11–13 % of a wasm sweep's time was `sin` and `cos`). Looked up
+/// by the value's bits in an open-addressed hash table (a multiply, a
+/// shift, a compare: cheaper than glibc's `sincos`, which a binary search
+/// was not): a cell gets what [`f64::sin_cos`] gives for its angle; any
+/// other angle (a refinement's) is computed.
+struct AngleTable {
+    /// (bits of the angle, sin, cos) per slot; [`EMPTY`] bits: a free slot.
+    slots: Vec<(u64, f64, f64)>,
+    /// The hash's shift: 64 − log₂ of the slot count.
+    shift: u32,
+}
+
+/// A free slot's bits: a NaN's, never a grid angle's.
+const EMPTY: u64 = u64::MAX;
+
+impl AngleTable {
+    /// The table of α and β's values on `plane` for `mode`'s inputs.
+    fn new(plane: &Plane, mode: Mode) -> AngleTable {
+        let [iu, iv] = plane.swept();
+        let mut values = Vec::new();
+        for k in [PoseVar::Alpha, PoseVar::Beta].into_iter().filter_map(|v| mode.position(v)) {
+            if k == plane.fixed {
+                values.push(plane.value);
+            } else {
+                let axis = if k == iu {
+                    plane.u
+                } else if k == iv {
+                    plane.v
+                } else {
+                    continue;
+                };
+                values.extend((0..axis.count).map(|i| axis.value(i)));
+            }
+        }
+        // At most half full, so a probe ends soon.
+        let size = (2 * values.len()).next_power_of_two().max(2);
+        let mut t = AngleTable { slots: vec![(EMPTY, 0.0, 0.0); size], shift: 64 - size.trailing_zeros() };
+        for x in values.into_iter().filter(|x| x.is_finite()) {
+            let k = t.slot(x.to_bits());
+            let (s, c) = x.sin_cos();
+            t.slots[k] = (x.to_bits(), s, c);
+        }
+        t
+    }
+
+    /// The slot that holds `bits`, or the free one where it would go.
+    fn slot(&self, bits: u64) -> usize {
+        let mask = self.slots.len() - 1;
+        let mut k = (bits.wrapping_mul(0x9E37_79B9_7F4A_7C15) >> self.shift) as usize;
+        while self.slots[k].0 != bits && self.slots[k].0 != EMPTY {
+            k = (k + 1) & mask;
+        }
+        k
+    }
+
+    /// (sin x, cos x), as [`f64::sin_cos`] gives them.
+    fn sin_cos(&self, x: f64) -> (f64, f64) {
+        match self.slots[self.slot(x.to_bits())] {
+            (bits, s, c) if bits != EMPTY => (s, c),
+            _ => x.sin_cos(),
+        }
+    }
+
+    /// The angles kept (for tests).
+    #[cfg(test)]
+    fn len(&self) -> usize {
+        self.slots.iter().filter(|s| s.0 != EMPTY).count()
+    }
+
+    /// Whether `x` is kept (for tests).
+    #[cfg(test)]
+    fn holds(&self, x: f64) -> bool {
+        self.slots[self.slot(x.to_bits())].0 != EMPTY
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::super::grid::Axis;
+    use super::*;
+
+    fn bits((s, c): (f64, f64)) -> (u64, u64) {
+        (s.to_bits(), c.to_bits())
+    }
+
+    #[test]
+    fn the_angle_table_gives_what_sin_cos_gives_on_and_off_the_grid() {
+        let (u, v) = (Axis { min: -0.7, max: 0.7, count: 201 }, Axis { min: -0.5, max: 0.3, count: 7 });
+        // Zαβ with z fixed: α along u, β along v.
+        let t = AngleTable::new(&Plane { fixed: 0, value: 0.2, u, v }, Mode::ZAB);
+        let on: Vec<f64> = (0..201).map(|i| u.value(i)).chain((0..7).map(|i| v.value(i))).collect();
+        assert!(on.iter().all(|&x| t.holds(x)), "a grid angle is not kept");
+        assert!(t.len() <= 208 && !t.holds(0.2), "the fixed z is not an angle");
+        // Between the grid's values, ±0 (distinct bits) and far off it.
+        let off = on.iter().map(|x| x + 1e-3).chain([0.0, -0.0, 1.5, -3.0, f64::MIN_POSITIVE]);
+        for x in on.iter().copied().chain(off) {
+            assert_eq!(bits(t.sin_cos(x)), bits(x.sin_cos()), "at {x:e}");
+        }
+        // α fixed: its value is kept, with β's axis (v); z's axis (u) is not.
+        let t =
+            AngleTable::new(&Plane { fixed: 1, value: 0.25, u: Axis { min: 0.1, max: 0.3, count: 5 }, v }, Mode::ZAB);
+        assert_eq!(t.len(), 1 + 7);
+        assert!(t.holds(0.25) && !t.holds(0.1));
     }
 }

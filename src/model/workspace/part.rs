@@ -37,7 +37,7 @@ pub fn sweep_part(spec: &CellSpec<'_>, plane: &Plane, index: usize, of: usize) -
             reason: format!("need a part index below the number of parts, got {index} of {of}"),
         });
     }
-    let fast = FastCells::new(spec);
+    let fast = FastCells::new(spec, plane);
     let blocks = (index..blocks(plane)).step_by(of).map(|b| (b, Block::evaluate(spec, plane, fast.as_ref(), b)));
     Ok(SweepPart { blocks: blocks.collect() })
 }
@@ -69,7 +69,7 @@ pub fn assemble(
     if let Some(b) = order.iter().position(Option::is_none) {
         return Err(Error::InvalidPart { reason: format!("block {b} of {n} is in no part") });
     }
-    let fast = FastCells::new(spec);
+    let fast = FastCells::new(spec, plane);
     let mut a = Assembly::new(spec, plane, refine, fast.is_some());
     for (b, block) in order.into_iter().flatten().enumerate() {
         a.record_block(block);

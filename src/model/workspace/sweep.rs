@@ -123,7 +123,7 @@ pub fn sweep_with_progress(
     threads: usize,
     progress: &mut dyn FnMut(f64),
 ) -> Result<Sweep, Error> {
-    sweep_by(spec, plane, refine, threads, progress, FastCells::new(spec), None)
+    sweep_by(spec, plane, refine, threads, progress, FastCells::new(spec, plane), None)
 }
 
 /// [`sweep_with_progress`] by the fast route `fast` (`None`: the generic
@@ -474,10 +474,10 @@ mod tests {
                 budget: None,
                 conditioning: false,
             };
-            let fast = FastCells::new(&spec).expect("the fast route serves this spec");
             let fixed = mode.position(PoseVar::Z).unwrap();
             let axis = Axis { min: -range, max: range * 0.9, count: 15 };
             let plane = Plane { fixed, value: 0.2, u: axis, v: axis };
+            let fast = FastCells::new(&spec, &plane).expect("the fast route serves this spec");
             let mut compared = 0;
             for iv in 0..15 {
                 for iu in 0..15 {
@@ -527,12 +527,13 @@ mod tests {
             };
             let axis = Axis { min: -range, max: range * 0.93, count: 13 };
             let plane = Plane { fixed: mode.position(PoseVar::Z).unwrap(), value: 0.2, u: axis, v: axis };
-            let fast = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, FastCells::new(&spec), None).unwrap();
+            let fast = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, FastCells::new(&spec, &plane), None).unwrap();
             let slow = sweep_by(&spec, &plane, BOUNDARY, 1, &mut |_| {}, None, None).unwrap();
             assert_eq!(fast.status, slow.status, "h = {h}, {}", mode.name());
             assert!(fast.status.iter().any(|c| !c.reachable()), "no boundary to refine");
             let coarse =
-                sweep_by(&spec, &plane, Refinement::default(), 1, &mut |_| {}, FastCells::new(&spec), None).unwrap();
+                sweep_by(&spec, &plane, Refinement::default(), 1, &mut |_| {}, FastCells::new(&spec, &plane), None)
+                    .unwrap();
             assert_ne!(coarse.maximax, fast.maximax, "h = {h}: the refinement found nothing beyond the grid");
             let pairs = fast.maximax.iter().zip(&slow.maximax).chain(fast.minimax.iter().zip(&slow.minimax));
             for (f, s) in pairs.chain([(&fast.maximax_planar_norm, &slow.maximax_planar_norm)]) {
@@ -572,7 +573,9 @@ mod tests {
             budget: None,
             conditioning: false,
         };
-        let fast = FastCells::new(&spec).unwrap();
+        // Cells off any grid: the plane only sizes the route's tables.
+        let axis = Axis { min: -0.08, max: 0.08, count: 3 };
+        let fast = FastCells::new(&spec, &Plane { fixed: 2, value: 0.2, u: axis, v: axis }).unwrap();
         let (mut inside, mut outside) = (0, 0);
         for k in 0..72 {
             let t = (5.0 * k as f64 + 0.37).to_radians();
