@@ -28,8 +28,6 @@ import * as U from './units.js';
 // -------------------------------------------------------------- analysis --
 
 let analysisQueued = false;
-/** The request of the last analysis shown, as JSON ('' after a failure). */
-let lastShown = '';
 
 /**
  * Run the analysis when the listener that asks returns (a microtask, so
@@ -62,10 +60,9 @@ function runAnalysis({ unlessShown = false } = {}) {
   const formStatus = $('form-status');
   formStatus.textContent = '';
   const req = form.readForm('analysis', form.readAnalysisRequest, formStatus, 'Some fields need a number.');
-  const key = req ? JSON.stringify(req) : '';
-  if (unlessShown && state.formOk && key === lastShown) return true;
+  // While the form is fine, state.analysisRequest is the request shown.
+  if (unlessShown && req && state.formOk && JSON.stringify(req) === JSON.stringify(state.analysisRequest)) return true;
   state.formOk = false;
-  lastShown = '';
   if (!req) {
     setAnalysisStatus('invalid input', 'error');
     $('results').classList.add('stale');
@@ -81,7 +78,6 @@ function runAnalysis({ unlessShown = false } = {}) {
     return false;
   }
   showAnalysis(res, req);
-  lastShown = key;
   return true;
 }
 

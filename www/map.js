@@ -129,6 +129,7 @@ export function drawMap() {
   // The user's actuator accuracy is a threshold of the actuator fields.
   const accuracy = fieldInfo($('map-field').value)?.unit === 'actuator' ? spec.accuracy() : null;
   if ($('map-passfail').disabled !== (accuracy === null)) $('map-passfail').disabled = accuracy === null;
+  let drawn = true;
   try {
     state.sweepFrame = draw.heatmap($('map-canvas'), s, {
       field: $('map-field').value,
@@ -150,11 +151,10 @@ export function drawMap() {
   } catch (err) {
     $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
     $('map-status').classList.add('error');
-    renderExtremes(s, state.sweepFrame);
-    return false;
+    drawn = false;
   }
   renderExtremes(s, state.sweepFrame);
-  return true;
+  return drawn;
 }
 
 /** The tolerances a sweep assumed (its request's, else the core's defaults), SI. */

@@ -160,9 +160,7 @@ function startSweep(req, key, { coarse, moved }) {
       status.textContent = `computing ${what}${latest ? ' in the worker' : ''}…`;
     }
   };
-  let busy = false;
   const showBusy = () => {
-    busy = true;
     maps.dataset.busy = '';
     $('map-progress').hidden = false;
     $('map-cancel').disabled = false;
@@ -183,7 +181,8 @@ function startSweep(req, key, { coarse, moved }) {
     .sweep(req, (progress) => {
       if (run !== sweepRuns) return;
       latest = progress;
-      if (busy) showProgress();
+      // Written once the progress shows (data-busy).
+      if (maps.dataset.busy !== undefined) showProgress();
     }, { most: moved ? 1 : mapWorkers(mapPool) })
     .then((s) => {
       if (!s) throw new CoreError({ field: '', message: 'the core answered without a sweep' });

@@ -87,8 +87,8 @@ mod tests {
     use crate::api::AxisInput;
     use crate::plot::units::Kind;
 
-    /// A grid over u, v ∈ {0, 1, …} (count values each, step 1) with
-    /// `values` per cell (row v = 0 first) and statuses `status`.
+    /// A grid over u, v ∈ {0, 1, …, count − 1} (step 1) with a status per
+    /// cell, `status` (row v = 0 first); the values are the test's own.
     fn grid<'a>(count: usize, status: &'a [u8]) -> CellGrid<'a> {
         let axis = AxisInput { min: 0.0, max: (count - 1) as f64, count };
         CellGrid {
