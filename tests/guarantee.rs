@@ -257,6 +257,19 @@ fn the_api_sweep_checks_its_first_order_figures_exactly() {
     let checks = s["firstOrderChecks"].as_array().unwrap();
     assert_eq!(checks[0]["at"], "guarantee");
     assert!(checks.iter().any(|c| c["at"] == "maximax0"));
+    // Each check names the components its ratio is over: the spec's for
+    // the guarantee, the extreme's own input for a maximax.
+    assert_eq!(checks[0]["components"], serde_json::json!(["x", "y", "z"]));
+    let m2 = checks.iter().find(|c| c["at"] == "maximax2").unwrap();
+    assert_eq!(m2["components"], serde_json::json!(["z"]));
+    // Every check is one the describe task explains.
+    let d: serde_json::Value = serde_json::from_str(&psp3::run_json(r#"{"task": {"describe": {}}}"#).unwrap()).unwrap();
+    let known: Vec<&str> =
+        d["describe"]["firstOrderChecks"].as_array().unwrap().iter().map(|c| c["name"].as_str().unwrap()).collect();
+    assert_eq!(
+        known,
+        ["guarantee", "maximax0", "maximax1", "maximax2", "maximaxPlanarNorm", "nearSingular", "nearFold"]
+    );
     // h = 0: the centre cell is the IKS of XYZ; there x and y move only to
     // second order (x + iy ≈ (a/4)(α − iβ)²): their linear bound is 0, the
     // exact error of a 1 mm box is not. Flagged, with no finite ratio.
@@ -264,6 +277,10 @@ fn the_api_sweep_checks_its_first_order_figures_exactly() {
     let checks = s["firstOrderChecks"].as_array().unwrap();
     let centre = checks.iter().find(|c| c["at"] == "nearSingular" && c["u"] == 0.0 && c["v"] == 0.0);
     let centre = centre.expect("the IKS cell is checked");
+    assert_eq!(centre["components"], serde_json::json!(["x", "y", "z"]), "{centre}");
+    for c in checks {
+        assert!(known.contains(&c["at"].as_str().unwrap()), "{c}");
+    }
     assert_eq!(centre["reliable"], false, "{centre}");
     assert!(centre["ratio"].is_null(), "{centre}");
     // 5 mm away the same box is nearly linear.

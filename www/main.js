@@ -15,6 +15,7 @@ import { renderAnalysis, drawRobot } from './results.js';
 import * as status from './status.js';
 import * as units from './unitchoice.js';
 import * as map from './map.js';
+import * as checks from './checks.js';
 import * as sweep from './sweep.js';
 import * as design from './design.js';
 import * as spec from './spec.js';
@@ -272,6 +273,7 @@ function onUnitChange() {
   runAnalysis();
   drawRobot();
   map.drawMap();
+  checks.renderChecks();
   design.labelUnits();
   design.drawChart();
   traj.drawTrajectory();

@@ -216,5 +216,8 @@ class Pool {
 /** The workers of the workspace map's sweeps. */
 export const mapPool = new Pool('sweep');
 
+/** The worker of the map's exact checks (checks.js): one, its kinematics kept. */
+export const checkPool = new Pool('check');
+
 /** The workers of the Design chart section. */
 export const designPool = new Pool('design');

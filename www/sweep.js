@@ -15,6 +15,7 @@ import { facts } from './core.js';
 import { mapPool, mapWorkers } from './pool.js';
 import { readForm } from './form.js';
 import { readSweepRequest, drawMap } from './map.js';
+import { cancelChecks, scheduleChecks } from './checks.js';
 import { reportError } from './marks.js';
 import { state } from './state.js';
 import { byId as $ } from './dom.js';
@@ -136,6 +137,7 @@ function startSweep(req, key, { coarse, moved }) {
   const status = $('map-status');
   const { u, v } = req.task.sweep;
   state.sweepKey = key;
+  cancelChecks();
   // Which start this is: a cancelled earlier start (even of the same
   // request) must not touch the page any more.
   const run = ++sweepRuns;
@@ -205,6 +207,8 @@ function startSweep(req, key, { coarse, moved }) {
         status.classList.remove('error');
         status.textContent = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
       }
+      // The full map's exact checks, once it has rested (checks.js).
+      if (!coarse) scheduleChecks(req, key);
       // For tests and tools: what is drawn, how many maps were, and where the time went.
       maps.dataset.coarse = String(coarse);
       maps.dataset.request = key;

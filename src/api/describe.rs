@@ -15,6 +15,7 @@ use super::defaults::{
     HALF_WIDTH_RANGE, MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE, WEIGHT_RANGE,
 };
 use super::packed::PACKED_FIELDS;
+use super::response::CheckedAt;
 use super::task::specification::PAPER_INDEX_NOTE;
 use super::units::{unit, Quantity, UnitInfo};
 use crate::model::{CellStatus, BRANCH_NAMES, MAX_CELLS, OTHER_PREFIX};
@@ -49,6 +50,9 @@ pub struct DescribeResult {
     pub analysis: super::analysis_response::AnalysisInfo,
     /// The `design` task's parameters and size limits.
     pub design: super::design_response::DesignInfo,
+    /// What a sweep's exact checks (`firstOrderChecks[k].at`) are made
+    /// at, in the order a sweep makes them.
+    pub first_order_checks: Vec<super::analysis_response::NameMeaning>,
 }
 
 /// Facts of the `specification` task.
@@ -459,6 +463,10 @@ pub(crate) fn describe() -> DescribeResult {
         budget: super::task::budget::budget_info(),
         analysis: super::task::analysis::analysis_info(),
         design: super::task::design::design_info(),
+        first_order_checks: CheckedAt::ALL
+            .iter()
+            .map(|c| super::analysis_response::NameMeaning { name: c.name(), meaning: c.meaning() })
+            .collect(),
     }
 }
 

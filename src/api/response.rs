@@ -261,7 +261,8 @@ pub struct FirstOrderCheckOut {
     /// What was checked: `guarantee` (the box s*·w at its minimum),
     /// `maximax0`…`maximax2`, `maximaxPlanarNorm` (the sweep's
     /// `actuatorTolerance` at those extremes), `nearSingular`, `nearFold`
-    /// (cells next to an IKS or to a cell without a solution).
+    /// (cells next to an IKS or to a cell without a solution); the
+    /// `describe` task's `firstOrderChecks` says what each means.
     pub at: String,
     /// u there.
     pub u: f64,
@@ -269,6 +270,11 @@ pub struct FirstOrderCheckOut {
     pub v: f64,
     /// The actuator box checked, m.
     pub actuator_tolerance: [f64; 3],
+    /// The pose components that matter there, whose ratios `ratio` is the
+    /// largest of: the spec's constrained ones for `guarantee`, the
+    /// extreme's own for a maximax, the mode's inputs next to an IKS or a
+    /// fold.
+    pub components: Vec<String>,
     /// The largest exact/linear ratio over the components that matter
     /// there (the constrained ones, the extreme's own, or the mode's
     /// inputs); `null` where it is unbounded (a linear bound vanishes, the
@@ -279,6 +285,64 @@ pub struct FirstOrderCheckOut {
     /// `limits.firstOrderRatio`) or a solve failed: the first-order figure
     /// is not to be trusted there.
     pub reliable: bool,
+}
+
+/// What a sweep's exact check is made at ([`FirstOrderCheckOut::at`]):
+/// the one home of the names and their meanings (the `describe` task's
+/// `firstOrderChecks`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum CheckedAt {
+    /// The guaranteed box s*·w at its (refined) minimum.
+    Guarantee,
+    /// The sweep's actuator box at the maximax of the mode's input k.
+    Maximax(usize),
+    /// The sweep's actuator box at the maximax of the planar pair's norm.
+    MaximaxPlanarNorm,
+    /// The sweep's actuator box at a cell at or next to an IKS.
+    NearSingular,
+    /// The sweep's actuator box at a cell next to one without a solution.
+    NearFold,
+}
+
+impl CheckedAt {
+    /// Every check, in the order a sweep makes them.
+    pub(crate) const ALL: [CheckedAt; 7] = [
+        CheckedAt::Guarantee,
+        CheckedAt::Maximax(0),
+        CheckedAt::Maximax(1),
+        CheckedAt::Maximax(2),
+        CheckedAt::MaximaxPlanarNorm,
+        CheckedAt::NearSingular,
+        CheckedAt::NearFold,
+    ];
+
+    /// The name in JSON.
+    pub(crate) fn name(self) -> String {
+        match self {
+            CheckedAt::Guarantee => "guarantee".into(),
+            CheckedAt::Maximax(k) => format!("maximax{k}"),
+            CheckedAt::MaximaxPlanarNorm => "maximaxPlanarNorm".into(),
+            CheckedAt::NearSingular => "nearSingular".into(),
+            CheckedAt::NearFold => "nearFold".into(),
+        }
+    }
+
+    /// What is checked there, in a phrase.
+    pub(crate) fn meaning(self) -> String {
+        match self {
+            CheckedAt::Guarantee => "the guaranteed actuator box s*·w, where it is smallest".into(),
+            CheckedAt::Maximax(k) => {
+                format!("the actuator box where the first-order error of the mode's input {} is largest", k + 1)
+            }
+            CheckedAt::MaximaxPlanarNorm => {
+                "the actuator box where the first-order error of the planar pair is largest".into()
+            }
+            CheckedAt::NearSingular => "the actuator box at cells at or next to an IKS".into(),
+            CheckedAt::NearFold => {
+                "the actuator box at cells next to one without a solution (a fold of the branch)".into()
+            }
+        }
+    }
 }
 
 /// How much of a sweep's region is reachable, and why the rest is not.

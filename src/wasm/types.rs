@@ -179,7 +179,7 @@ type PoseSpecEcho = { x: number | null; y: number | null; z: number | null;
 export interface ExactCheck {
   worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; failedSolves: number;
 }
-export interface FirstOrderCheck { at: string; u: number; v: number; actuatorTolerance: Vec3; ratio: number | null; reliable: boolean }
+export interface FirstOrderCheck { at: string; u: number; v: number; actuatorTolerance: Vec3; components: PoseVariable[]; ratio: number | null; reliable: boolean }
 export interface Guarantee {
   min: Extreme | null; binding: PoseVariable | null;
   poseSpec: PoseSpecEcho;
@@ -295,6 +295,8 @@ export interface DescribeResult {
     sweepFixedIndex: { mode: [string, string, string]; fixedIndex: number | null }[];
   };
   branches: { named: string[]; numberedPrefix: string };
+  /** What a sweep's exact checks (FirstOrderCheck.at) are made at. */
+  firstOrderChecks: { name: string; meaning: string }[];
   specification: {
     components: PoseVariable[]; units: { length: UnitInfo; angle: UnitInfo };
     distributions: { name: Distribution; meaning: string }[]; normalSigmasPerTolerance: number;

@@ -797,6 +797,55 @@ test('each extreme of the map says what it is, which tolerance it assumes and ov
   await page.close();
 });
 
+test('once the map rests its first-order figures are checked exactly, off the map\'s own path, and a spec\'s guaranteed box at its binding cell', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  // The map's own sweep computes no checks: no change waits for them.
+  assert.equal(JSON.parse(await page.getAttribute('#maps', 'data-request')).task.sweep.exactChecks, false);
+  await page.waitForSelector('#map-checks[data-state="done"]', { timeout: TIMEOUT });
+  const d = await facts(page);
+  // The same request with exactChecks, straight through the core.
+  const core = () => page.evaluate(async () => {
+    const req = JSON.parse(document.getElementById('maps').dataset.request);
+    req.task.sweep.exactChecks = true;
+    const pkg = await import('./pkg/psp3.js');
+    return JSON.parse(pkg.run_json(JSON.stringify(req))).sweep;
+  });
+  let s = await core();
+  const maximax = s.firstOrderChecks.filter((c) => /^maximax\d$/.test(c.at));
+  assert.equal(maximax.length, 3, JSON.stringify(s.firstOrderChecks));
+  for (const c of maximax) {
+    // A 1 mm box well inside the workspace is nearly linear: exact ≈ linear.
+    const shown = await num(page, `#map-check-${c.at}`);
+    assert.ok(Math.abs(shown - 1) < 0.05, `${c.at}: exact ÷ linear ${shown}`);
+    assert.ok(Math.abs(shown - c.ratio) <= 1e-5, `${c.at}: page ${shown}, core ${c.ratio}`);
+    const row = await page.$eval(`#map-check-${c.at}`, (td) => td.parentElement.textContent);
+    // What the check is comes from the core; the components are the mode's.
+    assert.ok(row.includes(d.firstOrderChecks.find((k) => k.name === c.at).meaning), row);
+    assert.match(row, /reliable/);
+  }
+  assert.match(await page.textContent('#map-checks caption'), new RegExp(`≤ ${d.limits.firstOrderRatio}`));
+  // A pose spec: the guaranteed box s*·w is checked where it binds.
+  await page.fill('#spec-z', '10');
+  await page.waitForFunction(() => {
+    const req = JSON.parse(document.getElementById('maps').dataset.request ?? '{}');
+    return req.task?.sweep?.poseSpec?.z > 0 && document.getElementById('map-checks').dataset.state === 'done';
+  }, null, { timeout: TIMEOUT });
+  s = await core();
+  const g = s.firstOrderChecks.find((c) => c.at === 'guarantee');
+  assert.ok(g && g.ratio > 0, JSON.stringify(s.firstOrderChecks));
+  assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - g.ratio) <= 1e-5);
+  assert.match(await page.textContent('#map-check-holds'), s.guarantee.exact.holds ? /holds the spec exactly/ : /fails the spec exactly/);
+  // A tolerance change: the checks shown are marked as the last map's until the new ones come.
+  await page.fill('#spec-z', '12');
+  await page.waitForFunction(() => document.getElementById('map-checks').dataset.state !== 'done', null, { timeout: TIMEOUT });
+  await page.waitForSelector('#map-checks[data-state="done"]', { timeout: TIMEOUT });
+  s = await core();
+  assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - s.firstOrderChecks.find((c) => c.at === 'guarantee').ratio) <= 1e-5);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
 test('each copy button is named after its matrix, and can copy the labels too', async () => {
   const { page } = main;
   await page.$eval('#jacobians', (e) => e.scrollIntoView());

@@ -12,7 +12,7 @@ use super::super::error::ApiError;
 use super::super::packed::PackedSweep;
 use super::super::request::{ModeMatrixKind, PoseSpecInput, SweepTask};
 use super::super::response::{
-    CoverageOut, Extreme, FirstOrderCheckOut, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult,
+    CheckedAt, CoverageOut, Extreme, FirstOrderCheckOut, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult,
 };
 use super::super::validate;
 use super::budget::{statistical_out, synthesis_out, tolerances_out, vertex_checks};
@@ -324,23 +324,24 @@ impl Sweep {
             let scale =
                 s.refined(Objective::Guaranteed).map_or(s.guaranteed_min.map(|e| e.value), |r| Some(r.extreme.value));
             if let Some(sc) = scale {
-                checks.push(("guarantee".into(), at, gu.weights * sc, gu.spec.constrained().map(|(v, _)| v).collect()));
+                let constrained = gu.spec.constrained().map(|(v, _)| v).collect();
+                checks.push((CheckedAt::Guarantee, at, gu.weights * sc, constrained));
             }
         }
         let dq = self.actuator_tolerance;
         for (k, &var) in vars.iter().enumerate() {
             if let Some(at) = point(Objective::DirectMax(k)) {
-                checks.push((format!("maximax{k}"), at, dq, vec![var]));
+                checks.push((CheckedAt::Maximax(k), at, dq, vec![var]));
             }
         }
         if let Some(at) = point(Objective::PlanarNorm) {
             let pair = self.mode.planar_pair().map(|k| vars[k]).to_vec();
-            checks.push(("maximaxPlanarNorm".into(), at, dq, pair));
+            checks.push((CheckedAt::MaximaxPlanarNorm, at, dq, pair));
         }
         for (name, k) in self.near_cells(s) {
             let (iu, iv) = (k % self.plane.u.count, k / self.plane.u.count);
             let at = (self.plane.u.value(iu), self.plane.v.value(iv));
-            checks.push((name.into(), at, dq, vars.to_vec()));
+            checks.push((name, at, dq, vars.to_vec()));
         }
         checks
             .into_iter()
@@ -357,10 +358,11 @@ impl Sweep {
                 });
                 let solved = w.as_ref().is_some_and(|w| w.failed_solves == 0);
                 FirstOrderCheckOut {
-                    at,
+                    at: at.name(),
                     u,
                     v,
                     actuator_tolerance: arr3(&tol),
+                    components: components.iter().map(|c| c.name().into()).collect(),
                     ratio: ratio.filter(|_| !unbounded),
                     reliable: solved && !unbounded && ratio.is_none_or(|r| r <= FIRST_ORDER_RATIO_LIMIT),
                 }
@@ -371,7 +373,7 @@ impl Sweep {
     /// Reachable cells next to an IKS (status `singular`) or to a cell
     /// without a solution (a fold of the branch), at most
     /// [`EXACT_CHECK_CELLS`], spread evenly over them.
-    fn near_cells(&self, s: &model::Sweep) -> Vec<(&'static str, usize)> {
+    fn near_cells(&self, s: &model::Sweep) -> Vec<(CheckedAt, usize)> {
         let (nu, nv) = (self.plane.u.count, self.plane.v.count);
         let status = |iu: usize, iv: usize| (iu < nu && iv < nv).then(|| s.status[iv * nu + iu]);
         let mut near = Vec::new();
@@ -383,9 +385,9 @@ impl Sweep {
             let around = [(iu.wrapping_sub(1), iv), (iu + 1, iv), (iu, iv.wrapping_sub(1)), (iu, iv + 1)];
             let next_to = |c: CellStatus| around.iter().any(|&(a, b)| status(a, b) == Some(c));
             if s.status[k] == CellStatus::Singular || next_to(CellStatus::Singular) {
-                near.push(("nearSingular", k));
+                near.push((CheckedAt::NearSingular, k));
             } else if next_to(CellStatus::NoSolution) {
-                near.push(("nearFold", k));
+                near.push((CheckedAt::NearFold, k));
             }
         }
         let step = near.len().div_ceil(EXACT_CHECK_CELLS).max(1);
@@ -439,9 +441,9 @@ impl Sweep {
     }
 }
 
-/// One exact check to make: its name, the point (u, v), the actuator box
+/// One exact check to make: what it is, the point (u, v), the actuator box
 /// and the pose components whose ratio counts.
-type Check = (String, (f64, f64), Vector3<f64>, Vec<PoseVar>);
+type Check = (CheckedAt, (f64, f64), Vector3<f64>, Vec<PoseVar>);
 
 /// The pose spec as a response echoes it: every component, `null` where
 /// not constrained.

@@ -1,0 +1,128 @@
+//! The exact checks of the drawn map's first-order figures: the core's
+//! `firstOrderChecks` (the nonlinear kinematics over an actuator box at
+//! the guaranteed tolerance's minimum, at each maximax and at cells next to
+//! an IKS or a fold) and the guarantee's exact worst case. The map's own
+//! sweep asks for none, so that no change waits for them: once a full map
+//! has rested CHECK_AFTER_MS, the same request with `exactChecks` runs in
+//! a worker of its own (its kinematics kept, so a change of a tolerance
+//! costs it only the metrics and the checks), and the answer is shown
+//! under the extremes while that map is the one drawn. What each check is
+//! comes from the core (describe's `firstOrderChecks`).
+
+import { checkPool } from './pool.js';
+import { facts } from './core.js';
+import { h, fill, byId as $, table } from './dom.js';
+import { describe } from './errors.js';
+import { state } from './state.js';
+import * as U from './units.js';
+
+/** How long a full map must be the one drawn before its checks start. */
+const CHECK_AFTER_MS = 300;
+
+let timer = 0;
+let runs = 0;
+/** {key, meta}: the checks of the map request `key` (its sweep's meta, with `exactChecks`). */
+let last = null;
+
+const box = () => $('map-checks');
+
+/**
+ * Mark the checks shown `state`: `pending`, `running` (the last map's,
+ * shown dimmed until they come), `done`, `error`; written only on a
+ * change (each write restyles the panel).
+ */
+function mark(state) {
+  if (box().dataset.state !== state) box().dataset.state = state;
+}
+
+/** Stop the checks waiting or running: a new map is coming (what is shown stays, dimmed, until its checks come). */
+export function cancelChecks() {
+  clearTimeout(timer);
+  runs += 1;
+  checkPool.cancel();
+  if (box().dataset.state === 'done') mark('pending');
+}
+
+/** The checks of the full map just drawn for request `req` (JSON `key`), once it has rested. */
+export function scheduleChecks(req, key) {
+  cancelChecks();
+  if (last?.key === key) {
+    renderChecks();
+    return;
+  }
+  const run = runs;
+  mark('pending');
+  timer = setTimeout(() => {
+    if (run !== runs) return;
+    mark('running');
+    const checked = { ...req, task: { sweep: { ...req.task.sweep, exactChecks: true } } };
+    checkPool
+      .sweep(checked, null, { most: 1 })
+      .then((s) => {
+        if (run !== runs) return;
+        last = { key, meta: s.packed.meta };
+        checkPool.recycle(s.packed);
+        renderChecks();
+      })
+      .catch((err) => {
+        if (run !== runs || err?.cancelled) return;
+        mark('error');
+        fill(box(), h('p', { class: 'bad', text: `Exact checks failed: ${describe(err).message}` }));
+      });
+  }, CHECK_AFTER_MS);
+}
+
+/** Show the last checks if they are the drawn map's (again on a unit change); else leave what is shown. */
+export function renderChecks() {
+  if (!state.sweep || !last || last.key !== state.sweepKey) return;
+  const meta = last.meta;
+  const [nu, nv] = meta.axisNames;
+  const place = (c) => `${U.symbol(nu)} = ${U.show(nu, c.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, c.v)} ${U.unitOf(nv).unit}`;
+  const acc = U.toleranceKind('length');
+  const tolBox = (t) => (t.every((x) => x === t[0])
+    ? `±${U.show(acc, t[0])} ${U.unitOf(acc).unit}`
+    : `±(${t.map((x) => U.show(acc, x)).join(', ')}) ${U.unitOf(acc).unit}`);
+  const limit = facts().limits.firstOrderRatio;
+  const ratio = (c) => (c.ratio == null ? (c.reliable ? '—' : 'unbounded') : U.fmt(c.ratio, { digits: 5 }));
+  const verdict = (c) => ({ text: c.reliable ? 'reliable' : 'not reliable', class: c.reliable ? 'ok' : 'bad' });
+  const meaning = new Map(facts().firstOrderChecks.map((k) => [k.name, k.meaning]));
+  const comps = (c) => `(${c.components.map((n) => `δ${U.symbol(n)}`).join(', ')})`;
+  const rows = [];
+  const point = meta.firstOrderChecks.filter((c) => c.at !== 'nearSingular' && c.at !== 'nearFold');
+  for (const c of point) {
+    rows.push([
+      { text: '', th: true, node: h('span', {}, `${meaning.get(c.at) ?? c.at} ${comps(c)}`, h('small', { class: 'where', text: `at ${place(c)}, box ${tolBox(c.actuatorTolerance)}` })) },
+      { text: ratio(c), id: `map-check-${c.at}` },
+      verdict(c),
+    ]);
+  }
+  // The cells next to an IKS or a fold: one row per kind, its worst cell.
+  for (const at of ['nearSingular', 'nearFold']) {
+    const cells = meta.firstOrderChecks.filter((c) => c.at === at);
+    if (!cells.length) continue;
+    const bad = cells.filter((c) => !c.reliable).length;
+    // An unbounded ratio is the worst, a vanishing linear bound the least.
+    const rank = (c) => c.ratio ?? (c.reliable ? -Infinity : Infinity);
+    const worst = cells.reduce((w, c) => (rank(c) > rank(w) ? c : w));
+    rows.push([
+      { text: '', th: true, node: h('span', {}, `${meaning.get(at) ?? at} ${comps(cells[0])}`, h('small', { class: 'where', text: `${cells.length} cells checked, ${bad} not reliable; the worst at ${place(worst)}` })) },
+      { text: ratio(worst), id: `map-check-${at}` },
+      { text: bad ? `${bad} not reliable` : 'reliable', class: bad ? 'bad' : 'ok' },
+    ]);
+  }
+  const g = meta.guarantee?.exact;
+  const holds = g
+    ? h('p', { id: 'map-check-holds', class: g.holds ? 'ok' : 'bad', text: g.holds ? 'The guaranteed box holds the spec exactly at its binding cell.' : 'The guaranteed box fails the spec exactly at its binding cell: the first-order answer is not enough there.' })
+    : null;
+  mark('done');
+  fill(box(),
+    rows.length
+      ? table({
+        head: ['', 'exact ÷ linear', 'first order'],
+        rows,
+        className: 'kv checks',
+        caption: `Exact checks of the map (the nonlinear kinematics over the actuator box; reliable where exact ÷ linear ≤ ${U.fmt(limit, { digits: 3 })})`,
+      })
+      : h('p', { class: 'hint', text: 'Exact checks: no reachable cell to check.' }),
+    holds);
+}
