@@ -205,3 +205,43 @@ fn exact_errors_of_a_tool_offset_and_their_monte_carlo() {
     }
     assert!(mc.components[1].quantiles[2] < 1e-12 && mc.components[3].quantiles[2] < 1e-12);
 }
+
+/// The statistical synthesis is the largest scale whose statistical bound
+/// (3σ capped at the worst case) meets the spec: the free tolerances times
+/// it hold statistically on every constrained component, and 1 % more do
+/// not on the binding one. Here x is moved by few sources (its 3σ is
+/// above its worst case, so the worst case is its bound) and z by many:
+/// the better of the two stackings' own scales would be too small.
+#[test]
+fn the_statistical_synthesis_is_the_largest_scale_that_holds_statistically() {
+    let ask = |tol: f64, synthesis: &str| -> serde_json::Value {
+        let r = psp3::run_json(&format!(
+            r#"{{"task": {{"budget": {{"mode": ["z","alpha","beta"], "inputs": [0.2, 0, 0],
+                "poseSpec": {{"x": 2e-5, "z": 3.4e-5}}, "exact": false,
+                "tolerances": [{{"name": "actuator", "tolerance": {tol}}}, {{"name": "basePoint.axial", "tolerance": {tol}}},
+                               {{"name": "tool.x", "tolerance": {tol}}}]{synthesis}}}}}}}"#
+        ))
+        .unwrap();
+        serde_json::from_str::<serde_json::Value>(&r).unwrap()["budget"].clone()
+    };
+    let b = ask(1e-5, r#", "free": ["actuator", "basePoint.axial", "tool.x"]"#);
+    let st = &b["synthesis"]["statistical"];
+    let scale = st["scale"].as_f64().unwrap();
+    let binding = st["binding"].as_str().unwrap().to_owned();
+    let worst_case = b["synthesis"]["worstCase"]["scale"].as_f64().unwrap();
+    assert!(scale > worst_case, "statistical {scale}, worst case {worst_case}");
+    let holds = |s: f64| -> Vec<(String, bool)> {
+        let c = ask(1e-5 * s, "");
+        c["components"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|c| !c["spec"].is_null())
+            .map(|c| (c["name"].as_str().unwrap().to_owned(), c["holdsStatistical"].as_bool().unwrap()))
+            .collect()
+    };
+    let at = holds(scale * (1.0 - 1e-9));
+    assert!(at.iter().all(|(_, h)| *h), "at the scale: {at:?}");
+    let above = holds(scale * 1.01);
+    assert!(above.iter().any(|(n, h)| *n == binding && !h), "1 % more: {above:?}, binding {binding}");
+}

@@ -136,7 +136,8 @@ pub struct SynthesisOut {
     pub free: Vec<String>,
     /// Worst-case stacking.
     pub worst_case: SynthesisScaleOut,
-    /// Statistical stacking.
+    /// Statistical stacking: the statistical bound (3σ capped at the worst
+    /// case) within the spec ([`fit_scale_capped`](crate::model::fit_scale_capped)).
     pub statistical: SynthesisScaleOut,
 }
 

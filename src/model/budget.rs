@@ -22,7 +22,9 @@ use super::jacobian::Matrix6x3;
 use super::numeric::inverse;
 use super::parts::{source_group, SourceVector, GROUPS, PARAMETER_COUNT, PER_LEG, SOURCE_COUNT, TOOL};
 use super::pose::{euler_rate_from, rotation_from, PoseVar, Trig};
-use super::tolerance::{fit_scale, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE};
+use super::tolerance::{
+    fit_scale, fit_scale_capped, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE,
+};
 
 /// 6×39: pose errors per unit part parameter.
 pub type Matrix6x39 = SMatrix<f64, 6, PARAMETER_COUNT>;
@@ -291,9 +293,10 @@ impl Budget {
         }
         let dominant = at.map(|g| (g < GROUPS.len()).then_some(g));
         let synthesis = self.synthesis.map(|x| {
-            let worst = fit_scale(fixed, free, &x.spec, Stack::WorstCase);
-            let statistical = fit_scale(fixed2, free2, &x.spec, Stack::Statistical);
-            [worst, if statistical.scale < worst.scale { worst } else { statistical }]
+            [
+                fit_scale(fixed, free, &x.spec, Stack::WorstCase),
+                fit_scale_capped([fixed, free], [fixed2, free2], &x.spec),
+            ]
         });
         Figures { worst, sigma, groups, dominant, synthesis }
     }
@@ -387,6 +390,27 @@ mod tests {
         let [w, s] = b.synthesis.unwrap();
         assert!((w.scale - 10.0 / 9.0).abs() < 1e-15);
         assert!((s.scale - 10.0 / 27.0f64.sqrt()).abs() < 1e-15, "{}", s.scale);
+        // The cap per component: x moved by one free source (coefficient
+        // 1, tolerance 1), z by nine. x: worst case s, 3σ = √3 s, capped
+        // s: s ≤ 2 for ±2 (3σ alone: 2/√3). z: worst case 9 s, 3σ = 3√3
+        // s, capped 3√3 s: s ≤ 12/(3√3) = 2.309 for ±12 (worst case alone:
+        // 4/3). The capped bound fits both up to s = min(2, 2.309) = 2,
+        // bound by x; the better of the two stacks' own answers, max(2/√3,
+        // 4/3), would be 4/3, bound by z.
+        let (mut sj2, mut tol, mut free2) = (Matrix6x42::zeros(), SourceVector::zeros(), [false; SOURCE_COUNT]);
+        (sj2[(0, 3)], tol[3], free2[3]) = (1.0, 1.0, true);
+        for p in 0..9 {
+            (sj2[(2, 4 + p)], tol[4 + p], free2[4 + p]) = (1.0, 1.0, true);
+        }
+        let xz = PoseSpec::new([Some(2.0), None, Some(12.0), None, None, None]).unwrap();
+        let b = Budget { tolerances: tol, synthesis: Some(Synthesis { spec: xz, free: free2 }) }.at(&sj2);
+        let [w, s] = b.synthesis.unwrap();
+        assert!((w.scale - 4.0 / 3.0).abs() < 1e-15 && w.binding == Some(PoseVar::Z), "{w:?}");
+        assert!((s.scale - 2.0).abs() < 1e-15 && s.binding == Some(PoseVar::X), "{s:?}");
+        assert!((s.extent(PoseVar::X, s.scale) - 2.0).abs() < 1e-15);
+        // At that scale both capped bounds hold, x exactly.
+        let at = Budget { tolerances: tol * s.scale, synthesis: None }.at(&sj2).statistical();
+        assert!((at[0] - 2.0).abs() < 1e-15 && at[2] <= 12.0, "{at:?}");
         // The fixed source alone over the spec: no scale fits.
         let spec = PoseSpec::new([Some(1.5), None, None, None, None, None]).unwrap();
         let b = Budget { tolerances, synthesis: Some(Synthesis { spec, free }) }.at(&sj);

@@ -92,8 +92,8 @@ pub use singularity::{SingularSet, SingularityReport};
 pub use solver::{solve, Solved, MAX_ITERATIONS, RESIDUAL_TOLERANCE};
 pub use status::PoseStatus;
 pub use tolerance::{
-    fit_scale, inscribed, zonotope_extent, Guarantee, Inscribed, PoseSpec, Stack, STATISTICAL_COVERAGE,
-    UNIFORM_SIGMA_PER_TOLERANCE,
+    fit_scale, fit_scale_capped, inscribed, zonotope_extent, Guarantee, Inscribed, PoseSpec, Stack,
+    STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE,
 };
 pub use trajectory::{sample_path, solve_path, InputPath, PathSample, TimeLaw, TrajectoryPoint};
 pub use workspace::{

@@ -151,18 +151,58 @@ impl Inscribed {
 pub fn fit_scale(fixed: &[f64; 6], per_scale: &[f64; 6], spec: &PoseSpec, stack: Stack) -> Inscribed {
     let mut out = Inscribed { scale: f64::INFINITY, binding: None, per_scale: *per_scale, fixed: *fixed, stack };
     for (v, t) in spec.constrained() {
-        let k = v.index();
-        let s = match stack {
-            Stack::WorstCase => (t - fixed[k]) / per_scale[k],
-            Stack::Statistical => {
-                let c = t / (STATISTICAL_COVERAGE * UNIFORM_SIGMA_PER_TOLERANCE);
-                ((c * c - fixed[k]) / per_scale[k]).sqrt()
-            }
-        };
-        let s = if s.is_nan() || s < 0.0 { 0.0 } else { s };
+        let s = component_scale(fixed[v.index()], per_scale[v.index()], t, stack);
         if s < out.scale {
             out.scale = s;
             out.binding = Some(v);
+        }
+    }
+    out
+}
+
+/// The largest scale s ≥ 0 at which one component's bound under `stack`
+/// (fixed extent `fixed`, `per_scale` per unit scale, as in
+/// [`fit_scale`]) stays within `t`: +∞ when it does not grow with s, 0
+/// when the fixed part alone exceeds `t`.
+fn component_scale(fixed: f64, per_scale: f64, t: f64, stack: Stack) -> f64 {
+    let s = match stack {
+        Stack::WorstCase => (t - fixed) / per_scale,
+        Stack::Statistical => {
+            let c = t / (STATISTICAL_COVERAGE * UNIFORM_SIGMA_PER_TOLERANCE);
+            ((c * c - fixed) / per_scale).sqrt()
+        }
+    };
+    if s.is_nan() || s < 0.0 {
+        0.0
+    } else {
+        s
+    }
+}
+
+/// The largest scale s ≥ 0 at which the statistical bound capped at the
+/// worst case ([`statistical_bound`](super::budget::statistical_bound):
+/// the smaller of 3σ and the worst case) stays within t_k for every
+/// constrained k, from the worst case's extents (`worst`: fixed, per unit
+/// scale) and the squares' (`squares`). Each of the two bounds grows with
+/// s, so component k fits up to the larger of its two scales; s is the
+/// smallest of those over the components. The answer is the [`Inscribed`]
+/// of the stack that governs the binding component (its `extent` there is
+/// t at s), with s and that binding component (ties go to the first in
+/// pose order).
+pub fn fit_scale_capped(worst: [&[f64; 6]; 2], squares: [&[f64; 6]; 2], spec: &PoseSpec) -> Inscribed {
+    let mut out = fit_scale(worst[0], worst[1], spec, Stack::WorstCase);
+    out.scale = f64::INFINITY;
+    for (v, t) in spec.constrained() {
+        let k = v.index();
+        let w = component_scale(worst[0][k], worst[1][k], t, Stack::WorstCase);
+        let q = component_scale(squares[0][k], squares[1][k], t, Stack::Statistical);
+        let (s, stack) = if q > w { (q, Stack::Statistical) } else { (w, Stack::WorstCase) };
+        if s < out.scale {
+            let (fixed, per_scale) = match stack {
+                Stack::WorstCase => (*worst[0], *worst[1]),
+                Stack::Statistical => (*squares[0], *squares[1]),
+            };
+            out = Inscribed { scale: s, binding: Some(v), per_scale, fixed, stack };
         }
     }
     out
