@@ -28,27 +28,52 @@ fn design_request(u: (&str, f64, f64), v: (&str, f64, f64), sweep: Value) -> Val
 
 #[test]
 fn every_row_is_the_sweep_of_its_design() {
-    let sweep = sweep_task(0.6, 15, 1e-4);
-    let d = respond(&design_request(("h", 0.0, 0.08), ("a", 0.15, 0.25), sweep.clone()));
-    let rows = d["design"]["designs"].as_array().unwrap();
-    assert_eq!(rows.len(), 4);
-    for (k, row) in rows.iter().enumerate() {
-        // u fastest: k = iv · 2 + iu.
-        let (h, a) = ([0.0, 0.08][k % 2], [0.15, 0.25][k / 2]);
-        assert_eq!((row["u"].as_f64().unwrap(), row["v"].as_f64().unwrap()), (h, a));
-        let s = respond(&json!({"geometry": {"a": a, "h": h}, "task": {"sweep": sweep}}));
-        let s = &s["sweep"];
-        assert_eq!(row["cells"], s["coverage"]["cells"], "design {k}");
-        assert_eq!(row["reachable"], s["coverage"]["reachable"], "design {k}");
-        for i in 0..3 {
-            assert_eq!(row["maximax"][i], s["maximax"][i]["value"], "design {k} maximax {i}");
-            assert_eq!(row["minimax"][i], s["minimax"][i]["value"], "design {k} minimax {i}");
+    // As a chart sweeps by default (the grid's extremes); with the extremes
+    // refined between the cells (a design reports what the sweep does);
+    // and with requireReachable over a region that is not all reachable
+    // (±0.6 rad: the tilt limit cuts its corners).
+    let plain = sweep_task(0.6, 15, 1e-4);
+    let mut refined = plain.clone();
+    refined["refineExtremes"] = json!(true);
+    refined["refineBoundary"] = json!(true);
+    let mut strict = plain.clone();
+    strict["requireReachable"] = json!(true);
+    let mut failures = 0;
+    for sweep in [plain, refined, strict] {
+        let d = respond(&design_request(("h", 0.0, 0.08), ("a", 0.15, 0.25), sweep.clone()));
+        let rows = d["design"]["designs"].as_array().unwrap();
+        assert_eq!(rows.len(), 4);
+        for (k, row) in rows.iter().enumerate() {
+            // u fastest: k = iv · 2 + iu.
+            let (h, a) = ([0.0, 0.08][k % 2], [0.15, 0.25][k / 2]);
+            assert_eq!((row["u"].as_f64().unwrap(), row["v"].as_f64().unwrap()), (h, a));
+            let s = respond(&json!({"geometry": {"a": a, "h": h}, "task": {"sweep": sweep}}));
+            let s = &s["sweep"];
+            let at = format!("design {k} of {sweep}");
+            assert_eq!(row["cells"], s["coverage"]["cells"], "{at}");
+            assert_eq!(row["reachable"], s["coverage"]["reachable"], "{at}");
+            // The sweep's extreme: refined where it was.
+            let best =
+                |e: &Value| if e["refined"].is_object() { e["refined"]["value"].clone() } else { e["value"].clone() };
+            for i in 0..3 {
+                assert_eq!(row["maximax"][i], best(&s["maximax"][i]), "{at} maximax {i}");
+                assert_eq!(row["minimax"][i], best(&s["minimax"][i]), "{at} minimax {i}");
+            }
+            assert!(row["error"].is_null());
+            assert!(row["maximax"][1].is_number(), "{at}: {row}");
+            if s["guarantee"]["regionOk"] == true {
+                assert_eq!(row["guaranteedTolerance"], s["guarantee"]["actuatorTolerance"], "{at}");
+                assert_eq!(row["binding"], s["guarantee"]["binding"], "{at}");
+                assert!(row["guaranteedTolerance"][0].is_number() && row["guaranteeFailure"].is_null(), "{at}: {row}");
+            } else {
+                // No box guarantees the spec where the robot cannot reach.
+                failures += 1;
+                assert_eq!(row["guaranteeFailure"], s["guarantee"]["failure"], "{at}");
+                assert!(row["guaranteedTolerance"].is_null() && row["binding"].is_null(), "{at}: {row}");
+            }
         }
-        assert_eq!(row["guaranteedTolerance"], s["guarantee"]["actuatorTolerance"], "design {k}");
-        assert_eq!(row["binding"], s["guarantee"]["binding"], "design {k}");
-        assert!(row["error"].is_null());
-        assert!(row["maximax"][1].is_number() && row["guaranteedTolerance"][0].is_number(), "design {k}: {row}");
     }
+    assert!(failures > 0, "the strict region is all reachable: nothing checks requireReachable");
 }
 
 #[test]
@@ -164,6 +189,11 @@ fn bad_design_requests_name_the_field() {
     assert!(e.message.contains("legAngles[1]"), "{e}");
     let e = error(design_request(("h", 0.0, 0.05), ("h", 0.0, 0.1), sweep.clone()));
     assert_eq!(e.field, "task.design.v.parameter", "{e}");
+    // A budget would be computed per cell and charted nowhere.
+    let mut budget = sweep.clone();
+    budget["budget"] = json!({"tolerances": [{"name": "tool.x", "tolerance": 1e-5}]});
+    let e = error(design_request(("a", 0.1, 0.2), ("h", 0.0, 0.05), budget));
+    assert_eq!(e.field, "task.design.sweep.budget", "{e}");
     let e = error(design_request(("legAngles[1]", 2.0, 100.0), ("h", 0.0, 0.05), sweep.clone()));
     assert_eq!(e.field, "task.design.u.max", "{e}");
     assert_eq!(e.bound.as_ref().unwrap().unit, "angle");

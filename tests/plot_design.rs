@@ -39,6 +39,7 @@ fn row(u: f64, v: f64, fraction: Option<f64>) -> DesignRowOut {
         minimax: [None; 3],
         guaranteed_tolerance: None,
         binding: None,
+        guarantee_failure: None,
         min_abs_det: None,
         conditioning_index: None,
     }
@@ -150,6 +151,29 @@ fn the_hit_test_at_a_cells_centre_is_that_design() {
     }
     assert!(design_cell(&frame, f64::from(frame.right) + 1.0, f64::from(frame.top), |i| c.designs.get(i).cloned())
         .is_none());
+}
+
+#[test]
+fn a_design_whose_region_fails_the_spec_says_why_its_guaranteed_tolerance_has_no_value() {
+    let mut c = chart();
+    for (k, d) in c.designs.iter_mut().enumerate() {
+        if d.error.is_none() {
+            d.guaranteed_tolerance = (k != 1).then_some([1e-5 * (k + 1) as f64; 3]);
+        }
+    }
+    let why = "the region is not all reachable: 50 of 100 cells are not (50 outsideStroke)";
+    c.designs[1].guarantee_failure = Some(why.into());
+    let (_, frame) = svg(&c, &DesignChartOptions::new(DesignIndex::GuaranteedTolerance(0)));
+    let (px, py) = centre(&frame, 1, 0);
+    let cell = design_cell(&frame, px, py, |i| c.designs.get(i).cloned()).unwrap();
+    assert_eq!(cell.value, None);
+    assert_eq!(cell.reason.as_deref(), Some(why));
+    assert!(cell.text.contains("no value") && cell.text.contains("not all reachable"), "{}", cell.text);
+    // Another index of the same design has its value.
+    let (_, frame) = svg(&c, &DesignChartOptions::new(DesignIndex::ReachableFraction));
+    let (px, py) = centre(&frame, 1, 0);
+    let cell = design_cell(&frame, px, py, |i| c.designs.get(i).cloned()).unwrap();
+    assert_eq!(cell.value, Some(0.5));
 }
 
 #[test]

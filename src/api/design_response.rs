@@ -49,10 +49,14 @@ pub struct DesignRowOut {
     /// (Algorithm 2), m.
     pub minimax: [Option<f64>; 3],
     /// The guaranteed actuator tolerance s*·w over the region's reachable
-    /// cells (with a `poseSpec`), m.
+    /// cells (with a `poseSpec`), m; `null` with `guaranteeFailure`.
     pub guaranteed_tolerance: Option<[f64; 3]>,
     /// The pose component binding it.
     pub binding: Option<String>,
+    /// Why no actuator box guarantees the spec over this design's region
+    /// (with `requireReachable`: the region is not all reachable, as a
+    /// sweep's `guarantee.failure` says); `null` otherwise.
+    pub guarantee_failure: Option<String>,
     /// The smallest |det| of the mode matrix over the reachable cells.
     pub min_abs_det: Option<f64>,
     /// The global conditioning index (Gosselin & Angeles): the mean of

@@ -253,9 +253,10 @@ pub struct DesignTask {
     pub u: DesignAxisInput,
     /// The second parameter (vertical).
     pub v: DesignAxisInput,
-    /// The workspace sweep of every design, as the `sweep` task takes it
-    /// (`refineBoundary` and `refineExtremes` default to false here, and
-    /// the exact checks are not run).
+    /// The workspace sweep of every design, as the `sweep` task takes it,
+    /// but without `threads` or `budget` (`refineBoundary` and
+    /// `refineExtremes` default to false here, and the exact checks are
+    /// not run).
     pub sweep: SweepTask,
     /// Threads to sweep the designs on, natively (default: every core; 1:
     /// serial; the answer is the same bit for bit). The wasm build has

@@ -16,7 +16,7 @@ use super::geometry::Geometry;
 use super::limits::Limits;
 use super::parallel::Pool;
 use super::pose::PoseVar;
-use super::workspace::{sweep, Axis, CellSpec, Extreme, Objective, Plane, Refinement, Sweep};
+use super::workspace::{sweep, Axis, CellSpec, CellStatus, Extreme, Objective, Plane, Refinement, Sweep};
 
 /// A parameter of the design a chart varies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -123,13 +123,17 @@ pub struct DesignIndices {
     pub cells: usize,
     /// Reachable cells (regular or at an IKS of the mode).
     pub reachable: usize,
-    /// The maximax of the direct max error per input (Algorithm 1).
+    /// Cells per status, indexed by status code.
+    pub by_status: [usize; CellStatus::ALL.len()],
+    /// The maximax of the direct max error per input (Algorithm 1);
+    /// refined between the cells where the sweep refined it.
     pub maximax: [Option<Extreme>; 3],
     /// The paper's minimax of the inverse max actuator error per input
-    /// (Algorithm 2).
+    /// (Algorithm 2); refined where the sweep refined it.
     pub minimax: [Option<Extreme>; 3],
     /// The minimum of the guaranteed tolerance's scale s* (with a pose
-    /// spec in the cell spec), and the component binding there.
+    /// spec in the cell spec; refined where the sweep refined it), and
+    /// the component binding there.
     pub guaranteed: Option<(Extreme, Option<PoseVar>)>,
     /// The smallest |det| of the mode matrix over the reachable cells.
     pub min_abs_det: Option<f64>,
@@ -139,9 +143,16 @@ pub struct DesignIndices {
 }
 
 impl DesignIndices {
-    /// The indices of sweep `s`.
+    /// The indices of sweep `s`: each extreme the sweep refined is its
+    /// refined value (never worse than the grid's), as a sweep reports it.
     pub fn of(s: &Sweep) -> DesignIndices {
         let reachable = s.status.iter().filter(|c| c.reachable()).count();
+        let mut by_status = [0; CellStatus::ALL.len()];
+        for &c in &s.status {
+            by_status[c as usize] += 1;
+        }
+        let best = |o: Objective| s.refined(o).map(|r| r.extreme).or_else(|| s.extreme(o));
+        let binding = s.refined(Objective::Guaranteed).and_then(|r| r.binding).or(s.guaranteed_binding);
         let min_abs_det = s
             .status
             .iter()
@@ -152,9 +163,10 @@ impl DesignIndices {
         DesignIndices {
             cells: s.status.len(),
             reachable,
-            maximax: [0, 1, 2].map(|k| s.extreme(Objective::DirectMax(k))),
-            minimax: [0, 1, 2].map(|k| s.extreme(Objective::InverseMax(k))),
-            guaranteed: s.extreme(Objective::Guaranteed).map(|e| (e, s.guaranteed_binding)),
+            by_status,
+            maximax: [0, 1, 2].map(|k| best(Objective::DirectMax(k))),
+            minimax: [0, 1, 2].map(|k| best(Objective::InverseMax(k))),
+            guaranteed: best(Objective::Guaranteed).map(|e| (e, binding)),
             min_abs_det,
             conditioning_index: global_conditioning_index(s),
         }
@@ -223,7 +235,8 @@ pub fn design_chart(
     let one = |iu: usize, iv: usize| {
         let at = [u.axis.value(iu), v.axis.value(iv)];
         let indices = design(base, [u.parameter, v.parameter], at).and_then(|(g, l)| {
-            let spec = CellSpec { geometry: &g, limits: &l, conditioning: true, ..*base };
+            // The indices take no budget: its per-cell sums are not computed.
+            let spec = CellSpec { geometry: &g, limits: &l, conditioning: true, budget: None, ..*base };
             sweep(&spec, plane, refine).map(|s| DesignIndices::of(&s))
         });
         DesignRow { at, indices }

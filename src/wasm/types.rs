@@ -92,7 +92,7 @@ export interface DesignRowOut {
   u: number; v: number; error: string | null; cells: number; reachable: number;
   reachableFraction: number | null; maximax: [number | null, number | null, number | null];
   minimax: [number | null, number | null, number | null]; guaranteedTolerance: Vec3 | null;
-  binding: string | null; minAbsDet: number | null; conditioningIndex: number | null;
+  binding: string | null; guaranteeFailure: string | null; minAbsDet: number | null; conditioningIndex: number | null;
 }
 export interface DesignResult {
   robot: RobotEcho; mode: [string, string, string]; parameters: [string, string];

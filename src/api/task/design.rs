@@ -58,6 +58,12 @@ impl Design {
             boundary: t.sweep.refine_boundary.unwrap_or(false),
             extremes: t.sweep.refine_extremes.unwrap_or(false),
         };
+        if t.sweep.budget.is_some() {
+            return Err(ApiError::new(
+                format!("{F}.sweep.budget"),
+                "a design chart has no budget index: chart the budget's map with the sweep task, or leave budget out",
+            ));
+        }
         if t.sweep.threads.is_some() {
             return Err(ApiError::new(
                 format!("{F}.sweep.threads"),
@@ -89,24 +95,32 @@ impl Design {
             .map(|r| {
                 let [u, v] = r.at;
                 match &r.indices {
-                    Ok(d) => DesignRowOut {
-                        u,
-                        v,
-                        error: None,
-                        cells: d.cells,
-                        reachable: d.reachable,
-                        reachable_fraction: Some(d.reachable_fraction()),
-                        maximax: d.maximax.map(|e| e.map(|e| e.value)),
-                        minimax: d.minimax.map(|e| e.map(|e| e.value)),
-                        guaranteed_tolerance: d
-                            .guaranteed
-                            .zip(weights)
-                            .filter(|((e, _), _)| e.value.is_finite())
-                            .map(|((e, _), w)| arr3(&(w * e.value))),
-                        binding: d.guaranteed.and_then(|(_, b)| b).map(|b| b.name().into()),
-                        min_abs_det: d.min_abs_det,
-                        conditioning_index: d.conditioning_index,
-                    },
+                    Ok(d) => {
+                        let failure = self.sweep.region_failure(d.cells, d.reachable, &d.by_status);
+                        DesignRowOut {
+                            u,
+                            v,
+                            error: None,
+                            cells: d.cells,
+                            reachable: d.reachable,
+                            reachable_fraction: Some(d.reachable_fraction()),
+                            maximax: d.maximax.map(|e| e.map(|e| e.value)),
+                            minimax: d.minimax.map(|e| e.map(|e| e.value)),
+                            guaranteed_tolerance: d
+                                .guaranteed
+                                .zip(weights)
+                                .filter(|((e, _), _)| e.value.is_finite() && failure.is_none())
+                                .map(|((e, _), w)| arr3(&(w * e.value))),
+                            binding: d
+                                .guaranteed
+                                .filter(|_| failure.is_none())
+                                .and_then(|(_, b)| b)
+                                .map(|b| b.name().into()),
+                            guarantee_failure: failure,
+                            min_abs_det: d.min_abs_det,
+                            conditioning_index: d.conditioning_index,
+                        }
+                    }
                     Err(e) => DesignRowOut {
                         u,
                         v,
@@ -118,6 +132,7 @@ impl Design {
                         minimax: [None; 3],
                         guaranteed_tolerance: None,
                         binding: None,
+                        guarantee_failure: None,
                         min_abs_det: None,
                         conditioning_index: None,
                     },

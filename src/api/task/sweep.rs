@@ -235,16 +235,7 @@ impl Sweep {
         let refined = s.refined(Objective::Guaranteed);
         let binding = refined.and_then(|r| r.binding).or(s.guaranteed_binding);
         let scale = min.map(|e| e.refined.map_or(e.value, |r| r.value));
-        let unreachable = c.cells - c.reachable;
-        let failure = (self.require_reachable && unreachable > 0).then(|| {
-            let why: Vec<String> = CellStatus::ALL
-                .iter()
-                .zip(&c.by_status)
-                .filter(|(s, &n)| n > 0 && !s.reachable())
-                .map(|(s, n)| format!("{n} {}", s.name()))
-                .collect();
-            format!("the region is not all reachable: {unreachable} of {} cells are not ({})", c.cells, why.join(", "))
-        });
+        let failure = self.region_failure(c.cells, c.reachable, &c.by_status);
         let at = min.map(|e| e.refined.map_or((e.u, e.v), |r| (r.u, r.v)));
         let exact = match (at, scale) {
             (Some((u, v)), Some(sc)) if self.exact_checks => {
@@ -263,6 +254,22 @@ impl Sweep {
             region_ok: failure.is_none(),
             failure,
         }
+    }
+
+    /// Why the region fails the spec under `requireReachable` (some of its
+    /// `cells` are not reachable), from the cells per status; `None`
+    /// when it does not fail.
+    pub(crate) fn region_failure(&self, cells: usize, reachable: usize, by_status: &[usize]) -> Option<String> {
+        let unreachable = cells - reachable;
+        (self.require_reachable && unreachable > 0).then(|| {
+            let why: Vec<String> = CellStatus::ALL
+                .iter()
+                .zip(by_status)
+                .filter(|(s, &n)| n > 0 && !s.reachable())
+                .map(|(s, n)| format!("{n} {}", s.name()))
+                .collect();
+            format!("the region is not all reachable: {unreachable} of {cells} cells are not ({})", why.join(", "))
+        })
     }
 
     /// The budget over the region: the maximax per component, the

@@ -195,10 +195,12 @@ pub fn design_cell(
     let flat = iv * frame.u.count + iu;
     let design = row(flat)?;
     let value = index.value(&design).map(|x| x * frame.value_factor);
+    let guarantee = matches!(index, DesignIndex::GuaranteedTolerance(_));
     let reason = match (&design.error, value) {
         (_, Some(_)) => None,
         (Some(e), None) => Some(e.clone()),
         (None, None) if design.reachable == 0 => Some("no reachable cell in the swept region".into()),
+        (None, None) if guarantee && design.guarantee_failure.is_some() => design.guarantee_failure.clone(),
         (None, None) => Some(format!("the design's sweep gives no {}", index.label())),
     };
     let (u, v) = (design.u * frame.u_factor, design.v * frame.v_factor);
