@@ -121,11 +121,14 @@ function runBudget() {
   const status = $('budget-status');
   const req = readForm('budget', readBudgetRequest, status, 'Some tolerances need a number.');
   if (!req) {
-    if (!status.classList.contains('error')) {
+    // A check still running is of the fields before: cancelled, so that
+    // its answer does not show over this; the same request later runs anew.
+    budgeter.cancel();
+    state.budgetKey = '';
+    if (status.classList.contains('error')) panel.dataset.state = 'error';
+    else {
       clearMarks('budget');
-      budgeter.cancel();
       state.budget = null;
-      state.budgetKey = '';
       status.textContent = HINT;
       panel.dataset.state = 'idle';
       for (const id of ['budget-components', 'budget-synthesis', 'budget-exact-out', 'budget-mc-out']) fill($(id));

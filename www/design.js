@@ -163,29 +163,44 @@ export function chartHover(event) {
   fill(out, h('span', { id: 'design-hover-text', dataset: { index: String(c.index), value: c.value == null ? '' : String(c.value) }, text: c.text }));
 }
 
-/** The form's field of a design parameter (the request field it sets), or null. */
+/**
+ * The form field a design parameter sets: the one whose `data-path` is the
+ * request field the parameter names (`geometry.<name>` or
+ * `limits.<name>`), or null when the form has none.
+ */
 function formField(name) {
-  const leg = /^legAngles\[(\d)\]$/.exec(name);
-  const branch = /^branchAngles\[(\d)\]$/.exec(name);
-  if (leg) return `geo-leg-${leg[1]}`;
-  if (branch) return `geo-branch-${branch[1]}`;
-  return { a: 'geo-a', h: 'geo-h', 'stroke[1]': 'lim-stroke-1', maxTilt: 'lim-tilt' }[name] ?? null;
+  const paths = [`geometry.${name}`, `limits.${name}`];
+  return [...document.querySelectorAll('[data-path]')].find((el) => paths.includes(el.dataset.path)) ?? null;
 }
 
-/** Load the clicked design's two parameters into the form and run `analyse`. */
+const ANGLE = /^(legAngles|branchAngles)\[/;
+
+/**
+ * Load the clicked design's two parameters into the form and run
+ * `analyse`; the form then holds the robot the core charted (it varies
+ * one angle and keeps the base's others). When a parameter has no form
+ * field, nothing is loaded and `#design-loaded` says which.
+ */
 export function chartClick(event, analyse) {
   const c = hit(event);
   if (!c) return;
-  c.parameters.forEach((name, k) => {
-    const id = formField(name);
-    if (!id) return;
-    if (id.startsWith('geo-branch-') && $('geo-branch-same').checked) {
-      // A branch angle of its own: the others keep the legs' angles.
-      $('geo-branch-same').checked = false;
-      $('geo-branch-same').dispatchEvent(new Event('change', { bubbles: true }));
-    }
-    setField(id, parameter(name).kind, c.values[k]);
-  });
-  $('design-loaded').textContent = `loaded: ${c.text}`;
+  const loaded = $('design-loaded');
+  const fields = c.parameters.map(formField);
+  const missing = c.parameters.filter((_, k) => !fields[k]);
+  loaded.classList.toggle('bad', missing.length > 0);
+  if (missing.length) {
+    loaded.textContent = `cannot load this design: the form has no field for ${missing.join(', ')}`;
+    return;
+  }
+  if (c.parameters.some((name) => ANGLE.test(name)) && $('geo-branch-same').checked) {
+    // The core varies one angle and keeps the base's others (a leg's
+    // branch too): the branch angles become fields of their own, holding
+    // the base's, which "same" made the legs'.
+    for (let i = 0; i < 3; i++) $(`geo-branch-${i}`).value = $(`geo-leg-${i}`).value;
+    $('geo-branch-same').checked = false;
+    $('geo-branch-same').dispatchEvent(new Event('change', { bubbles: true }));
+  }
+  fields.forEach((el, k) => setField(el.id, parameter(c.parameters[k]).kind, c.values[k]));
+  loaded.textContent = `loaded: ${c.text}`;
   analyse();
 }

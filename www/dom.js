@@ -85,6 +85,8 @@ const waiting = new Map();
 const visibility = new IntersectionObserver(
   (entries) => {
     for (const e of entries) {
+      // For tests and tools: what the observer last reported.
+      e.target.dataset.onScreen = String(e.isIntersecting);
       if (!e.isIntersecting) {
         onScreen.delete(e.target);
         continue;

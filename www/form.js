@@ -76,12 +76,15 @@ export class Reader {
  * Read a request with `read(reader)` after clearing the marks of `scope`
  * and the error look of `status`. Fields that need a number are marked and
  * `complaint` goes to `status`; then, or when `read` has no request, null.
+ * When every field has its number, a `complaint` left in `status` goes:
+ * a caller whose request is the last one returns without writing `status`.
  */
 export function readForm(scope, read, status, complaint) {
   clearMarks(scope);
   status.classList.remove('error');
   const r = new Reader();
   const req = read(r);
+  if (!r.problems.length && status.textContent === complaint) status.textContent = '';
   if (req == null || !r.problems.length) return req;
   r.report(scope);
   status.textContent = complaint;

@@ -35,11 +35,14 @@ function normalizePath(path) {
 }
 
 /**
- * Map paths of sweep, trajectory, specification and budget requests onto
- * the analysis form, a sweep's (or a budget's) spec onto the Specification
- * panel and a sweep's budget onto the Error budget panel.
+ * Map paths of sweep, design, trajectory, specification and budget
+ * requests onto the analysis form (a design's sweep as the map's), a
+ * sweep's (or a budget's) spec onto the Specification panel and a sweep's
+ * budget onto the Error budget panel.
  */
 function translatePath(path, scope) {
+  // A design chart sweeps each design with the map's sweep request.
+  path = path.replace(/^task\.design\.sweep(?=\.|\[|$)/, 'task.sweep');
   const spec = /^task\.(sweep|specification|budget)\.(poseSpec|weights)(.*)$/;
   const s = path.match(spec);
   if (s) return `task.specification.${s[2]}${s[3]}`;
@@ -49,7 +52,7 @@ function translatePath(path, scope) {
   const b = path.match(/^task\.sweep\.budget\.(tolerances|free)(.*)$/);
   if (b) return `task.budget.${b[1]}${b[2]}`;
   if (m) return `task.analysis.${m[2]}${m[3]}`;
-  if (scope === 'sweep' && path.startsWith('task.sweep.fixedValue')) {
+  if ((scope === 'sweep' || scope === 'design') && path.startsWith('task.sweep.fixedValue')) {
     return `task.analysis.inputs[${Number($('map-fixed').value) || 0}]`;
   }
   return path;

@@ -142,7 +142,7 @@ function renderMotion(res) {
   fill($('statics-out'), st
     ? table({
       head: ['statics', 'leg 1', 'leg 2', 'leg 3'],
-      rows: [[cell('actuator force (N)', { th: true }), ...st.forces.map((f, i) => cell(fmt(f), { id: `force-${i + 1}` }))]],
+      rows: [[cell(`actuator force (${U.unitOf('force').unit})`, { th: true }), ...st.forces.map((f, i) => cell(U.show('force', f), { id: `force-${i + 1}` }))]],
       className: 'grid',
     })
     : h('p', { class: 'hint', text: 'Enter a wrench to get the actuator forces.' }));
@@ -249,8 +249,10 @@ const shown = new WeakMap();
 function renderChanged(panel, data, render) {
   const key = JSON.stringify([data, U.displayUnits()]);
   if (shown.get(panel) === key) return;
+  // Forgotten before the render: one that throws leaves its partial
+  // content unkeyed, so the same data (or the old data) builds it again.
+  shown.delete(panel);
   render();
-  // After the render: one that threw is tried again with the same data.
   shown.set(panel, key);
 }
 

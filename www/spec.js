@@ -115,11 +115,14 @@ function runSpec() {
   const status = $('spec-status');
   const req = readForm('specification', readSpecRequest, status, 'Some spec fields need a number.');
   if (!req) {
-    if (!status.classList.contains('error')) {
+    // A check still running is of the fields before: cancelled, so that
+    // its answer does not show over this; the same request later runs anew.
+    specifier.cancel();
+    state.specKey = '';
+    if (status.classList.contains('error')) panel.dataset.state = 'error';
+    else {
       clearMarks('specification');
-      specifier.cancel();
       state.spec = null;
-      state.specKey = '';
       status.textContent = HINT;
       panel.dataset.state = 'idle';
       for (const id of ['spec-required', 'spec-paper', 'spec-exact-out', 'spec-components', 'spec-mc-out']) fill($(id));

@@ -409,10 +409,14 @@ test('clicking the heatmap moves the robot to that cell', async () => {
 test('panels out of view are drawn when scrolled to, with the latest numbers', async () => {
   const { page } = main;
   const matrices = () => page.$$eval('figure.matrix button.copy', (b) => b.map((x) => x.dataset.tsv).join('|'));
-  // Start from the Jacobians of the current pose: drawn once on screen
-  // (the observer reports within two frames).
+  // Start from the Jacobians of the current pose: drawn once the observer
+  // reports them on screen (dom.js's data-on-screen), and showing the
+  // analysis's mode matrix (as its copy button holds it).
   await page.$eval('#jacobians', (e) => e.scrollIntoView());
-  await page.evaluate(() => new Promise((r) => requestAnimationFrame(() => requestAnimationFrame(r))));
+  await page.waitForSelector('#jacobians[data-on-screen="true"]', { state: 'attached', timeout: TIMEOUT });
+  const pageState = await page.evaluateHandle(async () => (await import('./state.js')).state);
+  await page.waitForFunction((state) => document.querySelector('figure.matrix button[aria-label="copy mode matrix"]')?.dataset.tsv
+    === state.analysis.jacobians.mode.matrix.map((r) => r.map(String).join('\t')).join('\n'), pageState, { timeout: TIMEOUT });
   const before = await matrices();
   await page.evaluate(() => window.scrollTo(0, document.body.scrollHeight));
   const offScreen = await page.$eval('#jacobians', (e) => {
@@ -420,6 +424,8 @@ test('panels out of view are drawn when scrolled to, with the latest numbers', a
     return r.bottom < -200 || r.top > innerHeight + 200;
   });
   assert.ok(offScreen, 'the Jacobians are still on screen at the bottom of the page');
+  // The observer's report first: an input before it would render at once.
+  await page.waitForSelector('#jacobians[data-on-screen="false"]', { state: 'attached', timeout: TIMEOUT });
   await page.fill('#input-0', '230');
   await page.waitForFunction(() => Math.abs(parseFloat(document.querySelector('#pose-z').textContent) - 230) < 1e-9, null, { timeout: TIMEOUT });
   assert.equal(await matrices(), before, 'off-screen matrices were rebuilt');
@@ -461,7 +467,9 @@ async function chooseUnits(page, length, angle) {
   await page.selectOption('#unit-angle', angle);
   await page.waitForFunction(([l, a]) => [...document.querySelectorAll('[data-unit="length"]')].every((e) => e.textContent === l)
     && [...document.querySelectorAll('[data-unit="angle"]')].every((e) => e.textContent === a), [length, angle], { timeout: TIMEOUT });
-  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  // The analysis shown again in them: the pose table's unit column.
+  await page.waitForFunction(([l, a]) => document.querySelector('#pose-x')?.nextElementSibling.textContent === l
+    && document.querySelector('#pose-alpha')?.nextElementSibling.textContent === a, [length, angle], { timeout: TIMEOUT });
 }
 
 test('specification panel: the required accuracy for a typed spec is the core\'s, with the histogram drawn', async () => {
@@ -869,7 +877,8 @@ test('each copy button is named after its matrix, and can copy the labels too', 
   await page.check('#copy-labels');
   await jfijm.click();
   await page.waitForFunction(() => document.querySelector('figure.matrix button[aria-label="copy JFIJM"]').textContent !== 'copy JFIJM', null, { timeout: TIMEOUT });
-  if ((await jfijm.textContent()) === 'copied') assert.equal(await page.evaluate(() => navigator.clipboard.readText()), labelled);
+  assert.equal(await jfijm.textContent(), 'copied');
+  assert.equal(await page.evaluate(() => navigator.clipboard.readText()), labelled);
   await page.uncheck('#copy-labels');
 });
 
@@ -1176,7 +1185,9 @@ test('the link is short and round-trips every control', async () => {
   await page.uncheck('#spec-exact');
   await page.fill('#budget-tol-0', '10');
   await page.check('#copy-labels');
-  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  // The analysis of the typed pose is shown (x = 12 mm, z = 190 mm).
+  await page.waitForFunction(() => parseFloat(document.querySelector('#pose-x').textContent) === 12
+    && parseFloat(document.querySelector('#pose-z').textContent) === 190, null, { timeout: TIMEOUT });
   await page.waitForFunction(() => location.hash.includes('copy-labels=1'), null, { timeout: TIMEOUT });
   const hash = await page.evaluate(() => location.hash);
   for (const part of ['mode=x,y,z', 'map-log=1', 'map-robust=1', 'traj-kind=line', 'view-yaw=-20', 'tol-q-1=2', `unit-angle=${encodeURIComponent('″')}`]) assert.ok(hash.includes(part), `${part} is not in ${hash}`);
@@ -1325,6 +1336,93 @@ test('design chart: the pool draws it, the hover reads the core\'s row, a click 
   await page.click('#design-run');
   await page.waitForFunction(() => /^4 designs/.test(document.querySelector('#design-status').textContent), null, { timeout: TIMEOUT });
   assert.equal(await page.$eval('#design', (e) => e.dataset.state), 'drawn');
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('design chart over a leg angle: a click analyses the robot the core charted, its branch angles kept', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  // A leg angle typed while "branch angles equal the leg angles" is
+  // checked: the (disabled) branch field keeps its old value.
+  await page.click('#geometry-box summary');
+  assert.equal(await page.isChecked('#geo-branch-same'), true);
+  await type(page, '#geo-leg-1', Number(await page.inputValue('#geo-leg-1')) + 5);
+  await type(page, '#map-u-count', 9);
+  await type(page, '#map-v-count', 9);
+  await page.selectOption('#design-u-param', 'legAngles[0]');
+  await page.selectOption('#design-v-param', 'h');
+  await type(page, '#design-u-count', 3);
+  await type(page, '#design-v-count', 3);
+  await page.$eval('#design', (e) => e.scrollIntoView());
+  await page.click('#design-run');
+  await page.waitForSelector('#design[data-state="drawn"]', { timeout: TIMEOUT });
+  // The core's design of cell (2, 1): its row, and the chart's base robot.
+  const core = await page.$eval('#design', async (e) => {
+    const wasm = await import('./pkg/psp3.js');
+    const req = JSON.parse(e.dataset.request);
+    return { row: JSON.parse(wasm.run_json(e.dataset.request)).design.designs[1 * 3 + 2], geometry: req.geometry };
+  });
+  assert.equal(core.row.error, null, 'the design is not a robot');
+  assert.ok(Math.abs(core.row.u - core.geometry.legAngles[0]) > 1e-3, 'the design has the base\'s leg angle');
+  assert.equal(core.geometry.branchAngles, undefined, 'the chart\'s base has branch angles of its own');
+  const want = {
+    legAngles: [core.row.u, core.geometry.legAngles[1], core.geometry.legAngles[2]],
+    branchAngles: core.geometry.legAngles,
+    h: core.row.v,
+  };
+  const at = await designPoint(page, 2, 1);
+  await page.mouse.click(at.x, at.y);
+  await page.waitForFunction(() => /^loaded: /.test(document.querySelector('#design-loaded').textContent), null, { timeout: TIMEOUT });
+  assert.equal(await page.$eval('#results', (e) => e.dataset.state), 'ready');
+  const robot = await page.evaluate(async () => (await import('./state.js')).state.analysis.robot);
+  const near = (got, wanted, what) => assert.ok(Math.abs(got - wanted) < 1e-9, `${what}: analysed ${got}, charted ${wanted}`);
+  for (let i = 0; i < 3; i++) {
+    near(robot.legAngles[i], want.legAngles[i], `legAngles[${i}]`);
+    near(robot.branchAngles[i], want.branchAngles[i], `branchAngles[${i}]`);
+  }
+  near(robot.h, want.h, 'h');
+  assert.equal(await page.isChecked('#geo-branch-same'), false, 'the branch angles are not fields of their own');
+  assert.equal(await page.isEnabled('#geo-branch-0'), true);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('a "need a number" complaint goes once the field has its number again', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const old = await page.inputValue('#map-u-min');
+  await type(page, '#map-u-min', '');
+  await page.waitForFunction(() => /need a number/.test(document.querySelector('#map-status').textContent), null, { timeout: TIMEOUT });
+  // The old value back: the map's request is the one drawn, so no sweep runs.
+  await type(page, '#map-u-min', old);
+  await page.waitForFunction(() => !document.querySelector('#map-u-min').classList.contains('invalid'), null, { timeout: TIMEOUT });
+  const status = await page.textContent('#map-status');
+  assert.ok(!/need a number/.test(status), `the map's status still says “${status}”`);
+  assert.equal(await page.$eval('#maps', (e) => e.dataset.state), 'drawn');
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('a spec field made invalid while a Monte-Carlo runs: the running check is cancelled, its answer never shown', async () => {
+  const { page, log } = await open(base);
+  const most = (await facts(page)).specification.limits.maxSamples;
+  await type(page, '#spec-mc-samples', most);
+  await type(page, '#spec-z', 10);
+  // How long the check takes here: the same check (another seed) is timed by it.
+  await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
+  const ms = Number(/checked in (\d+) ms/.exec(await page.textContent('#spec-status'))?.[1]);
+  assert.ok(ms > 300, `the check took ${ms} ms: too fast to be overtaken`);
+  await type(page, '#spec-mc-seed', 7);
+  await page.waitForSelector('#spec[data-state="running"]', { timeout: TIMEOUT });
+  // One weight typed: the other two need a number.
+  await type(page, '#spec-w-0', 2);
+  await page.waitForFunction(() => /need a number/.test(document.querySelector('#spec-status').textContent), null, { timeout: TIMEOUT });
+  const complaint = await page.textContent('#spec-status');
+  await page.waitForTimeout(1.5 * ms + 1000);
+  assert.equal(await page.textContent('#spec-status'), complaint, 'the check\'s answer replaced the field problem');
+  assert.equal(await page.$eval('#spec', (e) => e.dataset.state), 'error');
+  assert.equal(await page.evaluate(async () => (await import('./core.js')).specifier.busy), false, 'the check still runs');
   assert.deepEqual(log.errors, []);
   await page.close();
 });
