@@ -201,3 +201,32 @@ fn the_cli_runs_a_specification() {
     let v: Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["specification"]["guaranteed"]["binding"].as_str().map(str::len).map(|n| n > 0), Some(true));
 }
+
+/// At the guaranteed box of a small spec the exact worst case meets the
+/// spec up to rounding: its excess over the linear bound is second order,
+/// a fraction of the spec that shrinks with it (y of XYZ here: 2.7·10⁻⁶
+/// at ±1 µm, so 10⁻⁹ and less at ±1 nm and below), while the exact error
+/// is a difference of two solved poses, which rounding leaves uncertain by
+/// some 10⁻¹⁷: a relative slack alone failed a picometre spec by noise (a
+/// reviewer's case: Zαβ at (0.2, 0.3, 0.2), z ±10⁻¹² m). A box 1 % larger
+/// still fails.
+#[test]
+fn the_exact_check_of_a_small_specs_guaranteed_box_holds_down_to_the_smallest_half_width() {
+    for t in [1e-12, 1e-11, 1e-10, 1e-9] {
+        for (mode, inputs, component) in [
+            (json!(["z", "alpha", "beta"]), json!([0.2, 0.3, 0.2]), "z"),
+            (json!(["z", "alpha", "beta"]), json!([0.2, 0.3, 0.2]), "alpha"),
+            (json!(["x", "y", "z"]), json!([0.0214, 0.037, 0.2]), "y"),
+        ] {
+            let s = run(json!({ "mode": mode, "inputs": inputs, "poseSpec": { component: t } })).unwrap();
+            let e = &s["exact"];
+            assert_eq!(e["holds"], true, "{component} ±{t}: {e}");
+        }
+    }
+    let s = run(json!({ "mode": ["x","y","z"], "inputs": [0.0214, 0.037, 0.2], "poseSpec": { "z": 1e-5 } })).unwrap();
+    let tol: Vec<f64> =
+        s["guaranteed"]["actuatorTolerance"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap() * 1.01).collect();
+    let larger = run(json!({ "mode": ["x","y","z"], "inputs": [0.0214, 0.037, 0.2], "poseSpec": { "z": 1e-5 }, "actuatorTolerance": tol }))
+        .unwrap();
+    assert_eq!(larger["exact"]["holds"], false, "{}", larger["exact"]);
+}

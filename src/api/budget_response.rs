@@ -183,7 +183,7 @@ pub struct VertexCheckOut {
     pub ratio: Option<f64>,
     /// The spec's half-width.
     pub spec: Option<f64>,
-    /// exact ≤ spec (to 10⁻⁶ of it).
+    /// exact ≤ spec (to 10⁻⁶ of it and 10⁻¹⁵: `defaults::within_spec`).
     pub holds: Option<bool>,
 }
 

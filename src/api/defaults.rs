@@ -112,11 +112,23 @@ pub const WEIGHT_RANGE: [f64; 2] = [1e-6, 1e6];
 /// Whether a specification runs the exact check when a request does not say.
 pub const DEFAULT_EXACT: bool = true;
 /// `exact.holds` allows the exact worst case to exceed a half-width by
-/// this fraction of it: far below any physical meaning, above the
-/// accuracy of the solves (a loop residual of 10⁻¹³ m), so that a
-/// component linear in δq does not fail its own guaranteed bound by
-/// rounding.
+/// this fraction of it ([`within_spec`]): far below any physical meaning,
+/// so that a component linear in δq does not fail its own guaranteed
+/// bound by rounding.
 pub const HOLDS_RELATIVE_SLACK: f64 = 1e-6;
+/// …and by this much, m or rad ([`within_spec`]): the exact error is the
+/// difference of two solved poses of about 0.1 m, which rounding leaves
+/// uncertain by some 10⁻¹⁷, so at the smallest half-widths (10⁻¹²) a
+/// relative slack alone fails every component by noise.
+pub const HOLDS_ABSOLUTE_SLACK: f64 = 1e-15;
+
+/// Whether an exact error `worst` is within the half-width `t`, to
+/// [`HOLDS_RELATIVE_SLACK`] of it and [`HOLDS_ABSOLUTE_SLACK`]: the one
+/// home of `holds` in the exact checks (a specification's worst case, a
+/// budget's vertex checks).
+pub fn within_spec(worst: f64, t: f64) -> bool {
+    worst <= t * (1.0 + HOLDS_RELATIVE_SLACK) + HOLDS_ABSOLUTE_SLACK
+}
 /// Above this exact/linear ratio of a box's worst error the first-order
 /// bound is flagged unreliable (issue 10).
 pub const FIRST_ORDER_RATIO_LIMIT: f64 = 1.05;

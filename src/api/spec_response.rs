@@ -124,7 +124,7 @@ pub struct ExactOut {
     /// The δq (m) attaining each worst case.
     pub worst_at: [[f64; 3]; 6],
     /// No solve failed and every constrained component's worst ≤ its
-    /// spec (to 10⁻⁶ of it: `defaults::HOLDS_RELATIVE_SLACK`).
+    /// spec (to 10⁻⁶ of it and 10⁻¹⁵: `defaults::within_spec`).
     pub holds: bool,
     /// Solves that failed (the box leaves the branch there).
     pub failed_solves: usize,

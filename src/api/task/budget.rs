@@ -5,7 +5,7 @@
 //! shares live here too.
 
 use super::super::budget_response::*;
-use super::super::defaults::{BUDGET_SWEEP_MONTE_CARLO_SAMPLES, HOLDS_RELATIVE_SLACK};
+use super::super::defaults::{within_spec, BUDGET_SWEEP_MONTE_CARLO_SAMPLES};
 use super::super::error::ApiError;
 use super::super::request::{BudgetTask, PoseSpecInput};
 use super::super::response::Extreme;
@@ -234,7 +234,7 @@ pub(crate) fn vertex_checks(
                 exact,
                 ratio: exact.filter(|_| linear > 0.0).map(|x| x / linear),
                 spec: Some(t),
-                holds: exact.map(|x| x <= t * (1.0 + HOLDS_RELATIVE_SLACK)),
+                holds: exact.map(|x| within_spec(x, t)),
             }
         })
         .collect()

@@ -6,7 +6,7 @@
 use nalgebra::Vector3;
 
 use super::super::defaults::{
-    DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED, HOLDS_RELATIVE_SLACK,
+    within_spec, DEFAULT_BINS, DEFAULT_DISTRIBUTION, DEFAULT_EXACT, DEFAULT_MONTE_CARLO_SAMPLES, DEFAULT_SEED,
     MAX_BINS, MAX_MONTE_CARLO_SAMPLES, MAX_SEED, MAX_TOLERANCE,
 };
 use super::super::error::ApiError;
@@ -248,10 +248,10 @@ pub(crate) fn monte_carlo_options(
 
 /// The exact worst case `w` against the pose spec `spec`: it holds when no
 /// solve failed and every constrained component's worst case is within
-/// its half-width (to [`HOLDS_RELATIVE_SLACK`] of it). The sweep's check
+/// its half-width ([`within_spec`]). The sweep's check
 /// at its binding cell reads the same.
 pub(crate) fn exact_out(spec: &PoseSpec, w: &ExactWorst) -> ExactOut {
-    let within = spec.constrained().all(|(v, t)| w.worst[v.index()] <= t * (1.0 + HOLDS_RELATIVE_SLACK));
+    let within = spec.constrained().all(|(v, t)| within_spec(w.worst[v.index()], t));
     ExactOut {
         worst: w.worst,
         linear: w.linear,
