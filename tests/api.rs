@@ -239,6 +239,12 @@ fn malformed_requests_name_the_field() {
             "task.trajectory.path",
             "sample 0 (t = 0 s): alpha = 1.75 rad is beyond ±90°",
         ),
+        // A path of samples needs two: its rates are differences between them.
+        (
+            r#"{"task": {"trajectory": {"mode": ["z","alpha","beta"], "path": {"samples": {"times": [0], "inputs": [[0.2, 0, 0]]}}}}}"#,
+            "task.trajectory.path.samples.times",
+            "need 2 to",
+        ),
         // The branch is parsed once, before solving, with the names allowed.
         (
             r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2,0,0], "branch": "forward"}}}"#,
@@ -311,6 +317,8 @@ fn cli_prints_the_response_and_fails_with_a_json_error() {
     let out = child.wait_with_output().unwrap();
     let text = String::from_utf8(out.stdout).unwrap();
     assert!(text.contains("200.0000 mm") && text.contains("det mode 11.7487"), "{text}");
+    // The paper's home-pose volume, 3.085e-4 m·deg², in SI with its unit.
+    assert!(text.contains("volume 9.3990e-8 m·rad²"), "{text}");
 
     let mut child = Command::new(bin).stdin(Stdio::piped()).stdout(Stdio::piped()).spawn().unwrap();
     child.stdin.take().unwrap().write_all(br#"{"task": {"bogus": {}}}"#).unwrap();

@@ -92,26 +92,32 @@ fn read(path: Option<&str>) -> Result<String, String> {
     }
 }
 
-/// A human summary of an analysis: lengths in mm, angles in degrees.
+/// A human summary of an analysis: lengths in mm, angles in degrees, the
+/// inverse errors in µm (the units module's defaults for coordinates and
+/// for small errors), the error volume in SI with its unit.
 fn table(a: &AnalysisResult) -> String {
+    use psp3::api::units::Quantity;
     use std::fmt::Write;
     let mut s = String::new();
-    let deg = f64::to_degrees;
+    let (mm, deg, um) =
+        (Quantity::Length.default_unit(), Quantity::Angle.default_unit(), Quantity::Length.small_unit());
     let c = &a.solutions[a.chosen];
     let p = &c.pose;
     let _ = writeln!(s, "mode {:?}  branch {}  ({} solution(s) found)", a.mode, c.branch, a.solutions.len());
+    let (l, d) = (|x: f64| x * mm.factor, |x: f64| x * deg.factor);
+    let (lu, du) = (mm.name, deg.name);
     let _ = writeln!(
         s,
-        "pose   x {:9.4} mm  y {:9.4} mm  z {:9.4} mm  α {:8.4}°  β {:8.4}°  γ {:8.4}°",
-        p.x * 1e3,
-        p.y * 1e3,
-        p.z * 1e3,
-        deg(p.alpha),
-        deg(p.beta),
-        deg(p.gamma)
+        "pose   x {:9.4} {lu}  y {:9.4} {lu}  z {:9.4} {lu}  α {:8.4}{du}  β {:8.4}{du}  γ {:8.4}{du}",
+        l(p.x),
+        l(p.y),
+        l(p.z),
+        d(p.alpha),
+        d(p.beta),
+        d(p.gamma)
     );
-    let _ = writeln!(s, "q      {:9.4} {:9.4} {:9.4} mm", c.q[0] * 1e3, c.q[1] * 1e3, c.q[2] * 1e3);
-    let _ = writeln!(s, "b      {:9.4} {:9.4} {:9.4} mm", c.b[0] * 1e3, c.b[1] * 1e3, c.b[2] * 1e3);
+    let _ = writeln!(s, "q      {:9.4} {:9.4} {:9.4} {lu}", l(c.q[0]), l(c.q[1]), l(c.q[2]));
+    let _ = writeln!(s, "b      {:9.4} {:9.4} {:9.4} {lu}", l(c.b[0]), l(c.b[1]), l(c.b[2]));
     let _ = writeln!(s, "loop residual {:.2e} m; in workspace: {}", c.residual, c.in_workspace);
     for v in &c.violations {
         let _ = writeln!(s, "  violates {} on leg {}: {:.6}", v.limit, v.leg, v.value);
@@ -127,25 +133,24 @@ fn table(a: &AnalysisResult) -> String {
         g.rank_jc,
         if g.near_singular { "  NEAR SINGULAR" } else { "" }
     );
-    let unit = |k: usize| {
-        if psp3::model::PoseVar::from_name(&a.mode[k]).is_some_and(|v| v.is_angle()) {
-            (deg(1.0), "°")
-        } else {
-            (1e3, "mm")
-        }
-    };
-    if let Some(d) = &a.sensitivity.direct {
-        let _ = write!(s, "direct (δq = {:?} mm): max error", d.actuator_tolerance.map(|x| x * 1e3));
+    let var = |k: usize| psp3::model::PoseVar::from_name(&a.mode[k]);
+    let unit = |k: usize| if var(k).is_some_and(|v| v.is_angle()) { deg } else { mm };
+    if let Some(e) = &a.sensitivity.direct {
+        let _ = write!(s, "direct (δq = {:?} {lu}): max error", e.actuator_tolerance.map(l));
         for k in 0..3 {
-            let (f, u) = unit(k);
-            let _ = write!(s, "  {} {:.4} {u}", a.mode[k], d.max_error[k] * f);
+            let u = unit(k);
+            let _ = write!(s, "  {} {:.4} {}", a.mode[k], e.max_error[k] * u.factor, u.name);
         }
-        let _ = writeln!(s, "; volume {:.4e}", d.volume);
+        // The volume's unit: the product of the mode's inputs' SI units.
+        let si: Vec<&str> = (0..3).map(|k| var(k).map_or("?", |v| Quantity::of(v).si())).collect();
+        let _ = writeln!(s, "; volume {:.4e} {}", e.volume, product(&si));
     }
     let inv = &a.sensitivity.inverse;
     match &inv.max_actuator_error {
         Some(m) => {
-            let _ = writeln!(s, "inverse: max actuator error {:.4} {:.4} {:.4} µm", m[0] * 1e6, m[1] * 1e6, m[2] * 1e6);
+            let f = um.factor;
+            let _ =
+                writeln!(s, "inverse: max actuator error {:.4} {:.4} {:.4} {}", m[0] * f, m[1] * f, m[2] * f, um.name);
         }
         None => {
             let _ = writeln!(s, "inverse: unbounded (inverse-kinematics singularity of the mode)");
@@ -154,16 +159,29 @@ fn table(a: &AnalysisResult) -> String {
     s
 }
 
+/// A product of units with powers: `m·rad²` of `["m", "rad", "rad"]`.
+fn product(units: &[&str]) -> String {
+    let mut seen: Vec<(&str, usize)> = Vec::new();
+    for u in units {
+        match seen.iter_mut().find(|(n, _)| n == u) {
+            Some((_, k)) => *k += 1,
+            None => seen.push((u, 1)),
+        }
+    }
+    seen.iter().map(|(u, k)| format!("{u}{}", psp3::api::units::power(*k))).collect::<Vec<_>>().join("·")
+}
+
 /// A human summary of a budget: per pose component the worst-case and
 /// statistical error and the five largest groups, in µm and arc-seconds,
 /// then the synthesis.
 fn budget_table(b: &BudgetResult) -> String {
     use std::fmt::Write;
     let mut s = String::new();
-    let arcsec = 648_000.0 / std::f64::consts::PI;
+    use psp3::api::units::Quantity;
     let _ = writeln!(s, "mode {:?}  branch {}  inputs {:?}", b.mode, b.branch, b.inputs);
     for c in &b.components {
-        let (f, u) = if c.unit == "rad" { (arcsec, "″") } else { (1e6, "µm") };
+        let small = if c.unit == Quantity::Angle.si() { Quantity::Angle } else { Quantity::Length }.small_unit();
+        let (f, u) = (small.factor, small.name);
         let spec = c.spec.map(|t| format!("  spec ±{:.3} {u}", t * f)).unwrap_or_default();
         let _ =
             writeln!(s, "{:<6} worst {:9.3} {u}  statistical {:9.3} {u}{spec}", c.name, c.worst * f, c.statistical * f);

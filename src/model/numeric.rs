@@ -199,10 +199,15 @@ pub fn condition<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 
 /// its eigenvector v₁ from the cross products of the rows of A − λ₁I; λ₂
 /// as the larger eigenvalue of A on the plane ⟂ v₁ (the 2×2 formula,
 /// whose radicand is a sum of squares, so a double λ₂ = λ₃ costs no
-/// accuracy); and λ₃ = (det M)²/(λ₁λ₂), which keeps its relative accuracy
-/// near a singularity. κ = √(λ₁/λ₃). Agrees with [`condition`] to
-/// 1e-12 + 10 ε κ relative (`tests`; σ_min itself is known to ~ε κ in any
-/// method). Where λ₁ is (nearly) double, v₁ is undetermined — as at the
+/// accuracy; its entries from M on that plane, not from A, whose rounding
+/// ε λ₁ would swamp a small λ₂); and λ₃ = (det M)²/(λ₁λ₂), which keeps its
+/// relative accuracy near a singularity of rank 2. κ = √(λ₁/λ₃). Agrees
+/// with [`condition`] to 1e-12 + 10 ε κ σ₁/σ₂ relative (`tests`): ε κ
+/// when only σ₃ is small (σ_min itself is known to ~ε κ in any method),
+/// but up to ε κ² when σ₂ is as small as σ₃, where det M, a sum of
+/// products of entries of size σ₁, keeps only ε σ₁³ of its σ₁σ₂σ₃ (10⁻⁶
+/// relative at κ = 10⁷ with σ₂ = 10⁻⁵ σ₁; the statuses' grades and the
+/// conditioning index do not feel it). Where λ₁ is (nearly) double, v₁ is undetermined — as at the
 /// flat pose of Zαβ, σ = (√(2/3), √(2/3), √(1/3)) in homogeneous units —
 /// and the SVD answers. +∞ where det M = 0 or an entry is not finite.
 pub fn condition3(m: &Matrix3<f64>) -> f64 {
@@ -238,7 +243,10 @@ pub fn condition3(m: &Matrix3<f64>) -> f64 {
         Some(v1) => {
             let e1 = v1.cross(&nalgebra::Vector3::ith(v1.iamin(), 1.0)).normalize();
             let e2 = v1.cross(&e1);
-            let (x, y, z) = (e1.dot(&(a * e1)), e1.dot(&(a * e2)), e2.dot(&(a * e2)));
+            // On the plane ⟂ v₁ from M itself, not A = MᵀM: A's rounding
+            // (ε λ₁) would swamp a λ₂ far below λ₁.
+            let (b1, b2) = (m * e1, m * e2);
+            let (x, y, z) = (b1.norm_squared(), b1.dot(&b2), b2.norm_squared());
             let l2 = 0.5 * (x + z) + (0.25 * (x - z).powi(2) + y * y).sqrt();
             (l1 * l1 * l2 / (det * det)).sqrt()
         }
@@ -371,13 +379,29 @@ mod tests {
         // pseudo-random ones against the SVD. σ_min is known to ~ε κ
         // relative in any method (the rounding of M's entries).
         let rot = |a: f64, b: f64, c: f64| *nalgebra::Rotation3::from_euler_angles(a, b, c).matrix();
-        let cases = [(0.5, 0.25), (1.0, 1.0), (0.3, 1e-4), (0.9, 1e-8), (1e-3, 1e-3), (1.0, 0.5), (1.0, 1e-6)];
+        // σ₂ as small as σ₃ (a near rank-1 M) costs det M its accuracy:
+        // the bound grows by σ₁/σ₂.
+        let cases = [
+            (0.5, 0.25),
+            (1.0, 1.0),
+            (0.3, 1e-4),
+            (0.9, 1e-8),
+            (1e-3, 1e-3),
+            (1.0, 0.5),
+            (1.0, 1e-6),
+            (1.0, 2e-3),
+            (1e-3, 1e-4),
+            (1e-4, 1e-6),
+            (1e-5, 1e-7),
+        ];
         for (s2, s3) in cases {
             let d = Matrix3::from_diagonal(&nalgebra::Vector3::new(1.0, s2, s3));
-            let m = rot(0.3, -1.1, 2.0) * d * rot(-0.7, 0.4, 1.3);
-            let (k, tol) = (condition3(&m), 1e-12 + 10.0 * f64::EPSILON / s3);
-            assert!((k * s3 - 1.0).abs() < tol, "σ = (1, {s2}, {s3}): κ = {k}");
-            assert!((k / condition(&m) - 1.0).abs() < tol, "σ = (1, {s2}, {s3}): against the SVD");
+            for (a, b) in [((0.3, -1.1, 2.0), (-0.7, 0.4, 1.3)), ((1.3, 0.1, -2.0), (0.2, 1.4, -0.3))] {
+                let m = rot(a.0, a.1, a.2) * d * rot(b.0, b.1, b.2);
+                let (k, tol) = (condition3(&m), 1e-12 + 10.0 * f64::EPSILON / s3 / s2);
+                assert!((k * s3 - 1.0).abs() < tol, "σ = (1, {s2}, {s3}): κ = {k}");
+                assert!((k / condition(&m) - 1.0).abs() < tol, "σ = (1, {s2}, {s3}): against the SVD");
+            }
         }
         let mut x = 0x2545_f491_4f6c_dd1d_u64;
         let mut next = || {
@@ -389,7 +413,10 @@ mod tests {
         for _ in 0..2000 {
             let m = Matrix3::from_fn(|_, _| next());
             let (fast, svd) = (condition3(&m), condition(&m));
-            assert!((fast / svd - 1.0).abs() < 1e-12 + 10.0 * f64::EPSILON * svd, "{m}: {fast} vs {svd}");
+            let mut s: Vec<f64> = m.singular_values().iter().copied().collect();
+            s.sort_by(|a, b| b.total_cmp(a));
+            let tol = 1e-12 + 10.0 * f64::EPSILON * svd * s[0] / s[1];
+            assert!((fast / svd - 1.0).abs() < tol, "{m}: {fast} vs {svd}");
         }
         assert_eq!(condition3(&Matrix3::zeros()), f64::INFINITY);
         assert_eq!(condition3(&Matrix3::from_element(f64::NAN)), f64::INFINITY);

@@ -172,10 +172,14 @@ fn path(p: &PathInput, mode: Mode) -> Result<Path, ApiError> {
                     format!("{} inputs for {} times", inputs.len(), times.len()),
                 ));
             }
-            if times.is_empty() || times.len() > MAX_SAMPLES {
+            // Rates are finite differences between samples: two at least.
+            if times.len() < 2 || times.len() > MAX_SAMPLES {
                 return Err(ApiError::new(
                     format!("{f}.times"),
-                    format!("need 1 to {MAX_SAMPLES} samples, got {}", times.len()),
+                    format!(
+                        "need 2 to {MAX_SAMPLES} samples (rates are differences between samples), got {}",
+                        times.len()
+                    ),
                 ));
             }
             for (k, &t) in times.iter().enumerate() {
