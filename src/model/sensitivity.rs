@@ -3,7 +3,7 @@
 //! box maps back to actuator errors through J⁻¹ (inverse); plus the 2-norm
 //! (ball) variants, with length and angle inputs kept apart.
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
 use super::mode::Mode;
 
@@ -54,8 +54,11 @@ fn signs(k: usize) -> Vector3<f64> {
     )
 }
 
-/// Max |error| per row of `m` for the box |x_j| ≤ tol_j.
-pub fn box_max(m: &Matrix3<f64>, tol: &Vector3<f64>) -> Vector3<f64> {
+/// Max |error| per row of `m` for the box |x_j| ≤ tol_j: Σ_j |m_kj| tol_j,
+/// the first-order worst case of a linear map over a box (the one home of
+/// it: the direct and inverse maxima of a 3×3 map, the guaranteed box's
+/// extents of the 6×3 ∂pose/∂q, a budget's 6×42 [J | G]).
+pub fn box_max<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>, tol: &SVector<f64, C>) -> SVector<f64, R> {
     m.abs() * tol
 }
 

@@ -18,6 +18,7 @@ use nalgebra::Vector3;
 use super::error::Error;
 use super::jacobian::Matrix6x3;
 use super::pose::PoseVar;
+use super::sensitivity::box_max;
 
 /// Half-widths t_k on any non-empty subset of the six pose components
 /// (x, y, z in m; α, β, γ in rad, the Euler angles of [`Pose`]).
@@ -211,7 +212,7 @@ pub fn fit_scale_capped(worst: [&[f64; 6]; 2], squares: [&[f64; 6]; 2], spec: &P
 /// The extent per unit scale of every pose component over the box
 /// |δq_j| ≤ w_j: Σ_j |J_kj| w_j (the zonotope's half-width along k).
 pub fn zonotope_extent(p: &Matrix6x3, weights: &Vector3<f64>) -> [f64; 6] {
-    (p.abs() * weights).into()
+    box_max(p, weights).into()
 }
 
 /// s* = min over the constrained k of t_k / Σ_j |J_kj| w_j, with its

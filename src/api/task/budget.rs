@@ -13,9 +13,9 @@ use super::super::validate;
 use super::specification::{monte_carlo_options, monte_carlo_out};
 use super::{echo, mode_names, rows, solve_pose};
 use crate::model::{
-    error_jacobian, exact_error, linear_map, monte_carlo_sources, source_group, source_jacobian, source_leg, Branch,
-    Budget, Configuration, Error, Geometry, Limits, Matrix6x42, Mode, MonteCarloOptions, PoseBudget, PoseSpec, PoseVar,
-    SourceVector, GROUPS, MAX_DEVIATION, SOURCE_COUNT, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE,
+    box_max, error_jacobian, exact_error, linear_map, monte_carlo_sources, source_group, source_jacobian, source_leg,
+    Branch, Budget, Configuration, Error, Geometry, Limits, Matrix6x42, Mode, MonteCarloOptions, PoseBudget, PoseSpec,
+    PoseVar, SourceVector, GROUPS, MAX_DEVIATION, SOURCE_COUNT, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE,
 };
 
 const F: &str = "task.budget";
@@ -222,11 +222,12 @@ pub(crate) fn vertex_checks(
     tol: &SourceVector,
     spec: &PoseSpec,
 ) -> Vec<VertexCheckOut> {
+    let worst = box_max(sj, tol);
     spec.constrained()
         .map(|(v, t)| {
             let k = v.index();
             let e = SourceVector::from_fn(|p, _| tol[p] * sj[(k, p)].signum());
-            let linear: f64 = (0..SOURCE_COUNT).map(|p| sj[(k, p)].abs() * tol[p]).sum();
+            let linear = worst[k];
             let exact = exact_error(g, c, &e).map(|x| x[k].abs());
             VertexCheckOut {
                 component: v.name().into(),
