@@ -399,6 +399,7 @@ function wire() {
   // A finger's touch reads the cell too (a tap then clicks it).
   $('map-canvas').addEventListener('pointermove', map.mapHover);
   $('map-canvas').addEventListener('pointerdown', map.mapHover);
+  $('map-canvas').addEventListener('pointerleave', map.mapLeave);
   $('map-canvas').addEventListener('click', (e) => map.mapClick(e, moveRobot));
   $('map-canvas').addEventListener('keydown', (e) => map.mapKey(e, moveRobot));
   $('map-canvas').addEventListener('focus', map.showCursor);

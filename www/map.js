@@ -147,10 +147,27 @@ export function drawMap() {
     $('map-png').disabled = false;
     $('map-csv').disabled = false;
     if (document.activeElement === $('map-canvas')) showCursor();
-    else showCell();
+    else {
+      // A cell's read-out shown: the same cell read again, in this map's field and units.
+      if (cursor && document.getElementById('map-hover-text')) {
+        cursor = cellOf(cursor.iu, cursor.iv);
+        readout(readCell(cursor.iu, cursor.iv));
+      }
+      showCell();
+    }
+    // A draw error shown before: this draw succeeded, the sweep's summary is back.
+    const st = $('map-status');
+    if (st.dataset.drawError !== undefined) {
+      delete st.dataset.drawError;
+      st.classList.remove('error');
+      st.textContent = s.summary ?? '';
+    }
   } catch (err) {
+    // No frame: hover, click and keys must not read this sweep through the last map's.
+    state.sweepFrame = null;
     $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
     $('map-status').classList.add('error');
+    $('map-status').dataset.drawError = '';
     drawn = false;
   }
   renderExtremes(s, state.sweepFrame);
@@ -289,6 +306,11 @@ export function mapHover(event) {
   const c = hit(event);
   if (c) cursor = c;
   readout(c);
+}
+
+/** The pointer left the map: the hint again, unless the keyboard's cursor reads a cell. */
+export function mapLeave() {
+  if (document.activeElement !== $('map-canvas')) readout(null);
 }
 
 let cursor = null; // the keyboard's cell {iu, iv, index}, or the last one hovered

@@ -123,9 +123,12 @@ function request(req, key, kind) {
   startSweep(req, key, kind);
 }
 
-/** Stop the map's sweep (the Cancel control): every worker of it is terminated. */
+/** Stop the map's sweep (the Cancel control): every worker of it is terminated, and a debounced start is dropped. */
 export function cancelSweep() {
   queued = null;
+  clearTimeout(sweepTimer);
+  const maps = $('maps');
+  if (maps.dataset.state === 'pending') maps.dataset.state = state.sweep ? 'drawn' : 'idle';
   mapPool.cancel();
 }
 
@@ -167,6 +170,7 @@ function startSweep(req, key, { coarse, moved }) {
     $('map-progress').hidden = false;
     $('map-cancel').disabled = false;
     status.classList.remove('error');
+    delete status.dataset.drawError;
     showProgress();
   };
   clearTimeout(busyTimer);
@@ -197,15 +201,17 @@ function startSweep(req, key, { coarse, moved }) {
       const ms = Math.round(performance.now() - t0);
       // A coarse map's time says nothing of the full map's.
       if (!coarse) state.lastSweepMs = ms;
+      const workers = s.timing.workers > 1 ? ` on ${s.timing.workers} workers` : '';
+      // What the status says of this sweep once its map is drawn (again after a draw error: map.js).
+      s.summary = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
       // Drawn before the page is written to: the canvas's first font
       // resolves the page's style, which a change before it makes a
       // recalculation (2–3 ms) that the next frame would do anyway.
       const drawn = drawMap();
       // A map that could not be drawn keeps the draw's error in the status.
       if (drawn) {
-        const workers = s.timing.workers > 1 ? ` on ${s.timing.workers} workers` : '';
         status.classList.remove('error');
-        status.textContent = `${coarse ? 'coarse map: ' : ''}${s.reachableCount} of ${s.status.length} cells reachable, ${s.singularCount} at a mode singularity · ${ms} ms${workers}`;
+        status.textContent = s.summary;
       }
       // The full map's exact checks, once it has rested (checks.js).
       if (!coarse) scheduleChecks(req, key);
@@ -220,6 +226,7 @@ function startSweep(req, key, { coarse, moved }) {
       if (learned) maybeSweep();
     })
     .catch((err) => {
+      delete status.dataset.drawError;
       if (err && err.cancelled) {
         if (run === sweepRuns) {
           status.textContent = 'cancelled';

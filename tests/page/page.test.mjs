@@ -854,6 +854,58 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   await page.close();
 });
 
+test('the hover reads its cell again after a redraw; a map that could not be drawn says so until one is, and is not read through the last map', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const summary = await page.textContent('#map-status');
+  await canvasBox(page, '#map-canvas');
+  const [u, v] = [(-12 * Math.PI) / 180, (16 * Math.PI) / 180];
+  const target = await mapPoint(page, u, v);
+  await page.mouse.move(target.x, target.y);
+  const before = await page.textContent('#map-hover-text');
+  // Another field: the same cell read again, in that field.
+  await page.selectOption('#map-field', 'directMax1');
+  const after = await page.textContent('#map-hover-text');
+  assert.notEqual(after, before);
+  assert.match(after, /α = -12 °, β = 16 °/);
+  const value = Number(await page.getAttribute('#map-hover-text', 'data-value'));
+  const expected = await page.evaluate(async () => {
+    const { state } = await import('./state.js');
+    const s = state.sweep;
+    const i = 42 * s.u.count + 21;
+    return s.cells.directMax1[i] * JSON.parse(document.getElementById('map-canvas').dataset.frame).valueFactor;
+  });
+  assert.ok(Math.abs(value - expected) <= 1e-5 * expected, `hover ${value}, cell ${expected}`);
+  // The pointer leaves: the hint again.
+  await page.mouse.move(1, 1);
+  assert.equal(await page.$('#map-hover-text'), null);
+  // A sweep the core cannot draw (its packed status spoilt in the page).
+  await page.evaluate(async () => {
+    const { state } = await import('./state.js');
+    window.__status = state.sweep.packed.status;
+    state.sweep.packed.status = 'not a typed array';
+  });
+  await page.selectOption('#map-field', 'det');
+  assert.match(await page.textContent('#map-status'), /^could not draw the map: /);
+  assert.equal(await page.getAttribute('#map-status', 'class'), 'status error');
+  // Not read through the last map's frame.
+  await page.mouse.move(target.x, target.y);
+  assert.equal(await page.$('#map-hover-text'), null, 'a cell read without a map');
+  // Mended, a redraw without a new sweep: the sweep's summary is back.
+  await page.evaluate(async () => {
+    const { state } = await import('./state.js');
+    state.sweep.packed.status = window.__status;
+  });
+  await page.selectOption('#map-field', 'directMax1');
+  assert.equal(await page.textContent('#map-status'), summary);
+  assert.equal(await page.getAttribute('#map-status', 'class'), 'status');
+  const again = await mapPoint(page, u, v);
+  await page.mouse.move(again.x, again.y);
+  assert.match(await page.textContent('#map-hover-text'), /α = -12 °, β = 16 °/);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
 test('each copy button is named after its matrix, and can copy the labels too', async () => {
   const { page } = main;
   await page.$eval('#jacobians', (e) => e.scrollIntoView());
