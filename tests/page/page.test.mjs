@@ -273,8 +273,19 @@ test('a running sweep can be cancelled, and the map exports', async () => {
   await page.waitForSelector('#map-progress', { state: 'visible', timeout: TIMEOUT });
   await page.waitForFunction(() => /^computing 1000 × 1000 cells/.test(document.querySelector('#map-status').textContent), null, { timeout: TIMEOUT });
   assert.equal(await page.$eval('#map-canvas', (e) => getComputedStyle(e).opacity), '0.6', 'the map dimmed while it is computed');
+  // A change while it runs, where maps are slow (as if the last had taken
+  // a second): its sweep waits for the typing to stop, and Cancel drops
+  // that start too.
+  await page.evaluate(async () => { (await import('./state.js')).state.lastSweepMs = 1000; });
+  const tol0 = await page.inputValue('#tol-q-0');
+  await page.fill('#tol-q-0', String(Number(tol0) * 2));
+  await page.waitForSelector('#maps[data-state="pending"]', { timeout: TIMEOUT });
   await page.click('#map-cancel');
   await page.waitForFunction(() => document.querySelector('#map-status').textContent === 'cancelled', null, { timeout: TIMEOUT });
+  await page.waitForTimeout(800);
+  assert.equal(await page.textContent('#map-status'), 'cancelled', 'the debounced sweep started after Cancel');
+  assert.notEqual(await page.getAttribute('#maps', 'data-state'), 'running');
+  await page.fill('#tol-q-0', tol0);
   await page.fill('#map-u-count', '61');
   await page.fill('#map-v-count', '61');
   await page.click('#map-run');
@@ -309,7 +320,8 @@ test('a running sweep can be cancelled, and the map exports', async () => {
   const csv = await downloaded(page, '#map-csv');
   const lines = csv.toString('utf8').trim().split('\n');
   assert.equal(lines.length, 2 + 61 * 61, 'CSV: comment, header, one line per cell');
-  assert.match(lines[1], /^alpha \(rad\),beta \(rad\),status,det,/);
+  // det's unit is written when det is the drawn field (its frame's unit).
+  assert.match(lines[1], /^alpha \(rad\),beta \(rad\),status,det( \(rad²\/m²\))?,/);
   // A column per field the sweep computed: without a pose spec or a budget, no s* and no budget's.
   assert.equal(lines[1].split(',').length, 3 + 10, `CSV header: ${lines[1]}`);
   assert.doesNotMatch(lines[1], /guaranteed|budget/i);
