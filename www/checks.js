@@ -1,13 +1,16 @@
 //! The exact checks of the drawn map's first-order figures: the core's
 //! `firstOrderChecks` (the nonlinear kinematics over an actuator box at
 //! the guaranteed tolerance's minimum, at each maximax and at cells next to
-//! an IKS or a fold) and the guarantee's exact worst case. The map's own
+//! an IKS or a fold), the guarantee's exact worst case and the budget
+//! synthesis's vertex checks. The map's own
 //! sweep asks for none, so that no change waits for them: once a full map
 //! has rested CHECK_AFTER_MS, the same request with `exactChecks` runs in
 //! a worker of its own (its kinematics kept, so a change of a tolerance
 //! costs it only the metrics and the checks), and the answer is shown
-//! under the extremes while that map is the one drawn. What each check is
-//! comes from the core (describe's `firstOrderChecks`).
+//! under the extremes while that map is the one drawn: a verdict in the
+//! box's summary line, the table inside it (closed, the box's height does
+//! not change as checks come and go: nothing below it moves). What each
+//! check is comes from the core (describe's `firstOrderChecks`).
 
 import { checkPool } from './pool.js';
 import { facts } from './core.js';
@@ -27,12 +30,14 @@ let last = null;
 const box = () => $('map-checks');
 
 /**
- * Mark the checks shown `state`: `pending`, `running` (the last map's,
- * shown dimmed until they come), `done`, `error`; written only on a
- * change (each write restyles the panel).
+ * Mark the checks shown `state` (on the table and its box): `pending`,
+ * `running` (the last map's, shown dimmed until they come), `done`,
+ * `error`; written only on a change (each write restyles the panel).
  */
 function mark(state) {
-  if (box().dataset.state !== state) box().dataset.state = state;
+  if (box().dataset.state === state) return;
+  box().dataset.state = state;
+  $('map-checks-box').dataset.state = state;
 }
 
 /** Stop the checks waiting or running: a new map is coming (what is shown stays, dimmed, until its checks come). */
@@ -40,7 +45,7 @@ export function cancelChecks() {
   clearTimeout(timer);
   runs += 1;
   checkPool.cancel();
-  if (box().dataset.state === 'done') mark('pending');
+  if (box().dataset.state === 'done' || box().dataset.state === 'error') mark('pending');
 }
 
 /** The checks of the full map just drawn for request `req` (JSON `key`), once it has rested. */
@@ -67,9 +72,17 @@ export function scheduleChecks(req, key) {
       .catch((err) => {
         if (run !== runs || err?.cancelled) return;
         mark('error');
+        showVerdict('failed', false);
         fill(box(), h('p', { class: 'bad', text: `Exact checks failed: ${describe(err).message}` }));
       });
   }, CHECK_AFTER_MS);
+}
+
+/** The summary line's verdict: `text`, good (true), bad (false) or neither (null). */
+function showVerdict(text, good) {
+  const v = $('map-checks-verdict');
+  v.textContent = text;
+  v.className = good === null ? '' : good ? 'ok' : 'bad';
 }
 
 /** Show the last checks if they are the drawn map's (again on a unit change); else leave what is shown. */
@@ -114,7 +127,24 @@ export function renderChecks() {
   const holds = g
     ? h('p', { id: 'map-check-holds', class: g.holds ? 'ok' : 'bad', text: g.holds ? 'The guaranteed box holds the spec exactly at its binding cell.' : 'The guaranteed box fails the spec exactly at its binding cell: the first-order answer is not enough there.' })
     : null;
+  // The budget's synthesis over the map, its machine built at the worst vertex of each constrained component.
+  const v = meta.budget?.exact;
+  const fails = v?.filter((c) => c.holds !== true).map((c) => `δ${U.symbol(c.component)}`) ?? [];
+  const budgetHolds = v?.length
+    ? h('p', { id: 'map-check-budget', class: fails.length ? 'bad' : 'ok', text: fails.length
+      ? `The budget's synthesised tolerances fail the spec exactly at their binding cell (${fails.join(', ')}: built at the first-order worst vertex).`
+      : 'The budget\u2019s synthesised tolerances hold the spec exactly at their binding cell (each constrained component\u2019s machine built at its first-order worst vertex).' })
+    : null;
   mark('done');
+  const checked = meta.firstOrderChecks;
+  const unreliable = checked.filter((c) => !c.reliable).length;
+  const failed = (g && !g.holds) || fails.length > 0;
+  const parts = [
+    checked.length ? (unreliable ? `${unreliable} of ${checked.length} first-order figures not reliable` : `all ${checked.length} first-order figures reliable`) : 'nothing to check',
+    g ? (g.holds ? 'the guaranteed box holds' : 'the guaranteed box fails') : null,
+    v?.length ? (fails.length ? 'the budget fails' : 'the budget holds') : null,
+  ].filter(Boolean);
+  showVerdict(parts.join('; '), unreliable || failed ? false : checked.length ? true : null);
   fill(box(),
     rows.length
       ? table({
@@ -124,5 +154,6 @@ export function renderChecks() {
         caption: `Exact checks of the map (the nonlinear kinematics over the actuator box; reliable where exact ÷ linear ≤ ${U.fmt(limit, { digits: 3 })})`,
       })
       : h('p', { class: 'hint', text: 'Exact checks: no reachable cell to check.' }),
-    holds);
+    holds,
+    budgetHolds);
 }

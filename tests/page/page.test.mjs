@@ -646,6 +646,19 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   const [value] = (await page.textContent(`#budget-synth-${k}`)).trim().split(' ');
   const want = s.tolerances.find((t) => t.name === groups[k].name).tolerance[0];
   assert.ok(Math.abs(Number(value) / d.specification.units.length.factor / want - 1) < 1e-5, `${groups[k].name}: ${value} vs ${want} m`);
+  // The map's synthesis too, checked exactly once the map rests, as the core says.
+  await page.waitForFunction(() => {
+    const req = JSON.parse(document.getElementById('maps').dataset.request ?? '{}');
+    return req.task?.sweep?.budget?.free?.length > 0 && document.getElementById('map-checks').dataset.state === 'done';
+  }, null, { timeout: TIMEOUT });
+  const mapExact = await page.evaluate(async () => {
+    const req = JSON.parse(document.getElementById('maps').dataset.request);
+    req.task.sweep.exactChecks = true;
+    const pkg = await import('./pkg/psp3.js');
+    return JSON.parse(pkg.run_json(JSON.stringify(req))).sweep.budget.exact;
+  });
+  assert.ok(mapExact?.length > 0, JSON.stringify(mapExact));
+  assert.match(await page.textContent('#map-check-budget'), mapExact.every((c) => c.holds === true) ? /hold the spec exactly/ : /fail the spec exactly/);
   for (const i of groups.keys()) await page.uncheck(`#budget-free-${i}`);
   // A Monte-Carlo over every source, in the worker.
   await page.check('#budget-mc');
@@ -822,7 +835,9 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
   // The map's own sweep computes no checks: no change waits for them.
   assert.equal(JSON.parse(await page.getAttribute('#maps', 'data-request')).task.sweep.exactChecks, false);
-  await page.waitForSelector('#map-checks[data-state="done"]', { timeout: TIMEOUT });
+  const height = () => page.$eval('#maps', (e) => e.getBoundingClientRect().height);
+  const beforeChecks = await height();
+  await page.waitForSelector('#map-checks[data-state="done"]', { state: 'attached', timeout: TIMEOUT });
   const d = await facts(page);
   // The same request with exactChecks, straight through the core.
   const core = () => page.evaluate(async () => {
@@ -845,6 +860,10 @@ test('once the map rests its first-order figures are checked exactly, off the ma
     assert.match(row, /reliable/);
   }
   assert.match(await page.textContent('#map-checks caption'), new RegExp(`≤ ${d.limits.firstOrderRatio}`));
+  // The verdict in the closed box's summary line: the box does not grow as checks come, nothing below it moves.
+  assert.equal(await page.textContent('#map-checks-verdict'), `all ${s.firstOrderChecks.length} first-order figures reliable`);
+  assert.equal(await page.getAttribute('#map-checks-verdict', 'class'), 'ok');
+  assert.equal(await height(), beforeChecks, 'the map section changed height as its checks came');
   // A pose spec: the guaranteed box s*·w is checked where it binds.
   await page.fill('#spec-z', '10');
   await page.waitForFunction(() => {
@@ -856,10 +875,12 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   assert.ok(g && g.ratio > 0, JSON.stringify(s.firstOrderChecks));
   assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - g.ratio) <= 1e-5);
   assert.match(await page.textContent('#map-check-holds'), s.guarantee.exact.holds ? /holds the spec exactly/ : /fails the spec exactly/);
+  assert.match(await page.textContent('#map-checks-verdict'), s.guarantee.exact.holds ? /the guaranteed box holds$/ : /the guaranteed box fails$/);
+
   // A tolerance change: the checks shown are marked as the last map's until the new ones come.
   await page.fill('#spec-z', '12');
   await page.waitForFunction(() => document.getElementById('map-checks').dataset.state !== 'done', null, { timeout: TIMEOUT });
-  await page.waitForSelector('#map-checks[data-state="done"]', { timeout: TIMEOUT });
+  await page.waitForSelector('#map-checks[data-state="done"]', { state: 'attached', timeout: TIMEOUT });
   s = await core();
   assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - s.firstOrderChecks.find((c) => c.at === 'guarantee').ratio) <= 1e-5);
   assert.deepEqual(log.errors, []);
