@@ -541,7 +541,7 @@ fn analysis_result(mode: [&str; 3], direct: bool) -> AnalysisResult {
                 actuator_tolerance: [1e-3; 3],
                 planar_pair: ["x".into(), "y".into()],
                 max_error: [1.4e-3, 1.3e-3, 1.6e-3],
-                planar_norm: 1.8e-3,
+                planar_norm: Some(1.8e-3),
                 volume: 1e-8,
                 vertices,
                 ball_position: Some(1.0),

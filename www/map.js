@@ -213,7 +213,9 @@ function renderExtremes(s, frame) {
   const pu = U.pairUnit(s.planarPair);
   const pn = s.maximaxPlanarNorm;
   const planar = `‖(δ${U.symbol(s.planarPair[0])}, δ${U.symbol(s.planarPair[1])})‖`;
-  rows.push([`Largest planar error ${planar} if the actuators err`, maximax(planar), pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', isDrawn('planarPair', null) ? constantNote : place(pn)]);
+  // No unit: a length and an angle, which no norm adds (the core's planar norm is null).
+  if (!pu) rows.push([`Largest planar error ${planar} if the actuators err`, '', 'not defined', 'a length and an angle: no norm adds them']);
+  else rows.push([`Largest planar error ${planar} if the actuators err`, maximax(planar), pn ? `${U.showIn(pu, pn.value)} ${pu.unit}` : '—', isDrawn('planarPair', null) ? constantNote : place(pn)]);
   s.minimax.forEach((e, i) => {
     const d = `|δq${i + 1}|`;
     const at = isDrawn('actuator', i) ? () => constantNote : place;

@@ -106,7 +106,10 @@ function renderDirect(res) {
   const rows = [
     ['given δq₁, δq₂, δq₃', d.actuatorTolerance.map((t) => U.show('length', t)).join(', '), U.unitOf('length').unit, { class: 'wrap' }],
     ...d.maxError.map((e, k) => [`max |δ${U.symbol(mode[k])}|`, U.show(mode[k], e), U.unitOf(mode[k]).unit, { id: `direct-max-${k}` }]),
-    [`max planar norm (${U.symbol(d.planarPair[0])}, ${U.symbol(d.planarPair[1])})`, U.showIn(pu, d.planarNorm), pu.unit, { id: 'direct-planar' }],
+    // null: the pair is a length and an angle, which no norm adds.
+    d.planarNorm == null
+      ? [`max planar norm (${U.symbol(d.planarPair[0])}, ${U.symbol(d.planarPair[1])})`, 'not defined', 'a length and an angle', { id: 'direct-planar' }]
+      : [`max planar norm (${U.symbol(d.planarPair[0])}, ${U.symbol(d.planarPair[1])})`, U.showIn(pu, d.planarNorm), pu.unit, { id: 'direct-planar' }],
     ['error-box volume', U.showIn(volume, d.volume), volume.unit, { id: 'direct-volume' }],
     ['worst position error per unit ‖δq‖', fmt(d.ballPosition), U.ratioOf('length', 'length').unit],
     ['worst rotation error per unit ‖δq‖', U.showIn(rotation, d.ballRotation), rotation.unit],

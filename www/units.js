@@ -162,12 +162,12 @@ export function ratioOf(a, b) {
 
 /**
  * The unit of the norm of a planar pair (the core's `planarPair`): the
- * pair's common unit, or SI when one is a length and the other an angle.
+ * pair's common unit; null for a length and an angle, which no norm adds
+ * (the core's planar norm is null there: Mode::planar_norm_pair).
  */
 export function pairUnit(pair) {
   const [k0, k1] = pair.map(kindOf);
-  if (k0 === k1) return unitOf(k0);
-  return { unit: 'SI (mixed m, rad)', si: 'm, rad', factor: 1 };
+  return k0 === k1 ? unitOf(k0) : null;
 }
 
 /**
@@ -179,7 +179,7 @@ export function fieldUnit(field, mode, pair) {
     case 'input':
       return unitOf(mode[field.index]);
     case 'planarPair':
-      return pairUnit(pair);
+      return pairUnit(pair) ?? NONE;
     case 'inputProduct':
       return productOf(mode);
     case 'actuator':

@@ -132,8 +132,10 @@ pub struct DirectSensitivityOut {
     /// The two inputs of the planar norm: those other than z (XYZ: x, y;
     /// Zαβ: alpha, beta).
     pub planar_pair: [String; 2],
-    /// Max over the 8 vertices of the norm of the planar pair's errors.
-    pub planar_norm: f64,
+    /// Max over the 8 vertices of the norm of the planar pair's errors;
+    /// `null` where the pair is a length and an angle (XZα: x, α), whose
+    /// errors no norm adds.
+    pub planar_norm: Option<f64>,
     /// |det J| Π 2δq_j.
     pub volume: f64,
     /// The 8 vertices J·(±δq).

@@ -157,8 +157,9 @@ pub enum FieldUnit {
     ModeDet,
     /// The unit of the mode's input `index` (m or rad).
     Input,
-    /// The unit the two inputs of the sweep's `planarPair` share; SI when
-    /// one is a length and the other an angle.
+    /// The unit the two inputs of the sweep's `planarPair` share (where
+    /// one is a length and the other an angle the norm is not defined:
+    /// its values are null).
     PlanarPair,
     /// The product of the units of the mode's three inputs.
     InputProduct,

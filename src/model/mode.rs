@@ -73,6 +73,15 @@ impl Mode {
         }
     }
 
+    /// The planar pair where its norm means something: its two inputs are
+    /// of one kind (XYZ: x, y, two lengths; Zαβ: α, β, two angles).
+    /// `None` for a length and an angle (XZα: x, α), whose errors no norm
+    /// adds (MODEL.md §8 defines the norm for XYZ and Zαβ).
+    pub fn planar_norm_pair(&self) -> Option<[usize; 2]> {
+        let p = self.planar_pair();
+        (self.vars[p[0]].is_angle() == self.vars[p[1]].is_angle()).then_some(p)
+    }
+
     /// Indices (into the 12 coordinates) of the inputs.
     pub fn known_coords(&self) -> [usize; 3] {
         self.vars.map(|v| Coord::Pose(v).index())

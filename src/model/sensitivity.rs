@@ -13,8 +13,9 @@ pub struct DirectSensitivity {
     /// Max |error| per input: Σ_j |J_kj| δq_j.
     pub max_error: Vector3<f64>,
     /// Max over the 8 vertices of the norm of the planar pair's errors
-    /// ([`Mode::planar_pair`]: XYZ (δx, δy), Zαβ (δα, δβ)).
-    pub planar_norm: f64,
+    /// ([`Mode::planar_norm_pair`]: XYZ (δx, δy), Zαβ (δα, δβ)); `None`
+    /// where the pair mixes a length and an angle.
+    pub planar_norm: Option<f64>,
     /// |det J| Π 2 δq_j.
     pub volume: f64,
     /// The 8 vertices J (±δq_1, ±δq_2, ±δq_3).
@@ -113,7 +114,7 @@ pub fn direct_sensitivity(j: &Matrix3<f64>, dq: &Vector3<f64>, mode: Mode) -> Di
     let (len, ang) = length_angle(mode);
     DirectSensitivity {
         max_error: box_max(j, dq),
-        planar_norm: planar_norm(j, dq, mode.planar_pair()),
+        planar_norm: mode.planar_norm_pair().map(|p| planar_norm(j, dq, p)),
         volume: box_volume(j.determinant(), dq),
         vertices: box_vertices(j, dq),
         ball_position: sigma_max(j, len, true),
@@ -137,6 +138,7 @@ pub fn inverse_sensitivity(j_inv: &Matrix3<f64>, dx: &Vector3<f64>, mode: Mode) 
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::PoseVar;
 
     #[test]
     fn box_bounds_by_hand() {
@@ -148,7 +150,13 @@ mod tests {
         assert!((s.volume - 7.0 * 48.0).abs() < 1e-12);
         // Planar norm: e1 = s1 − 4 s2, e2 = 2 s2 + 3 s3 over signs s; the
         // vertex (+1, −1, −1) gives (5, −5), the largest: √50.
-        assert!((s.planar_norm - 50f64.sqrt()).abs() < 1e-12);
+        assert!((s.planar_norm.unwrap() - 50f64.sqrt()).abs() < 1e-12);
+        // XZα's pair is x and α: no norm adds a length and an angle.
+        let xza = Mode::new([PoseVar::X, PoseVar::Z, PoseVar::Alpha]).unwrap();
+        assert_eq!(xza.planar_pair(), [0, 2]);
+        assert_eq!(direct_sensitivity(&j, &Vector3::new(1.0, 2.0, 3.0), xza).planar_norm, None);
+        let zag = Mode::new([PoseVar::Z, PoseVar::Alpha, PoseVar::Gamma]).unwrap();
+        assert!(direct_sensitivity(&j, &Vector3::new(1.0, 2.0, 3.0), zag).planar_norm.is_some());
         // The planar norm by all 8 vertices, by hand: the same.
         let by_hand = s.vertices.iter().map(|v| v[0].hypot(v[1])).fold(0.0, f64::max);
         assert!((planar_norm(&j, &Vector3::new(1.0, 2.0, 3.0), [0, 1]) - by_hand).abs() < 1e-12);

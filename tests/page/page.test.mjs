@@ -939,6 +939,21 @@ test('the hover reads its cell again after a redraw; a map that could not be dra
   await page.close();
 });
 
+test('a planar pair of a length and an angle has no norm: not defined, in the results and over the map', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  await page.selectOption('#mode', 'x,z,alpha');
+  await page.waitForFunction(() => document.querySelector('#input-label-0')?.textContent.startsWith('x'), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => document.querySelector('#direct-planar')?.parentElement.textContent.includes('not defined'), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => JSON.parse(document.getElementById('maps').dataset.request ?? '{}').task?.sweep?.mode?.join(',') === 'x,z,alpha'
+    && document.getElementById('maps').dataset.state === 'drawn', null, { timeout: TIMEOUT });
+  const row = await page.$$eval('#map-extremes tr', (r) => r.map((x) => x.textContent).find((t) => t.startsWith('Largest planar error')));
+  assert.match(row, /not defined/, row);
+  assert.doesNotMatch(row, /SI|mixed/, row);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
 test('each copy button is named after its matrix, and can copy the labels too', async () => {
   const { page } = main;
   await page.$eval('#jacobians', (e) => e.scrollIntoView());

@@ -141,7 +141,8 @@ pub struct CellMetrics {
     pub det: f64,
     /// Direct max error per input.
     pub direct_max: [f64; 3],
-    /// Direct planar norm.
+    /// Direct planar norm (NaN where the mode's pair mixes a length and
+    /// an angle: [`Mode::planar_norm_pair`](crate::model::Mode::planar_norm_pair)).
     pub planar_norm: f64,
     /// Direct error volume.
     pub direct_volume: f64,
@@ -310,7 +311,7 @@ pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>, pose: Option<&Matrix6x3>) 
         status: CellStatus::Reachable,
         det,
         direct_max: box_max(m, dq).into(),
-        planar_norm: planar_norm(m, dq, spec.mode.planar_pair()),
+        planar_norm: spec.mode.planar_norm_pair().map_or(f64::NAN, |p| planar_norm(m, dq, p)),
         direct_volume: box_volume(det, dq),
         ..CellMetrics::empty(CellStatus::Reachable)
     };
