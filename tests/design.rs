@@ -271,3 +271,19 @@ fn bad_row_blocks_name_the_field_and_bound() {
     let e = error(json!({"start": 0, "stop": 1}));
     assert!(e.field.starts_with("task.design.rows"), "{e}");
 }
+
+/// Without a pose spec there is no guarantee to fail: `requireReachable`
+/// over a region that is not all reachable gives no `guaranteeFailure`
+/// (a sweep's `guarantee` is absent then too).
+#[test]
+fn without_a_spec_a_design_has_no_guarantee_to_fail() {
+    let mut sweep = sweep_task(0.6, 15, 1e-4);
+    sweep.as_object_mut().unwrap().remove("poseSpec");
+    sweep["requireReachable"] = json!(true);
+    let d = respond(&design_request(("h", 0.0, 0.08), ("a", 0.15, 0.25), sweep));
+    let rows = d["design"]["designs"].as_array().unwrap();
+    assert!(rows.iter().any(|r| r["reachable"].as_u64() < r["cells"].as_u64()), "every region all reachable");
+    for row in rows {
+        assert!(row["guaranteeFailure"].is_null() && row["guaranteedTolerance"].is_null(), "{row}");
+    }
+}

@@ -807,6 +807,20 @@ fn real_zab_sweep_labels_angles_in_degrees() {
 }
 
 #[test]
+fn a_planar_pair_of_a_length_and_an_angle_has_no_norm_to_draw() {
+    // XZα: its pair is x and α. Every cell's planar norm is null, the map
+    // has no colour range, and its label carries no unit.
+    let task = serde_json::json!({"sweep": {"mode": ["x", "z", "alpha"], "fixedIndex": 1, "fixedValue": 0.2,
+        "u": {"min": -0.02, "max": 0.02, "count": 9}, "v": {"min": -0.2, "max": 0.2, "count": 9}}});
+    let psp3::api::Response::Sweep(s) = run_request(task) else { panic!("not a sweep") };
+    assert!(s.planar_norm.iter().all(Option::is_none) && s.meta.reachable_count > 0);
+    let sweep = HeatmapData::from(*s);
+    let (_, frame) = svg(|root| draw_heatmap(root, &sweep, &HeatmapOptions::new(HeatmapField::PlanarNorm)).unwrap());
+    assert_eq!(frame.value_unit, "");
+    assert!(frame.colour_range.is_none(), "{:?}", frame.colour_range);
+}
+
+#[test]
 fn real_analysis_and_trajectory_render() {
     for (mode, inputs) in [(["x", "y", "z"], [0.01, -0.01, 0.25]), (["z", "alpha", "beta"], [0.25, 0.1, -0.1])] {
         let task = serde_json::json!({"analysis": {"mode": mode, "inputs": inputs}});

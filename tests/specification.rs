@@ -223,10 +223,18 @@ fn the_exact_check_of_a_small_specs_guaranteed_box_holds_down_to_the_smallest_ha
             assert_eq!(e["holds"], true, "{component} ±{t}: {e}");
         }
     }
-    let s = run(json!({ "mode": ["x","y","z"], "inputs": [0.0214, 0.037, 0.2], "poseSpec": { "z": 1e-5 } })).unwrap();
-    let tol: Vec<f64> =
-        s["guaranteed"]["actuatorTolerance"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap() * 1.01).collect();
-    let larger = run(json!({ "mode": ["x","y","z"], "inputs": [0.0214, 0.037, 0.2], "poseSpec": { "z": 1e-5 }, "actuatorTolerance": tol }))
-        .unwrap();
-    assert_eq!(larger["exact"]["holds"], false, "{}", larger["exact"]);
+    // A box 1 % larger fails, at the smallest spec too: the slack is far
+    // below 1 % of it.
+    for t in [1e-12, 1e-5] {
+        let s = run(json!({ "mode": ["x","y","z"], "inputs": [0.0214, 0.037, 0.2], "poseSpec": { "z": t } })).unwrap();
+        let tol: Vec<f64> = s["guaranteed"]["actuatorTolerance"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|x| x.as_f64().unwrap() * 1.01)
+            .collect();
+        let box_ = json!({ "mode": ["x","y","z"], "inputs": [0.0214, 0.037, 0.2], "poseSpec": { "z": t }, "actuatorTolerance": tol });
+        let larger = run(box_).unwrap();
+        assert_eq!(larger["exact"]["holds"], false, "±{t}: {}", larger["exact"]);
+    }
 }

@@ -16,7 +16,6 @@ import { checkPool } from './pool.js';
 import { facts } from './core.js';
 import { h, fill, byId as $, table } from './dom.js';
 import { describe } from './errors.js';
-import { state } from './state.js';
 import * as U from './units.js';
 
 /** How long a full map must be the one drawn before its checks start. */
@@ -26,30 +25,40 @@ let timer = 0;
 let runs = 0;
 /** {key, meta}: the checks of the map request `key` (its sweep's meta, with `exactChecks`). */
 let last = null;
+/** {req, key}: the full map on screen (drawn), whose checks are shown or coming. */
+let drawn = null;
 
 const box = () => $('map-checks');
 
 /**
  * Mark the checks shown `state` (on the table and its box): `pending`,
- * `running` (the last map's, shown dimmed until they come), `done`,
- * `error`; written only on a change (each write restyles the panel).
+ * `running` (the last map's, shown dimmed, the verdict saying `waiting`,
+ * until they come), `done`, `error`; the attributes written only on a
+ * change (each write restyles the panel).
  */
-function mark(state) {
+function mark(state, waiting = 'checking…') {
+  if (state === 'pending' || state === 'running') showVerdict(waiting, null);
   if (box().dataset.state === state) return;
   box().dataset.state = state;
   $('map-checks-box').dataset.state = state;
 }
 
-/** Stop the checks waiting or running: a new map is coming (what is shown stays, dimmed, until its checks come). */
-export function cancelChecks() {
+/**
+ * Stop the checks waiting or running: another map is coming (a sweep
+ * started — a `coarse` one while a value moves — or waits out the
+ * typing). What is shown stays, dimmed, until the next full map's checks
+ * come, or `restoreChecks` when no map comes.
+ */
+export function cancelChecks({ coarse = false } = {}) {
   clearTimeout(timer);
   runs += 1;
   checkPool.cancel();
-  if (box().dataset.state === 'done' || box().dataset.state === 'error') mark('pending');
+  if (box().dataset.state !== 'idle') mark('pending', coarse ? 'once the full map is drawn' : 'checking…');
 }
 
 /** The checks of the full map just drawn for request `req` (JSON `key`), once it has rested. */
 export function scheduleChecks(req, key) {
+  drawn = { req, key };
   cancelChecks();
   if (last?.key === key) {
     renderChecks();
@@ -72,10 +81,21 @@ export function scheduleChecks(req, key) {
       .catch((err) => {
         if (run !== runs || err?.cancelled) return;
         mark('error');
-        showVerdict('failed', false);
+        showVerdict('could not be computed', false);
         fill(box(), h('p', { class: 'bad', text: `Exact checks failed: ${describe(err).message}` }));
       });
   }, CHECK_AFTER_MS);
+}
+
+/**
+ * No other map came (its sweep was cancelled or failed, its start was
+ * dropped): the checks of the full map still on screen, shown again or
+ * computed again.
+ */
+export function restoreChecks() {
+  if (!drawn) return;
+  if (last?.key === drawn.key) renderChecks();
+  else scheduleChecks(drawn.req, drawn.key);
 }
 
 /** The summary line's verdict: `text`, good (true), bad (false) or neither (null). */
@@ -85,9 +105,9 @@ function showVerdict(text, good) {
   v.className = good === null ? '' : good ? 'ok' : 'bad';
 }
 
-/** Show the last checks if they are the drawn map's (again on a unit change); else leave what is shown. */
+/** Show the last checks if they are the drawn full map's (again on a unit change); else leave what is shown. */
 export function renderChecks() {
-  if (!state.sweep || !last || last.key !== state.sweepKey) return;
+  if (!last || last.key !== drawn?.key) return;
   const meta = last.meta;
   const [nu, nv] = meta.axisNames;
   const place = (c) => `${U.symbol(nu)} = ${U.show(nu, c.u)} ${U.unitOf(nu).unit}, ${U.symbol(nv)} = ${U.show(nv, c.v)} ${U.unitOf(nv).unit}`;
@@ -96,8 +116,13 @@ export function renderChecks() {
     ? `±${U.show(acc, t[0])} ${U.unitOf(acc).unit}`
     : `±(${t.map((x) => U.show(acc, x)).join(', ')}) ${U.unitOf(acc).unit}`);
   const limit = facts().limits.firstOrderRatio;
-  const ratio = (c) => (c.ratio == null ? (c.reliable ? '—' : 'unbounded') : U.fmt(c.ratio, { digits: 5 }));
-  const verdict = (c) => ({ text: c.reliable ? 'reliable' : 'not reliable', class: c.reliable ? 'ok' : 'bad' });
+  // No ratio: no linear bound to compare (reliable), else unbounded (at an IKS) or not solved.
+  const ratio = (c) => (c.ratio == null ? (c.reliable ? '—' : 'unbounded or not solved') : U.fmt(c.ratio, { digits: 5 }));
+  const g = meta.guarantee?.exact;
+  // The guaranteed box's row says whether it holds the spec exactly there, the others whether first order may be trusted.
+  const verdict = (c) => (c.at === 'guarantee' && g
+    ? { text: g.holds ? 'holds the spec' : 'fails the spec', class: g.holds ? 'ok' : 'bad' }
+    : { text: c.reliable ? 'reliable' : 'not reliable', class: c.reliable ? 'ok' : 'bad' });
   const meaning = new Map(facts().firstOrderChecks.map((k) => [k.name, k.meaning]));
   const comps = (c) => `(${c.components.map((n) => `δ${U.symbol(n)}`).join(', ')})`;
   const rows = [];
@@ -123,26 +148,31 @@ export function renderChecks() {
       { text: bad ? `${bad} not reliable` : 'reliable', class: bad ? 'bad' : 'ok' },
     ]);
   }
-  const g = meta.guarantee?.exact;
   const holds = g
     ? h('p', { id: 'map-check-holds', class: g.holds ? 'ok' : 'bad', text: g.holds ? 'The guaranteed box holds the spec exactly at its binding cell.' : 'The guaranteed box fails the spec exactly at its binding cell: the first-order answer is not enough there.' })
     : null;
   // The budget's synthesis over the map, its machine built at the worst vertex of each constrained component.
   const v = meta.budget?.exact;
-  const fails = v?.filter((c) => c.holds !== true).map((c) => `δ${U.symbol(c.component)}`) ?? [];
+  const named = (cs) => cs.map((c) => `δ${U.symbol(c.component)}`).join(', ');
+  const fails = v?.filter((c) => c.holds === false) ?? [];
+  // null: the built machine did not solve there.
+  const unsolved = v?.filter((c) => c.holds == null) ?? [];
+  const budgetText = fails.length
+    ? `The budget's synthesised tolerances fail the spec exactly at their binding cell (${named(fails)}: built at the first-order worst vertex).`
+    : unsolved.length
+      ? `The budget's synthesised tolerances could not be checked exactly at their binding cell for ${named(unsolved)} (the built machine did not solve).`
+      : 'The budget\u2019s synthesised tolerances hold the spec exactly at their binding cell (each constrained component\u2019s machine built at its first-order worst vertex).';
   const budgetHolds = v?.length
-    ? h('p', { id: 'map-check-budget', class: fails.length ? 'bad' : 'ok', text: fails.length
-      ? `The budget's synthesised tolerances fail the spec exactly at their binding cell (${fails.join(', ')}: built at the first-order worst vertex).`
-      : 'The budget\u2019s synthesised tolerances hold the spec exactly at their binding cell (each constrained component\u2019s machine built at its first-order worst vertex).' })
+    ? h('p', { id: 'map-check-budget', class: fails.length || unsolved.length ? 'bad' : 'ok', text: budgetText })
     : null;
   mark('done');
   const checked = meta.firstOrderChecks;
   const unreliable = checked.filter((c) => !c.reliable).length;
-  const failed = (g && !g.holds) || fails.length > 0;
+  const failed = (g && !g.holds) || fails.length > 0 || unsolved.length > 0;
   const parts = [
-    checked.length ? (unreliable ? `${unreliable} of ${checked.length} first-order figures not reliable` : `all ${checked.length} first-order figures reliable`) : 'nothing to check',
-    g ? (g.holds ? 'the guaranteed box holds' : 'the guaranteed box fails') : null,
-    v?.length ? (fails.length ? 'the budget fails' : 'the budget holds') : null,
+    checked.length ? (unreliable ? `${unreliable} of ${checked.length} checks not reliable` : `all ${checked.length} checks reliable`) : 'nothing to check',
+    g ? `the guaranteed box ${g.holds ? 'holds' : 'fails'} at its binding cell` : null,
+    v?.length ? `the budget ${fails.length ? 'fails' : unsolved.length ? 'could not be checked' : 'holds'} at its binding cell` : null,
   ].filter(Boolean);
   showVerdict(parts.join('; '), unreliable || failed ? false : checked.length ? true : null);
   fill(box(),

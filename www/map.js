@@ -103,9 +103,8 @@ export function readSweepRequest(r) {
     modeMatrix: a.modeMatrix,
     actuatorTolerance: a.actuatorTolerance,
     poseTolerance: a.poseTolerance,
-    // The map shows no exact checks of its extremes (the Specification
-    // and Error budget panels check the pose): not computed, they are not
-    // on every change's critical path (1–4 ms of the worker's 8–11).
+    // The map's exact checks are computed once it rests (checks.js), off
+    // every change's critical path (1–4 ms of the worker's 8–11).
     exactChecks: false,
   };
   if (a.branch) task.branch = a.branch;
@@ -163,8 +162,12 @@ export function drawMap() {
       st.textContent = s.summary ?? '';
     }
   } catch (err) {
-    // No frame: hover, click and keys must not read this sweep through the last map's.
+    // No frame: hover, click and keys must not read this sweep through the
+    // last map's, and what they showed of it goes.
     state.sweepFrame = null;
+    $('map-hover').textContent = HOVER_HINT;
+    $('map-cell').hidden = true;
+    $('map-cursor').hidden = true;
     $('map-status').textContent = `could not draw the map: ${describe(err).message}`;
     $('map-status').classList.add('error');
     $('map-status').dataset.drawError = '';

@@ -15,7 +15,7 @@ import { facts } from './core.js';
 import { mapPool, mapWorkers } from './pool.js';
 import { readForm } from './form.js';
 import { readSweepRequest, drawMap } from './map.js';
-import { cancelChecks, scheduleChecks } from './checks.js';
+import { cancelChecks, restoreChecks, scheduleChecks } from './checks.js';
 import { reportError } from './marks.js';
 import { state } from './state.js';
 import { byId as $ } from './dom.js';
@@ -98,7 +98,13 @@ export function maybeSweep({ now = false } = {}) {
   // Coarse: not the full map (a grid of at most the coarse count is its own coarse map).
   const kind = { coarse: key !== fullKey, moved };
   if (key === (queued?.key ?? state.sweepKey) && !now) {
-    if (!mapPool.busy) drawMap();
+    if (!mapPool.busy) {
+      drawMap();
+      // Back at the map on screen: a complaint the form cleared gives way to its summary, its checks come back.
+      const status = $('map-status');
+      if (!status.textContent && state.sweep?.summary) status.textContent = state.sweep.summary;
+      restoreChecks();
+    }
     return;
   }
   // Typing debounce only for sweeps slow enough to matter: a map that
@@ -108,6 +114,8 @@ export function maybeSweep({ now = false } = {}) {
   else {
     // "drawn" means the map of the current request: not while it waits.
     maps.dataset.state = 'pending';
+    // Nor are its checks worth finishing.
+    cancelChecks();
     sweepTimer = setTimeout(() => request(req, key, kind), delay);
   }
 }
@@ -128,7 +136,11 @@ export function cancelSweep() {
   queued = null;
   clearTimeout(sweepTimer);
   const maps = $('maps');
-  if (maps.dataset.state === 'pending') maps.dataset.state = state.sweep ? 'drawn' : 'idle';
+  if (maps.dataset.state === 'pending') {
+    maps.dataset.state = state.sweep ? 'drawn' : 'idle';
+    // No map is coming: the checks of the one on screen.
+    if (!mapPool.busy) restoreChecks();
+  }
   mapPool.cancel();
 }
 
@@ -140,7 +152,7 @@ function startSweep(req, key, { coarse, moved }) {
   const status = $('map-status');
   const { u, v } = req.task.sweep;
   state.sweepKey = key;
-  cancelChecks();
+  cancelChecks({ coarse });
   // Which start this is: a cancelled earlier start (even of the same
   // request) must not touch the page any more.
   const run = ++sweepRuns;
@@ -214,7 +226,7 @@ function startSweep(req, key, { coarse, moved }) {
         status.textContent = s.summary;
       }
       // The full map's exact checks, once it has rested (checks.js).
-      if (!coarse) scheduleChecks(req, key);
+      if (!coarse && drawn) scheduleChecks(req, key);
       // For tests and tools: what is drawn, how many maps were, and where the time went.
       maps.dataset.coarse = String(coarse);
       maps.dataset.request = key;
@@ -227,6 +239,8 @@ function startSweep(req, key, { coarse, moved }) {
     })
     .catch((err) => {
       delete status.dataset.drawError;
+      // The map on screen is still the last one: its checks again.
+      if (run === sweepRuns) restoreChecks();
       if (err && err.cancelled) {
         if (run === sweepRuns) {
           status.textContent = 'cancelled';

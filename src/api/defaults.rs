@@ -117,9 +117,13 @@ pub const DEFAULT_EXACT: bool = true;
 /// bound by rounding.
 pub const HOLDS_RELATIVE_SLACK: f64 = 1e-6;
 /// …and by this much, m or rad ([`within_spec`]): the exact error is the
-/// difference of two solved poses of about 0.1 m, which rounding leaves
-/// uncertain by some 10⁻¹⁷, so at the smallest half-widths (10⁻¹²) a
-/// relative slack alone fails every component by noise.
+/// difference of two solved poses (coordinates of about 0.1 m, angles up
+/// to about 1 rad), which rounding leaves uncertain by some 10⁻¹⁷ to
+/// 10⁻¹⁶, so at the smallest half-widths (10⁻¹²) a relative slack alone
+/// failed every component by noise. It does not cover a solve's own
+/// convergence: a built machine (a budget's vertex checks) is solved by
+/// Newton to a loop residual of 10⁻¹³ m, so its exact checks resolve
+/// errors no finer than that, whatever the spec.
 pub const HOLDS_ABSOLUTE_SLACK: f64 = 1e-15;
 
 /// Whether an exact error `worst` is within the half-width `t`, to

@@ -205,9 +205,10 @@ pub fn condition<const R: usize, const C: usize>(m: &SMatrix<f64, R, C>) -> f64 
 /// with [`condition`] to 1e-12 + 10 ε κ σ₁/σ₂ relative (`tests`): ε κ
 /// when only σ₃ is small (σ_min itself is known to ~ε κ in any method),
 /// but up to ε κ² when σ₂ is as small as σ₃, where det M, a sum of
-/// products of entries of size σ₁, keeps only ε σ₁³ of its σ₁σ₂σ₃ (10⁻⁶
-/// relative at κ = 10⁷ with σ₂ = 10⁻⁵ σ₁; the statuses' grades and the
-/// conditioning index do not feel it). Where λ₁ is (nearly) double, v₁ is undetermined — as at the
+/// products of entries of size σ₁, is uncertain by ε σ₁³ against its
+/// σ₁σ₂σ₃ (at κ = 10⁷ with σ₂ = 10⁻⁵ σ₁ that bounds the error by 2·10⁻³;
+/// 5·10⁻⁷ was seen; the statuses' grades and the conditioning index do
+/// not feel it). Where λ₁ is (nearly) double, v₁ is undetermined — as at the
 /// flat pose of Zαβ, σ = (√(2/3), √(2/3), √(1/3)) in homogeneous units —
 /// and the SVD answers. +∞ where det M = 0 or an entry is not finite.
 pub fn condition3(m: &Matrix3<f64>) -> f64 {

@@ -187,12 +187,19 @@ fn component_scale(fixed: f64, per_scale: f64, t: f64, stack: Stack) -> f64 {
 /// scale) and the squares' (`squares`). Each of the two bounds grows with
 /// s, so component k fits up to the larger of its two scales; s is the
 /// smallest of those over the components. The answer is the [`Inscribed`]
-/// of the stack that governs the binding component (its `extent` there is
-/// t at s), with s and that binding component (ties go to the first in
-/// pose order).
+/// of the stack that governs the binding component, with s and that
+/// binding component (ties go to the first in pose order): its `extent`
+/// is the capped bound for the binding component only (t there at s).
+/// `+∞` and no binding component when no constrained component's capped
+/// bound grows with the scale.
 pub fn fit_scale_capped(worst: [&[f64; 6]; 2], squares: [&[f64; 6]; 2], spec: &PoseSpec) -> Inscribed {
-    let mut out = fit_scale(worst[0], worst[1], spec, Stack::WorstCase);
-    out.scale = f64::INFINITY;
+    let mut out = Inscribed {
+        scale: f64::INFINITY,
+        binding: None,
+        per_scale: *worst[1],
+        fixed: *worst[0],
+        stack: Stack::WorstCase,
+    };
     for (v, t) in spec.constrained() {
         let k = v.index();
         let w = component_scale(worst[0][k], worst[1][k], t, Stack::WorstCase);
@@ -230,6 +237,19 @@ mod tests {
 
     fn spec(t: [Option<f64>; 6]) -> PoseSpec {
         PoseSpec::new(t).unwrap()
+    }
+
+    #[test]
+    fn a_capped_scale_that_nothing_bounds_has_no_binding_component() {
+        // x moved by fixed sources only: worst case 10 = the spec (its own
+        // scale 0), 3σ = 3 √(10/3) ≈ 5.5 < 10, so the capped bound (5.5)
+        // never reaches the spec: no scale binds.
+        let spec = spec([Some(10.0), None, None, None, None, None]);
+        let fixed = [10.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let (worst, squares) = ([&fixed, &[0.0; 6]], [&fixed, &[0.0; 6]]);
+        assert_eq!(fit_scale(worst[0], worst[1], &spec, Stack::WorstCase).binding, Some(PoseVar::X));
+        let s = fit_scale_capped(worst, squares, &spec);
+        assert_eq!((s.scale, s.binding), (f64::INFINITY, None));
     }
 
     #[test]

@@ -131,7 +131,7 @@ export interface SingularityOut {
   sigmaMinMode: number; singular: string[]; nearSingular: boolean;
 }
 export interface DirectSensitivityOut {
-  actuatorTolerance: Vec3; maxError: Vec3; planarPair: [string, string]; planarNorm: number;
+  actuatorTolerance: Vec3; maxError: Vec3; planarPair: [string, string]; planarNorm: number | null;
   volume: number; vertices: Vec3[];
   ballPosition: number | null; ballRotation: number | null;
 }

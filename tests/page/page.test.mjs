@@ -861,7 +861,7 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   }
   assert.match(await page.textContent('#map-checks caption'), new RegExp(`≤ ${d.limits.firstOrderRatio}`));
   // The verdict in the closed box's summary line: the box does not grow as checks come, nothing below it moves.
-  assert.equal(await page.textContent('#map-checks-verdict'), `all ${s.firstOrderChecks.length} first-order figures reliable`);
+  assert.equal(await page.textContent('#map-checks-verdict'), `all ${s.firstOrderChecks.length} checks reliable`);
   assert.equal(await page.getAttribute('#map-checks-verdict', 'class'), 'ok');
   assert.equal(await height(), beforeChecks, 'the map section changed height as its checks came');
   // A pose spec: the guaranteed box s*·w is checked where it binds.
@@ -875,7 +875,7 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   assert.ok(g && g.ratio > 0, JSON.stringify(s.firstOrderChecks));
   assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - g.ratio) <= 1e-5);
   assert.match(await page.textContent('#map-check-holds'), s.guarantee.exact.holds ? /holds the spec exactly/ : /fails the spec exactly/);
-  assert.match(await page.textContent('#map-checks-verdict'), s.guarantee.exact.holds ? /the guaranteed box holds$/ : /the guaranteed box fails$/);
+  assert.match(await page.textContent('#map-checks-verdict'), s.guarantee.exact.holds ? /the guaranteed box holds at its binding cell$/ : /the guaranteed box fails at its binding cell$/);
 
   // A tolerance change: the checks shown are marked as the last map's until the new ones come.
   await page.fill('#spec-z', '12');
@@ -883,6 +883,18 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   await page.waitForSelector('#map-checks[data-state="done"]', { state: 'attached', timeout: TIMEOUT });
   s = await core();
   assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - s.firstOrderChecks.find((c) => c.at === 'guarantee').ratio) <= 1e-5);
+  // A sweep started and cancelled: the map on screen is still this one, and so are its checks.
+  const shown = await page.textContent('#map-checks-verdict');
+  await page.fill('#map-u-count', '1000');
+  await page.fill('#map-v-count', '1000');
+  await page.click('#map-run');
+  await page.waitForSelector('#maps[data-state="running"]', { timeout: TIMEOUT });
+  assert.equal(await page.textContent('#map-checks-verdict'), 'checking…');
+  await page.waitForSelector('#map-cancel:not([disabled])', { timeout: TIMEOUT });
+  await page.click('#map-cancel');
+  await page.waitForFunction(() => document.querySelector('#map-status').textContent === 'cancelled', null, { timeout: TIMEOUT });
+  await page.waitForSelector('#map-checks[data-state="done"]', { state: 'attached', timeout: TIMEOUT });
+  assert.equal(await page.textContent('#map-checks-verdict'), shown);
   assert.deepEqual(log.errors, []);
   await page.close();
 });

@@ -96,7 +96,9 @@ impl Design {
                 let [u, v] = r.at;
                 match &r.indices {
                     Ok(d) => {
-                        let failure = self.sweep.region_failure(d.cells, d.reachable, &d.by_status);
+                        // Only a spec has a guarantee to fail.
+                        let failure =
+                            weights.and_then(|_| self.sweep.region_failure(d.cells, d.reachable, &d.by_status));
                         DesignRowOut {
                             u,
                             v,

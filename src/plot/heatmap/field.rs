@@ -191,14 +191,14 @@ pub(super) fn describe<'a>(
             ..info(format!("max |δ{}|", sym(k)), format!("Direct sensitivity: max |δ{}|", sym(k)), units.of(kinds[k]))
         },
         HeatmapField::PlanarNorm => {
-            // The planar pair: the two inputs other than z (the first two
-            // if z is not an input).
-            let pair: Vec<usize> = match sweep.mode.iter().position(|m| m == "z") {
-                Some(iz) => (0..3).filter(|&k| k != iz).collect(),
-                None => vec![0, 1],
+            // The core's planar pair; no unit where it is a length and an
+            // angle, which no norm adds (its cells hold no value then).
+            let mode = mode_of(&sweep.mode)?;
+            let [a, b] = mode.planar_pair();
+            let unit = match mode.planar_norm_pair() {
+                Some(_) => units.of(kinds[a]),
+                None => Unit::raw(""),
             };
-            let (a, b) = (pair[0], pair[1]);
-            let unit = if kinds[a] == kinds[b] { units.of(kinds[a]) } else { Unit::raw("m, rad") };
             FieldInfo {
                 extreme: sweep.maximax_planar_norm.map(|e| (e, "maximax")),
                 ..info(format!("max |(δ{}, δ{})|", sym(a), sym(b)), "Direct sensitivity: planar norm".into(), unit)
@@ -267,13 +267,17 @@ pub(super) fn describe<'a>(
 ///
 /// [`PlotError::Data`] if `mode` is not a mode.
 pub(super) fn det_unit(mode: &[String; 3]) -> Result<Unit, PlotError> {
+    Ok(Unit::raw(&mode_det_unit(mode_of(mode)?)))
+}
+
+/// The mode a sweep's input names make.
+fn mode_of(mode: &[String; 3]) -> Result<Mode, PlotError> {
     let vars = mode.clone().map(|n| PoseVar::from_name(&n));
-    let mode = match vars {
+    match vars {
         [Some(a), Some(b), Some(c)] => Mode::new([a, b, c]).ok(),
         _ => None,
     }
-    .ok_or_else(|| PlotError::Data(format!("mode {mode:?} is not a mode")))?;
-    Ok(Unit::raw(&mode_det_unit(mode)))
+    .ok_or_else(|| PlotError::Data(format!("mode {mode:?} is not a mode")))
 }
 
 #[cfg(test)]
