@@ -87,6 +87,12 @@ export function scheduleChecks(req, key) {
   }, CHECK_AFTER_MS);
 }
 
+/** A coarse map is on screen (a value moves): no checks until the full map is drawn. */
+export function awaitFullMap() {
+  drawn = null;
+  cancelChecks({ coarse: true });
+}
+
 /**
  * No other map came (its sweep was cancelled or failed, its start was
  * dropped): the checks of the full map still on screen, shown again or

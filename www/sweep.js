@@ -15,7 +15,7 @@ import { facts } from './core.js';
 import { mapPool, mapWorkers } from './pool.js';
 import { readForm } from './form.js';
 import { readSweepRequest, drawMap } from './map.js';
-import { cancelChecks, restoreChecks, scheduleChecks } from './checks.js';
+import { awaitFullMap, cancelChecks, restoreChecks, scheduleChecks } from './checks.js';
 import { reportError } from './marks.js';
 import { state } from './state.js';
 import { byId as $ } from './dom.js';
@@ -226,7 +226,8 @@ function startSweep(req, key, { coarse, moved }) {
         status.textContent = s.summary;
       }
       // The full map's exact checks, once it has rested (checks.js).
-      if (!coarse && drawn) scheduleChecks(req, key);
+      if (coarse) awaitFullMap();
+      else if (drawn) scheduleChecks(req, key);
       // For tests and tools: what is drawn, how many maps were, and where the time went.
       maps.dataset.coarse = String(coarse);
       maps.dataset.request = key;

@@ -1597,7 +1597,8 @@ test('while an arrow key is held on a field the map follows coarse, then full wh
     window.__drawn = [];
     new MutationObserver(() => {
       const t = JSON.parse(maps.dataset.request).task.sweep;
-      window.__drawn.push({ coarse: maps.dataset.coarse, count: t.u.count, tol: t.actuatorTolerance[0] });
+      const verdict = document.getElementById('map-checks-verdict').textContent;
+      window.__drawn.push({ coarse: maps.dataset.coarse, count: t.u.count, tol: t.actuatorTolerance[0], verdict });
     }).observe(maps, { attributes: true, attributeFilter: ['data-drawn'] });
   });
   await page.focus('#tol-q-0');
@@ -1618,6 +1619,10 @@ test('while an arrow key is held on a field the map follows coarse, then full wh
   // The field's last value (mm) is the last map's; no map is of an older value than the one before it.
   assert.ok(Math.abs(last.tol * 1e3 - Number(await page.inputValue('#tol-q-0'))) < 1e-9, `${last.tol} m`);
   for (let k = 1; k < drawn.length; k++) assert.ok(drawn[k].tol >= drawn[k - 1].tol, `a stale map after a newer one: ${JSON.stringify(drawn)}`);
+  // The exact checks wait for the full map while a coarse one is shown, then come for the settled value.
+  for (const d of drawn.filter((x) => x.coarse === 'true')) assert.equal(d.verdict, 'once the full map is drawn', JSON.stringify(d));
+  await page.waitForSelector('#map-checks[data-state="done"]', { state: 'attached', timeout: TIMEOUT });
+  assert.match(await page.textContent('#map-checks-verdict'), /checks (not )?reliable/);
   assert.deepEqual(log.errors, []);
   await page.close();
 });
