@@ -87,10 +87,9 @@ export function scheduleChecks(req, key) {
   }, CHECK_AFTER_MS);
 }
 
-/** A coarse map is on screen (a value moves): no checks until the full map is drawn. */
+/** A coarse map is on screen (a value moves; its sweep's start cancelled the checks): none until the full map is drawn. */
 export function awaitFullMap() {
   drawn = null;
-  cancelChecks({ coarse: true });
 }
 
 /**

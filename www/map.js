@@ -154,9 +154,10 @@ export function drawMap() {
       }
       showCell();
     }
-    // A draw error shown before: this draw succeeded, the sweep's summary is back.
+    // A draw error shown before, or a complaint the form cleared: this
+    // draw succeeded, the sweep's summary is back.
     const st = $('map-status');
-    if (st.dataset.drawError !== undefined) {
+    if (st.dataset.drawError !== undefined || !st.textContent) {
       delete st.dataset.drawError;
       st.classList.remove('error');
       st.textContent = s.summary ?? '';

@@ -99,10 +99,8 @@ export function maybeSweep({ now = false } = {}) {
   const kind = { coarse: key !== fullKey, moved };
   if (key === (queued?.key ?? state.sweepKey) && !now) {
     if (!mapPool.busy) {
+      // Back at the map on screen: its summary and its checks come back.
       drawMap();
-      // Back at the map on screen: a complaint the form cleared gives way to its summary, its checks come back.
-      const status = $('map-status');
-      if (!status.textContent && state.sweep?.summary) status.textContent = state.sweep.summary;
       restoreChecks();
     }
     return;

@@ -189,6 +189,19 @@ pub fn power(n: usize) -> String {
     }
 }
 
+/// The SI unit of a product of `mode`'s three inputs (an error volume):
+/// lengths first, then angles, each with its power (`m·rad²` for Zαβ, `m³`
+/// for XYZ).
+pub fn input_product_unit(mode: Mode) -> String {
+    let angles = mode.vars().iter().filter(|v| v.is_angle()).count();
+    let part = |si: &str, n: usize| (n > 0).then(|| format!("{si}{}", power(n)));
+    [part(Quantity::Length.si(), 3 - angles), part(Quantity::Angle.si(), angles)]
+        .into_iter()
+        .flatten()
+        .collect::<Vec<_>>()
+        .join("·")
+}
+
 /// The SI unit of det of `mode`'s mode matrix, ∂(inputs)/∂q: the product
 /// of the mode's inputs' SI units over m³ (one m per actuator column).
 /// Lengths cancel, so it is `rad^n/m^n` for a mode with n angle inputs
@@ -224,6 +237,14 @@ mod tests {
         assert_eq!((Quantity::Length.default_unit().name, Quantity::Angle.default_unit().name), ("mm", "°"));
         assert_eq!((Quantity::Length.small_unit().name, Quantity::Angle.small_unit().name), ("µm", "″"));
         assert_eq!(Quantity::Angle.choice_names(), "°, ′, ″, mrad");
+    }
+
+    #[test]
+    fn input_product_units_by_mode() {
+        let mode = |v: [PoseVar; 3]| Mode::new(v).unwrap();
+        assert_eq!(input_product_unit(Mode::ZAB), "m·rad²");
+        assert_eq!(input_product_unit(Mode::XYZ), "m³");
+        assert_eq!(input_product_unit(mode([PoseVar::X, PoseVar::Z, PoseVar::Alpha])), "m²·rad");
     }
 
     #[test]

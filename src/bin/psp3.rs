@@ -133,8 +133,8 @@ fn table(a: &AnalysisResult) -> String {
         g.rank_jc,
         if g.near_singular { "  NEAR SINGULAR" } else { "" }
     );
-    let var = |k: usize| psp3::model::PoseVar::from_name(&a.mode[k]);
-    let unit = |k: usize| if var(k).is_some_and(|v| v.is_angle()) { deg } else { mm };
+    let vars = a.mode.clone().map(|n| psp3::model::PoseVar::from_name(&n));
+    let unit = |k: usize| if vars[k].is_some_and(|v| v.is_angle()) { deg } else { mm };
     if let Some(e) = &a.sensitivity.direct {
         let _ = write!(s, "direct (δq = {:?} {lu}): max error", e.actuator_tolerance.map(l));
         for k in 0..3 {
@@ -142,8 +142,12 @@ fn table(a: &AnalysisResult) -> String {
             let _ = write!(s, "  {} {:.4} {}", a.mode[k], e.max_error[k] * u.factor, u.name);
         }
         // The volume's unit: the product of the mode's inputs' SI units.
-        let si: Vec<&str> = (0..3).map(|k| var(k).map_or("?", |v| Quantity::of(v).si())).collect();
-        let _ = writeln!(s, "; volume {:.4e} {}", e.volume, product(&si));
+        let mode = match vars {
+            [Some(x), Some(y), Some(z)] => psp3::model::Mode::new([x, y, z]).ok(),
+            _ => None,
+        };
+        let unit = mode.map(psp3::api::units::input_product_unit).unwrap_or_default();
+        let _ = writeln!(s, "; volume {:.4e} {unit}", e.volume);
     }
     let inv = &a.sensitivity.inverse;
     match &inv.max_actuator_error {
@@ -157,18 +161,6 @@ fn table(a: &AnalysisResult) -> String {
         }
     }
     s
-}
-
-/// A product of units with powers: `m·rad²` of `["m", "rad", "rad"]`.
-fn product(units: &[&str]) -> String {
-    let mut seen: Vec<(&str, usize)> = Vec::new();
-    for u in units {
-        match seen.iter_mut().find(|(n, _)| n == u) {
-            Some((_, k)) => *k += 1,
-            None => seen.push((u, 1)),
-        }
-    }
-    seen.iter().map(|(u, k)| format!("{u}{}", psp3::api::units::power(*k))).collect::<Vec<_>>().join("·")
 }
 
 /// A human summary of a budget: per pose component the worst-case and

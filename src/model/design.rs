@@ -146,11 +146,8 @@ impl DesignIndices {
     /// The indices of sweep `s`: each extreme the sweep refined is its
     /// refined value (never worse than the grid's), as a sweep reports it.
     pub fn of(s: &Sweep) -> DesignIndices {
+        let by_status = CellStatus::counts(&s.status);
         let reachable = s.status.iter().filter(|c| c.reachable()).count();
-        let mut by_status = [0; CellStatus::ALL.len()];
-        for &c in &s.status {
-            by_status[c as usize] += 1;
-        }
         let best = |o: Objective| s.refined(o).map(|r| r.extreme).or_else(|| s.extreme(o));
         let binding = s.refined(Objective::Guaranteed).and_then(|r| r.binding).or(s.guaranteed_binding);
         let min_abs_det = s

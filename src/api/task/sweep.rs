@@ -466,11 +466,8 @@ fn axis_out(a: model::Axis) -> super::super::request::AxisInput {
 
 /// Cells per status over the region, every status listed.
 fn coverage(status: &[CellStatus]) -> CoverageOut {
-    let mut by_status = vec![0; CellStatus::ALL.len()];
-    for &c in status {
-        by_status[c as usize] += 1;
-    }
+    let by_status = CellStatus::counts(status);
     let reachable = status.iter().filter(|c| c.reachable()).count();
     let cells = status.len();
-    CoverageOut { cells, reachable, fraction: reachable as f64 / cells.max(1) as f64, by_status }
+    CoverageOut { cells, reachable, fraction: reachable as f64 / cells.max(1) as f64, by_status: by_status.to_vec() }
 }

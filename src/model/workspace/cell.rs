@@ -57,6 +57,16 @@ impl CellStatus {
         CellStatus::DirectSingular,
     ];
 
+    /// How many cells of `status` have each status, indexed by code (a
+    /// sweep's coverage, a design's region).
+    pub fn counts(status: &[CellStatus]) -> [usize; CellStatus::ALL.len()] {
+        let mut n = [0; CellStatus::ALL.len()];
+        for &c in status {
+            n[c as usize] += 1;
+        }
+        n
+    }
+
     /// The status's name in JSON and on the page: `reachable`, `singular`,
     /// `noSolution`, `stroke`, `branchLength`, `tilt`, `directSingular`.
     pub fn name(self) -> &'static str {
@@ -444,19 +454,14 @@ const EMPTY: u64 = u64::MAX;
 impl AngleTable {
     /// The table of α and β's values on `plane` for `mode`'s inputs.
     fn new(plane: &Plane, mode: Mode) -> AngleTable {
-        let [iu, iv] = plane.swept();
+        let [iu, _] = plane.swept();
         let mut values = Vec::new();
         for k in [PoseVar::Alpha, PoseVar::Beta].into_iter().filter_map(|v| mode.position(v)) {
             if k == plane.fixed {
                 values.push(plane.value);
             } else {
-                let axis = if k == iu {
-                    plane.u
-                } else if k == iv {
-                    plane.v
-                } else {
-                    continue;
-                };
+                // Not fixed: swept along u or v.
+                let axis = if k == iu { plane.u } else { plane.v };
                 values.extend((0..axis.count).map(|i| axis.value(i)));
             }
         }
