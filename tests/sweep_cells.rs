@@ -36,10 +36,23 @@ fn close(a: f64, b: f64, what: &str) {
 /// analysis at that pose on that branch. Returns (cells compared, cells
 /// with status noSolution).
 fn compare(g: &Geometry, mode: [&str; 3], branch: &str, fixed: f64, r: f64, n: usize) -> (usize, usize) {
+    compare_within(g, json!({"stroke": [-1, 1]}), mode, branch, fixed, r, n)
+}
+
+/// [`compare`] under `limits`.
+fn compare_within(
+    g: &Geometry,
+    limits: Value,
+    mode: [&str; 3],
+    branch: &str,
+    fixed: f64,
+    r: f64,
+    n: usize,
+) -> (usize, usize) {
     let axis = json!({"min": -r, "max": r * 0.93, "count": n});
     let tol = json!([1e-3, 2e-3, 0.5e-3]);
     let pose_tol = json!([1e-5, 2e-5, 3e-5]);
-    let sweep = run(json!({"geometry": geometry_json(g), "limits": {"stroke": [-1, 1]}, "task": {"sweep": {
+    let sweep = run(json!({"geometry": geometry_json(g), "limits": limits, "task": {"sweep": {
         "mode": mode, "fixedValue": fixed, "u": axis, "v": axis, "branch": branch,
         "actuatorTolerance": tol, "poseTolerance": pose_tol, "refineBoundary": false}}}));
     let s = &sweep["sweep"];
@@ -51,17 +64,29 @@ fn compare(g: &Geometry, mode: [&str; 3], branch: &str, fixed: f64, r: f64, n: u
             let k = iv * us.len() + iu;
             let status = s["status"][k].as_u64().unwrap();
             no_solution += usize::from(status == 2);
-            if status != 0 {
-                continue;
-            }
             let mut inputs = [0.0; 3];
             let swept: Vec<usize> = (0..3).filter(|&i| i != fixed_index).collect();
             inputs[fixed_index] = fixed;
             inputs[swept[0]] = u.as_f64().unwrap();
             inputs[swept[1]] = v.as_f64().unwrap();
-            let a = run(json!({"geometry": geometry_json(g), "limits": {"stroke": [-1, 1]}, "task": {"analysis": {
-                "mode": mode, "inputs": inputs, "branch": branch,
-                "actuatorTolerance": tol, "poseTolerance": pose_tol}}}));
+            let analysis = || {
+                json!({"geometry": geometry_json(g), "limits": limits, "task": {"analysis": {
+                    "mode": mode, "inputs": inputs, "branch": branch,
+                    "actuatorTolerance": tol, "poseTolerance": pose_tol}}})
+            };
+            if status == 2 {
+                // No solution on the branch: the analysis finds none either.
+                let a = psp3::run_json(&analysis().to_string());
+                assert!(
+                    a.is_err(),
+                    "{} {branch} at {inputs:?}: the sweep has no solution, the analysis has",
+                    mode.concat()
+                );
+            }
+            if status != 0 {
+                continue;
+            }
+            let a = run(analysis());
             let a = &a["analysis"];
             let what = |f: &str| format!("{} {branch} at {inputs:?}: {f}", mode.concat());
             close(num(&s["det"][k]).unwrap(), num(&a["singularity"]["detMode"]).unwrap(), &what("det"));
@@ -95,6 +120,26 @@ fn sweep_cells_equal_analyses_on_the_closed_form_route() {
     ] {
         let (compared, _) = compare(&Geometry::fum(h), mode, branch, 0.2, r, 9);
         assert!(compared >= 30, "h = {h}, {mode:?} {branch}: only {compared} cells compared");
+    }
+}
+
+/// A tool longer than the base radius (a = 0.12 m, h = 0.2 m; a = 0.1 m,
+/// h = 0.3 m; a = 0.05 m, h = 0.3 m): on the half-lines opposite the legs
+/// (60°, 180°, 300°) the fold of the `flat` branch has a cusp, and beyond
+/// it the rays from the centre on either side of the half-line reach two
+/// mirror solutions. A cell's analysis continues its own ray, so the
+/// sweep's warm starts must not carry one side's solution across to the
+/// other, and its fold table must not reject a cell that its ray reaches
+/// (beside a cut, and where rays end at the tilt limit). Every cell's
+/// status and metrics are the analysis's, over a grid that crosses the
+/// three half-lines.
+#[test]
+fn sweep_cells_equal_analyses_across_the_cusps_of_a_long_tool() {
+    let limits = json!({"stroke": [-10, 10], "branchLength": [-10, null]});
+    for (a, h) in [(0.12, 0.2), (0.1, 0.3), (0.05, 0.3)] {
+        let g = Geometry::new(a, [0.0, deg(120.0), deg(240.0)], [0.0, deg(120.0), deg(240.0)], h).unwrap();
+        let (compared, no_solution) = compare_within(&g, limits.clone(), ["x", "y", "z"], "flat", 0.2, 1.5 * h, 51);
+        assert!(compared >= 700 && no_solution >= 100, "a = {a}, h = {h}: {compared} compared, {no_solution} unsolved");
     }
 }
 

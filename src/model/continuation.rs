@@ -13,7 +13,7 @@ const MAX_STEP: f64 = 1.0 / 4.0;
 const GROWTH: f64 = 1.5;
 /// Smallest step, as a fraction of the path: the resolution with which the
 /// continuation locates where a branch ends.
-const MIN_STEP: f64 = 1e-4;
+pub(crate) const MIN_STEP: f64 = 1e-4;
 
 /// Largest change of a tilt angle α or β (rad) that one accepted step may
 /// make: a larger jump means Newton left the sheet it started on.

@@ -6,7 +6,9 @@
 //!
 //! The XYZ inverse position is the 2-unknown root problem
 //! tip_xy(α, β) = (x, y), continued from the flat pose by the rule of
-//! [`Branch`] ([`xyz_tilt`]). The actuator Jacobian
+//! [`Branch`] ([`xyz_tilt`]); a sweep warm-starts it from a neighbour's
+//! tilt except across the cuts of its [`FoldTable`](super::fold::FoldTable), so each cell gets its
+//! own ray's solution. The actuator Jacobian
 //! K = ∂q/∂(z, α, β) follows from q_i = t_z + b_i (R u_i)_z ([`kernel`]);
 //! its inverse, with the tip Jacobian and ∂γ/∂(α, β), gives the 6×3
 //! ∂pose/∂q that every downstream formula reads ([`Kernel::pose_jacobian`]).
@@ -117,7 +119,7 @@ pub(crate) const RAY_START: f64 = 1.0 / 16.0;
 /// The tilt-problem step of a continuation along the tip path `target(s)`:
 /// Newton from `x`, accepted on the same sheet (a tilt jump below
 /// [`MAX_TILT_JUMP`], and for h ≠ 0 det ∂tip/∂(α, β) > 0 as at the centre).
-fn tilt_step(a: f64, h: f64, target: Vector2<f64>, x: &Vector2<f64>) -> Option<Vector2<f64>> {
+pub(super) fn tilt_step(a: f64, h: f64, target: Vector2<f64>, x: &Vector2<f64>) -> Option<Vector2<f64>> {
     let (y, j) = solve_tilt(a, h, target, *x)?;
     ((y - x).amax() < MAX_TILT_JUMP && (h == 0.0 || j.determinant() > 0.0)).then_some(y)
 }
@@ -127,69 +129,6 @@ fn tilt_step(a: f64, h: f64, target: Vector2<f64>, x: &Vector2<f64>) -> Option<V
 fn ray(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>, s0: f64) -> Option<Vector2<f64>> {
     let x0 = if s0 > 0.0 { solve_tilt(a, h, target * s0, start)?.0 } else { start };
     follow(x0, s0, |s, x| tilt_step(a, h, target * s, x)).ok()
-}
-
-/// Where the XYZ `flat` branch ends along rays from the centre (h ≠ 0): the
-/// fold radius at 720 directions, found once per robot (the tip's plane
-/// motion tip_xy(α, β) does not depend on z). Used only to reject cells
-/// that lie clearly beyond the fold without continuing a ray to each of
-/// them; every other cell is still decided by [`xyz_tilt`].
-#[derive(Debug, Clone, PartialEq)]
-pub struct FoldTable {
-    radius: Vec<f64>,
-}
-
-/// Directions of a [`FoldTable`]: a 0.5° step.
-const FOLD_DIRECTIONS: usize = 720;
-/// Relative margin over the larger of the two bracketing radii. It covers
-/// the table's two errors: near a cusp the fold radius falls off linearly
-/// with the angle, which at a 0.5° step loses 0.2 % for the FUM robot at
-/// h = 0.08 m, and each radius is found to the continuation's resolution
-/// (0.1 mm of the 1 m ray, 0.16 % of the cusp radius). Each cell in the
-/// margin costs a ray continuation that fails, so it is kept small (3 %
-/// made the h = 0.08 m sweep 20 % slower).
-const FOLD_MARGIN: f64 = 1.01;
-
-impl FoldTable {
-    /// The table for base radius `a` and tool length `h ≠ 0`.
-    ///
-    /// The symmetric layout is unchanged by a 120° turn that relabels the
-    /// legs, so the fold radius has period 120°: one third of the rays are
-    /// marched and repeated.
-    pub fn new(a: f64, h: f64) -> FoldTable {
-        let third: Vec<f64> = (0..FOLD_DIRECTIONS / 3)
-            .map(|k| {
-                let t = 2.0 * std::f64::consts::PI * k as f64 / FOLD_DIRECTIONS as f64;
-                fold_radius(a, h, Vector2::new(t.cos(), t.sin()))
-            })
-            .collect();
-        FoldTable { radius: third.repeat(3) }
-    }
-
-    /// True when `target` lies beyond the fold by more than the margin, so
-    /// the flat branch certainly has no solution there.
-    pub fn surely_outside(&self, target: Vector2<f64>) -> bool {
-        let r = target.norm();
-        let t = target.y.atan2(target.x).rem_euclid(2.0 * std::f64::consts::PI);
-        let x = t / (2.0 * std::f64::consts::PI) * FOLD_DIRECTIONS as f64;
-        let k = (x.floor() as usize) % FOLD_DIRECTIONS;
-        let bound = self.radius[k].max(self.radius[(k + 1) % FOLD_DIRECTIONS]);
-        r > FOLD_MARGIN * bound
-    }
-}
-
-/// Longest ray the fold table follows, m.
-const FOLD_RAY: f64 = 1.0;
-
-/// Follows the flat branch outward along `dir` until it ends (a fold, or
-/// the tilt limit) and returns that radius, at most [`FOLD_RAY`]: the same
-/// continuation and step test as a cell's ray, to the continuation's
-/// resolution (0.1 mm here, far inside the table's 3 % margin).
-fn fold_radius(a: f64, h: f64, dir: Vector2<f64>) -> f64 {
-    match follow(Vector2::zeros(), 0.0, |s, x| tilt_step(a, h, dir * (FOLD_RAY * s), x)) {
-        Ok(_) => FOLD_RAY,
-        Err(s) => FOLD_RAY * s,
-    }
 }
 
 /// Actuators, passive lengths and K = ∂q/∂(z, α, β) at one tilt, from the
@@ -328,32 +267,6 @@ pub fn forward_near(g: &Geometry, q: &Vector3<f64>, near: &Vector3<f64>) -> Opti
 mod tests {
     use super::*;
     use crate::model::closed_form::configuration;
-
-    #[test]
-    fn fold_table_brackets_the_cusps_and_rejects_only_outside() {
-        let (a, h) = (0.181, 0.08);
-        let table = FoldTable::new(a, h);
-        // MODEL §7: the cusps of the h = 0.08 m fold lie at r ≈ 0.0645 m.
-        let max = table.radius.iter().copied().fold(0.0, f64::max);
-        assert!((max - 0.0645).abs() < 1e-3, "largest fold radius {max}");
-        // No point a cell's own ray continuation reaches is rejected, and
-        // points well beyond the fold are; checked across each direction's
-        // fold radius, between the table's directions.
-        let g = Geometry::fum(h);
-        for k in 0..360 {
-            let t = (k as f64).to_radians() + 0.0013;
-            let dir = Vector2::new(t.cos(), t.sin());
-            let r = fold_radius(a, h, dir);
-            for f in [0.9, 0.97, 0.995, 1.005, 1.03] {
-                let p = dir * (r * f);
-                if xyz_tilt(&g, p, Branch::Flat, None).is_some() {
-                    assert!(!table.surely_outside(p), "direction {k}°, {f} of the fold radius");
-                }
-            }
-            assert!(xyz_tilt(&g, dir * (r * 0.99), Branch::Flat, None).is_some(), "direction {k}°");
-            assert!(table.surely_outside(dir * (r * 1.05 + 1e-3)), "direction {k}°");
-        }
-    }
 
     #[test]
     fn kernel_matches_the_closed_form_and_central_differences() {

@@ -9,7 +9,7 @@
 //! (checked by `tests/architecture.rs`):
 //!
 //! parallel → branch → error → pose → parts → geometry → closure → limits → numeric → mode →
-//! closed_form → solver → continuation → route → jacobian → fast →
+//! closed_form → solver → continuation → route → jacobian → fast → fold →
 //! inverse → classify → motion → singularity → status → sensitivity → tolerance →
 //! budget → exact → workspace → design → trajectory.
 
@@ -23,6 +23,7 @@ mod design;
 mod error;
 mod exact;
 mod fast;
+mod fold;
 mod geometry;
 mod inverse;
 mod jacobian;
@@ -107,5 +108,6 @@ pub use workspace::{
 /// with the fast path.
 #[doc(hidden)]
 pub mod internals {
-    pub use super::fast::{forward_near, kernel, solve_tilt, xyz_tilt, FoldTable, Kernel, STEP_TOLERANCE};
+    pub use super::fast::{forward_near, kernel, solve_tilt, xyz_tilt, Kernel, STEP_TOLERANCE};
+    pub use super::fold::FoldTable;
 }

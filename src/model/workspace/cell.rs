@@ -9,7 +9,8 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 use crate::model::branch::Branch;
 use crate::model::budget::{write_source_jacobian, Budget, BudgetCell, LoopPoint, Matrix6x42};
 use crate::model::closure::Configuration;
-use crate::model::fast::{kernel, kernel_at, xyz_tilt, FoldTable};
+use crate::model::fast::{kernel, kernel_at, xyz_tilt};
+use crate::model::fold::FoldTable;
 use crate::model::geometry::Geometry;
 use crate::model::inverse::solve_branch;
 use crate::model::jacobian::{
@@ -348,8 +349,12 @@ pub fn metrics(spec: &CellSpec<'_>, m: &Matrix3<f64>, pose: Option<&Matrix6x3>) 
 pub(crate) struct FastCells {
     /// The branch of every cell.
     branch: Branch,
-    /// XYZ with h ≠ 0: the table that rejects cells beyond the fold.
+    /// XYZ with h ≠ 0: the table that rejects cells beyond the fold and
+    /// refuses warm starts across its cuts.
     fold: Option<FoldTable>,
+    /// How far from a cell its warm start may have been extrapolated: three
+    /// grid steps (the sweep's line through the two cells to the left).
+    warm_reach: f64,
     /// [`Limits::min_cos_tilt`], once per sweep.
     min_cos_tilt: f64,
     /// Zαβ: the sines and cosines of the plane's tilt angles.
@@ -367,6 +372,7 @@ impl FastCells {
         serves.then(|| FastCells {
             branch,
             fold: flat.then(|| FoldTable::new(g.a(), g.h())),
+            warm_reach: 3.0 * plane.u.step().max(plane.v.step()),
             min_cos_tilt: spec.limits.min_cos_tilt(),
             angles: spec.mode.is_zab().then(|| AngleTable::new(plane, spec.mode)),
         })
@@ -402,9 +408,11 @@ impl FastCells {
             Some(Vector2::new(at(PoseVar::Alpha), at(PoseVar::Beta)))
         } else {
             let target = Vector2::new(at(PoseVar::X), at(PoseVar::Y));
-            if self.fold.as_ref().is_some_and(|f| f.surely_outside(target)) {
-                return (Unreachable(CellStatus::NoSolution), None);
-            }
+            let warm = match &self.fold {
+                Some(f) if f.surely_outside(target) => return (Unreachable(CellStatus::NoSolution), None),
+                Some(f) => f.warm_start(target, warm, self.warm_reach),
+                None => warm,
+            };
             xyz_tilt(g, target, self.branch, warm)
         };
         let Some(tilt) = tilt else { return (Unreachable(CellStatus::NoSolution), None) };

@@ -19,6 +19,15 @@ impl Axis {
     pub fn value(&self, k: usize) -> f64 {
         self.min + (self.max - self.min) * k as f64 / (self.count - 1) as f64
     }
+
+    /// The distance between neighbouring values (0 for a single value).
+    pub fn step(&self) -> f64 {
+        if self.count < 2 {
+            0.0
+        } else {
+            (self.max - self.min).abs() / (self.count - 1) as f64
+        }
+    }
 }
 
 /// A plane of the mode's inputs: input `fixed` held at `value`, the other

@@ -55,7 +55,7 @@ pub(crate) fn refine(
     start: Extreme,
     warm: Option<Vector2<f64>>,
 ) -> Refined {
-    let (hu, hv) = (step(&plane.u), step(&plane.v));
+    let (hu, hv) = (plane.u.step(), plane.v.step());
     let inside = |u: f64, v: f64| within(u, &plane.u) && within(v, &plane.v);
     let evaluations = std::cell::Cell::new(0);
     let eval = |u: f64, v: f64, warm: Option<Vector2<f64>>| -> Option<Point> {
@@ -114,11 +114,6 @@ pub(crate) fn refine(
     } else {
         Refined { extreme: start, binding: None, evaluations }
     }
-}
-
-/// The grid step of `a`.
-fn step(a: &super::grid::Axis) -> f64 {
-    (a.max - a.min).abs() / (a.count - 1) as f64
 }
 
 /// True when `x` lies between the axis's ends.
