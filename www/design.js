@@ -12,7 +12,7 @@ import { h, fill, byId as $ } from './dom.js';
 import { facts } from './core.js';
 import { designPool } from './pool.js';
 import * as draw from './draw.js';
-import { readForm, setField } from './form.js';
+import { fillGeometry, readForm, setField } from './form.js';
 import { readSweepRequest } from './map.js';
 import { reportError } from './marks.js';
 import * as U from './units.js';
@@ -176,10 +176,12 @@ function formField(name) {
 const ANGLE = /^(legAngles|branchAngles)\[/;
 
 /**
- * Load the clicked design's two parameters into the form and run
- * `analyse`; the form then holds the robot the core charted (it varies
- * one angle and keeps the base's others). When a parameter has no form
- * field, nothing is loaded and `#design-loaded` says which.
+ * Load the clicked design into the form and run `analyse`: the chart's
+ * base robot as the core echoed it (the form may have changed since the
+ * chart was computed), with the design's two parameters. The form then
+ * holds the robot the core charted (it varies one angle and keeps the
+ * base's others). When a parameter has no form field, nothing is loaded
+ * and `#design-loaded` says which.
  */
 export function chartClick(event, analyse) {
   const c = hit(event);
@@ -192,6 +194,7 @@ export function chartClick(event, analyse) {
     loaded.textContent = `cannot load this design: the form has no field for ${missing.join(', ')}`;
     return;
   }
+  fillGeometry(chart.robot);
   if (c.parameters.some((name) => ANGLE.test(name)) && $('geo-branch-same').checked) {
     // The core varies one angle and keeps the base's others (a leg's
     // branch too): the branch angles become fields of their own, holding

@@ -178,7 +178,8 @@ export function setField(id, kind, si) {
   $(id).value = fieldText(kind, si);
 }
 
-function fillGeometry(robot) {
+/** Fill the robot's fields (geometry and limits) from the core's echo of a robot (SI). */
+export function fillGeometry(robot) {
   setField('geo-a', 'length', robot.a);
   setField('geo-h', 'length', robot.h);
   robot.legAngles.forEach((v, i) => setField(`geo-leg-${i}`, 'angle', v));

@@ -1483,12 +1483,21 @@ test('design chart over a leg angle: a click analyses the robot the core charted
     branchAngles: core.geometry.legAngles,
     h: core.row.v,
   };
+  // The form changed after the chart was computed (another leg angle, a
+  // shorter stroke, a tilt cone): the click still loads the charted robot.
+  const charted = JSON.parse(await page.$eval('#design', (e) => e.dataset.request));
+  await type(page, '#geo-leg-2', Number(await page.inputValue('#geo-leg-2')) - 4);
+  await type(page, '#lim-stroke-1', Number(await page.inputValue('#lim-stroke-1')) - 30);
+  await type(page, '#lim-tilt', 40);
+  await page.$eval('#design', (e) => e.scrollIntoView());
   const at = await designPoint(page, 2, 1);
   await page.mouse.click(at.x, at.y);
   await page.waitForFunction(() => /^loaded: /.test(document.querySelector('#design-loaded').textContent), null, { timeout: TIMEOUT });
   assert.equal(await page.$eval('#results', (e) => e.dataset.state), 'ready');
   const robot = await page.evaluate(async () => (await import('./state.js')).state.analysis.robot);
   const near = (got, wanted, what) => assert.ok(Math.abs(got - wanted) < 1e-9, `${what}: analysed ${got}, charted ${wanted}`);
+  near(robot.stroke[1], charted.limits.stroke[1], 'stroke[1]');
+  assert.equal(robot.maxTilt, charted.limits.maxTilt ?? null, 'the chart had no tilt cone');
   for (let i = 0; i < 3; i++) {
     near(robot.legAngles[i], want.legAngles[i], `legAngles[${i}]`);
     near(robot.branchAngles[i], want.branchAngles[i], `branchAngles[${i}]`);
