@@ -110,6 +110,20 @@ fn retyped_facts(d: &Value) -> Vec<(String, String)> {
     facts
 }
 
+/// Unit labels written into the page: a bare `<small>` whose text is a
+/// unit that describe names (shown or SI), which the page must label from
+/// the core (`<small data-unit="kind">`).
+fn typed_unit_labels(d: &Value, text: &str) -> Vec<String> {
+    let mut names = BTreeSet::new();
+    for u in d["units"].as_object().unwrap().values() {
+        names.extend([&u["shown"], &u["si"]].into_iter().filter_map(|n| n.as_str()).map(str::to_owned));
+        for c in u["choices"].as_array().into_iter().flatten() {
+            names.extend(c["shown"].as_str().map(str::to_owned));
+        }
+    }
+    names.into_iter().map(|n| format!("<small>{n}</small>")).filter(|label| text.contains(label.as_str())).collect()
+}
+
 /// A bound written into the page: a comparison of a count with a number,
 /// or a `max` attribute on a count field.
 fn count_bounds(text: &str) -> Vec<String> {
@@ -155,6 +169,8 @@ fn the_scan_finds_retyped_facts() {
         assert!(found.iter().any(|f| f.contains(what)), "the scan misses {what}: {found:?}");
     }
     assert_eq!(count_bounds(old).len(), 3, "{:?}", count_bounds(old));
+    let labels = typed_unit_labels(&d, "<label><span>F<sub>x</sub> <small>N</small></span> <small>N·m</small>");
+    assert_eq!(labels, ["<small>N</small>", "<small>N·m</small>"]);
 }
 
 #[test]
@@ -166,6 +182,8 @@ fn the_page_retypes_no_core_fact() {
     for (name, text) in &files {
         let bounds = count_bounds(text);
         assert!(bounds.is_empty(), "{name} bounds a count itself (describe.limits has the core's): {bounds:?}");
+        let labels = typed_unit_labels(&d, text);
+        assert!(labels.is_empty(), "{name} types unit labels itself (describe.units has them): {labels:?}");
     }
     // What the page reads instead.
     let main = read(&root().join("www/core.js"));
