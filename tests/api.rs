@@ -422,21 +422,25 @@ fn sweeps_with_singular_and_unreachable_cells_hold_no_nan() {
 /// The planar norm adds the errors of two inputs of one kind (MODEL.md
 /// §8: XYZ's x, y; Zαβ's α, β). XZα's pair is x and α, a length and an
 /// angle: the norm is not defined there, `null` in an analysis and in
-/// every cell of a sweep, while Zαγ's (α, γ) has one.
+/// every cell of a sweep, while Zαγ's (α, γ) has one; `planarKind` names
+/// the quantity a pair shares, null for XZα.
 #[test]
 fn the_planar_norm_of_a_length_and_an_angle_is_not_defined() {
     let ask = |task: &str| -> Value { serde_json::from_str(&psp3::run_json(task).unwrap()).unwrap() };
     let a = ask(r#"{"task": {"analysis": {"mode": ["x","z","alpha"], "inputs": [0.0, 0.2, 0.0]}}}"#);
     let d = &a["analysis"]["sensitivity"]["direct"];
     assert_eq!(d["planarPair"], serde_json::json!(["x", "alpha"]));
-    assert!(d["planarNorm"].is_null(), "{d}");
+    assert!(d["planarNorm"].is_null() && d["planarKind"].is_null(), "{d}");
     assert!(d["maxError"][0].as_f64().unwrap() > 0.0);
     let s = ask(r#"{"task": {"sweep": {"mode": ["x","z","alpha"], "fixedIndex": 1, "fixedValue": 0.2,
             "u": {"min": -0.02, "max": 0.02, "count": 5}, "v": {"min": -0.2, "max": 0.2, "count": 5}, "exactChecks": false}}}"#);
     let s = &s["sweep"];
     assert!(s["reachableCount"].as_u64().unwrap() > 0);
     assert!(s["planarNorm"].as_array().unwrap().iter().all(Value::is_null), "{}", s["planarNorm"]);
-    assert!(s["maximaxPlanarNorm"].is_null());
+    assert!(s["maximaxPlanarNorm"].is_null() && s["planarKind"].is_null());
     let a = ask(r#"{"task": {"analysis": {"mode": ["z","alpha","gamma"], "inputs": [0.2, 0.0, 0.0]}}}"#);
-    assert!(a["analysis"]["sensitivity"]["direct"]["planarNorm"].as_f64().unwrap() > 0.0);
+    let d = &a["analysis"]["sensitivity"]["direct"];
+    assert!(d["planarNorm"].as_f64().unwrap() > 0.0 && d["planarKind"] == "angle", "{d}");
+    let a = ask(r#"{"task": {"analysis": {"mode": ["x","y","z"], "inputs": [0.0, 0.0, 0.2]}}}"#);
+    assert_eq!(a["analysis"]["sensitivity"]["direct"]["planarKind"], "length");
 }

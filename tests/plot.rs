@@ -79,6 +79,7 @@ fn sweep_result() -> SweepResult {
             fixed_value: 0.25,
             axis_names: ["x".into(), "y".into()],
             planar_pair: ["x".into(), "y".into()],
+            planar_kind: Some("length".into()),
             u_values: (0..u.count).map(|k| u.min + (u.max - u.min) * k as f64 / (u.count - 1) as f64).collect(),
             v_values: (0..v.count).map(|k| v.min + (v.max - v.min) * k as f64 / (v.count - 1) as f64).collect(),
             u,
@@ -540,6 +541,7 @@ fn analysis_result(mode: [&str; 3], direct: bool) -> AnalysisResult {
             direct: direct.then_some(DirectSensitivityOut {
                 actuator_tolerance: [1e-3; 3],
                 planar_pair: ["x".into(), "y".into()],
+                planar_kind: Some("length".into()),
                 max_error: [1.4e-3, 1.3e-3, 1.6e-3],
                 planar_norm: Some(1.8e-3),
                 volume: 1e-8,

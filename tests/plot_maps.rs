@@ -51,6 +51,8 @@ fn sweep(mode: [&str; 3], step: f64, values: &[f64], statuses: &[(usize, u8)]) -
             fixed_value: 0.25,
             axis_names: [axes[0].clone(), axes[1].clone()],
             planar_pair: [axes[0].clone(), axes[1].clone()],
+            // The tests' modes are XYZ and Zαβ.
+            planar_kind: Some(if mode[0] == "x" { "length" } else { "angle" }.to_owned()),
             u_values: (0..nu).map(|k| u.min + k as f64 * step).collect(),
             v_values: (0..nv).map(|k| v.min + k as f64 * step).collect(),
             u,

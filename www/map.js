@@ -214,7 +214,7 @@ function renderExtremes(s, frame) {
     const at = isDrawn('input', k) ? () => constantNote : place;
     rows.push([`Largest pose error ${d} if the actuators err`, maximax(d), e ? `${U.show(s.mode[k], e.value)} ${U.unitOf(s.mode[k]).unit}` : '—', at(e)]);
   });
-  const pu = U.pairUnit(s.planarPair);
+  const pu = U.planarUnit(s.planarKind);
   const pn = s.maximaxPlanarNorm;
   const planar = `‖(δ${U.symbol(s.planarPair[0])}, δ${U.symbol(s.planarPair[1])})‖`;
   // No unit: a length and an angle, which no norm adds (the core's planar norm is null).
@@ -416,7 +416,7 @@ export function showCell(c = null) {
   const code = s.status[cell.index];
   const shown = (f) => {
     const v = cellValue(s.cells[f.name]?.[cell.index]);
-    const u = U.fieldUnit(f, s.mode, s.planarPair);
+    const u = U.fieldUnit(f, s.mode, s.planarKind);
     return v == null ? '—' : `${U.showIn(u, v)} ${u.unit}`.trim();
   };
   const picked = facts().fields.filter((f, k) => k === 0 || (f.index !== null && (f.unit === 'input' || f.unit === 'actuator')));
@@ -435,7 +435,7 @@ function csvHead(f, s) {
   // det's SI unit depends on the mode: the core's, on the frame of the drawn det.
   const frame = state.sweepFrame;
   const drawnDet = f.unit === 'modeDet' && frame?.field === f.name && !frame.categories;
-  const si = drawnDet ? frame.valueUnit : U.fieldUnit(f, s.mode, s.planarPair).si;
+  const si = drawnDet ? frame.valueUnit : U.fieldUnit(f, s.mode, s.planarKind).si;
   return `${key}${which}${si ? ` (${si})` : ''}`;
 }
 

@@ -100,14 +100,14 @@ function renderDirect(res) {
     fill(out, h('p', { class: 'bad', id: 'direct-undefined', text: 'Undefined: the robot is at a direct singularity (the pose is not determined by the actuators).' }));
     return;
   }
-  const pu = U.pairUnit(d.planarPair);
+  const pu = U.planarUnit(d.planarKind);
   const volume = U.productOf(mode);
   const rotation = U.ratioOf('angle', 'length');
   const rows = [
     ['given δq₁, δq₂, δq₃', d.actuatorTolerance.map((t) => U.show('length', t)).join(', '), U.unitOf('length').unit, { class: 'wrap' }],
     ...d.maxError.map((e, k) => [`max |δ${U.symbol(mode[k])}|`, U.show(mode[k], e), U.unitOf(mode[k]).unit, { id: `direct-max-${k}` }]),
-    // null: the pair is a length and an angle, which no norm adds.
-    d.planarNorm == null
+    // No unit (the core's planarKind is null): the pair is a length and an angle, which no norm adds.
+    !pu
       ? [`max planar norm (${U.symbol(d.planarPair[0])}, ${U.symbol(d.planarPair[1])})`, 'not defined', 'a length and an angle', { id: 'direct-planar' }]
       : [`max planar norm (${U.symbol(d.planarPair[0])}, ${U.symbol(d.planarPair[1])})`, U.showIn(pu, d.planarNorm), pu.unit, { id: 'direct-planar' }],
     ['error-box volume', U.showIn(volume, d.volume), volume.unit, { id: 'direct-volume' }],

@@ -161,25 +161,25 @@ export function ratioOf(a, b) {
 }
 
 /**
- * The unit of the norm of a planar pair (the core's `planarPair`): the
- * pair's common unit; null for a length and an angle, which no norm adds
- * (the core's planar norm is null there: Mode::planar_norm_pair).
+ * The unit of the planar norm: that of the core's `planarKind` (the kind
+ * the planar pair shares); null where the core says there is none (a
+ * length and an angle, which no norm adds).
  */
-export function pairUnit(pair) {
-  const [k0, k1] = pair.map(kindOf);
-  return k0 === k1 ? unitOf(k0) : null;
+export function planarUnit(planarKind) {
+  return planarKind ? unitOf(planarKind) : null;
 }
 
 /**
  * The unit of a sweep field (a describe `fields` entry) for a sweep of
- * `mode` with planar pair `pair`, by the field's unit kind.
+ * `mode` whose planar pair shares `planarKind` (the core's), by the
+ * field's unit kind.
  */
-export function fieldUnit(field, mode, pair) {
+export function fieldUnit(field, mode, planarKind) {
   switch (field.unit) {
     case 'input':
       return unitOf(mode[field.index]);
     case 'planarPair':
-      return pairUnit(pair) ?? NONE;
+      return planarUnit(planarKind) ?? NONE;
     case 'inputProduct':
       return productOf(mode);
     case 'actuator':

@@ -132,6 +132,9 @@ pub struct DirectSensitivityOut {
     /// The two inputs of the planar norm: those other than z (XYZ: x, y;
     /// Zαβ: alpha, beta).
     pub planar_pair: [String; 2],
+    /// The quantity the planar pair shares (`length`, `angle`: the planar
+    /// norm's unit kind); `null` where it is a length and an angle.
+    pub planar_kind: Option<String>,
     /// Max over the 8 vertices of the norm of the planar pair's errors;
     /// `null` where the pair is a length and an angle (XZα: x, α), whose
     /// errors no norm adds.

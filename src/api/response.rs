@@ -379,6 +379,10 @@ pub struct SweepMeta {
     pub axis_names: [String; 2],
     /// The two inputs of `planarNorm` (those other than z).
     pub planar_pair: [String; 2],
+    /// The quantity they share (`length`, `angle`: the planar norm's unit
+    /// kind); `null` where they are a length and an angle, whose norm is
+    /// not defined (`planarNorm` is null in every cell).
+    pub planar_kind: Option<String>,
     /// The u axis.
     pub u: super::request::AxisInput,
     /// The v axis.

@@ -131,7 +131,8 @@ export interface SingularityOut {
   sigmaMinMode: number; singular: string[]; nearSingular: boolean;
 }
 export interface DirectSensitivityOut {
-  actuatorTolerance: Vec3; maxError: Vec3; planarPair: [string, string]; planarNorm: number | null;
+  actuatorTolerance: Vec3; maxError: Vec3; planarPair: [string, string];
+  planarKind: "length" | "angle" | null; planarNorm: number | null;
   volume: number; vertices: Vec3[];
   ballPosition: number | null; ballRotation: number | null;
 }
@@ -189,7 +190,8 @@ export interface Guarantee {
 /** Cell (iu, iv) is at index iv * u.count + iu. */
 export interface SweepResult {
   robot: RobotEcho; mode: [string, string, string]; fixedIndex: number; fixedValue: number;
-  axisNames: [string, string]; planarPair: [string, string]; u: AxisInput; v: AxisInput;
+  axisNames: [string, string]; planarPair: [string, string]; planarKind: "length" | "angle" | null;
+  u: AxisInput; v: AxisInput;
   uValues: number[]; vValues: number[];
   /** Codes of DescribeResult.statuses. */
   status: number[];

@@ -10,7 +10,7 @@ use super::super::request::{AnalysisTask, ModeMatrixKind};
 use super::super::response::*;
 use super::super::units::{mode_det_unit, Quantity};
 use super::super::validate::{self, Unit};
-use super::{arr3, configuration_out, echo, finite, mode_names, planar_pair, rows};
+use super::{arr3, configuration_out, echo, finite, mode_names, planar_kind, planar_pair, rows};
 use crate::model::{
     actuator_forces, coordinate_accelerations, coordinate_rates, direct_sensitivity, inverse_sensitivity, mode_matrix,
     mode_row_names, solve_all, twist_dot_from_accelerations, twist_from_rates, violations, Branch, Conditioning,
@@ -165,6 +165,7 @@ impl Analysis {
             DirectSensitivityOut {
                 actuator_tolerance: arr3(dq),
                 planar_pair: planar_pair(mode),
+                planar_kind: planar_kind(mode),
                 max_error: arr3(&d.max_error),
                 planar_norm: d.planar_norm,
                 volume: d.volume,

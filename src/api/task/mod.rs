@@ -91,6 +91,13 @@ pub(crate) fn planar_pair(mode: Mode) -> [String; 2] {
     mode.planar_pair().map(|k| mode.vars()[k].name().to_string())
 }
 
+/// The quantity the planar pair's two inputs share (`length`, `angle`):
+/// the planar norm's unit kind; `None` for a length and an angle, whose
+/// norm is not defined ([`Mode::planar_norm_pair`]).
+pub(crate) fn planar_kind(mode: Mode) -> Option<String> {
+    mode.planar_norm_pair().map(|p| crate::api::units::Quantity::of(mode.vars()[p[0]]).name().to_string())
+}
+
 /// A solution with its loop residual and the limits it violates.
 pub(crate) fn configuration_out(g: &Geometry, l: &Limits, s: &Solution) -> ConfigurationOut {
     let c = &s.solved.config;

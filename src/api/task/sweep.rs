@@ -17,7 +17,7 @@ use super::super::response::{
 use super::super::validate;
 use super::budget::{statistical_out, synthesis_out, tolerances_out, vertex_checks};
 use super::specification::{exact_out, monte_carlo_out};
-use super::{arr3, echo, finite, mode_names, planar_pair};
+use super::{arr3, echo, finite, mode_names, planar_kind, planar_pair};
 use crate::model::{
     self, assemble, error_jacobian, exact_worst, linear_map, monte_carlo_sources, solve_branch, source_jacobian,
     sweep_cached, sweep_part, sweep_with_progress, Branch, Budget, CellSpec, CellStatus, ExactWorst, Geometry,
@@ -204,6 +204,7 @@ impl Sweep {
             fixed_value: self.plane.value,
             axis_names: [vars[iu].name().into(), vars[iv].name().into()],
             planar_pair: planar_pair(self.mode),
+            planar_kind: planar_kind(self.mode),
             u: axis_out(u),
             v: axis_out(v),
             u_values: (0..u.count).map(|k| u.value(k)).collect(),
