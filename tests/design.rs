@@ -61,14 +61,14 @@ fn every_row_is_the_sweep_of_its_design() {
             }
             assert!(row["error"].is_null());
             assert!(row["maximax"][1].is_number(), "{at}: {row}");
+            assert_eq!(row["guaranteedTolerance"], s["guarantee"]["actuatorTolerance"], "{at}");
+            assert_eq!(row["binding"], s["guarantee"]["binding"], "{at}");
+            assert_eq!(row["guaranteeFailure"], s["guarantee"]["failure"], "{at}");
             if s["guarantee"]["regionOk"] == true {
-                assert_eq!(row["guaranteedTolerance"], s["guarantee"]["actuatorTolerance"], "{at}");
-                assert_eq!(row["binding"], s["guarantee"]["binding"], "{at}");
                 assert!(row["guaranteedTolerance"][0].is_number() && row["guaranteeFailure"].is_null(), "{at}: {row}");
             } else {
                 // No box guarantees the spec where the robot cannot reach.
                 failures += 1;
-                assert_eq!(row["guaranteeFailure"], s["guarantee"]["failure"], "{at}");
                 assert!(row["guaranteedTolerance"].is_null() && row["binding"].is_null(), "{at}: {row}");
             }
         }

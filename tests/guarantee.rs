@@ -223,6 +223,9 @@ fn the_api_sweep_reports_coverage_the_guarantee_and_field_errors() {
     assert_eq!(g["regionOk"], false);
     let why = g["failure"].as_str().unwrap();
     assert!(why.contains("not all reachable") && why.contains("noSolution"), "{why}");
+    // No box guarantees the spec there; the minimum over the reachable cells stays.
+    assert!(g["actuatorTolerance"].is_null() && g["binding"].is_null(), "{g}");
+    assert!(g["min"]["value"].as_f64().unwrap() > 0.0);
     assert!(strict["sweep"]["maximax"][0].get("refined").is_none());
     // Bad specs name their field.
     for (extra, field) in [

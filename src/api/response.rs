@@ -229,17 +229,20 @@ pub struct RefinedOut {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase")]
 pub struct SweepGuaranteeOut {
-    /// The minimum of s* and where it is (with `refined`, between cells);
-    /// `null` when no reachable cell bounds it.
+    /// The minimum of s* over the reachable cells and where it is (with
+    /// `refined`, between cells); `null` when no reachable cell bounds it.
     pub min: Option<Extreme>,
-    /// The pose component that binds there (`x` … `gamma`).
+    /// The pose component that binds there (`x` … `gamma`); `null`
+    /// without a guaranteed box (`regionOk` false).
     pub binding: Option<String>,
     /// The pose spec, echoed as the specification task echoes it (every
     /// component, `null` where not constrained), m or rad.
     pub pose_spec: super::request::PoseSpecInput,
     /// The actuator weights w.
     pub weights: [f64; 3],
-    /// The guaranteed actuator box s*·w at the (refined) minimum, m.
+    /// The guaranteed actuator box s*·w at the (refined) minimum, m;
+    /// `null` when the region fails `requireReachable` (no box guarantees
+    /// the spec where the robot cannot reach) or nothing bounds s*.
     pub actuator_tolerance: Option<[f64; 3]>,
     /// Whether an unreachable cell fails the spec (`requireReachable`).
     pub require_reachable: bool,
@@ -249,7 +252,8 @@ pub struct SweepGuaranteeOut {
     /// Why the region fails the spec, if it does.
     pub failure: Option<String>,
     /// The exact worst case over the box s*·w at the (refined) minimum
-    /// (with `exactChecks`): whether the spec holds exactly there.
+    /// (with `exactChecks`, when there is a box): whether the spec holds
+    /// exactly there.
     pub exact: Option<super::ExactOut>,
 }
 

@@ -224,7 +224,9 @@ impl Sweep {
 
     /// The guaranteed tolerance over the region: the minimum of s* (refined
     /// when asked), its binding component and box, and whether the region
-    /// meets `requireReachable`.
+    /// meets `requireReachable`. A region that does not has no guaranteed
+    /// box (nor binding, nor exact check of one): the minimum over its
+    /// reachable cells stays, for information.
     fn guaranteed(
         &self,
         robot: &Geometry,
@@ -235,8 +237,8 @@ impl Sweep {
     ) -> SweepGuaranteeOut {
         let refined = s.refined(Objective::Guaranteed);
         let binding = refined.and_then(|r| r.binding).or(s.guaranteed_binding);
-        let scale = min.map(|e| e.refined.map_or(e.value, |r| r.value));
         let failure = self.region_failure(c.cells, c.reachable, &c.by_status);
+        let scale = min.filter(|_| failure.is_none()).map(|e| e.refined.map_or(e.value, |r| r.value));
         let at = min.map(|e| e.refined.map_or((e.u, e.v), |r| (r.u, r.v)));
         let exact = match (at, scale) {
             (Some((u, v)), Some(sc)) if self.exact_checks => {
@@ -247,7 +249,7 @@ impl Sweep {
         SweepGuaranteeOut {
             exact,
             min,
-            binding: binding.map(|b: PoseVar| b.name().into()),
+            binding: binding.filter(|_| failure.is_none()).map(|b: PoseVar| b.name().into()),
             pose_spec: pose_spec_echo(&g.spec),
             weights: g.weights.into(),
             actuator_tolerance: scale.map(|s| (g.weights * s).into()),
