@@ -245,3 +245,43 @@ fn the_statistical_synthesis_is_the_largest_scale_that_holds_statistically() {
     let above = holds(scale * 1.01);
     assert!(above.iter().any(|(n, h)| *n == binding && !h), "1 % more: {above:?}, binding {binding}");
 }
+
+/// The budget's exact check (the api's `budget.exact`) finds the worst
+/// vertex of the box where first order gives some sources no sign. The
+/// golden request: XYZ at home, h = 0, actuators ±1 mm (no first-order
+/// effect on x there, MODEL §12) and tool.x sized to ±2 mm by the
+/// synthesis, spec x ±2 mm. The reference: every vertex of that box,
+/// solved by `forward` on the machine built with the tool offset; the
+/// worst lies at actuator signs mixed, 2.4 µm past the spec, where the
+/// vertex signed by first order alone (all actuators +) is inside it.
+#[test]
+fn the_budgets_exact_check_finds_the_worst_vertex() {
+    let request =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/api/budget.request.json")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&psp3::run_json(&request).unwrap()).unwrap();
+    let check = &v["budget"]["exact"][0];
+    assert_eq!(check["component"], "x");
+    let tool = v["budget"]["synthesis"]["worstCase"]["tolerances"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|t| t["name"] == "tool.x")
+        .unwrap()["tolerance"][0]
+        .as_f64()
+        .unwrap();
+    assert!((tool - 2e-3).abs() < 1e-15, "tool.x sized to {tool}");
+    let g = Geometry::fum(0.0);
+    let c = solve_branch(&g, Mode::XYZ, [0.0, 0.0, 0.2], None).unwrap().solved.config;
+    let mut worst = 0.0f64;
+    for bits in 0..16 {
+        let sign = |i: usize| if bits >> i & 1 == 1 { -1.0 } else { 1.0 };
+        let mut d = Deviations::zeros();
+        d[TOOL] = sign(3) * tool;
+        let dq = Vector3::new(sign(0), sign(1), sign(2)) * 1e-3;
+        worst = worst.max(pose_at(&g.built(&d).unwrap(), &(c.q + dq), &c)[0].abs());
+    }
+    assert!(worst > 2e-3 * (1.0 + 1e-4), "no vertex breaks the spec: {worst}");
+    let exact = check["exact"].as_f64().unwrap();
+    assert!((exact - worst).abs() <= 1e-12, "exact check {exact}, worst vertex {worst}");
+    assert_eq!(check["holds"], false);
+}

@@ -60,6 +60,10 @@ fn the_exact_worst_case_matches_a_brute_force_grid() {
         (0.0, Mode::XYZ, [0.0005, 0.0, 0.2], Some(0)),
         (0.08, Mode::XYZ, [0.01, 0.02, 0.2], None),
         (0.0, Mode::ZAB, [0.2, 0.0, 0.0], None),
+        // XYZ, h = 0, on the line y = 0: x's worst case, at δq₁ = 0, has
+        // the sign opposite to its best vertex's (a reviewer's case: a
+        // search on the best vertex's side alone fell 0.8 % short).
+        (0.0, Mode::XYZ, [0.03, 0.0, 0.2], None),
     ] {
         let (g, c) = solved(h, mode, inputs);
         let (grid, corners) = grid_max(&g, &c, &tol, 21);

@@ -117,17 +117,19 @@ pub struct ExactWorst {
 
 /// Local search: steps shrink to this fraction of the box half-width.
 const SEARCH_RESOLUTION: f64 = 1e-6;
-/// Most solves of one component's local search.
+/// Most solves of one local search (one component, one sign).
 const SEARCH_SOLVES: usize = 600;
 
 /// The exact worst error per pose component over the box |δq_j| ≤ e_j
-/// (`tol`, m) at `c`: the 8 vertices, then per component a projected
-/// compass search started from that component's best vertex (the worst
-/// case is not always a vertex). The compass search tries ± a step along
-/// each actuator, clamped to the box, moves to any point that increases
-/// the component's |error|, and halves the steps when none does, down to
-/// 10⁻⁶ of the box: a bounded method that needs no gradient. Every solved
-/// point counts for every component.
+/// (`tol`, m) at `c`: the 8 vertices, then per component two projected
+/// compass searches (the worst case is not always a vertex), one for the
+/// largest error started from that component's most positive point so far,
+/// one for the most negative from its most negative: the worst |error|
+/// may lie on either side, away from the best vertex. A compass search
+/// tries ± a step along each actuator, clamped to the box, moves to any
+/// point that increases the component's error on its side, and halves the
+/// steps when none does, down to 10⁻⁶ of the box: a bounded method that
+/// needs no gradient. Every solved point counts for every component.
 ///
 /// # Errors
 /// [`Error::Singular`] where the linear map is undefined ([`linear_map`]).
@@ -142,57 +144,63 @@ pub fn exact_worst(g: &Geometry, c: &Configuration, tol: &Vector3<f64>) -> Resul
         solves: 0,
         failed_solves: 0,
     };
-    // The signed error of the best point so far, per component.
-    let mut best_signed = [0.0; 6];
-    let eval = |dq: &Vector3<f64>, out: &mut ExactWorst, best: &mut [f64; 6]| -> Option<[f64; 6]> {
-        out.solves += 1;
-        let e = fk.error(dq);
-        match e {
-            Some(e) => {
-                for k in 0..6 {
-                    if e[k].abs() > out.worst[k] {
-                        out.worst[k] = e[k].abs();
-                        out.worst_at[k] = *dq;
-                        best[k] = e[k];
-                    }
-                }
-            }
-            None => out.failed_solves += 1,
-        }
-        e
-    };
-    for v in 0..8 {
-        eval(&vertex(v, tol), &mut out, &mut best_signed);
-    }
-    for k in 0..6 {
-        if out.worst[k] == 0.0 {
-            continue;
-        }
-        let sign = best_signed[k].signum();
-        let mut x = out.worst_at[k];
-        let mut fx = out.worst[k];
-        let mut step = tol / 2.0;
-        let mut used = 0;
-        while step.x > SEARCH_RESOLUTION * tol.x && used < SEARCH_SOLVES {
-            let mut moved = false;
-            for j in 0..3 {
-                for dir in [1.0, -1.0] {
-                    let mut y = x;
-                    y[j] = (y[j] + dir * step[j]).clamp(-tol[j], tol[j]);
-                    if y[j] == x[j] || used >= SEARCH_SOLVES {
-                        continue;
-                    }
-                    used += 1;
-                    if let Some(e) = eval(&y, &mut out, &mut best_signed) {
-                        if sign * e[k] > fx {
-                            (x, fx) = (y, sign * e[k]);
-                            moved = true;
+    // Per component, the largest and the smallest signed error so far and
+    // where: the worst |error| may be of either sign, so each is searched.
+    let mut ends = [[(0.0, Vector3::zeros()); 2]; 6];
+    let eval =
+        |dq: &Vector3<f64>, out: &mut ExactWorst, ends: &mut [[(f64, Vector3<f64>); 2]; 6]| -> Option<[f64; 6]> {
+            out.solves += 1;
+            let e = fk.error(dq);
+            match e {
+                Some(e) => {
+                    for k in 0..6 {
+                        if e[k].abs() > out.worst[k] {
+                            out.worst[k] = e[k].abs();
+                            out.worst_at[k] = *dq;
+                        }
+                        for (end, sign) in ends[k].iter_mut().zip([1.0, -1.0]) {
+                            if sign * e[k] > end.0 {
+                                *end = (sign * e[k], *dq);
+                            }
                         }
                     }
                 }
+                None => out.failed_solves += 1,
             }
-            if !moved {
-                step /= 2.0;
+            e
+        };
+    for v in 0..8 {
+        eval(&vertex(v, tol), &mut out, &mut ends);
+    }
+    for k in 0..6 {
+        for (side, sign) in [1.0, -1.0].into_iter().enumerate() {
+            let (mut fx, mut x) = ends[k][side];
+            if fx == 0.0 {
+                continue;
+            }
+            let mut step = tol / 2.0;
+            let mut used = 0;
+            while step.x > SEARCH_RESOLUTION * tol.x && used < SEARCH_SOLVES {
+                let mut moved = false;
+                for j in 0..3 {
+                    for dir in [1.0, -1.0] {
+                        let mut y = x;
+                        y[j] = (y[j] + dir * step[j]).clamp(-tol[j], tol[j]);
+                        if y[j] == x[j] || used >= SEARCH_SOLVES {
+                            continue;
+                        }
+                        used += 1;
+                        if let Some(e) = eval(&y, &mut out, &mut ends) {
+                            if sign * e[k] > fx {
+                                (x, fx) = (y, sign * e[k]);
+                                moved = true;
+                            }
+                        }
+                    }
+                }
+                if !moved {
+                    step /= 2.0;
+                }
             }
         }
     }

@@ -211,10 +211,19 @@ pub(crate) fn synthesis_out(budget: &Budget, s: [(f64, Option<PoseVar>); 2], at:
     }
 }
 
-/// Per constrained component of `spec`, the exact error at the
-/// first-order worst vertex of the tolerances `tol` (every source at ± its
-/// tolerance, signed as its coefficient in [J | G] `sj`), solved on the
-/// built machine ([`exact_error`]).
+/// Most passes of [`vertex_checks`]' sign flips.
+const FLIP_PASSES: usize = 4;
+/// Up to this many sources without a first-order sign, [`vertex_checks`]
+/// tries every sign of them (2⁶ vertices on each side).
+const EXHAUSTIVE_SIGNS: usize = 6;
+
+/// Per constrained component of `spec`, the largest exact |error| at the
+/// first-order worst vertices of the tolerances `tol`, solved on the built
+/// machine ([`exact_error`]): every source at ± its tolerance, signed as
+/// its coefficient in [J | G] `sj`, and the opposite vertex (both have the
+/// linear bound; the larger |error| of the two adds the second-order term
+/// to it whatever its sign), with the signs of the sources that have no
+/// first-order coefficient searched. `None` when a vertex does not solve.
 pub(crate) fn vertex_checks(
     g: &Geometry,
     c: &Configuration,
@@ -228,7 +237,52 @@ pub(crate) fn vertex_checks(
             let k = v.index();
             let e = SourceVector::from_fn(|p, _| tol[p] * sj[(k, p)].signum());
             let linear = worst[k];
-            let exact = exact_error(g, c, &e).map(|x| x[k].abs());
+            let at = |e: &SourceVector| exact_error(g, c, e).map(|x| x[k].abs());
+            // A source that does not move the component to first order
+            // has no sign to take: every sign of up to EXHAUSTIVE_SIGNS of
+            // them is tried (their second-order terms), more of them are
+            // flipped one at a time, kept where the error grows, in passes
+            // until none does (at most FLIP_PASSES).
+            let unsigned: Vec<usize> =
+                (0..tol.len()).filter(|&p| tol[p] > 0.0 && (sj[(k, p)] * tol[p]).abs() <= 1e-9 * linear).collect();
+            let signed = |mut v: SourceVector, bits: usize| {
+                for (i, &p) in unsigned.iter().enumerate() {
+                    if bits >> i & 1 == 1 {
+                        v[p] = -v[p];
+                    }
+                }
+                v
+            };
+            let combos = if unsigned.len() <= EXHAUSTIVE_SIGNS { 1 << unsigned.len() } else { 1 };
+            let mut best: Option<(f64, SourceVector)> = None;
+            let mut failed = false;
+            for start in [e, -e] {
+                for bits in 0..combos {
+                    let v = signed(start, bits);
+                    match at(&v) {
+                        Some(x) if best.is_none_or(|(b, _)| x > b) => best = Some((x, v)),
+                        Some(_) => {}
+                        None => failed = true,
+                    }
+                }
+            }
+            if let (1, Some((mut b, mut v))) = (combos, best) {
+                for _ in 0..FLIP_PASSES {
+                    let mut grew = false;
+                    for &p in &unsigned {
+                        let mut f = v;
+                        f[p] = -f[p];
+                        if let Some(x) = at(&f).filter(|&x| x > b) {
+                            (b, v, grew) = (x, f, true);
+                        }
+                    }
+                    if !grew {
+                        break;
+                    }
+                }
+                best = Some((b, v));
+            }
+            let exact = best.filter(|_| !failed).map(|(x, _)| x);
             VertexCheckOut {
                 component: v.name().into(),
                 linear,
