@@ -190,3 +190,35 @@ fn with_only_the_actuators_free_the_synthesis_is_the_guaranteed_tolerance() {
         assert!(finite > 30, "{name}: {finite} cells compared");
     }
 }
+
+/// Tool offsets never change the angles (MODEL §12): with only tool.x free
+/// and the spec on α alone, no free source moves a constrained component,
+/// at a pose or anywhere over a map. The synthesis is unbounded (null)
+/// there, binds nowhere, and the response is well formed (it used to hold
+/// an infinite `at` and the scale read from the Jacobians' rounding).
+#[test]
+fn a_synthesis_that_no_free_source_bounds_is_unbounded() {
+    let budget = r#"{"tolerances": [{"name": "actuator", "tolerance": 1e-6}, {"name": "tool.x", "tolerance": 1e-6}],
+                     "free": ["tool.x"]}"#;
+    let ask = |task: String| -> serde_json::Value {
+        let text = psp3::run_json(&format!(r#"{{"geometry": {{"h": 0.02}}, "task": {task}}}"#))
+            .unwrap_or_else(|e| panic!("{task}: {e}"));
+        serde_json::from_str(&text).unwrap()
+    };
+    let pose = ask(format!(
+        r#"{{"budget": {{"mode": ["x","y","z"], "inputs": [0.002, -0.001, 0.2], "poseSpec": {{"alpha": 1e-3}}, {}}}}}"#,
+        &budget[1..budget.len() - 1]
+    ));
+    let map = ask(format!(
+        r#"{{"sweep": {{"mode": ["x","y","z"], "fixedValue": 0.2, "refineExtremes": false, "poseSpec": {{"alpha": 1e-3}},
+            "u": {{"min": -0.004, "max": 0.004, "count": 5}}, "v": {{"min": -0.004, "max": 0.004, "count": 5}},
+            "budget": {budget}}}}}"#
+    ));
+    for (what, s) in [("pose", &pose["budget"]["synthesis"]), ("map", &map["sweep"]["budget"]["synthesis"])] {
+        for stack in ["worstCase", "statistical"] {
+            let x = &s[stack];
+            assert!(x["scale"].is_null() && x["binding"].is_null() && x["at"].is_null(), "{what} {stack}: {x}");
+            assert_eq!(x["feasible"], true, "{what} {stack}");
+        }
+    }
+}

@@ -206,9 +206,17 @@ pub fn exact_worst(g: &Geometry, c: &Configuration, tol: &Vector3<f64>) -> Resul
     }
     for k in 0..6 {
         let (w, l) = (out.worst[k], out.linear[k]);
-        out.ratio[k] = (l > 0.0 && l >= 1e-9 * w).then(|| w / l);
+        out.ratio[k] = first_order_ratio(w, l);
     }
     Ok(out)
+}
+
+/// exact / linear for an exact worst |error| `exact` and its first-order
+/// bound `linear`; `None` where the bound is 0 or below 10⁻⁹ of the exact
+/// error (a row that vanishes up to rounding: the ratio would measure the
+/// rounding).
+pub fn first_order_ratio(exact: f64, linear: f64) -> Option<f64> {
+    (linear > 0.0 && linear >= 1e-9 * exact).then(|| exact / linear)
 }
 
 /// The exact pose error (x, y, z, α, β, γ; m, rad) at `c` of the source

@@ -61,8 +61,9 @@ pub use closure::{
 pub use design::{design_chart, global_conditioning_index, DesignAxis, DesignIndices, DesignParameter, DesignRow};
 pub use error::Error;
 pub use exact::{
-    exact_error, exact_worst, linear_map, monte_carlo, monte_carlo_sources, ComponentStats, Distribution, ExactWorst,
-    Histogram, MonteCarlo, MonteCarloOptions, NORMAL_SIGMAS_PER_TOLERANCE, QUANTILES_PER_MILLE,
+    exact_error, exact_worst, first_order_ratio, linear_map, monte_carlo, monte_carlo_sources, ComponentStats,
+    Distribution, ExactWorst, Histogram, MonteCarlo, MonteCarloOptions, NORMAL_SIGMAS_PER_TOLERANCE,
+    QUANTILES_PER_MILLE,
 };
 pub use geometry::{Geometry, BASE_RADIUS_RANGE, FUM_A, FUM_LEG_ANGLES, MAX_ANGLE, MAX_DEVIATION};
 pub use inverse::{flat_pose, forward, solve_all, solve_branch, solve_near, Solution};

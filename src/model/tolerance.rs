@@ -163,20 +163,45 @@ pub fn fit_scale(fixed: &[f64; 6], per_scale: &[f64; 6], spec: &PoseSpec, stack:
 
 /// The largest scale s ≥ 0 at which one component's bound under `stack`
 /// (fixed extent `fixed`, `per_scale` per unit scale, as in
-/// [`fit_scale`]) stays within `t`: +∞ when it does not grow with s, 0
-/// when the fixed part alone exceeds `t`.
+/// [`fit_scale`]) stays within `t`: +∞ when it does not grow with s
+/// (an extent per unit scale below [`NOISE_FRACTION`] of `t` is taken as
+/// none), 0 when the fixed part alone exceeds `t`.
 fn component_scale(fixed: f64, per_scale: f64, t: f64, stack: Stack) -> f64 {
+    let noise = NOISE_FRACTION * t;
+    let grows = match stack {
+        Stack::WorstCase => per_scale > noise,
+        Stack::Statistical => per_scale > noise * noise,
+    };
+    let room = component_limit(t, stack) - fixed;
+    if !grows {
+        return if room >= 0.0 { f64::INFINITY } else { 0.0 };
+    }
     let s = match stack {
-        Stack::WorstCase => (t - fixed) / per_scale,
-        Stack::Statistical => {
-            let c = t / (STATISTICAL_COVERAGE * UNIFORM_SIGMA_PER_TOLERANCE);
-            ((c * c - fixed) / per_scale).sqrt()
-        }
+        Stack::WorstCase => room / per_scale,
+        Stack::Statistical => (room / per_scale).sqrt(),
     };
     if s.is_nan() || s < 0.0 {
         0.0
     } else {
         s
+    }
+}
+
+/// An extent per unit scale below this fraction of the spec's half-width
+/// is the rounding of the Jacobians, not a dependence: a part that cannot
+/// move a component to first order leaves it at 10⁻²⁰ m per mm (the tool
+/// offsets and the angles), and a scale of 10¹⁷ read from it would size a
+/// tolerance of kilometres.
+const NOISE_FRACTION: f64 = 1e-12;
+
+/// What the fixed extent of one component may reach under `stack` at the
+/// half-width `t`: `t` itself (worst case) or the square of σ's limit,
+/// (t / (coverage · σ per tolerance))² (statistical: `fixed` holds sums of
+/// squares).
+fn component_limit(t: f64, stack: Stack) -> f64 {
+    match stack {
+        Stack::WorstCase => t,
+        Stack::Statistical => (t / (STATISTICAL_COVERAGE * UNIFORM_SIGMA_PER_TOLERANCE)).powi(2),
     }
 }
 
@@ -241,15 +266,35 @@ mod tests {
 
     #[test]
     fn a_capped_scale_that_nothing_bounds_has_no_binding_component() {
-        // x moved by fixed sources only: worst case 10 = the spec (its own
-        // scale 0), 3σ = 3 √(10/3) ≈ 5.5 < 10, so the capped bound (5.5)
+        // x moved by fixed sources only: worst case 12 > the spec 10 (its
+        // own scale 0), 3σ = 3 √(12/3) = 6 < 10, so the capped bound (6)
         // never reaches the spec: no scale binds.
         let spec = spec([Some(10.0), None, None, None, None, None]);
-        let fixed = [10.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let fixed = [12.0, 0.0, 0.0, 0.0, 0.0, 0.0];
         let (worst, squares) = ([&fixed, &[0.0; 6]], [&fixed, &[0.0; 6]]);
         assert_eq!(fit_scale(worst[0], worst[1], &spec, Stack::WorstCase).binding, Some(PoseVar::X));
         let s = fit_scale_capped(worst, squares, &spec);
         assert_eq!((s.scale, s.binding), (f64::INFINITY, None));
+    }
+
+    #[test]
+    fn a_component_at_its_spec_that_nothing_grows_fits_every_scale() {
+        // Worst case: fixed 10 = t, nothing per scale: 10 ≤ 10 at every s.
+        // An extent per scale of 10⁻¹⁵ t is rounding, not a dependence
+        // (NOISE_FRACTION), so the same; 10⁻⁹ t is a dependence: with
+        // fixed 5, s = (10 − 5) / 10⁻⁸ = 5·10⁸.
+        let spec = spec([Some(10.0), None, None, None, None, None]);
+        let at = |fixed: f64, per: f64| {
+            fit_scale(&[fixed, 0.0, 0.0, 0.0, 0.0, 0.0], &[per, 0.0, 0.0, 0.0, 0.0, 0.0], &spec, Stack::WorstCase)
+        };
+        for per in [0.0, 1e-14] {
+            let s = at(10.0, per);
+            assert_eq!((s.scale, s.binding), (f64::INFINITY, None), "per scale {per}");
+        }
+        let s = at(5.0, 1e-8);
+        assert!((s.scale - 5e8).abs() < 1e-6 * 5e8, "{}", s.scale);
+        assert_eq!(s.binding, Some(PoseVar::X));
+        assert_eq!(at(10.5, 0.0).scale, 0.0);
     }
 
     #[test]

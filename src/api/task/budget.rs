@@ -13,9 +13,10 @@ use super::super::validate;
 use super::specification::{monte_carlo_options, monte_carlo_out};
 use super::{echo, mode_names, rows, solve_pose};
 use crate::model::{
-    box_max, error_jacobian, exact_error, linear_map, monte_carlo_sources, source_group, source_jacobian, source_leg,
-    Branch, Budget, Configuration, Error, Geometry, Limits, Matrix6x42, Mode, MonteCarloOptions, PoseBudget, PoseSpec,
-    PoseVar, SourceVector, GROUPS, MAX_DEVIATION, SOURCE_COUNT, STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE,
+    box_max, error_jacobian, exact_error, first_order_ratio, linear_map, monte_carlo_sources, source_group,
+    source_jacobian, source_leg, Branch, Budget, Configuration, Error, Geometry, Limits, Matrix6x42, Mode,
+    MonteCarloOptions, PoseBudget, PoseSpec, PoseVar, SourceVector, GROUPS, MAX_DEVIATION, SOURCE_COUNT,
+    STATISTICAL_COVERAGE, UNIFORM_SIGMA_PER_TOLERANCE,
 };
 
 const F: &str = "task.budget";
@@ -188,7 +189,9 @@ pub(crate) fn statistical_out() -> StatisticalOut {
 }
 
 /// A synthesis's result from its scale and binding component, worst case
-/// and statistical (`at`: where each binds over a sweep).
+/// and statistical (`at`: where each binds over a sweep). An unbounded
+/// scale (no free source moves a constrained component) binds nowhere: no
+/// binding component, no place.
 pub(crate) fn synthesis_out(budget: &Budget, s: [(f64, Option<PoseVar>); 2], at: [Option<Extreme>; 2]) -> SynthesisOut {
     let free = budget.synthesis.map(|x| x.free).unwrap_or([false; SOURCE_COUNT]);
     let [worst_case, statistical] = [0, 1].map(|k| {
@@ -196,8 +199,8 @@ pub(crate) fn synthesis_out(budget: &Budget, s: [(f64, Option<PoseVar>); 2], at:
         SynthesisScaleOut {
             scale: scale.is_finite().then_some(scale),
             feasible: scale > 0.0,
-            binding: binding.map(|v| v.name().into()),
-            at: at[k],
+            binding: binding.filter(|_| scale.is_finite()).map(|v| v.name().into()),
+            at: at[k].filter(|_| scale.is_finite()),
             tolerances: tolerances_out(&if scale.is_finite() { budget.scaled(scale) } else { budget.tolerances }),
         }
     });
@@ -287,7 +290,7 @@ pub(crate) fn vertex_checks(
                 component: v.name().into(),
                 linear,
                 exact,
-                ratio: exact.filter(|_| linear > 0.0).map(|x| x / linear),
+                ratio: exact.and_then(|x| first_order_ratio(x, linear)),
                 spec: Some(t),
                 holds: exact.map(|x| within_spec(x, t)),
             }
