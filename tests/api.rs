@@ -135,7 +135,13 @@ fn malformed_requests_name_the_field() {
         (
             r#"{"task": {"analysis": {"mode": ["z","alpha","beta"], "inputs": [0.2,"a",0]}}}"#,
             "task.analysis.inputs[1]",
-            "invalid type",
+            r#"must be a number, not the string "a""#,
+        ),
+        (
+            r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
+                "u": {"min": -0.1, "max": 0.1, "count": 2.5}, "v": {"min": -0.1, "max": 0.1, "count": 3}}}}"#,
+            "task.sweep.u.count",
+            "must be a whole number (0 or more), not 2.5",
         ),
         (r#"{"task": {"analysis": {"mode": ["z","alpha","beta"]}}}"#, "task.analysis", "missing field `inputs`"),
         (r#"{"geometry": {"a": -1}, "task": {"modes": {}}}"#, "geometry.a", "> 0"),

@@ -52,6 +52,9 @@ fn the_fields_are_the_packed_fields_in_order() {
     assert_eq!(unit("directMax2"), FieldUnit::Input);
     assert_eq!(unit("inverseMax0"), FieldUnit::Actuator);
     assert_eq!(unit("det"), FieldUnit::ModeDet);
+    // Only s* is a scale of the weighted box s·w (MODEL §11).
+    let weighted: Vec<&str> = d.fields.iter().filter(|f| f.weighted).map(|f| f.name.as_str()).collect();
+    assert_eq!(weighted, ["guaranteed"]);
 }
 
 #[test]

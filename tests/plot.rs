@@ -595,6 +595,13 @@ fn robot_draws_legs_star_and_error_box() {
     let view = RobotView { error_scale: Some(40.0), ..RobotView::default() };
     let (s, _) = svg(|root| draw_robot(root, &xyz, &view));
     assert!(s.contains("direct errors ×40"));
+    // The display units label the axes, the inputs, the legs and the inset.
+    let view: RobotView = serde_json::from_str(r#"{"units": {"length": "µm"}}"#).unwrap();
+    let (s, _) = svg(|root| draw_robot(root, &xyz, &view));
+    for label in ["X [µm]", "Y [µm]", "Z [µm]", "δx [µm]"] {
+        assert!(s.contains(label), "missing {label:?}");
+    }
+    assert!(!s.contains("mm"), "a length left in mm");
 }
 
 #[test]

@@ -153,11 +153,19 @@ fn the_guarantee_is_tight_at_the_binding_component() {
         // Given the guaranteed box × (1 + 1e-6): the binding component's
         // linear extent (the exact check's `linear`) passes its spec.
         let bigger: Vec<f64> = b.iter().map(|x| x * (1.0 + 1e-6)).collect();
-        let s2 = run(with(with(t, "actuatorTolerance", json!(bigger)), "exact", json!(true))).unwrap();
+        let s2 = run(with(with(t.clone(), "actuatorTolerance", json!(bigger)), "exact", json!(true))).unwrap();
         assert_eq!(s2["checked"]["source"], "given");
         let linear = s2["exact"]["linear"][k].as_f64().unwrap();
         assert!(linear > t_k, "{linear} ≤ {t_k}");
         assert!((linear - extent(&s, k, &bigger)).abs() <= 1e-12 * t_k);
+        // The guaranteed box holds to first order by construction; one 1 %
+        // larger fails to first order already (beyond within_spec's 10⁻⁶),
+        // and so exactly.
+        let at = |e: &[f64]| run(with(with(t.clone(), "actuatorTolerance", json!(e)), "exact", json!(true))).unwrap();
+        assert_eq!(at(&b)["exact"]["linearHolds"], true);
+        let larger: Vec<f64> = b.iter().map(|x| x * 1.01).collect();
+        let e = &at(&larger)["exact"];
+        assert_eq!((&e["linearHolds"], &e["holds"]), (&json!(false), &json!(false)), "{e}");
     }
 }
 

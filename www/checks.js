@@ -27,6 +27,8 @@ let runs = 0;
 let last = null;
 /** {req, key}: the full map on screen (drawn), whose checks are shown or coming. */
 let drawn = null;
+/** A coarse map is coming or on screen: no checks until a full map is drawn. */
+let coarseMap = false;
 
 const box = () => $('map-checks');
 
@@ -47,18 +49,22 @@ function mark(state, waiting = 'checking…') {
  * Stop the checks waiting or running: another map is coming (a sweep
  * started — a `coarse` one while a value moves — or waits out the
  * typing). What is shown stays, dimmed, until the next full map's checks
- * come, or `restoreChecks` when no map comes.
+ * come, or `restoreChecks` when no map comes. While a coarse map is coming
+ * or shown, the verdict says the checks wait for the full map, whatever
+ * starts or waits after it (a debounced full map under load).
  */
 export function cancelChecks({ coarse = false } = {}) {
   clearTimeout(timer);
   runs += 1;
   checkPool.cancel();
-  if (box().dataset.state !== 'idle') mark('pending', coarse ? 'once the full map is drawn' : 'checking…');
+  if (coarse) coarseMap = true;
+  if (box().dataset.state !== 'idle') mark('pending', coarseMap ? 'once the full map is drawn' : 'checking…');
 }
 
 /** The checks of the full map just drawn for request `req` (JSON `key`), once it has rested. */
 export function scheduleChecks(req, key) {
   drawn = { req, key };
+  coarseMap = false;
   cancelChecks();
   if (last?.key === key) {
     renderChecks();
@@ -90,6 +96,7 @@ export function scheduleChecks(req, key) {
 /** A coarse map is on screen (a value moves; its sweep's start cancelled the checks): none until the full map is drawn. */
 export function awaitFullMap() {
   drawn = null;
+  coarseMap = true;
 }
 
 /**
@@ -99,6 +106,7 @@ export function awaitFullMap() {
  */
 export function restoreChecks() {
   if (!drawn) return;
+  coarseMap = false;
   if (last?.key === drawn.key) renderChecks();
   else scheduleChecks(drawn.req, drawn.key);
 }

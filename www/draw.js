@@ -151,7 +151,7 @@ export function designCellAt(frame, canvas, event, chart) {
 export function robot(canvas, analysis, { yaw, pitch, errorScale }) {
   const pixelRatio = fitCanvas(canvas);
   const draw = exported('draw_robot');
-  draw(canvas, analysis, { yaw, pitch, errorScale, pixelRatio });
+  draw(canvas, analysis, { yaw, pitch, errorScale, pixelRatio, units: U.displayUnits() });
 }
 
 /** Plot one quantity of a trajectory result (`q`, `qDot`, `pose`, …). */

@@ -3,7 +3,7 @@
 //! answers, labels them by the mode, and lists the core's modes.
 
 import { h, fill, byId as $, table } from './dom.js';
-import { call } from './core.js';
+import { call, facts } from './core.js';
 import { clearMarks, markElement } from './marks.js';
 import * as U from './units.js';
 import * as controls from './controls.js';
@@ -280,6 +280,21 @@ export function updateBranches(res, keep) {
   const same = sel.options.length === options.length && options.every(([value, text], i) => sel.options[i].value === value && sel.options[i].text === text);
   if (!same) fill(sel, options.map(([value, text]) => h('option', { value, text })));
   sel.value = res.solutions.some((s) => s.branch === current) ? current : '';
+}
+
+/**
+ * Offer branch `name` in the branch select before an analysis has listed
+ * it (a link's branch): true if the core names such a branch
+ * (describe.branches: a named one, or the numbered prefix and a number).
+ * The analysis after it says whether the pose has that solution.
+ */
+export function offerBranch(name) {
+  const { named, numberedPrefix } = facts().branches;
+  const known = named.includes(name) || new RegExp(`^${numberedPrefix}[1-9][0-9]*$`).test(name);
+  if (!known) return false;
+  const sel = $('branch');
+  if (![...sel.options].some((o) => o.value === name)) sel.append(h('option', { value: name, text: name }));
+  return true;
 }
 
 /** Ask the core for the modes of a robot; list them in the select and the table. */

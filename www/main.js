@@ -66,7 +66,7 @@ function runAnalysis({ unlessShown = false } = {}) {
   state.formOk = false;
   if (!req) {
     setAnalysisStatus('invalid input', 'error');
-    $('results').classList.add('stale');
+    markStale(true);
     return false;
   }
   let res;
@@ -75,18 +75,28 @@ function runAnalysis({ unlessShown = false } = {}) {
   } catch (err) {
     reportError(err, 'analysis', formStatus);
     setAnalysisStatus('error — see the marked field', 'error');
-    $('results').classList.add('stale');
+    markStale(true);
     return false;
   }
   showAnalysis(res, req);
   return true;
 }
 
+/**
+ * Dim what the last good form computed (the results, the map, the
+ * Specification and Error budget panels, the trajectory) while the form
+ * cannot be analysed: none of them is of the robot the form shows. The
+ * design chart is of the robot it echoes and stays.
+ */
+function markStale(on) {
+  for (const id of ['results', 'maps', 'spec', 'budget', 'trajectory']) $(id).classList.toggle('stale', on);
+}
+
 function showAnalysis(res, req) {
   state.analysis = res;
   state.analysisRequest = req;
   state.formOk = true;
-  $('results').classList.remove('stale');
+  markStale(false);
   form.fillEmptyTolerances(res);
   form.updateBranches(res);
   // Start the map and the spec check first: the workers compute them
@@ -242,6 +252,7 @@ function applyControls(list, problems, res) {
     if (base) form.loadModes(base.geometry, base.limits);
   }
   if (values.has('mode') && values.get('mode') !== $('mode').value && set('mode')) setupMode(form.currentMode());
+  if (values.has('branch')) form.offerBranch(values.get('branch'));
   ids.filter(inForm).forEach(set);
   if (set('map-fixed')) map.setupMapAxes(form.currentMode(), { fixed: Number($('map-fixed').value) });
   const inputs = form.readBase()?.task.analysis.inputs ?? res.inputs;

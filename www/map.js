@@ -78,7 +78,12 @@ export function setupMapAxes(mode, { fixed = defaultFixedIndex(mode) ?? 0, keepC
     if (!keepCounts || !$(`map-${axis}-count`).value) $(`map-${axis}-count`).value = String(facts().defaults.mapCount);
   });
   labelMapAxes(mode);
-  controls.markDefault('map-fixed', ['u', 'v'].flatMap((a) => [`map-${a}-min`, `map-${a}-max`]));
+  // The axes' extents are the page's for this fixed input; the fixed
+  // input's default is the mode's (a chosen one goes into the link).
+  controls.markDefault(['u', 'v'].flatMap((a) => [`map-${a}-min`, `map-${a}-max`]));
+  sel.value = String(defaultFixedIndex(mode) ?? 0);
+  controls.markDefault('map-fixed');
+  sel.value = String(fixed);
 }
 
 /** The sweep request of the current form and map controls (SI), or null. */
@@ -112,6 +117,29 @@ export function readSweepRequest(r) {
   return { geometry: base.geometry, limits: base.limits, task: { sweep: task } };
 }
 
+/**
+ * The pass/fail threshold (SI) of map field `name` for the user's
+ * actuator accuracy a (every leg), or null, and what it tests. An actuator
+ * field passes at a. A weighted one (describe: the guaranteed tolerance
+ * s*) is the scale of the box s·w (the sweep's weights): the box of a on
+ * every leg lies inside it,
+ * so the spec holds to first order, where s* ≥ a / min w — a sufficient
+ * test, exact when the weights are equal. `title` says so (null: the
+ * control's own title).
+ */
+function passThreshold(s, name) {
+  const info = fieldInfo(name);
+  const a = info?.unit === 'actuator' ? spec.accuracy() : null;
+  if (a === null || !info.weighted) return { threshold: a, title: null };
+  const w = s.packed?.meta?.guarantee?.weights;
+  if (!Array.isArray(w)) return { threshold: null, title: null };
+  const least = Math.min(...w);
+  return {
+    threshold: a / least,
+    title: `Green where the guaranteed box s*·w holds your actuator accuracy on every leg (s* ≥ accuracy / min w = accuracy / ${least}), so the spec holds to first order; red where it does not, which is not a failure when the weights differ (a sufficient test).`,
+  };
+}
+
 /** A per-cell value, or null where the sweep has none (NaN). */
 const cellValue = (x) => (typeof x === 'number' && Number.isFinite(x) ? x : null);
 
@@ -125,9 +153,11 @@ export function drawMap() {
     const idx = [0, 1, 2].filter((i) => i !== s.fixedIndex);
     current = [a.inputs[idx[0]], a.inputs[idx[1]]];
   }
-  // The user's actuator accuracy is a threshold of the actuator fields.
-  const accuracy = fieldInfo($('map-field').value)?.unit === 'actuator' ? spec.accuracy() : null;
+  const { threshold: accuracy, title } = passThreshold(s, $('map-field').value);
   if ($('map-passfail').disabled !== (accuracy === null)) $('map-passfail').disabled = accuracy === null;
+  const passLabel = $('map-passfail').closest('label');
+  passLabel.dataset.title ??= passLabel.title;
+  passLabel.title = title ?? passLabel.dataset.title;
   let drawn = true;
   try {
     state.sweepFrame = draw.heatmap($('map-canvas'), s, {
@@ -311,15 +341,18 @@ function readout(c) {
 export function mapHover(event) {
   const c = hit(event);
   if (c) cursor = c;
+  hovered = c ? { c, x: event.clientX, y: event.clientY, frame: state.sweepFrame } : null;
   readout(c);
 }
 
 /** The pointer left the map: the hint again, unless the keyboard's cursor reads a cell. */
 export function mapLeave() {
+  hovered = null;
   if (document.activeElement !== $('map-canvas')) readout(null);
 }
 
 let cursor = null; // the keyboard's cell {iu, iv, index}, or the last one hovered
+let hovered = null; // the cell the read-out shows {c, x, y, frame}: the pointer's client position then, the map it read
 let selected = null; // the cell the robot was moved to {iu, iv, index}, for the summary
 
 /** Move the form's inputs to cell `c` of the sweep and run `analyse`. */
@@ -336,7 +369,10 @@ function moveTo(c, analyse) {
 
 /** Move the form's inputs to the clicked (tapped) cell and run `analyse`. */
 export function mapClick(event, analyse) {
-  const c = hit(event);
+  // The cell the read-out names: a click's position may be rounded to
+  // whole pixels where the hover's was not, and fall in the next cell.
+  const still = hovered && hovered.frame === state.sweepFrame && Math.abs(event.clientX - hovered.x) <= 1 && Math.abs(event.clientY - hovered.y) <= 1;
+  const c = still ? hovered.c : hit(event);
   if (!c) return;
   cursor = c;
   moveTo(c, analyse);

@@ -206,6 +206,14 @@ function renderPaper(res) {
     p.note ? h('p', { class: 'hint', text: p.note }) : null);
 }
 
+/** What an exact check says of the spec: holds, fails where first order holds (first order is not enough), or fails to first order already. */
+function holdsText(e) {
+  if (e.holds) return 'The spec holds exactly.';
+  if (!e.linearHolds) return 'The spec fails, to first order already: this box is larger than the guaranteed one.';
+  if (e.failedSolves) return 'The spec is not shown to hold: some exact solves failed (the box leaves the branch).';
+  return 'The spec fails exactly: the first-order answer is not enough here.';
+}
+
 function renderExact(res) {
   const e = res.exact;
   const c = res.checked;
@@ -227,7 +235,7 @@ function renderExact(res) {
   ]);
   fill($('spec-exact-out'),
     h('h3', {}, 'Exact check ', h('small', { text: `(nonlinear kinematics over ${box})` })),
-    h('p', { id: 'spec-holds', class: e.holds ? 'ok' : 'bad', text: e.holds ? 'The spec holds exactly.' : 'The spec fails exactly: the first-order answer is not enough here.' }),
+    h('p', { id: 'spec-holds', class: e.holds ? 'ok' : 'bad', text: holdsText(e) }),
     table({ head: ['', 'exact worst', 'linear', 'exact / linear'], rows, className: 'grid' }),
     e.failedSolves ? h('p', { class: 'bad', text: `${e.failedSolves} exact solves failed.` }) : null);
 }

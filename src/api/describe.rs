@@ -193,6 +193,10 @@ pub struct FieldInfo {
     pub unit: FieldUnit,
     /// What it is.
     pub meaning: String,
+    /// Its value is a scale s of the actuator box s·w with the sweep's
+    /// `guarantee.weights` (the guaranteed tolerance s*): a box of a on
+    /// every leg lies inside it where s ≥ a / min w.
+    pub weighted: bool,
 }
 
 /// A pose variable.
@@ -345,6 +349,7 @@ pub(crate) fn field_info(name: &str) -> Option<FieldInfo> {
         label: label.to_owned(),
         unit,
         meaning: meaning.to_owned(),
+        weighted: name == "guaranteed",
     })
 }
 
@@ -357,6 +362,7 @@ fn budget_field_info(name: &str) -> Option<FieldInfo> {
         label,
         unit,
         meaning: meaning.to_owned(),
+        weighted: false,
     };
     if let Some(how) = name.strip_prefix("synthesisScale") {
         let k = ["", "Statistical"].iter().position(|s| *s == how)?;

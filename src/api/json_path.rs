@@ -20,7 +20,8 @@ pub struct JsonError {
     /// JSON path of the value at fault (`task.analysis.inputs[1]`); empty
     /// for the text as a whole.
     pub path: String,
-    /// serde_json's message (with its line and column).
+    /// serde_json's message (with its line and column), a number of the
+    /// wrong kind in plain words (`plain_number_message`).
     pub message: String,
 }
 
@@ -83,7 +84,37 @@ fn json_error(text: &str, e: &serde_json::Error) -> JsonError {
             scan.path(entered, message.starts_with("unknown variant") || message.starts_with("invalid length"))
         }
     };
-    JsonError { path, message }
+    JsonError { path, message: plain_number_message(&message).unwrap_or(message) }
+}
+
+/// serde_json's message for a value where a number belongs, in the api's
+/// words; `None` for any other message. `invalid type: floating point
+/// `2.5`, expected usize at line 1 column 9` → `must be a whole number
+/// (0 or more), not 2.5 (line 1, column 9)`; `invalid type: string "a",
+/// expected f64` → `must be a number, not the string "a"`.
+fn plain_number_message(message: &str) -> Option<String> {
+    let (body, place) = match message.rsplit_once(" at line ") {
+        Some((body, at)) => (body, format!(" (line {})", at.replacen(" column ", ", column ", 1))),
+        None => (message, String::new()),
+    };
+    let (got, expected) = body
+        .strip_prefix("invalid type: ")
+        .or_else(|| body.strip_prefix("invalid value: "))?
+        .rsplit_once(", expected ")?;
+    let want = match expected {
+        "f64" | "f32" => "a number".to_owned(),
+        "usize" | "u64" | "u32" => "a whole number (0 or more)".to_owned(),
+        "u16" => format!("a whole number from 0 to {}", u16::MAX),
+        "u8" => format!("a whole number from 0 to {}", u8::MAX),
+        _ => return None,
+    };
+    let got = match got.split_once(' ') {
+        Some(("floating" | "integer", rest)) => rest.trim_start_matches("point ").trim_matches('`').to_owned(),
+        Some(("string", s)) => format!("the string {s}"),
+        Some(("boolean", b)) => b.trim_matches('`').to_owned(),
+        _ => got.to_owned(),
+    };
+    Some(format!("must be {want}, not {got}{place}"))
 }
 
 /// serde_json's syntax errors that belong to the object or array being
@@ -259,6 +290,33 @@ mod tests {
     }
 
     #[test]
+    fn a_number_of_the_wrong_kind_is_said_plainly() {
+        #[derive(Debug, serde::Deserialize)]
+        #[allow(dead_code)]
+        struct Axis {
+            count: usize,
+            min: f64,
+        }
+        let message = |text: &str| from_json::<Axis>(text).unwrap_err().message;
+        assert_eq!(
+            message(r#"{"count": 2.5, "min": 0}"#),
+            "must be a whole number (0 or more), not 2.5 (line 1, column 13)"
+        );
+        assert_eq!(
+            message(r#"{"count": -1, "min": 0}"#),
+            "must be a whole number (0 or more), not -1 (line 1, column 12)"
+        );
+        assert_eq!(
+            message(r#"{"count": 2, "min": "a"}"#),
+            r#"must be a number, not the string "a" (line 1, column 23)"#
+        );
+        assert_eq!(message(r#"{"count": 2, "min": true}"#), "must be a number, not true (line 1, column 24)");
+        assert_eq!(message(r#"{"count": 2, "min": null}"#), "must be a number, not null (line 1, column 24)");
+        // Other messages are serde_json's.
+        assert!(message(r#"{"count": 2}"#).starts_with("missing field `min`"));
+    }
+
+    #[test]
     fn errors_carry_the_path_and_serde_json_message() {
         #[derive(Debug, serde::Deserialize)]
         #[allow(dead_code)]
@@ -267,7 +325,7 @@ mod tests {
         }
         let e = from_json::<Vec<Axis>>("[{\"count\": 1},\n {\"count\": 300}]").unwrap_err();
         assert_eq!(e.path, "[1].count");
-        assert!(e.message.contains("line 2"), "{}", e.message);
+        assert_eq!(e.message, "must be a whole number from 0 to 255, not 300 (line 2, column 14)");
         assert_eq!(from_json::<Vec<Axis>>("nope").unwrap_err().path, "");
         assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1} {}]").unwrap_err().path, "");
         assert_eq!(from_json::<Vec<Axis>>("[{\"count\": 1}, {\"count\": }]").unwrap_err().path, "[1].count");

@@ -126,6 +126,10 @@ pub struct ExactOut {
     /// No solve failed and every constrained component's worst ≤ its
     /// spec (to 10⁻⁶ of it and 10⁻¹⁵: `defaults::within_spec`).
     pub holds: bool,
+    /// Every constrained component's first-order bound `linear` is within
+    /// its spec (the same rule): false only for a given box larger than
+    /// the guaranteed one, which fails to first order already.
+    pub linear_holds: bool,
     /// Solves that failed (the box leaves the branch there).
     pub failed_solves: usize,
 }

@@ -1,7 +1,8 @@
 //! Path continuation: the one routine that follows a solution along a path
 //! parameter s from s₀ to 1, with one set of step rules. The inverse
 //! position's branches (9×9 loop system, [`inverse`](super::inverse)), the
-//! fast path's tilt problem and the fold table ([`fast`](super::fast)) all
+//! fast path's tilt problem ([`fast`](super::fast)) and the fold table
+//! ([`fold`](super::fold)) all
 //! continue through it; what counts as "the same sheet" is the caller's
 //! test inside `advance`, with [`MAX_TILT_JUMP`] as its common bound.
 

@@ -7,8 +7,10 @@
 //! The XYZ inverse position is the 2-unknown root problem
 //! tip_xy(α, β) = (x, y), continued from the flat pose by the rule of
 //! [`Branch`] ([`xyz_tilt`]); a sweep warm-starts it from a neighbour's
-//! tilt except across the cuts of its [`FoldTable`](super::fold::FoldTable), so each cell gets its
-//! own ray's solution. The actuator Jacobian
+//! tilt except across the cuts of its [`FoldTable`](super::fold::FoldTable),
+//! so that a warm start does not carry a mirror solution across a cut (on
+//! fine grids in thin wedges beside a cut a cell may still reach the other
+//! sheet: ARCHITECTURE.md, "Known limits"). The actuator Jacobian
 //! K = ∂q/∂(z, α, β) follows from q_i = t_z + b_i (R u_i)_z ([`kernel`]);
 //! its inverse, with the tip Jacobian and ∂γ/∂(α, β), gives the 6×3
 //! ∂pose/∂q that every downstream formula reads ([`Kernel::pose_jacobian`]).
@@ -27,14 +29,23 @@ use super::pose::{rotation_from, Trig};
 /// square, far below 1e-14 m at the tip.
 pub const STEP_TOLERANCE: f64 = 1e-8;
 
+/// The tilt bound of the closed-form route's Newton solves, degrees: an
+/// iterate with |α| or |β| beyond it has left the solutions the route
+/// continues (the 9×9 solver's Euler angles are singular at 90°).
+pub(crate) const TILT_LIMIT_DEG: f64 = 89.5;
+
+/// 89.5° (`TILT_LIMIT_DEG`) in rad (as `f64::to_radians` computes it).
+pub(crate) const TILT_LIMIT: f64 = TILT_LIMIT_DEG * (std::f64::consts::PI / 180.0);
+
 /// Newton on tip_xy(α, β) = `target` from `start`: the tilt, and the tip
 /// Jacobian at the last point evaluated (within [`STEP_TOLERANCE`] of the
 /// tilt; good for its sign). `None` unless it converges (residual below
 /// 1e-14 m or a step below [`STEP_TOLERANCE`]) within 16 steps with the
-/// residual shrinking at every step, and stays within |α|, |β| < 89.5°.
+/// residual shrinking at every step, and stays within |α|, |β| <
+/// 89.5° (`TILT_LIMIT_DEG`).
 pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> Option<(Vector2<f64>, Matrix2<f64>)> {
     let mut x = start;
-    let limit = 89.5f64.to_radians();
+    let limit = TILT_LIMIT;
     let mut last = f64::INFINITY;
     for _ in 0..16 {
         let (f, j) = tip_xy(a, h, &Trig::new(x.x, x.y));
@@ -239,7 +250,7 @@ const FORWARD_STEPS: usize = 12;
 /// (z, α, β) of a solved configuration close by). It stops when every
 /// |q_i(z, α, β) − q_i| is below the 9×9 solver's [`RESIDUAL_TOLERANCE`]
 /// (× max(a, 1), as there). `None` unless it converges within 12 steps and
-/// stays within |α|, |β| < 89.5°: the caller then falls back on the 9×9
+/// stays within |α|, |β| < 89.5° (`TILT_LIMIT_DEG`): the caller then falls back on the 9×9
 /// solve. The warm-started 3×3 counterpart of that solve (the 9 loop
 /// equations with the actuators known), for callers that solve thousands
 /// of nearby actuator positions (Monte-Carlo).
@@ -247,7 +258,7 @@ const FORWARD_STEPS: usize = 12;
 /// [`RESIDUAL_TOLERANCE`]: super::solver::RESIDUAL_TOLERANCE
 pub fn forward_near(g: &Geometry, q: &Vector3<f64>, near: &Vector3<f64>) -> Option<Vector3<f64>> {
     let tol = super::solver::RESIDUAL_TOLERANCE * g.a().max(1.0);
-    let limit = 89.5f64.to_radians();
+    let limit = TILT_LIMIT;
     let mut x = *near;
     for _ in 0..FORWARD_STEPS {
         let k = kernel(g, x.x, x.y, x.z);

@@ -1,17 +1,17 @@
 //! Where the XYZ `flat` branch's rays from the centre end, and where they
 //! part ([`FoldTable`]): the table a sweep on the closed-form route builds
-//! once per robot to reject cells beyond the fold and to keep its warm
+//! once per sweep to reject cells beyond the fold and to keep its warm
 //! starts from carrying a solution across a cut (h ≠ 0, symmetric layout).
 
 use nalgebra::Vector2;
 
 use super::closed_form::tip_xy;
 use super::continuation::{follow, MAX_TILT_JUMP, MIN_STEP};
-use super::fast::{tilt_step, STEP_TOLERANCE};
+use super::fast::{tilt_step, STEP_TOLERANCE, TILT_LIMIT, TILT_LIMIT_DEG};
 use super::pose::Trig;
 
 /// Where the XYZ `flat` branch ends along rays from the centre (h ≠ 0): the
-/// fold radius at 720 directions, found once per robot (the tip's plane
+/// fold radius at 720 directions, found once per sweep (the tip's plane
 /// motion tip_xy(α, β) does not depend on z). Used only to reject cells
 /// that lie clearly beyond the fold without continuing a ray to each of
 /// them; every other cell is still decided by [`xyz_tilt`](super::fast::xyz_tilt).
@@ -178,9 +178,9 @@ fn axis_cusp(a: f64, h: f64, sign: f64) -> Option<f64> {
 /// Newton on tip_x(0, β) = `target` from `start` with the rules of
 /// [`solve_tilt`](super::fast::solve_tilt) (residual below 1e-14 m or a step below
 /// [`STEP_TOLERANCE`], the residual shrinking at every step, steps of at
-/// most 0.2 rad, |β| < 89.5°).
+/// most 0.2 rad, |β| < [`TILT_LIMIT_DEG`]).
 fn solve_symmetric(a: f64, h: f64, target: f64, start: f64) -> Option<f64> {
-    let limit = 89.5f64.to_radians();
+    let limit = TILT_LIMIT;
     let (mut b, mut last) = (start, f64::INFINITY);
     for _ in 0..16 {
         let (f, j) = tip_xy(a, h, &Trig::new(0.0, b));
@@ -209,7 +209,7 @@ fn solve_symmetric(a: f64, h: f64, target: f64, start: f64) -> Option<f64> {
 /// continuation and step test as a cell's ray, to the continuation's
 /// resolution (0.1 mm here, inside the table's 1 % margin). A ray that
 /// ends within [`TILT_LIMIT_BAND`] of the tilt limit counts as unbounded:
-/// where Newton's iterates leave |α|, |β| < 89.5° depends on the path's
+/// where Newton's iterates leave |α|, |β| < [`TILT_LIMIT_DEG`] depends on the path's
 /// steps, so a cell's own ray may get farther than this one.
 fn fold_radius(a: f64, h: f64, dir: Vector2<f64>) -> f64 {
     let mut last = Vector2::zeros();
@@ -219,12 +219,12 @@ fn fold_radius(a: f64, h: f64, dir: Vector2<f64>) -> f64 {
         Some(y)
     });
     match end {
-        Err(s) if last.amax() < (89.5 - TILT_LIMIT_BAND).to_radians() => FOLD_RAY * s,
+        Err(s) if last.amax() < (TILT_LIMIT_DEG - TILT_LIMIT_BAND).to_radians() => FOLD_RAY * s,
         _ => FOLD_RAY,
     }
 }
 
-/// How close to the tilt limit of 89.5° (in degrees) the end of a
+/// How close to the tilt limit [`TILT_LIMIT_DEG`] (in degrees) the end of a
 /// [`fold_radius`] ray counts as the limit's rather than a fold's.
 const TILT_LIMIT_BAND: f64 = 5.0;
 

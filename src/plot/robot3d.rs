@@ -5,7 +5,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use super::units::{self, kind_of, symbol, Kind, Unit};
+use super::units::{self, kind_of, symbol, DisplayUnits, Kind, Unit};
 use super::{centred_note, draw_legend, legend_height, PlotError, Scale, Swatch};
 use crate::api::{AnalysisResult, RobotPointsOut};
 
@@ -128,7 +128,8 @@ impl From<AnalysisJson> for RobotData {
 }
 
 /// How to look at the robot. In JSON: `{"yaw": 0.6, "pitch": 0.35,
-/// "errorScale": null, "inset": true, "pixelRatio": 1}`, all optional.
+/// "errorScale": null, "inset": true, "pixelRatio": 1, "units": {"length":
+/// "mm", "angle": "°"}}`, all optional.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "camelCase", deny_unknown_fields, default)]
 pub struct RobotView {
@@ -148,11 +149,22 @@ pub struct RobotView {
     /// Device pixels per CSS pixel (see
     /// [`HeatmapOptions::pixel_ratio`](super::HeatmapOptions::pixel_ratio)).
     pub pixel_ratio: f64,
+    /// Display units of the axes, the inputs and the inset (`{"length":
+    /// "µm", "angle": "″"}`, names of `describe`'s `units.*.choices`);
+    /// default: mm, °.
+    pub units: DisplayUnits,
 }
 
 impl Default for RobotView {
     fn default() -> Self {
-        RobotView { yaw: 0.6, pitch: 0.35, error_scale: None, inset: true, pixel_ratio: 1.0 }
+        RobotView {
+            yaw: 0.6,
+            pitch: 0.35,
+            error_scale: None,
+            inset: true,
+            pixel_ratio: 1.0,
+            units: DisplayUnits::default(),
+        }
     }
 }
 
@@ -174,11 +186,10 @@ fn norm(a: P3) -> f64 {
     (a[0] * a[0] + a[1] * a[1] + a[2] * a[2]).sqrt()
 }
 
-/// Robot point (m, {B}) → chart point (mm): plotters' y axis is up, so
-/// chart (x, y, z) = robot (X, Z, Y).
-fn chart_point(p: P3) -> (f64, f64, f64) {
-    let mm = Unit::of(Kind::Length);
-    (mm.show(p[0]), mm.show(p[2]), mm.show(p[1]))
+/// Robot point (m, {B}) → chart point (in `length`): plotters' y axis is
+/// up, so chart (x, y, z) = robot (X, Z, Y).
+fn chart_point(p: P3, length: &Unit) -> (f64, f64, f64) {
+    (length.show(p[0]), length.show(p[2]), length.show(p[1]))
 }
 
 /// The 12 edges of a parallelepiped given by its 8 vertices in any order:
@@ -292,7 +303,7 @@ pub fn draw_robot<DB: DrawingBackend>(
     let (lo, hi): (Vec<f64>, Vec<f64>) = (lo.collect(), hi.collect());
     let half = (0..3).map(|k| (hi[k] - lo[k]) / 2.0).fold(0.0, f64::max).max(1e-3) * 1.08;
     let mid = |k: usize| (lo[k] + hi[k]) / 2.0;
-    let mm = Unit::of(Kind::Length);
+    let mm = view.units.of(Kind::Length);
     let range = |k: usize| mm.show(mid(k) - half)..mm.show(mid(k) + half);
 
     let chosen = data.chosen.as_ref();
@@ -301,7 +312,7 @@ pub fn draw_robot<DB: DrawingBackend>(
         .iter()
         .zip(data.inputs)
         .map(|(name, x)| {
-            let u = Unit::of(kind_of(name));
+            let u = view.units.of(kind_of(name));
             format!("{} = {} {}", symbol(name), units::tick(u.show(x)), u.label)
         })
         .collect();
@@ -368,7 +379,7 @@ pub fn draw_robot<DB: DrawingBackend>(
         .draw()?;
 
     let line = |points: Vec<P3>, style: ShapeStyle| {
-        PathElement::new(points.into_iter().map(chart_point).collect::<Vec<_>>(), style)
+        PathElement::new(points.into_iter().map(|p| chart_point(p, &mm)).collect::<Vec<_>>(), style)
     };
 
     let mut triangle = pts.base.to_vec();
@@ -377,12 +388,12 @@ pub fn draw_robot<DB: DrawingBackend>(
     chart.draw_series((0..3).map(|i| line(vec![pts.base[i], rod_tops[i]], rod_style)))?;
     for (i, colour) in LEG_RGB.iter().enumerate() {
         chart.draw_series([line(vec![pts.base[i], pts.spherical[i]], leg_style(i))])?;
-        chart.draw_series([Circle::new(chart_point(pts.spherical[i]), s.px(4.0), colour.filled())])?;
+        chart.draw_series([Circle::new(chart_point(pts.spherical[i], &mm), s.px(4.0), colour.filled())])?;
     }
     chart.draw_series((0..3).map(|i| line(vec![pts.centre, pts.spherical[i]], star_style)))?;
-    chart.draw_series([Circle::new(chart_point(pts.centre), s.px(3.0), BLACK.filled())])?;
+    chart.draw_series([Circle::new(chart_point(pts.centre, &mm), s.px(3.0), BLACK.filled())])?;
     chart.draw_series([line(vec![pts.centre, arrow], tool_style)])?;
-    chart.draw_series([Circle::new(chart_point(arrow), s.px(3.0), TOOL_RGB.filled())])?;
+    chart.draw_series([Circle::new(chart_point(arrow, &mm), s.px(3.0), TOOL_RGB.filled())])?;
     if let Some((corners, _)) = &tip_box {
         chart.draw_series(
             box_edges(corners).into_iter().map(|(a, b)| line(vec![corners[a], corners[b]], error_style)),
@@ -399,14 +410,19 @@ pub fn draw_robot<DB: DrawingBackend>(
     draw_legend(&legend_area, &legend, legend_x, s)?;
 
     if view.inset {
-        draw_inset(&chart_area, data, s)?;
+        draw_inset(&chart_area, data, &view.units, s)?;
     }
     Ok(())
 }
 
 /// The direct error parallelepiped in the mode's input coordinates, in a
 /// box at the top right of `area`.
-fn draw_inset<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &RobotData, s: Scale) -> Result<(), PlotError> {
+fn draw_inset<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    data: &RobotData,
+    units: &DisplayUnits,
+    s: Scale,
+) -> Result<(), PlotError> {
     let (w, h) = area.dim_in_pixel();
     let (iw, ih) = ((w as f64 * 0.34) as u32, (h as f64 * 0.4) as u32);
     if iw < s.px(60.0) || ih < s.px(60.0) {
@@ -423,7 +439,7 @@ fn draw_inset<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, data: &RobotDat
     if vertices.len() != 8 {
         return centred_note(&inset, "no error parallelepiped", s);
     }
-    let unit: Vec<Unit> = data.mode.iter().map(|m| Unit::of(kind_of(m))).collect();
+    let unit: Vec<Unit> = data.mode.iter().map(|m| units.of(kind_of(m))).collect();
     let shown: Vec<P3> =
         vertices.iter().map(|e| [unit[0].show(e[0]), unit[1].show(e[1]), unit[2].show(e[2])]).collect();
     if shown.iter().flatten().any(|x| !x.is_finite()) {

@@ -178,7 +178,7 @@ export interface Coverage { cells: number; reachable: number; fraction: number; 
 type PoseSpecEcho = { x: number | null; y: number | null; z: number | null;
   alpha: number | null; beta: number | null; gamma: number | null };
 export interface ExactCheck {
-  worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; failedSolves: number;
+  worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; linearHolds: boolean; failedSolves: number;
 }
 export interface FirstOrderCheck { at: string; u: number; v: number; actuatorTolerance: Vec3; components: PoseVariable[]; ratio: number | null; reliable: boolean }
 export interface Guarantee {
@@ -270,6 +270,8 @@ export type FieldUnit =
   | "component" | "group" | "scale";
 export interface FieldInfo {
   name: string; key: string; index: number | null; label: string; unit: FieldUnit; meaning: string;
+  /** A scale s of the actuator box s·w (the sweep's guarantee.weights): s*. */
+  weighted: boolean;
 }
 /** A display unit: shown = SI × factor. Its `shown` is its name in a plot's `units` option. */
 export interface UnitChoice { shown: string; factor: number }
@@ -413,6 +415,8 @@ export interface RobotView {
   /** Error parallelepiped in input coordinates, top right; default true. */
   inset?: boolean;
   pixelRatio?: number;
+  /** Units of the axes, the inputs and the inset; default mm, °. */
+  units?: DisplayUnits;
 }
 export type SeriesQuantity =
   | "inputs" | "q" | "pose" | "parasitic" | "b" | "qDot" | "qDdot" | "poseRates" | "poseAccelerations";

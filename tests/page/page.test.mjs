@@ -1636,6 +1636,70 @@ test('while an arrow key is held on a field the map follows coarse, then full wh
   await page.close();
 });
 
+test('a link keeps a chosen fixed input of the map and a branch the core names', async () => {
+  // XYZ with the FUM's h = 0 has a principal and a mirror branch; z is the map's default fixed input.
+  const hash = '#mode=x,y,z&input-0=12&input-2=190&branch=mirror&map-fixed=0';
+  const { page, log } = await open(base + hash);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.equal(await page.isVisible('#notice'), false, await page.textContent('#notice-text'));
+  assert.equal(await page.inputValue('#branch'), 'mirror');
+  assert.equal(await page.inputValue('#map-fixed'), '0');
+  assert.equal(await page.getAttribute('#results', 'data-state'), 'ready');
+  assert.match(JSON.parse(await page.getAttribute('#maps', 'data-request')).task.sweep.branch, /^mirror$/);
+  // The link the page writes back holds both.
+  await page.fill('#map-u-count', '31');
+  await page.waitForFunction(() => location.hash.includes('map-u-count=31'), null, { timeout: TIMEOUT });
+  const written = await page.evaluate(() => location.hash);
+  for (const part of ['branch=mirror', 'map-fixed=0']) assert.ok(written.includes(part), `${part} is not in ${written}`);
+  // A branch the core does not name is refused, saying so.
+  const bad = await open(`${base}#branch=sideways`);
+  assert.match(await bad.page.textContent('#notice-text'), /branch/);
+  assert.deepEqual(log.errors, []);
+  await bad.page.close();
+  await page.close();
+});
+
+test('while the form cannot be analysed, the map, spec, budget and trajectory of the last good form are dimmed', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });
+  const stale = () => page.evaluate(() => ['results', 'maps', 'spec', 'budget', 'trajectory'].map((id) => document.getElementById(id).classList.contains('stale')));
+  assert.deepEqual(await stale(), [false, false, false, false, false]);
+  const before = await page.inputValue('#input-0');
+  await page.fill('#input-0', '');
+  await page.waitForSelector('#results[data-state="error"]', { timeout: TIMEOUT });
+  assert.deepEqual(await stale(), [true, true, true, true, true]);
+  assert.equal(await page.$eval('#maps .map-body', (el) => getComputedStyle(el).opacity), '0.5');
+  await page.fill('#input-0', before);
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  assert.deepEqual(await stale(), [false, false, false, false, false]);
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('the exact check says whether a given box fails to first order already, or only exactly', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
+  await page.fill('#spec-z', '10');
+  await page.check('#spec-exact');
+  await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
+  // The guaranteed box: first order holds by construction.
+  assert.doesNotMatch(await page.textContent('#spec-holds'), /first order already/);
+  // 1 mm actuators against 10 µm in z: first order fails already.
+  await page.fill('#spec-accuracy', '1000');
+  await page.waitForFunction(() => /first order already/.test(document.querySelector('#spec-holds')?.textContent ?? ''), null, { timeout: TIMEOUT });
+  assert.equal(await page.getAttribute('#spec-holds', 'class'), 'bad');
+  // The map's pass/fail on s* with weights: the sufficient test s* ≥ accuracy / min w, said in its title.
+  for (const [i, w] of [[0, '0.5'], [1, '1'], [2, '1']]) await page.fill(`#spec-w-${i}`, w);
+  await page.selectOption('#map-field', 'guaranteed');
+  await page.click('#map-run');
+  await page.waitForFunction(() => /min w = accuracy \/ 0\.5/.test(document.querySelector('#map-passfail').closest('label').title), null, { timeout: TIMEOUT });
+  // An actuator field keeps the control's own title.
+  await page.selectOption('#map-field', 'inverseMax0');
+  await page.waitForFunction(() => /^Green where the field reaches/.test(document.querySelector('#map-passfail').closest('label').title), null, { timeout: TIMEOUT });
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
 test('screenshot', async () => {
   const { page } = await open(base);
   await page.waitForSelector('#maps[data-state="drawn"]', { timeout: TIMEOUT });

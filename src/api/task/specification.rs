@@ -251,13 +251,14 @@ pub(crate) fn monte_carlo_options(
 /// its half-width ([`within_spec`]). The sweep's check
 /// at its binding cell reads the same.
 pub(crate) fn exact_out(spec: &PoseSpec, w: &ExactWorst) -> ExactOut {
-    let within = spec.constrained().all(|(v, t)| within_spec(w.worst[v.index()], t));
+    let within = |x: &[f64; 6]| spec.constrained().all(|(v, t)| within_spec(x[v.index()], t));
     ExactOut {
         worst: w.worst,
         linear: w.linear,
         ratio: w.ratio,
         worst_at: w.worst_at.map(|d| arr3(&d)),
-        holds: within && w.failed_solves == 0,
+        holds: within(&w.worst) && w.failed_solves == 0,
+        linear_holds: within(&w.linear),
         failed_solves: w.failed_solves,
     }
 }
