@@ -144,6 +144,13 @@ fn malformed_requests_name_the_field() {
             "must be a whole number (0 or more), not 2.5",
         ),
         (r#"{"task": {"analysis": {"mode": ["z","alpha","beta"]}}}"#, "task.analysis", "missing field `inputs`"),
+        // Out of reach in a mode without a continued branch: no branch's
+        // name (the first multi-start solution's, `newton`) in the message.
+        (
+            r#"{"task": {"analysis": {"mode": ["x","z","alpha"], "inputs": [0.5, 0.2, 0]}}}"#,
+            "task.analysis.inputs",
+            "no inverse solution found: no start of the multi-start search converged",
+        ),
         (r#"{"geometry": {"a": -1}, "task": {"modes": {}}}"#, "geometry.a", "> 0"),
         (
             r#"{"task": {"budget": {"mode": ["x","y","z"], "inputs": [0,0,0.2],
@@ -444,6 +451,9 @@ fn the_planar_norm_of_a_length_and_an_angle_is_not_defined() {
     assert!(s["reachableCount"].as_u64().unwrap() > 0);
     assert!(s["planarNorm"].as_array().unwrap().iter().all(Value::is_null), "{}", s["planarNorm"]);
     assert!(s["maximaxPlanarNorm"].is_null() && s["planarKind"].is_null());
+    // det of XZα's mode matrix: (m · m · rad) / m³ = rad/m, the analysis's unit.
+    assert_eq!(s["detUnit"], "rad/m");
+    assert_eq!(a["analysis"]["singularity"]["detModeUnit"], "rad/m");
     let a = ask(r#"{"task": {"analysis": {"mode": ["z","alpha","gamma"], "inputs": [0.2, 0.0, 0.0]}}}"#);
     let d = &a["analysis"]["sensitivity"]["direct"];
     assert!(d["planarNorm"].as_f64().unwrap() > 0.0 && d["planarKind"] == "angle", "{d}");

@@ -80,6 +80,7 @@ fn sweep_result() -> SweepResult {
             axis_names: ["x".into(), "y".into()],
             planar_pair: ["x".into(), "y".into()],
             planar_kind: Some("length".into()),
+            det_unit: "1".into(),
             u_values: (0..u.count).map(|k| u.min + (u.max - u.min) * k as f64 / (u.count - 1) as f64).collect(),
             v_values: (0..v.count).map(|k| v.min + (v.max - v.min) * k as f64 / (v.count - 1) as f64).collect(),
             u,

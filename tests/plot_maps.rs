@@ -53,6 +53,7 @@ fn sweep(mode: [&str; 3], step: f64, values: &[f64], statuses: &[(usize, u8)]) -
             planar_pair: [axes[0].clone(), axes[1].clone()],
             // The tests' modes are XYZ and Zαβ.
             planar_kind: Some(if mode[0] == "x" { "length" } else { "angle" }.to_owned()),
+            det_unit: if mode[0] == "x" { "1" } else { "rad²/m²" }.to_owned(),
             u_values: (0..nu).map(|k| u.min + k as f64 * step).collect(),
             v_values: (0..nv).map(|k| v.min + k as f64 * step).collect(),
             u,
@@ -233,6 +234,13 @@ fn chosen_units_change_labels_and_the_hit_test_by_the_factor() {
     let (s, _) = svg(&data, &um);
     let t = texts(&s);
     assert!(t.iter().any(|x| x == "x [µm]") && t.iter().any(|x| x == "max |δx| [µm]"), "{t:?}");
+    // det of XYZ is a plain number: `1` labels its bar, not its value.
+    let mut plain = data.clone();
+    plain.det = (0..12).map(|_| Some(0.25)).collect();
+    let (_, f) = bitmap(&plain, &options(HeatmapField::Det));
+    assert_eq!(f.value_unit, "1");
+    let text = f.readout(&plain, x.into(), y.into()).unwrap().text;
+    assert!(text.contains("det = 0.25") && !text.contains("0.25 1"), "{text}");
 
     // Angles: α, β in arc-seconds; the hover says ″ (and ° by default,
     // never "deg").

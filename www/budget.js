@@ -19,6 +19,7 @@ import * as spec from './spec.js';
 import { state } from './state.js';
 import * as U from './units.js';
 import * as controls from './controls.js';
+import { outsideLimitsNote } from './status.js';
 
 const fmt = U.fmt;
 const HINT = 'Type a tolerance to see each part\u2019s share of the pose error.';
@@ -132,6 +133,7 @@ function runBudget() {
       status.textContent = HINT;
       panel.dataset.state = 'idle';
       for (const id of ['budget-components', 'budget-synthesis', 'budget-exact-out', 'budget-mc-out']) fill($(id));
+      draw.clear($('budget-bars'));
     }
     return;
   }
@@ -151,7 +153,7 @@ function runBudget() {
     .then((res) => {
       if (run !== budgetRuns) return;
       state.budget = res;
-      status.textContent = `computed in ${Math.round(performance.now() - t0)} ms`;
+      status.textContent = `computed in ${Math.round(performance.now() - t0)} ms${outsideLimitsNote(res)}`;
       render(res);
       panel.dataset.state = 'drawn';
     })

@@ -26,12 +26,13 @@ export function read(el) {
   return el.type === 'checkbox' ? (el.checked ? '1' : '0') : el.value;
 }
 
-/** Set a control from its text; false if a select has no such option. */
+/** Set a control from its text; false if a select has no such option or a number field's text is not a number (the field is left as it was). */
 export function write(el, text) {
   if (el.type === 'checkbox') {
     el.checked = text === '1';
     return text === '1' || text === '0';
   }
+  if (el.type === 'number' && text.trim() !== '' && !Number.isFinite(Number(text))) return false;
   if (el.tagName === 'SELECT') {
     if (![...el.options].some((o) => o.value === text)) return false;
     el.value = text;

@@ -147,6 +147,12 @@ export function designCellAt(frame, canvas, event, chart) {
   return exported('design_cell')(frame, px, py, chart);
 }
 
+/** Blank a plot's canvas (its panel has nothing to show any more). */
+export function clear(canvas) {
+  canvas.getContext('2d').clearRect(0, 0, canvas.width, canvas.height);
+  delete canvas.dataset.drawn;
+}
+
 /** Draw the robot at an analysis result; yaw and pitch in rad; errorScale null = auto. */
 export function robot(canvas, analysis, { yaw, pitch, errorScale }) {
   const pixelRatio = fitCanvas(canvas);

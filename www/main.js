@@ -237,7 +237,7 @@ function applyControls(list, problems, res) {
       return false;
     }
     if (!controls.write(el, values.get(id))) {
-      problems.push(`the link's “${id}” is not one of its choices`);
+      problems.push(el.type === 'number' ? `the link's “${id}” is not a number` : `the link's “${id}” is not one of its choices`);
       return false;
     }
     return true;

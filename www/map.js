@@ -433,6 +433,8 @@ export function showCursor() {
 /** Hide the cell cursor (the map lost the focus). */
 export function hideCursor() {
   $('map-cursor').hidden = true;
+  // Enter no longer reaches the map: the summary of the robot's cell, if any.
+  showCell();
 }
 
 /**
@@ -452,6 +454,7 @@ export function showCell(c = null) {
   const code = s.status[cell.index];
   const shown = (f) => {
     const v = cellValue(s.cells[f.name]?.[cell.index]);
+    if (f.unit === 'modeDet') return v == null ? '—' : `${U.fmt(v)}${s.detUnit === '1' ? '' : ` ${s.detUnit}`}`;
     const u = U.fieldUnit(f, s.mode, s.planarKind);
     return v == null ? '—' : `${U.showIn(u, v)} ${u.unit}`.trim();
   };
@@ -468,10 +471,8 @@ export function showCell(c = null) {
 function csvHead(f, s) {
   const which = f.unit === 'input' ? ` ${s.mode[f.index]}` : f.unit === 'actuator' ? ` q${f.index + 1}` : '';
   const key = f.index !== null && !which ? f.name : f.key;
-  // det's SI unit depends on the mode: the core's, on the frame of the drawn det.
-  const frame = state.sweepFrame;
-  const drawnDet = f.unit === 'modeDet' && frame?.field === f.name && !frame.categories;
-  const si = drawnDet ? frame.valueUnit : U.fieldUnit(f, s.mode, s.planarKind).si;
+  // det's SI unit depends on the mode: the sweep's.
+  const si = f.unit === 'modeDet' ? s.detUnit : U.fieldUnit(f, s.mode, s.planarKind).si;
   return `${key}${which}${si ? ` (${si})` : ''}`;
 }
 

@@ -17,6 +17,7 @@ import { reportError, clearMarks } from './marks.js';
 import { state } from './state.js';
 import * as U from './units.js';
 import * as controls from './controls.js';
+import { outsideLimitsNote } from './status.js';
 
 const fmt = U.fmt;
 /** The units key of an actuator accuracy (a small length). */
@@ -126,6 +127,7 @@ function runSpec() {
       status.textContent = HINT;
       panel.dataset.state = 'idle';
       for (const id of ['spec-required', 'spec-paper', 'spec-exact-out', 'spec-components', 'spec-mc-out']) fill($(id));
+      draw.clear($('spec-hist'));
     }
     return;
   }
@@ -145,7 +147,7 @@ function runSpec() {
     .then((res) => {
       if (run !== specRuns) return;
       state.spec = res;
-      status.textContent = `checked in ${Math.round(performance.now() - t0)} ms`;
+      status.textContent = `checked in ${Math.round(performance.now() - t0)} ms${outsideLimitsNote(res)}`;
       render(res);
       panel.dataset.state = 'drawn';
     })
@@ -223,7 +225,8 @@ function renderExact(res) {
   }
   const box = c.source === 'given' ? `your accuracy, δq = ${c.actuatorTolerance.map((t) => small('length', t)).join(', ')}` : 'the guaranteed box';
   if (!e) {
-    fill($('spec-exact-out'), h('p', { class: 'hint', text: `Exact check off; the Monte-Carlo uses ${box}.` }));
+    const mc = res.monteCarlo ? `; the Monte-Carlo uses ${box}` : '';
+    fill($('spec-exact-out'), h('p', { class: 'hint', text: `Exact check off${mc}.` }));
     return;
   }
   const constrained = res.guaranteed.components.map((x, k) => [x, k]).filter(([x]) => x.spec != null);

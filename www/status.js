@@ -7,9 +7,22 @@
 import { h, fill, byId as $ } from './dom.js';
 import { facts } from './core.js';
 import * as U from './units.js';
+import { state } from './state.js';
 
 /** describe.analysis: statuses (most severe last), conditioning grades, limits. */
 const info = () => facts().analysis;
+
+/**
+ * What a panel computed at the pose `res` names (its `mode` and `inputs`:
+ * a specification, a budget) adds to its status line: that the pose is
+ * outside the workspace limits, when the analysis shown is of that pose
+ * and says so; else ''.
+ */
+export function outsideLimitsNote(res) {
+  const a = state.analysis;
+  if (!a || a.mode.join(',') !== res.mode.join(',') || a.inputs.some((x, i) => x !== res.inputs[i])) return '';
+  return a.solutions[a.chosen]?.inWorkspace === false ? ' · this pose is outside the workspace limits (the status card says which)' : '';
+}
 
 /** The meaning of status `code`, from describe. */
 export function meaningOf(code) {

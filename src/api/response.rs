@@ -387,6 +387,9 @@ pub struct SweepMeta {
     /// kind); `null` where they are a length and an angle, whose norm is
     /// not defined (`planarNorm` is null in every cell).
     pub planar_kind: Option<String>,
+    /// The SI unit of `det` (of the mode matrix: `rad²/m²` for Zαβ, `1`
+    /// for XYZ; the analysis's `detModeUnit`).
+    pub det_unit: String,
     /// The u axis.
     pub u: super::request::AxisInput,
     /// The v axis.

@@ -56,8 +56,11 @@ pub enum Error {
         /// Largest |loop equation| at the last iterate, m.
         residual: f64,
     },
-    /// The requested inverse-position branch has no solution at this pose.
-    #[error("no solution on branch `{branch}`: {reason}")]
+    /// The requested inverse-position branch has no solution at this pose
+    /// (for [`Branch::Newton`], a mode without a continued branch: the
+    /// multi-start search found none, said so rather than by the branch's
+    /// name).
+    #[error("{}", no_solution(*branch, reason))]
     NoSolution {
         /// The branch.
         branch: Branch,
@@ -107,6 +110,14 @@ pub enum Error {
         /// The relative tolerance used.
         tolerance: f64,
     },
+}
+
+/// [`Error::NoSolution`]'s message.
+fn no_solution(branch: Branch, reason: &str) -> String {
+    match branch {
+        Branch::Newton => format!("no inverse solution found: {reason}"),
+        _ => format!("no solution on branch `{branch}`: {reason}"),
+    }
 }
 
 /// `a, b, c` (or `none`).

@@ -63,10 +63,14 @@ pub fn solve_all(g: &Geometry, mode: Mode, inputs: [f64; 3]) -> Result<Vec<Solut
     if found.is_empty() {
         return Err(match last_err {
             Some(e @ Error::NoSolution { .. }) => e,
-            Some(e) => {
-                Error::NoSolution { branch: default_branch(g, mode), reason: format!("no start converged ({e})") }
-            }
-            None => Error::NoSolution { branch: default_branch(g, mode), reason: "no start converged".into() },
+            Some(e) => Error::NoSolution {
+                branch: default_branch(g, mode),
+                reason: format!("no start of the multi-start search converged ({e})"),
+            },
+            None => Error::NoSolution {
+                branch: default_branch(g, mode),
+                reason: "no start of the multi-start search converged".into(),
+            },
         });
     }
     Ok(found)

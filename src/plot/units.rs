@@ -235,6 +235,17 @@ impl Unit {
     }
 }
 
+/// The unit after a value in a read-out (` mm`): none for an empty label
+/// or a plain number's `1`, which labels a colour bar (`s [1]`) but not a
+/// value (`s = 9.555`).
+pub(crate) fn value_suffix(label: &str) -> String {
+    if label.is_empty() || label == "1" {
+        String::new()
+    } else {
+        format!(" {label}")
+    }
+}
+
 /// The symbol of a variable in a plot's labels: `x`, `y`, `z` (lower case,
 /// as in `δx`), `α`, `β`, `γ`; any other name as it is.
 pub(crate) fn symbol(name: &str) -> &str {

@@ -191,6 +191,7 @@ export interface Guarantee {
 export interface SweepResult {
   robot: RobotEcho; mode: [string, string, string]; fixedIndex: number; fixedValue: number;
   axisNames: [string, string]; planarPair: [string, string]; planarKind: "length" | "angle" | null;
+  /** SI unit of det ("1" for a plain number). */ detUnit: string;
   u: AxisInput; v: AxisInput;
   uValues: number[]; vValues: number[];
   /** Codes of DescribeResult.statuses. */

@@ -320,8 +320,8 @@ test('a running sweep can be cancelled, and the map exports', async () => {
   const csv = await downloaded(page, '#map-csv');
   const lines = csv.toString('utf8').trim().split('\n');
   assert.equal(lines.length, 2 + 61 * 61, 'CSV: comment, header, one line per cell');
-  // det's unit is written when det is the drawn field (its frame's unit).
-  assert.match(lines[1], /^alpha \(rad\),beta \(rad\),status,det( \(rad²\/m²\))?,/);
+  // det's unit is the sweep's (its detUnit), whatever field is drawn.
+  assert.match(lines[1], /^alpha \(rad\),beta \(rad\),status,det \(rad²\/m²\),/);
   // A column per field the sweep computed: without a pose spec or a budget, no s* and no budget's.
   assert.equal(lines[1].split(',').length, 3 + 10, `CSV header: ${lines[1]}`);
   assert.doesNotMatch(lines[1], /guaranteed|budget/i);
@@ -416,6 +416,8 @@ test('clicking the heatmap moves the robot to that cell', async () => {
   // The cell's summary is shown at the map, beside where the click was.
   assert.equal(await page.isVisible('#map-cell'), true);
   assert.match(await page.textContent('#map-cell'), /Robot moved to α = 20 °, β = -8 °/);
+  // det in Zαβ's unit (the sweep's detUnit).
+  assert.match(await page.textContent('#map-cell .cell-summary'), /det of the mode matrix\s*-?[0-9.e-]+ rad²\/m²/);
 });
 
 test('panels out of view are drawn when scrolled to, with the latest numbers', async () => {
@@ -535,6 +537,11 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   await again.page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
   assert.equal(await again.page.inputValue('#spec-z'), '10');
   assert.equal(await again.page.textContent('#spec-required-0'), await page.textContent('#spec-required-0'));
+  // No half-width left: nothing of the last check stays, the histogram neither.
+  for (const id of ['#spec-z', '#spec-alpha', '#spec-beta']) await again.page.fill(id, '');
+  await again.page.waitForSelector('#spec[data-state="idle"]', { timeout: TIMEOUT });
+  assert.equal(await again.page.getAttribute('#spec-hist', 'data-drawn'), null);
+  assert.ok((await colours(again.page, '#spec-hist')) <= 1, 'the histogram of the cleared spec is still drawn');
   assert.deepEqual(again.log.errors, []);
   await again.page.close();
 });
@@ -751,6 +758,10 @@ test('the map can be read by keyboard: arrows move a cell cursor, Enter moves th
   const third = await where();
   assert.ok(third[1] > second[1] && third[0] === second[0], `ArrowUp: ${second} → ${third}`);
   assert.match(await page.textContent('#map-cell'), /Cursor/);
+  // Focus elsewhere: Enter would not reach the map, so the summary does not offer it.
+  await page.focus('#map-field');
+  assert.doesNotMatch((await page.isVisible('#map-cell')) ? await page.textContent('#map-cell') : '', /Enter moves/);
+  await page.focus('#map-canvas');
   await page.keyboard.press('Enter');
   // The field holds 12 digits, the results 6.
   await page.waitForFunction((a) => Math.abs(Number(document.querySelector('#input-1').value) - a) < 1e-9, third[0], { timeout: TIMEOUT });
@@ -1022,10 +1033,17 @@ test('an out-of-limits pose says which limit and by how much, in display units, 
   assert.deepEqual(marked, [...new Set(vs.map((v) => v.leg))].map((l) => `leg ${l} ⚠`));
   await page.$eval('#view', (e) => e.scrollIntoView());
   await page.waitForFunction(() => document.querySelector('#view-violations').textContent.includes('outside the limits'), null, { timeout: TIMEOUT });
+  // The Specification panel, computed at this pose, says so too.
+  await page.fill('#spec-z', '10');
+  await page.$eval('#spec', (e) => e.scrollIntoView());
+  await page.waitForFunction(() => /outside the workspace limits/.test(document.querySelector('#spec-status').textContent), null, { timeout: TIMEOUT });
+  await page.fill('#spec-z', '');
   await page.fill('#input-0', '200');
   await page.waitForSelector('#analysis-status[data-code="ok"]', { timeout: TIMEOUT });
   assert.equal(await page.$$eval('#status-violations', (l) => l.length), 0);
-  assert.equal(await page.textContent('#view-violations'), '');
+  // The view is drawn once in view again (the spec panel was scrolled to).
+  await page.$eval('#view', (e) => e.scrollIntoView());
+  await page.waitForFunction(() => document.querySelector('#view-violations').textContent === '', null, { timeout: TIMEOUT });
   assert.deepEqual(log.errors, []);
   await page.close();
 });
@@ -1343,6 +1361,8 @@ test('hostile hashes inject nothing and say so', async () => {
     { hash: `#state=${encodeURIComponent(JSON.stringify(payload))}`, expect: /invalid/i },
     { hash: `#state=${encodeURIComponent('{"task": <b>bold</b>}')}&map=%E0%A4%A`, expect: /link/i },
     { hash: `#map=${encodeURIComponent(JSON.stringify({ field: markup, u: { min: markup, count: 1e9 } }))}`, expect: null },
+    // Not a number in a number field: said so, and the home value stays.
+    { hash: '#input-0=abc', expect: /“input-0” is not a number/ },
   ];
   for (const { hash, expect } of cases) {
     const { page, log } = await open(base + hash);

@@ -26,7 +26,7 @@ const F: &str = "task.specification";
 pub(crate) const PAPER_INDEX_NOTE: &str = "The paper's Algorithm 2 index: the largest |δq_i| over J⁻¹ of the pose \
 box of the mode inputs, i.e. the bounding box of that image in actuator space. It is not a guarantee: actuator \
 errors that large, together, move the pose outside the spec. The box that guarantees the spec to first order is \
-`guaranteed` (MODEL.md §11).";
+the guaranteed box s*·w (MODEL §11).";
 
 /// A validated specification request.
 #[derive(Debug, Clone, PartialEq)]

@@ -14,6 +14,7 @@ use super::super::request::{ModeMatrixKind, PoseSpecInput, SweepTask};
 use super::super::response::{
     CheckedAt, CoverageOut, Extreme, FirstOrderCheckOut, RefinedOut, SweepGuaranteeOut, SweepMeta, SweepResult,
 };
+use super::super::units::mode_det_unit;
 use super::super::validate;
 use super::budget::{statistical_out, synthesis_out, tolerances_out, vertex_checks};
 use super::specification::{exact_out, monte_carlo_out};
@@ -205,6 +206,7 @@ impl Sweep {
             axis_names: [vars[iu].name().into(), vars[iv].name().into()],
             planar_pair: planar_pair(self.mode),
             planar_kind: planar_kind(self.mode),
+            det_unit: mode_det_unit(self.mode),
             u: axis_out(u),
             v: axis_out(v),
             u_values: (0..u.count).map(|k| u.value(k)).collect(),

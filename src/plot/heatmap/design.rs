@@ -204,8 +204,7 @@ pub fn design_cell(
         (None, None) => Some(format!("the design's sweep gives no {}", index.label())),
     };
     let (u, v) = (design.u * frame.u_factor, design.v * frame.v_factor);
-    // A plain number's `1` labels the colour bar, not a value.
-    let with = |unit: &str| if unit.is_empty() || unit == "1" { String::new() } else { format!(" {unit}") };
+    let with = units::value_suffix;
     let at = format!(
         "{} = {}{}, {} = {}{}",
         symbol(&frame.u_name),

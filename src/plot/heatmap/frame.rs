@@ -243,7 +243,7 @@ impl PlotFrame {
         let (iu, iv) = self.cell_at(px, py)?;
         let index = iv * self.u.count + iu;
         let (u, v) = (axis_value(&self.u, iu) * self.u_factor, axis_value(&self.v, iv) * self.v_factor);
-        let with = |unit: &str| if unit.is_empty() { String::new() } else { format!(" {unit}") };
+        let with = units::value_suffix;
         let mut text = format!(
             "{} = {}{}, {} = {}{}",
             symbol(&self.u_name),
