@@ -1,8 +1,8 @@
 //! Core calls: loads the wasm module, runs requests on the main thread
 //! (`call`), holds the core's `describe` facts (`facts`), views a packed
 //! sweep (`sweepView`), and runs specification checks with their
-//! Monte-Carlo (`specifier`) and error budgets (`budgeter`) each in a
-//! module worker of its own (map sweeps and design charts run on the
+//! Monte-Carlo (`specifier`), error budgets (`budgeter`) and trajectories
+//! (`tracer`) each in a module worker of its own (map sweeps and design charts run on the
 //! pools of pool.js). The only module besides draw.js and worker.js that
 //! touches the wasm exports.
 
@@ -156,3 +156,6 @@ export const specifier = new Runner('specification');
 
 /** The worker of the Error budget panel. */
 export const budgeter = new Runner('budget');
+
+/** The worker of the trajectory (up to describe's maxSamples samples: seconds, off the main thread). */
+export const tracer = new Runner('trajectory');

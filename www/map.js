@@ -485,7 +485,9 @@ export function exportCsv() {
   const fields = facts().fields.filter((f) => s.cells[f.name]);
   const head = [`${nu} (${U.unitOf(nu).si})`, `${nv} (${U.unitOf(nv).si})`, 'status', ...fields.map((f) => csvHead(f, s))];
   const legend = facts().statuses.map((st) => `${st.code} ${st.name}: ${st.meaning}`).join('; ');
-  const lines = [`# psp3 sweep: ${s.mode.join(' ')}, ${s.mode[s.fixedIndex]} = ${s.fixedValue}; status: ${legend}`, head.join(',')];
+  // A dominant-source column holds indices into the budget's groups.
+  const groups = fields.some((f) => f.unit === 'group') && s.budget ? `; dominant groups: ${s.budget.groups.map((g, k) => `${k} ${g}`).join(', ')}` : '';
+  const lines = [`# psp3 sweep: ${s.mode.join(' ')}, ${s.mode[s.fixedIndex]} = ${s.fixedValue}; status: ${legend}${groups}`, head.join(',')];
   const cols = fields.map((f) => s.cells[f.name]);
   for (let iv = 0; iv < s.v.count; iv++) {
     for (let iu = 0; iu < s.u.count; iu++) {

@@ -5,7 +5,7 @@
 import * as draw from './draw.js';
 import { h, fill, byId as $ } from './dom.js';
 import { describe } from './errors.js';
-import { call, defaultFixedIndex, facts } from './core.js';
+import { defaultFixedIndex, facts, tracer } from './core.js';
 import { readForm, readBase, setField, currentMode } from './form.js';
 import { reportError } from './marks.js';
 import { state } from './state.js';
@@ -13,6 +13,7 @@ import * as U from './units.js';
 import * as controls from './controls.js';
 
 let trajTimer = 0;
+let trajectoryRuns = 0; // which run is the latest: an older one's answer is not shown
 
 function trajectoryAxes() {
   const [a, b] = $('traj-axes').value.split(',').map(Number);
@@ -130,22 +131,33 @@ function runTrajectory(force) {
   if (!req) return;
   const key = JSON.stringify(req);
   if (key === state.trajectoryKey && !force) {
-    drawTrajectory();
+    if (!tracer.busy) drawTrajectory();
     return;
   }
-  try {
-    state.trajectory = call(req, 'trajectory');
-    state.trajectoryKey = key;
-  } catch (err) {
-    state.trajectoryKey = '';
-    $('trajectory').dataset.state = 'error';
-    reportError(err, 'trajectory', status);
-    return;
-  }
-  showSamples(state.trajectory);
-  drawTrajectory();
-  $('trajectory').dataset.state = 'drawn';
+  // In a worker: a long trajectory takes seconds, which the page must not
+  // freeze for. A newer request cancels the one running.
+  state.trajectoryKey = key;
+  const run = ++trajectoryRuns;
+  $('trajectory').dataset.state = 'running';
+  status.classList.remove('error');
+  status.textContent = 'computing in the worker…';
+  tracer
+    .run(req)
+    .then((t) => {
+      if (run !== trajectoryRuns) return;
+      state.trajectory = t;
+      showSamples(t);
+      drawTrajectory();
+      $('trajectory').dataset.state = 'drawn';
+    })
+    .catch((err) => {
+      if (err?.cancelled || run !== trajectoryRuns) return;
+      state.trajectoryKey = '';
+      $('trajectory').dataset.state = 'error';
+      reportError(err, 'trajectory', status);
+    });
 }
+
 
 /**
  * What the samples of trajectory `t` are: how many are unsolved, without

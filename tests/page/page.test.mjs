@@ -695,6 +695,8 @@ test('error budget panel: the core\'s budget at this pose, its ranking drawn, a 
   const domCol = head.indexOf('dominantX');
   const reachable = csv.slice(2).map((l) => l.split(',')).find((c) => c[2] === '0');
   assert.ok(reachable[domCol] !== '' && Number.isInteger(Number(reachable[domCol])) && Number(reachable[domCol]) < groups.length, `dominant group ${reachable[domCol]}`);
+  // The first line keys the dominant-source codes to the groups.
+  assert.match(csv[0], /; dominant groups: 0 [A-Za-z.]+(, \d+ [A-Za-z.]+)*$/);
   await page.selectOption('#map-field', 'det');
   // A bad tolerance is marked at its field.
   await page.fill('#budget-tol-0', '-1');
@@ -807,6 +809,22 @@ test('the trajectory follows the pose until the user moves it', async () => {
   await page.fill('#input-0', '250');
   await page.waitForFunction(() => Math.abs(parseFloat(document.querySelector('#pose-z').textContent) - 250) < 1e-9, null, { timeout: TIMEOUT });
   assert.equal(await page.inputValue('#traj-center-0'), '240');
+  assert.deepEqual(log.errors, []);
+  await page.close();
+});
+
+test('a long trajectory is computed in a worker: the page answers while it runs, and shows it when done', async () => {
+  const { page, log } = await open(base);
+  await page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
+  const most = (await facts(page)).limits.maxSamples;
+  await page.$eval('#trajectory', (e) => e.scrollIntoView());
+  await page.fill('#traj-samples', String(most));
+  await page.click('#traj-run');
+  // Computed on this thread, the click would return only once it was drawn.
+  assert.equal(await page.getAttribute('#trajectory', 'data-state'), 'running');
+  assert.match(await page.textContent('#traj-status'), /worker/);
+  await page.waitForSelector('#trajectory[data-state="drawn"]', { timeout: TIMEOUT });
+  assert.match(await page.textContent('#traj-status'), new RegExp(`^${most} samples`));
   assert.deepEqual(log.errors, []);
   await page.close();
 });
