@@ -17,6 +17,7 @@ import { facts } from './core.js';
 import { h, fill, byId as $, table } from './dom.js';
 import { describe } from './errors.js';
 import * as U from './units.js';
+import { holdsText } from './spec.js';
 
 /** How long a full map must be the one drawn before its checks start. */
 const CHECK_AFTER_MS = 300;
@@ -118,6 +119,9 @@ function showVerdict(text, good) {
   v.className = good === null ? '' : good ? 'ok' : 'bad';
 }
 
+/** `prefix` and `sentence` with its first letter in lower case. */
+const lowerFirst = (sentence, prefix) => `${prefix}${sentence.charAt(0).toLowerCase()}${sentence.slice(1)}`;
+
 /** Show the last checks if they are the drawn full map's (again on a unit change); else leave what is shown. */
 export function renderChecks() {
   if (!last || last.key !== drawn?.key) return;
@@ -162,7 +166,7 @@ export function renderChecks() {
     ]);
   }
   const holds = g
-    ? h('p', { id: 'map-check-holds', class: g.holds ? 'ok' : 'bad', text: g.holds ? 'The guaranteed box holds the spec exactly at its binding cell.' : 'The guaranteed box fails the spec exactly at its binding cell: the first-order answer is not enough there.' })
+    ? h('p', { id: 'map-check-holds', class: g.holds ? 'ok' : 'bad', text: lowerFirst(holdsText(g, U.variableNames().map((n) => meta.guarantee.poseSpec[n])), 'The guaranteed box at its binding cell: ') })
     : null;
   // The budget's synthesis over the map, its machine built at the worst vertex of each constrained component.
   const v = meta.budget?.exact;

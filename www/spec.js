@@ -208,12 +208,29 @@ function renderPaper(res) {
     p.note ? h('p', { class: 'hint', text: p.note }) : null);
 }
 
-/** What an exact check says of the spec: holds, fails where first order holds (first order is not enough), or fails to first order already. */
-function holdsText(e) {
+/**
+ * The largest exact / linear ratio (the core's `ratio`) over the
+ * components an exact check's spec constrains (`spec`: six half-widths,
+ * null where free), or null.
+ */
+export function largestRatio(e, spec) {
+  const r = e.ratio.filter((x, k) => x != null && spec[k] != null);
+  return r.length ? Math.max(...r) : null;
+}
+
+/**
+ * What an exact check `e` says of the spec (six half-widths `spec`, null
+ * where free): holds; fails to first order already; not shown (solves
+ * failed); or fails exactly where first order holds — by how much the
+ * exact worst exceeds the first-order bound that fills the spec.
+ */
+export function holdsText(e, spec) {
   if (e.holds) return 'The spec holds exactly.';
   if (!e.linearHolds) return 'The spec fails, to first order already: this box is larger than the guaranteed one.';
   if (e.failedSolves) return 'The spec is not shown to hold: some exact solves failed (the box leaves the branch).';
-  return 'The spec fails exactly: the first-order answer is not enough here.';
+  const r = largestRatio(e, spec);
+  const by = r == null ? '' : ` (exact worst up to ${fmt(r, { digits: 4 })}× the first-order bound)`;
+  return `The spec fails exactly${by}: first order fills it, and the second-order rest goes past it; a box that much smaller keeps it to second order.`;
 }
 
 function renderExact(res) {
@@ -238,7 +255,7 @@ function renderExact(res) {
   ]);
   fill($('spec-exact-out'),
     h('h3', {}, 'Exact check ', h('small', { text: `(nonlinear kinematics over ${box})` })),
-    h('p', { id: 'spec-holds', class: e.holds ? 'ok' : 'bad', text: holdsText(e) }),
+    h('p', { id: 'spec-holds', class: e.holds ? 'ok' : 'bad', text: holdsText(e, res.guaranteed.components.map((x) => x.spec)) }),
     table({ head: ['', 'exact worst', 'linear', 'exact / linear'], rows, className: 'grid' }),
     e.failedSolves ? h('p', { class: 'bad', text: `${e.failedSolves} exact solves failed.` }) : null);
 }

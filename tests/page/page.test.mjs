@@ -525,6 +525,11 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   assert.match(await page.textContent('#spec-paper'), /paper/i);
   assert.match(await page.textContent('#spec-paper'), /not a guarantee/i);
   assert.match(await page.textContent('#spec-holds'), expected.exact.holds ? /holds/ : /fails/);
+  // Failing where first order holds, it says by how much: the largest of the core's exact / linear.
+  if (!expected.exact.holds && expected.exact.linearHolds) {
+    const r = Math.max(...expected.exact.ratio.filter((x, k) => x != null && ['z', 'alpha', 'beta'].includes(d.variables[k].name)));
+    assert.ok((await page.textContent('#spec-holds')).includes(`up to ${Number(r.toPrecision(4))}×`), await page.textContent('#spec-holds'));
+  }
   // The Monte-Carlo histogram of the binding component, drawn by the core.
   assert.equal(await page.inputValue('#spec-hist-component'), g.binding);
   assert.equal(await page.getAttribute('#spec-hist', 'data-drawn'), 'histogram');
@@ -903,7 +908,7 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   const g = s.firstOrderChecks.find((c) => c.at === 'guarantee');
   assert.ok(g && g.ratio > 0, JSON.stringify(s.firstOrderChecks));
   assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - g.ratio) <= 1e-5);
-  assert.match(await page.textContent('#map-check-holds'), s.guarantee.exact.holds ? /holds the spec exactly/ : /fails the spec exactly/);
+  assert.match(await page.textContent('#map-check-holds'), s.guarantee.exact.holds ? /the spec holds exactly/ : /the spec fails exactly \(exact worst up to [0-9.]+× the first-order bound\)/);
   assert.match(await page.textContent('#map-checks-verdict'), s.guarantee.exact.holds ? /the guaranteed box holds at its binding cell$/ : /the guaranteed box fails at its binding cell$/);
 
   // A tolerance change: the checks shown are marked as the last map's until the new ones come.
