@@ -222,3 +222,26 @@ fn a_synthesis_that_no_free_source_bounds_is_unbounded() {
         }
     }
 }
+
+/// A tool offset never turns the platform (MODEL §12): with only tool.x
+/// toleranced, α, β and γ have no error at all, and so no dominant source
+/// (the solve's rounding, 10⁻²¹ rad, named tool.x as α's); x's share is
+/// all tool.x's.
+#[test]
+fn a_component_that_no_source_moves_has_no_error_and_no_dominant_source() {
+    let text = psp3::run_json(
+        r#"{"geometry": {"h": 0.02}, "task": {"budget": {"mode": ["x","y","z"], "inputs": [0.002, -0.001, 0.2],
+            "tolerances": [{"name": "tool.x", "tolerance": 1e-5}]}}}"#,
+    )
+    .unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let components = v["budget"]["components"].as_array().unwrap();
+    for c in components {
+        let name = c["name"].as_str().unwrap();
+        if ["alpha", "beta", "gamma"].contains(&name) {
+            assert_eq!((c["worst"].as_f64(), c["dominant"].is_null()), (Some(0.0), true), "{c}");
+        }
+    }
+    assert_eq!(components[0]["dominant"], "tool.x");
+    assert!(components[0]["worst"].as_f64().unwrap() > 0.9e-5, "{}", components[0]);
+}

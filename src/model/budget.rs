@@ -211,6 +211,14 @@ pub fn statistical_bound(sigma: f64, worst: f64) -> f64 {
     (STATISTICAL_COVERAGE * sigma).min(worst)
 }
 
+/// A sensitivity ∂pose_k/∂source below this fraction of the source's
+/// largest (over the six components) is the rounding of a zero, not a
+/// lever: a tool offset never turns the platform, yet ∂α/∂tool.x comes
+/// out of the 9×9 solve as 10⁻¹⁶ of ∂x/∂tool.x, which would make tool.x
+/// α's dominant source. The rows' units (m/m, rad/m) differ by 1/a, far
+/// from this fraction.
+const ROUNDING_FRACTION: f64 = 1e-12;
+
 /// The group of each source, as an index into [`GROUPS`].
 const SOURCE_GROUPS: [usize; SOURCE_COUNT] = {
     let mut out = [0; SOURCE_COUNT];
@@ -259,7 +267,11 @@ impl Budget {
                 if t == 0.0 || free[p] != side {
                     continue;
                 }
-                let c: [f64; 6] = std::array::from_fn(|k| column[k].abs() * t);
+                // A sensitivity below ROUNDING_FRACTION of the column's
+                // largest is the rounding of a zero: no contribution.
+                let floor = ROUNDING_FRACTION * column.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
+                let c: [f64; 6] =
+                    std::array::from_fn(|k| if column[k].abs() > floor { column[k].abs() * t } else { 0.0 });
                 each(p, &c);
                 let group = &mut s.groups[SOURCE_GROUPS[p]];
                 for k in 0..6 {
