@@ -141,7 +141,7 @@ fn malformed_requests_name_the_field() {
             r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2,
                 "u": {"min": -0.1, "max": 0.1, "count": 2.5}, "v": {"min": -0.1, "max": 0.1, "count": 3}}}}"#,
             "task.sweep.u.count",
-            "must be a whole number (0 or more), not 2.5",
+            "must be a whole number from 0 to ",
         ),
         (r#"{"task": {"analysis": {"mode": ["z","alpha","beta"]}}}"#, "task.analysis", "missing field `inputs`"),
         // Out of reach in a mode without a continued branch: no branch's

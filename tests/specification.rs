@@ -246,3 +246,34 @@ fn the_exact_check_of_a_small_specs_guaranteed_box_holds_down_to_the_smallest_ha
         assert_eq!(larger["exact"]["holds"], false, "±{t}: {}", larger["exact"]);
     }
 }
+
+/// At (30, 0, 200) mm in XYZ (h = 0) with ±1 mm on x, the guaranteed box
+/// fills x to first order and the exact worst goes past it (the
+/// nonlinearity of a 0.4 mm box): `excess` says by how much, (worst − t) / t,
+/// and the box divided by 1 + excess holds the spec exactly, as the
+/// second-order argument of `excess` promises.
+#[test]
+fn a_box_smaller_by_the_excess_holds_the_spec() {
+    // The FUM robot itself (h = 0), not this file's h = 0.08 m.
+    let run = |task: Value| -> Value {
+        let text = psp3::run_json(&json!({ "task": { "specification": task } }).to_string()).unwrap();
+        serde_json::from_str::<Value>(&text).unwrap()["specification"].clone()
+    };
+    let t = json!({ "mode": ["x", "y", "z"], "inputs": [0.03, 0.0, 0.2], "poseSpec": { "x": 1e-3 }, "exact": true });
+    let s = run(t.clone());
+    let e = &s["exact"];
+    assert_eq!((&e["holds"], &e["linearHolds"]), (&json!(false), &json!(true)), "{e}");
+    let worst = e["worst"][0].as_f64().unwrap();
+    let excess = e["excess"].as_f64().unwrap();
+    assert!((excess - (worst - 1e-3) / 1e-3).abs() < 1e-12, "{excess}");
+    assert!(excess > 0.0 && excess < 0.05, "{excess}");
+    let smaller: Vec<f64> = s["guaranteed"]["actuatorTolerance"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap() / (1.0 + excess))
+        .collect();
+    let again = run(with(t, "actuatorTolerance", json!(smaller)));
+    assert_eq!(again["exact"]["holds"], true, "{}", again["exact"]);
+    assert!(again["exact"]["excess"].as_f64().unwrap() <= 0.0);
+}

@@ -166,7 +166,7 @@ export function renderChecks() {
     ]);
   }
   const holds = g
-    ? h('p', { id: 'map-check-holds', class: g.holds ? 'ok' : 'bad', text: lowerFirst(holdsText(g, U.variableNames().map((n) => meta.guarantee.poseSpec[n])), 'The guaranteed box at its binding cell: ') })
+    ? h('p', { id: 'map-check-holds', class: g.holds ? 'ok' : 'bad', text: lowerFirst(holdsText(g), 'The guaranteed box at its binding cell: ') })
     : null;
   // The budget's synthesis over the map, its machine built at the worst vertex of each constrained component.
   const v = meta.budget?.exact;

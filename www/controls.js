@@ -26,13 +26,22 @@ export function read(el) {
   return el.type === 'checkbox' ? (el.checked ? '1' : '0') : el.value;
 }
 
-/** Set a control from its text; false if a select has no such option or a number field's text is not a number (the field is left as it was). */
+/** Set a control from its text; false if a select has no such option or a number field does not take the text as a number (the field is left as it was). */
 export function write(el, text) {
   if (el.type === 'checkbox') {
     el.checked = text === '1';
     return text === '1' || text === '0';
   }
-  if (el.type === 'number' && text.trim() !== '' && !Number.isFinite(Number(text))) return false;
+  if (el.type === 'number') {
+    // The browser's own rule: a text it does not read as a number leaves the field empty.
+    const before = el.value;
+    el.value = text;
+    if (text !== '' && el.value === '') {
+      el.value = before;
+      return false;
+    }
+    return true;
+  }
   if (el.tagName === 'SELECT') {
     if (![...el.options].some((o) => o.value === text)) return false;
     el.value = text;

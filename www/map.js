@@ -136,7 +136,7 @@ function passThreshold(s, name) {
   const least = Math.min(...w);
   return {
     threshold: a / least,
-    title: `Green where the guaranteed box s*·w holds your actuator accuracy on every leg (s* ≥ accuracy / min w = accuracy / ${least}), so the spec holds to first order; red where it does not, which is not a failure when the weights differ (a sufficient test).`,
+    title: `Green where the guaranteed box s*·w holds your actuator accuracy on every leg (s* ≥ accuracy / min w = accuracy / ${U.fmt(least)}), so the spec holds to first order; red where it does not, which is not a failure when the weights differ (a sufficient test).`,
   };
 }
 

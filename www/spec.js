@@ -51,8 +51,9 @@ export function readSpecPart(r) {
   }
   if (!Object.keys(poseSpec).length) return null;
   const part = { poseSpec };
+  // A weight left empty is the core's default (its placeholder), as when all are.
   const w = [0, 1, 2].map((i) => r.opt(`spec-w-${i}`));
-  if (w.some((x) => x !== null)) part.weights = w.map((x, i) => (x === null ? r.need(`spec-w-${i}`) : x));
+  if (w.some((x) => x !== null)) part.weights = w.map((x) => x ?? facts().specification.defaults.weight);
   return part;
 }
 
@@ -209,28 +210,17 @@ function renderPaper(res) {
 }
 
 /**
- * The largest exact / linear ratio (the core's `ratio`) over the
- * components an exact check's spec constrains (`spec`: six half-widths,
- * null where free), or null.
+ * What an exact check `e` says of the spec: holds; fails to first order
+ * already; not shown (solves failed); or fails exactly where first order
+ * holds — by how much (the core's `excess`), and that the box divided by
+ * 1 + excess keeps it to second order.
  */
-export function largestRatio(e, spec) {
-  const r = e.ratio.filter((x, k) => x != null && spec[k] != null);
-  return r.length ? Math.max(...r) : null;
-}
-
-/**
- * What an exact check `e` says of the spec (six half-widths `spec`, null
- * where free): holds; fails to first order already; not shown (solves
- * failed); or fails exactly where first order holds — by how much the
- * exact worst exceeds the first-order bound that fills the spec.
- */
-export function holdsText(e, spec) {
+export function holdsText(e) {
   if (e.holds) return 'The spec holds exactly.';
-  if (!e.linearHolds) return 'The spec fails, to first order already: this box is larger than the guaranteed one.';
+  if (!e.linearHolds) return 'The spec fails, to first order already: this box is too large for it.';
   if (e.failedSolves) return 'The spec is not shown to hold: some exact solves failed (the box leaves the branch).';
-  const r = largestRatio(e, spec);
-  const by = r == null ? '' : ` (exact worst up to ${fmt(r, { digits: 4 })}× the first-order bound)`;
-  return `The spec fails exactly${by}: first order fills it, and the second-order rest goes past it; a box that much smaller keeps it to second order.`;
+  const by = fmt(100 * e.excess, { digits: 3 });
+  return `The spec fails exactly: the exact worst error goes ${by} % past a half-width, where first order keeps within it; the box divided by ${fmt(1 + e.excess, { digits: 4 })} keeps the spec to second order.`;
 }
 
 function renderExact(res) {
@@ -255,7 +245,7 @@ function renderExact(res) {
   ]);
   fill($('spec-exact-out'),
     h('h3', {}, 'Exact check ', h('small', { text: `(nonlinear kinematics over ${box})` })),
-    h('p', { id: 'spec-holds', class: e.holds ? 'ok' : 'bad', text: holdsText(e, res.guaranteed.components.map((x) => x.spec)) }),
+    h('p', { id: 'spec-holds', class: e.holds ? 'ok' : 'bad', text: holdsText(e) }),
     table({ head: ['', 'exact worst', 'linear', 'exact / linear'], rows, className: 'grid' }),
     e.failedSolves ? h('p', { class: 'bad', text: `${e.failedSolves} exact solves failed.` }) : null);
 }

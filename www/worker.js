@@ -1,5 +1,5 @@
 //! Module worker for workspace sweeps (whole, or one part of a pool's),
-//! specification checks, error budgets and design rows: loads its own copy
+//! specification checks, error budgets, trajectories and design rows: loads its own copy
 //! of the wasm module and answers every message kind (ARCHITECTURE.md,
 //! "Worker messages"):
 //!   {id, request}                 → {id, progress: {started}}, then for a sweep

@@ -89,8 +89,8 @@ fn json_error(text: &str, e: &serde_json::Error) -> JsonError {
 
 /// serde_json's message for a value where a number belongs, in the api's
 /// words; `None` for any other message. `invalid type: floating point
-/// `2.5`, expected usize at line 1 column 9` → `must be a whole number
-/// (0 or more), not 2.5 (line 1, column 9)`; `invalid type: string "a",
+/// `2.5`, expected u8 at line 1 column 9` → `must be a whole number from 0
+/// to 255, not 2.5 (line 1, column 9)`; `invalid type: string "a",
 /// expected f64` → `must be a number, not the string "a"`.
 fn plain_number_message(message: &str) -> Option<String> {
     let (body, place) = match message.rsplit_once(" at line ") {
@@ -101,17 +101,22 @@ fn plain_number_message(message: &str) -> Option<String> {
         .strip_prefix("invalid type: ")
         .or_else(|| body.strip_prefix("invalid value: "))?
         .rsplit_once(", expected ")?;
-    let want = match expected {
-        "f64" | "f32" => "a number".to_owned(),
-        "usize" | "u64" | "u32" => "a whole number (0 or more)".to_owned(),
-        "u16" => format!("a whole number from 0 to {}", u16::MAX),
-        "u8" => format!("a whole number from 0 to {}", u8::MAX),
+    let most = match expected {
+        "f64" | "f32" => None,
+        "usize" => Some(usize::MAX as u64),
+        "u64" => Some(u64::MAX),
+        "u32" => Some(u32::MAX.into()),
+        "u16" => Some(u16::MAX.into()),
+        "u8" => Some(u8::MAX.into()),
         _ => return None,
     };
+    let want = most.map_or_else(|| "a number".to_owned(), |m| format!("a whole number from 0 to {m}"));
     let got = match got.split_once(' ') {
         Some(("floating" | "integer", rest)) => rest.trim_start_matches("point ").trim_matches('`').to_owned(),
         Some(("string", s)) => format!("the string {s}"),
         Some(("boolean", b)) => b.trim_matches('`').to_owned(),
+        None if got == "map" => "an object".to_owned(),
+        None if got == "sequence" => "an array".to_owned(),
         _ => got.to_owned(),
     };
     Some(format!("must be {want}, not {got}{place}"))
@@ -298,14 +303,19 @@ mod tests {
             min: f64,
         }
         let message = |text: &str| from_json::<Axis>(text).unwrap_err().message;
+        let most = usize::MAX;
         assert_eq!(
             message(r#"{"count": 2.5, "min": 0}"#),
-            "must be a whole number (0 or more), not 2.5 (line 1, column 13)"
+            format!("must be a whole number from 0 to {most}, not 2.5 (line 1, column 13)")
         );
         assert_eq!(
             message(r#"{"count": -1, "min": 0}"#),
-            "must be a whole number (0 or more), not -1 (line 1, column 12)"
+            format!("must be a whole number from 0 to {most}, not -1 (line 1, column 12)")
         );
+        // A whole number too large for the field says the largest.
+        let big = message(r#"{"count": 1e30, "min": 0}"#);
+        assert!(big.starts_with(&format!("must be a whole number from 0 to {most}, not ")), "{big}");
+        assert_eq!(message(r#"{"count": 2, "min": [1]}"#), "must be a number, not an array (line 1, column 20)");
         assert_eq!(
             message(r#"{"count": 2, "min": "a"}"#),
             r#"must be a number, not the string "a" (line 1, column 23)"#

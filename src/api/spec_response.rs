@@ -130,6 +130,13 @@ pub struct ExactOut {
     /// its spec (the same rule): false only for a given box larger than
     /// the guaranteed one, which fails to first order already.
     pub linear_holds: bool,
+    /// How far the exact worst goes past the spec: the largest
+    /// (worst_k − t_k) / t_k over the constrained components (negative:
+    /// the smallest margin). Where `linearHolds`, the box divided by
+    /// 1 + excess keeps the spec to second order: with the worst error
+    /// L s + Q s² of a box of size s, L s ≤ t and L s + Q s² = (1 + excess) t
+    /// give L s' + Q s'² ≤ t at s' = s / (1 + excess).
+    pub excess: f64,
     /// Solves that failed (the box leaves the branch there).
     pub failed_solves: usize,
 }

@@ -164,16 +164,11 @@ pub fn fit_scale(fixed: &[f64; 6], per_scale: &[f64; 6], spec: &PoseSpec, stack:
 /// The largest scale s ≥ 0 at which one component's bound under `stack`
 /// (fixed extent `fixed`, `per_scale` per unit scale, as in
 /// [`fit_scale`]) stays within `t`: +∞ when it does not grow with s
-/// (an extent per unit scale below [`NOISE_FRACTION`] of `t` is taken as
-/// none), 0 when the fixed part alone exceeds `t`.
+/// (the budget's sums hold no rounding of a zero sensitivity:
+/// `budget::ROUNDING_FRACTION`), 0 when the fixed part alone exceeds `t`.
 fn component_scale(fixed: f64, per_scale: f64, t: f64, stack: Stack) -> f64 {
-    let noise = NOISE_FRACTION * t;
-    let grows = match stack {
-        Stack::WorstCase => per_scale > noise,
-        Stack::Statistical => per_scale > noise * noise,
-    };
     let room = component_limit(t, stack) - fixed;
-    if !grows {
+    if per_scale <= 0.0 {
         return if room >= 0.0 { f64::INFINITY } else { 0.0 };
     }
     let s = match stack {
@@ -186,13 +181,6 @@ fn component_scale(fixed: f64, per_scale: f64, t: f64, stack: Stack) -> f64 {
         s
     }
 }
-
-/// An extent per unit scale below this fraction of the spec's half-width
-/// is the rounding of the Jacobians, not a dependence: a part that cannot
-/// move a component to first order leaves it at 10⁻²⁰ m per mm (the tool
-/// offsets and the angles), and a scale of 10¹⁷ read from it would size a
-/// tolerance of kilometres.
-const NOISE_FRACTION: f64 = 1e-12;
 
 /// What the fixed extent of one component may reach under `stack` at the
 /// half-width `t`: `t` itself (worst case) or the square of σ's limit,
@@ -280,17 +268,14 @@ mod tests {
     #[test]
     fn a_component_at_its_spec_that_nothing_grows_fits_every_scale() {
         // Worst case: fixed 10 = t, nothing per scale: 10 ≤ 10 at every s.
-        // An extent per scale of 10⁻¹⁵ t is rounding, not a dependence
-        // (NOISE_FRACTION), so the same; 10⁻⁹ t is a dependence: with
-        // fixed 5, s = (10 − 5) / 10⁻⁸ = 5·10⁸.
+        // Any extent per scale is a dependence: with fixed 5 and 10⁻⁸ per
+        // scale, s = (10 − 5) / 10⁻⁸ = 5·10⁸.
         let spec = spec([Some(10.0), None, None, None, None, None]);
         let at = |fixed: f64, per: f64| {
             fit_scale(&[fixed, 0.0, 0.0, 0.0, 0.0, 0.0], &[per, 0.0, 0.0, 0.0, 0.0, 0.0], &spec, Stack::WorstCase)
         };
-        for per in [0.0, 1e-14] {
-            let s = at(10.0, per);
-            assert_eq!((s.scale, s.binding), (f64::INFINITY, None), "per scale {per}");
-        }
+        let s = at(10.0, 0.0);
+        assert_eq!((s.scale, s.binding), (f64::INFINITY, None));
         let s = at(5.0, 1e-8);
         assert!((s.scale - 5e8).abs() < 1e-6 * 5e8, "{}", s.scale);
         assert_eq!(s.binding, Some(PoseVar::X));

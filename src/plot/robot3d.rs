@@ -143,8 +143,8 @@ pub struct RobotView {
     /// of the base radius. Used only for modes whose three inputs are
     /// lengths (x, y, z): only those errors live in the robot's space.
     pub error_scale: Option<f64>,
-    /// Draw the parallelepiped in the mode's input coordinates (mm, deg) in
-    /// an inset at the top right, for every mode (default true).
+    /// Draw the parallelepiped in the mode's input coordinates (in
+    /// `units`) in an inset at the top right, for every mode (default true).
     pub inset: bool,
     /// Device pixels per CSS pixel (see
     /// [`HeatmapOptions::pixel_ratio`](super::HeatmapOptions::pixel_ratio)).
@@ -223,8 +223,8 @@ const LEG_RGB: [RGBColor; 3] = [RGBColor(31, 119, 180), RGBColor(255, 127, 14), 
 const TOOL_RGB: RGBColor = RGBColor(148, 0, 211);
 const ERROR_RGB: RGBColor = RGBColor(220, 20, 60);
 
-/// Draws the robot at its chosen solution in 3D, axes in mm (robot z up),
-/// on `area` filled white.
+/// Draws the robot at its chosen solution in 3D, axes in the view's length
+/// unit (robot z up), on `area` filled white.
 ///
 /// Drawn: the base triangle through `points.base`; each rod along z_B from
 /// A_i to A_i + q_max z_B (thin grey, [`RobotData::q_max`]) with its
@@ -303,8 +303,8 @@ pub fn draw_robot<DB: DrawingBackend>(
     let (lo, hi): (Vec<f64>, Vec<f64>) = (lo.collect(), hi.collect());
     let half = (0..3).map(|k| (hi[k] - lo[k]) / 2.0).fold(0.0, f64::max).max(1e-3) * 1.08;
     let mid = |k: usize| (lo[k] + hi[k]) / 2.0;
-    let mm = view.units.of(Kind::Length);
-    let range = |k: usize| mm.show(mid(k) - half)..mm.show(mid(k) + half);
+    let length = view.units.of(Kind::Length);
+    let range = |k: usize| length.show(mid(k) - half)..length.show(mid(k) + half);
 
     let chosen = data.chosen.as_ref();
     let inputs: Vec<String> = data
@@ -339,7 +339,8 @@ pub fn draw_robot<DB: DrawingBackend>(
     let mut legend: Vec<(Swatch, String)> =
         vec![(Swatch::Line(base_style), "base".into()), (Swatch::Line(rod_style), "rods (stroke)".into())];
     for i in 0..3 {
-        let q = chosen.map_or_else(String::new, |(_, q)| format!(" = {} {}", units::tick(mm.show(q[i])), mm.label));
+        let q =
+            chosen.map_or_else(String::new, |(_, q)| format!(" = {} {}", units::tick(length.show(q[i])), length.label));
         let flag = if data.violating[i] { " — violates a limit" } else { "" };
         legend.push((Swatch::Line(leg_style(i)), format!("q{}{q}{flag}", i + 1)));
     }
@@ -379,7 +380,7 @@ pub fn draw_robot<DB: DrawingBackend>(
         .draw()?;
 
     let line = |points: Vec<P3>, style: ShapeStyle| {
-        PathElement::new(points.into_iter().map(|p| chart_point(p, &mm)).collect::<Vec<_>>(), style)
+        PathElement::new(points.into_iter().map(|p| chart_point(p, &length)).collect::<Vec<_>>(), style)
     };
 
     let mut triangle = pts.base.to_vec();
@@ -388,12 +389,12 @@ pub fn draw_robot<DB: DrawingBackend>(
     chart.draw_series((0..3).map(|i| line(vec![pts.base[i], rod_tops[i]], rod_style)))?;
     for (i, colour) in LEG_RGB.iter().enumerate() {
         chart.draw_series([line(vec![pts.base[i], pts.spherical[i]], leg_style(i))])?;
-        chart.draw_series([Circle::new(chart_point(pts.spherical[i], &mm), s.px(4.0), colour.filled())])?;
+        chart.draw_series([Circle::new(chart_point(pts.spherical[i], &length), s.px(4.0), colour.filled())])?;
     }
     chart.draw_series((0..3).map(|i| line(vec![pts.centre, pts.spherical[i]], star_style)))?;
-    chart.draw_series([Circle::new(chart_point(pts.centre, &mm), s.px(3.0), BLACK.filled())])?;
+    chart.draw_series([Circle::new(chart_point(pts.centre, &length), s.px(3.0), BLACK.filled())])?;
     chart.draw_series([line(vec![pts.centre, arrow], tool_style)])?;
-    chart.draw_series([Circle::new(chart_point(arrow, &mm), s.px(3.0), TOOL_RGB.filled())])?;
+    chart.draw_series([Circle::new(chart_point(arrow, &length), s.px(3.0), TOOL_RGB.filled())])?;
     if let Some((corners, _)) = &tip_box {
         chart.draw_series(
             box_edges(corners).into_iter().map(|(a, b)| line(vec![corners[a], corners[b]], error_style)),
@@ -403,9 +404,9 @@ pub fn draw_robot<DB: DrawingBackend>(
     let axis_font = s.font(13.0);
     let (xr, yr, zr) = (range(0), range(2), range(1));
     chart.draw_series([
-        Text::new(format!("X{}", mm.bracket()), (xr.end, yr.start, zr.start), axis_font.clone()),
-        Text::new(format!("Y{}", mm.bracket()), (xr.start, yr.start, zr.end), axis_font.clone()),
-        Text::new(format!("Z{}", mm.bracket()), (xr.start, yr.end, zr.start), axis_font),
+        Text::new(format!("X{}", length.bracket()), (xr.end, yr.start, zr.start), axis_font.clone()),
+        Text::new(format!("Y{}", length.bracket()), (xr.start, yr.start, zr.end), axis_font.clone()),
+        Text::new(format!("Z{}", length.bracket()), (xr.start, yr.end, zr.start), axis_font),
     ])?;
     draw_legend(&legend_area, &legend, legend_x, s)?;
 

@@ -178,7 +178,8 @@ export interface Coverage { cells: number; reachable: number; fraction: number; 
 type PoseSpecEcho = { x: number | null; y: number | null; z: number | null;
   alpha: number | null; beta: number | null; gamma: number | null };
 export interface ExactCheck {
-  worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; linearHolds: boolean; failedSolves: number;
+  worst: Vec6; linear: Vec6; ratio: Vec6N; worstAt: Vec3[]; holds: boolean; linearHolds: boolean;
+  /** max over constrained k of (worst_k − spec_k) / spec_k; negative: the margin. */ excess: number; failedSolves: number;
 }
 export interface FirstOrderCheck { at: string; u: number; v: number; actuatorTolerance: Vec3; components: PoseVariable[]; ratio: number | null; reliable: boolean }
 export interface Guarantee {

@@ -525,11 +525,6 @@ test('specification panel: the required accuracy for a typed spec is the core\'s
   assert.match(await page.textContent('#spec-paper'), /paper/i);
   assert.match(await page.textContent('#spec-paper'), /not a guarantee/i);
   assert.match(await page.textContent('#spec-holds'), expected.exact.holds ? /holds/ : /fails/);
-  // Failing where first order holds, it says by how much: the largest of the core's exact / linear.
-  if (!expected.exact.holds && expected.exact.linearHolds) {
-    const r = Math.max(...expected.exact.ratio.filter((x, k) => x != null && ['z', 'alpha', 'beta'].includes(d.variables[k].name)));
-    assert.ok((await page.textContent('#spec-holds')).includes(`up to ${Number(r.toPrecision(4))}×`), await page.textContent('#spec-holds'));
-  }
   // The Monte-Carlo histogram of the binding component, drawn by the core.
   assert.equal(await page.inputValue('#spec-hist-component'), g.binding);
   assert.equal(await page.getAttribute('#spec-hist', 'data-drawn'), 'histogram');
@@ -908,7 +903,7 @@ test('once the map rests its first-order figures are checked exactly, off the ma
   const g = s.firstOrderChecks.find((c) => c.at === 'guarantee');
   assert.ok(g && g.ratio > 0, JSON.stringify(s.firstOrderChecks));
   assert.ok(Math.abs((await num(page, '#map-check-guarantee')) - g.ratio) <= 1e-5);
-  assert.match(await page.textContent('#map-check-holds'), s.guarantee.exact.holds ? /the spec holds exactly/ : /the spec fails exactly \(exact worst up to [0-9.]+× the first-order bound\)/);
+  assert.match(await page.textContent('#map-check-holds'), s.guarantee.exact.holds ? /the spec holds exactly/ : /the spec fails exactly: the exact worst error goes [0-9.e-]+ % past a half-width/);
   assert.match(await page.textContent('#map-checks-verdict'), s.guarantee.exact.holds ? /the guaranteed box holds at its binding cell$/ : /the guaranteed box fails at its binding cell$/);
 
   // A tolerance change: the checks shown are marked as the last map's until the new ones come.
@@ -1579,10 +1574,11 @@ test('a spec field made invalid while a Monte-Carlo runs: the running check is c
   assert.ok(ms > 300, `the check took ${ms} ms: too fast to be overtaken`);
   await type(page, '#spec-mc-seed', 7);
   await page.waitForSelector('#spec[data-state="running"]', { timeout: TIMEOUT });
-  // One weight typed: the other two need a number.
-  await type(page, '#spec-w-0', 2);
-  await page.waitForFunction(() => /need a number/.test(document.querySelector('#spec-status').textContent), null, { timeout: TIMEOUT });
+  // A weight the core refuses (weights are > 0): the new request fails at once.
+  await type(page, '#spec-w-0', -2);
+  await page.waitForSelector('#spec[data-state="error"]', { timeout: TIMEOUT });
   const complaint = await page.textContent('#spec-status');
+  assert.match(complaint, /weights\[0\]|w₁|weight/i);
   await page.waitForTimeout(1.5 * ms + 1000);
   assert.equal(await page.textContent('#spec-status'), complaint, 'the check\'s answer replaced the field problem');
   assert.equal(await page.$eval('#spec', (e) => e.dataset.state), 'error');
@@ -1722,19 +1718,37 @@ test('while the form cannot be analysed, the map, spec, budget and trajectory of
 test('the exact check says whether a given box fails to first order already, or only exactly', async () => {
   const { page, log } = await open(base);
   await page.waitForSelector('#results[data-state="ready"]', { timeout: TIMEOUT });
-  await page.fill('#spec-z', '10');
+  // XYZ at (30, 0, 200) mm, ±1 mm in x: the guaranteed box fills x to first order, and the exact worst goes past it.
+  await page.selectOption('#mode', 'x,y,z');
+  for (const [i, v] of [[0, '30'], [1, '0'], [2, '200']]) await page.fill(`#input-${i}`, v);
+  // In the unit the spec's lengths are shown in (the profile may keep a unit chosen earlier).
+  const unit = await page.textContent('#spec-label-x small');
+  const mm = { 'µm': 1000, mm: 1 }[unit];
+  assert.ok(mm, `spec lengths in ${unit}`);
+  await page.fill('#spec-x', String(mm));
   await page.check('#spec-exact');
   await page.waitForSelector('#spec[data-state="drawn"]', { timeout: TIMEOUT });
-  // The guaranteed box: first order holds by construction.
-  assert.doesNotMatch(await page.textContent('#spec-holds'), /first order already/);
-  // 1 mm actuators against 10 µm in z: first order fails already.
-  await page.fill('#spec-accuracy', '1000');
+  const { spec: part } = await linkParts(page);
+  const res = await page.evaluate(async (t) => (await import('./pkg/psp3.js')).run({ task: { specification: t } }).specification, {
+    mode: ['x', 'y', 'z'], inputs: [0.03, 0, 0.2], poseSpec: part.poseSpec, exact: true,
+  });
+  assert.ok(res.exact, JSON.stringify({ part, checked: res.checked, why: res.uncheckedReason }));
+  assert.deepEqual([res.exact.holds, res.exact.linearHolds], [false, true]);
+  const by = String(Number((100 * res.exact.excess).toPrecision(3)));
+  const divisor = String(Number((1 + res.exact.excess).toPrecision(4)));
+  assert.equal(await page.textContent('#spec-holds'), `The spec fails exactly: the exact worst error goes ${by} % past a half-width, where first order keeps within it; the box divided by ${divisor} keeps the spec to second order.`);
+  // 5 mm actuators against 1 mm in x: first order fails already.
+  assert.equal(await page.textContent('#spec-accuracy-unit'), unit);
+  await page.fill('#spec-accuracy', String(5 * mm));
   await page.waitForFunction(() => /first order already/.test(document.querySelector('#spec-holds')?.textContent ?? ''), null, { timeout: TIMEOUT });
   assert.equal(await page.getAttribute('#spec-holds', 'class'), 'bad');
   // The map's pass/fail on s* with weights: the sufficient test s* ≥ accuracy / min w, said in its title.
-  for (const [i, w] of [[0, '0.5'], [1, '1'], [2, '1']]) await page.fill(`#spec-w-${i}`, w);
+  // One weight typed: the others are the core's default, not a complaint.
+  await page.fill('#spec-w-0', '0.5');
   await page.selectOption('#map-field', 'guaranteed');
   await page.click('#map-run');
+  const w = (await facts(page)).specification.defaults.weight;
+  await page.waitForFunction((w) => JSON.stringify(JSON.parse(document.querySelector('#maps').dataset.request ?? '{}').task?.sweep?.weights) === JSON.stringify([0.5, w, w]), w, { timeout: TIMEOUT });
   await page.waitForFunction(() => /min w = accuracy \/ 0\.5/.test(document.querySelector('#map-passfail').closest('label').title), null, { timeout: TIMEOUT });
   // An actuator field keeps the control's own title.
   await page.selectOption('#map-field', 'inverseMax0');

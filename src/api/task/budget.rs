@@ -190,8 +190,8 @@ pub(crate) fn statistical_out() -> StatisticalOut {
 
 /// A synthesis's result from its scale and binding component, worst case
 /// and statistical (`at`: where each binds over a sweep). An unbounded
-/// scale (no free source moves a constrained component) binds nowhere: no
-/// binding component, no place.
+/// scale (no free source moves a constrained component) binds nowhere:
+/// the scale's rules give it no binding component and no place.
 pub(crate) fn synthesis_out(budget: &Budget, s: [(f64, Option<PoseVar>); 2], at: [Option<Extreme>; 2]) -> SynthesisOut {
     let free = budget.synthesis.map(|x| x.free).unwrap_or([false; SOURCE_COUNT]);
     let [worst_case, statistical] = [0, 1].map(|k| {
@@ -199,8 +199,8 @@ pub(crate) fn synthesis_out(budget: &Budget, s: [(f64, Option<PoseVar>); 2], at:
         SynthesisScaleOut {
             scale: scale.is_finite().then_some(scale),
             feasible: scale > 0.0,
-            binding: binding.filter(|_| scale.is_finite()).map(|v| v.name().into()),
-            at: at[k].filter(|_| scale.is_finite()),
+            binding: binding.map(|v| v.name().into()),
+            at: at[k],
             tolerances: tolerances_out(&if scale.is_finite() { budget.scaled(scale) } else { budget.tolerances }),
         }
     });

@@ -259,6 +259,7 @@ pub(crate) fn exact_out(spec: &PoseSpec, w: &ExactWorst) -> ExactOut {
         worst_at: w.worst_at.map(|d| arr3(&d)),
         holds: within(&w.worst) && w.failed_solves == 0,
         linear_holds: within(&w.linear),
+        excess: spec.constrained().map(|(v, t)| (w.worst[v.index()] - t) / t).fold(f64::NEG_INFINITY, f64::max),
         failed_solves: w.failed_solves,
     }
 }

@@ -288,7 +288,7 @@ impl Sweep {
             synthesis_out(b, s, sb.scale_min.map(ext))
         });
         let checks = match (b.synthesis, sb.scale_min[0]) {
-            (Some(syn), Some(at)) if self.exact_checks && at.value.is_finite() => {
+            (Some(syn), Some(at)) if self.exact_checks => {
                 let c = solve_branch(g, self.mode, self.plane.inputs(at.u, at.v), self.branch).ok();
                 c.map(|c| c.solved.config).and_then(|c| {
                     let sj = source_jacobian(&linear_map(g, &c).ok()?, &error_jacobian(g, &c).ok()?);

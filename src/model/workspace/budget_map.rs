@@ -24,8 +24,9 @@ pub struct SweepBudget {
     /// Per stack (worst case, statistical) and component, the largest
     /// error over the reachable cells and where.
     pub maximax: [[Option<Extreme>; 6]; 2],
-    /// Per stack, the smallest synthesis scale over the reachable cells
-    /// (the scale that fits the whole region) and where.
+    /// Per stack, the smallest finite synthesis scale over the reachable
+    /// cells (the scale that fits the whole region) and where; `None`
+    /// where every cell is unbounded.
     pub scale_min: [Option<Extreme>; 2],
     /// Per stack, the component that binds at `scale_min`.
     pub binding: [Option<PoseVar>; 2],
@@ -67,7 +68,9 @@ impl SweepBudget {
                 *cell = s;
             }
             let slot = &mut self.scale_min[stack];
-            if reachable && !s.is_nan() && slot.is_none_or(|e| s < e.value) {
+            // An unbounded cell (s = ∞: no free source moves a
+            // constrained component) bounds nothing: not a place.
+            if reachable && s.is_finite() && slot.is_none_or(|e| s < e.value) {
                 *slot = Some(Extreme { value: s, u, v });
                 self.binding[stack] = binding;
             }
