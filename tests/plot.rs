@@ -216,6 +216,43 @@ fn det_heatmap_colours_cells_by_sign_and_status() {
     assert!(!near(&buf, c, 2, SINGULAR_RGB));
 }
 
+/// On s* (the scale of the box s·w) the threshold is an actuator accuracy
+/// a on every leg: the box of a lies inside s*·w iff a ≤ s* w_j for every
+/// j, i.e. s* ≥ a / min w. With w = (0.5, 1, 1) and a = half the median
+/// s*, the cells at or above the median pass.
+#[test]
+fn pass_fail_on_the_guaranteed_tolerance_tests_the_accuracy_against_the_weighted_box() {
+    let text = psp3::run_json(
+        r#"{"task": {"sweep": {"mode": ["z","alpha","beta"], "fixedValue": 0.2, "refineExtremes": false, "exactChecks": false,
+            "u": {"min": -0.4, "max": 0.4, "count": 6}, "v": {"min": -0.4, "max": 0.4, "count": 5},
+            "poseSpec": {"z": 1e-5}, "weights": [0.5, 1, 1]}}}"#,
+    )
+    .unwrap();
+    let result: SweepResult =
+        serde_json::from_value(serde_json::from_str::<serde_json::Value>(&text).unwrap()["sweep"].take()).unwrap();
+    let sweep = HeatmapData::from(&result);
+    let mut values: Vec<f64> = sweep.guaranteed.iter().flatten().copied().collect();
+    values.sort_by(f64::total_cmp);
+    assert!(values.len() > 10, "{} cells with s*", values.len());
+    let median = values[values.len() / 2];
+    let marks = Marks { threshold: Some(0.5 * median), extreme: false, contour: false, ..Marks::default() };
+    let options = HeatmapOptions { marks, pass_fail: true, ..HeatmapOptions::new(HeatmapField::Guaranteed) };
+    let (buf, frame) = bitmap((W, H), false, |root| draw_heatmap(root, &sweep, &options).unwrap());
+    let (mut pass, mut fail) = (0, 0);
+    for iv in 0..5 {
+        for iu in 0..6 {
+            let Some(x) = sweep.guaranteed[iv * 6 + iu] else { continue };
+            let want = if x >= median { PASS_RGB } else { FAIL_RGB };
+            *(if x >= median { &mut pass } else { &mut fail }) += 1;
+            // Beside the centre: the level's contour runs through the median's.
+            let c = centre_of(&frame, iu, iv);
+            assert!(near(&buf, c, 4, want), "cell {iu},{iv} s* = {x}: {:?}, want {want:?}", pixel(&buf, c.0, c.1));
+            assert!(!near(&buf, c, 4, if x >= median { FAIL_RGB } else { PASS_RGB }), "cell {iu},{iv} s* = {x}");
+        }
+    }
+    assert!(pass > 0 && fail > 0, "{pass} pass, {fail} fail");
+}
+
 #[test]
 fn pass_fail_colours_cells_by_the_threshold_and_draws_its_contour() {
     // directMax[0] = 3, 2, (IKS), 2, 3 mm across u; at 2.5 mm the columns

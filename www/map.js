@@ -118,14 +118,11 @@ export function readSweepRequest(r) {
 }
 
 /**
- * The pass/fail threshold (SI) of map field `name` for the user's
- * actuator accuracy a (every leg), or null, and what it tests. An actuator
- * field passes at a. A weighted one (describe: the guaranteed tolerance
- * s*) is the scale of the box s·w (the sweep's weights): the box of a on
- * every leg lies inside it,
- * so the spec holds to first order, where s* ≥ a / min w — a sufficient
- * test, exact when the weights are equal. `title` says so (null: the
- * control's own title).
+ * The pass/fail threshold of map field `name` (SI): the user's actuator
+ * accuracy (every leg) on an actuator field, else null; and what the test
+ * means. On a weighted field (describe: s*, the scale of the box s·w) the
+ * core draws it at accuracy / min w, a sufficient test that `title` states
+ * (null: the control's own title).
  */
 function passThreshold(s, name) {
   const info = fieldInfo(name);
@@ -133,10 +130,9 @@ function passThreshold(s, name) {
   if (a === null || !info.weighted) return { threshold: a, title: null };
   const w = s.packed?.meta?.guarantee?.weights;
   if (!Array.isArray(w)) return { threshold: null, title: null };
-  const least = Math.min(...w);
   return {
-    threshold: a / least,
-    title: `Green where the guaranteed box s*·w holds your actuator accuracy on every leg (s* ≥ accuracy / min w = accuracy / ${U.fmt(least)}), so the spec holds to first order; red where it does not, which is not a failure when the weights differ (a sufficient test).`,
+    threshold: a,
+    title: `Green where the guaranteed box s*·w holds your actuator accuracy on every leg (s* ≥ accuracy / min w, weights ${w.map((x) => U.fmt(x)).join(', ')}), so the spec holds to first order; red where it does not, which is not a failure when the weights differ (a sufficient test).`,
   };
 }
 

@@ -346,7 +346,8 @@ export interface HeatmapOptions {
     pose?: [number, number] | null;
     /** det = 0 contour; default true. */
     contour?: boolean;
-    /** A level of the field (SI) whose contour is drawn; default none. */ threshold?: number | null;
+    /** A level of the field (SI) whose contour is drawn; on "guaranteed" an actuator
+     *  accuracy a, drawn at a / min(guarantee.weights); default none. */ threshold?: number | null;
   };
   /** log10 colour scale (not for det); default false. */
   logScale?: boolean;

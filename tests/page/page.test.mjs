@@ -1749,7 +1749,7 @@ test('the exact check says whether a given box fails to first order already, or 
   await page.click('#map-run');
   const w = (await facts(page)).specification.defaults.weight;
   await page.waitForFunction((w) => JSON.stringify(JSON.parse(document.querySelector('#maps').dataset.request ?? '{}').task?.sweep?.weights) === JSON.stringify([0.5, w, w]), w, { timeout: TIMEOUT });
-  await page.waitForFunction(() => /min w = accuracy \/ 0\.5/.test(document.querySelector('#map-passfail').closest('label').title), null, { timeout: TIMEOUT });
+  await page.waitForFunction(() => /accuracy \/ min w, weights 0\.5, /.test(document.querySelector('#map-passfail').closest('label').title), null, { timeout: TIMEOUT });
   // An actuator field keeps the control's own title.
   await page.selectOption('#map-field', 'inverseMax0');
   await page.waitForFunction(() => /^Green where the field reaches/.test(document.querySelector('#map-passfail').closest('label').title), null, { timeout: TIMEOUT });

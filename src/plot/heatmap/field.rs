@@ -261,6 +261,23 @@ pub(super) fn describe<'a>(
     })
 }
 
+/// The level of `field` that `marks.threshold` asks for
+/// ([`Marks::threshold`](super::Marks::threshold)): the threshold itself,
+/// except on `guaranteed`, whose threshold is an actuator accuracy a on
+/// every leg: s* is the scale of the box s·w (the sweep's
+/// `guarantee.weights`), which holds the box of a where s* w_j ≥ a for
+/// every j, i.e. s* ≥ a / min w — a sufficient test of a, exact for equal
+/// weights. `None` on `guaranteed` without a guarantee.
+pub(super) fn threshold_level(sweep: &HeatmapData, field: HeatmapField, threshold: Option<f64>) -> Option<f64> {
+    match field {
+        HeatmapField::Guaranteed => {
+            let least = sweep.guarantee.as_ref()?.weights.iter().copied().fold(f64::INFINITY, f64::min);
+            threshold.map(|a| a / least)
+        }
+        _ => threshold,
+    }
+}
+
 /// The SI unit of det of the mode matrix of `mode` ([`mode_det_unit`]).
 ///
 /// # Errors

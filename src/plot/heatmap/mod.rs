@@ -108,7 +108,8 @@ fn blit<DB: DrawingBackend>(
 /// extreme is marked and the frame's `constant` is true. A log scale's
 /// ticks are decades (and 2·, 5·10^k over few decades). The det = 0
 /// contour is drawn in [`SINGULAR_RGB`] whatever the field. With
-/// `marks.threshold` the contour field = threshold is drawn in
+/// `marks.threshold` (on `guaranteed` an actuator accuracy, drawn at
+/// a / min w: [`Marks::threshold`]) the contour field = threshold is drawn in
 /// [`THRESHOLD_RGB`], and with `passFail` too the cells with a value are
 /// [`PASS_RGB`] (at least the threshold) or [`FAIL_RGB`] (below), the
 /// legend says which, and the colour bar is left out. The pose marker is
@@ -134,7 +135,7 @@ pub fn draw_heatmap<DB: DrawingBackend>(
     let colouring = Colouring {
         log_scale: options.log_scale,
         range: options.range,
-        threshold: options.marks.threshold,
+        threshold: field::threshold_level(sweep, options.field, options.marks.threshold),
         pass_fail: options.pass_fail,
         extreme: options.marks.extreme,
         field: options.field.name(),

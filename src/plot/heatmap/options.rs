@@ -34,8 +34,11 @@ pub struct Marks {
     /// The det = 0 contour of the mode matrix (default true).
     pub contour: bool,
     /// A level of the shown field (SI, in the field's unit) whose contour
-    /// is drawn, e.g. the actuator tolerance the user has on the
-    /// guaranteed-tolerance field; default none.
+    /// is drawn, e.g. the actuator tolerance the user has on an actuator
+    /// field; default none. On `guaranteed` (s*, the scale of the box s·w)
+    /// it is an actuator accuracy a on every leg, drawn at s* = a / min w
+    /// with the sweep's `guarantee.weights` (where the box of a lies inside
+    /// s*·w: a sufficient test, exact for equal weights).
     pub threshold: Option<f64>,
 }
 
