@@ -97,7 +97,6 @@ export function scheduleChecks(req, key) {
 /** A coarse map is on screen (a value moves; its sweep's start cancelled the checks): none until the full map is drawn. */
 export function awaitFullMap() {
   drawn = null;
-  coarseMap = true;
 }
 
 /**

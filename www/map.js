@@ -450,8 +450,7 @@ export function showCell(c = null) {
   const code = s.status[cell.index];
   const shown = (f) => {
     const v = cellValue(s.cells[f.name]?.[cell.index]);
-    if (f.unit === 'modeDet') return v == null ? '—' : `${U.fmt(v)}${s.detUnit === '1' ? '' : ` ${s.detUnit}`}`;
-    const u = U.fieldUnit(f, s.mode, s.planarKind);
+    const u = U.fieldUnit(f, s);
     return v == null ? '—' : `${U.showIn(u, v)} ${u.unit}`.trim();
   };
   const picked = facts().fields.filter((f, k) => k === 0 || (f.index !== null && (f.unit === 'input' || f.unit === 'actuator')));
@@ -467,8 +466,7 @@ export function showCell(c = null) {
 function csvHead(f, s) {
   const which = f.unit === 'input' ? ` ${s.mode[f.index]}` : f.unit === 'actuator' ? ` q${f.index + 1}` : '';
   const key = f.index !== null && !which ? f.name : f.key;
-  // det's SI unit depends on the mode: the sweep's.
-  const si = f.unit === 'modeDet' ? s.detUnit : U.fieldUnit(f, s.mode, s.planarKind).si;
+  const si = U.fieldUnit(f, s).si;
   return `${key}${which}${si ? ` (${si})` : ''}`;
 }
 

@@ -170,12 +170,15 @@ export function planarUnit(planarKind) {
 }
 
 /**
- * The unit of a sweep field (a describe `fields` entry) for a sweep of
- * `mode` whose planar pair shares `planarKind` (the core's), by the
- * field's unit kind.
+ * The unit of a sweep field (a describe `fields` entry) in sweep `s` (its
+ * `mode`, the `planarKind` its planar pair shares and its `detUnit`, the
+ * core's), by the field's unit kind. det is shown in SI; a plain number's
+ * `1` names it in the CSV, not after a value (as the core's read-outs).
  */
-export function fieldUnit(field, mode, planarKind) {
+export function fieldUnit(field, { mode, planarKind, detUnit }) {
   switch (field.unit) {
+    case 'modeDet':
+      return { unit: detUnit === '1' ? '' : detUnit, si: detUnit, factor: 1 };
     case 'input':
       return unitOf(mode[field.index]);
     case 'planarPair':

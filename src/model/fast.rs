@@ -45,7 +45,6 @@ pub(crate) const TILT_LIMIT: f64 = TILT_LIMIT_DEG * (std::f64::consts::PI / 180.
 /// 89.5° (`TILT_LIMIT_DEG`).
 pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> Option<(Vector2<f64>, Matrix2<f64>)> {
     let mut x = start;
-    let limit = TILT_LIMIT;
     let mut last = f64::INFINITY;
     for _ in 0..16 {
         let (f, j) = tip_xy(a, h, &Trig::new(x.x, x.y));
@@ -64,7 +63,7 @@ pub fn solve_tilt(a: f64, h: f64, target: Vector2<f64>, start: Vector2<f64>) -> 
         let step = j.try_inverse()? * r;
         let size = step.amax();
         x -= step / (size / 0.2).max(1.0);
-        if x.x.abs() > limit || x.y.abs() > limit {
+        if x.x.abs() > TILT_LIMIT || x.y.abs() > TILT_LIMIT {
             return None;
         }
         if size < STEP_TOLERANCE {
@@ -258,7 +257,6 @@ const FORWARD_STEPS: usize = 12;
 /// [`RESIDUAL_TOLERANCE`]: super::solver::RESIDUAL_TOLERANCE
 pub fn forward_near(g: &Geometry, q: &Vector3<f64>, near: &Vector3<f64>) -> Option<Vector3<f64>> {
     let tol = super::solver::RESIDUAL_TOLERANCE * g.a().max(1.0);
-    let limit = TILT_LIMIT;
     let mut x = *near;
     for _ in 0..FORWARD_STEPS {
         let k = kernel(g, x.x, x.y, x.z);
@@ -267,7 +265,7 @@ pub fn forward_near(g: &Geometry, q: &Vector3<f64>, near: &Vector3<f64>) -> Opti
             return Some(x);
         }
         x -= k.k.lu().solve(&r)?;
-        if !(x.y.abs() < limit && x.z.abs() < limit && x.x.is_finite()) {
+        if !(x.y.abs() < TILT_LIMIT && x.z.abs() < TILT_LIMIT && x.x.is_finite()) {
             return None;
         }
     }

@@ -180,7 +180,6 @@ fn axis_cusp(a: f64, h: f64, sign: f64) -> Option<f64> {
 /// [`STEP_TOLERANCE`], the residual shrinking at every step, steps of at
 /// most 0.2 rad, |β| < [`TILT_LIMIT_DEG`]).
 fn solve_symmetric(a: f64, h: f64, target: f64, start: f64) -> Option<f64> {
-    let limit = TILT_LIMIT;
     let (mut b, mut last) = (start, f64::INFINITY);
     for _ in 0..16 {
         let (f, j) = tip_xy(a, h, &Trig::new(0.0, b));
@@ -194,7 +193,7 @@ fn solve_symmetric(a: f64, h: f64, target: f64, start: f64) -> Option<f64> {
         last = r.abs();
         let step = r / j[(0, 1)];
         b -= step.clamp(-0.2, 0.2);
-        if b.abs() > limit {
+        if b.abs() > TILT_LIMIT {
             return None;
         }
         if step.abs() < STEP_TOLERANCE {
